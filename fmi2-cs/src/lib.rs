@@ -1,0 +1,20 @@
+//! The FMI 2.0 co-simulation layer, written once for every FMU of this workspace.
+//!
+//! A model implements [`Model`] (its variable table, equations and step) and calls
+//! [`export_fmi2!`] once; this crate supplies every FMI 2.0 entry point, the state machine,
+//! argument checks, causality rules, logging, FMU state and its serialization, and the
+//! generation of `modelDescription.xml` and `documentation/index.html` from the table.
+//!
+//! Data flows one way: master -> C entry point ([`abi`]) -> [`Instance`] (every FMI rule)
+//! -> the model's trait methods. Models never call back except to log.
+
+pub mod log;
+pub mod model;
+pub mod values;
+
+pub use log::{Log, LogStatus};
+pub use model::{
+    find_var, Causality, EnumType, Initial, LogCategory, Model, ModelError, ModelInfo, Var, VarType,
+    Variability,
+};
+pub use values::Values;

@@ -1,0 +1,159 @@
+//! Logging through the master's `fmi2CallbackLogger`, with declared categories.
+
+use std::ffi::CString;
+use std::fmt;
+
+/// Status of a log message (mirrors `fmi2Status`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LogStatus {
+    Ok,
+    Warning,
+    Discard,
+    Error,
+}
+
+/// Categories every FMU of this layer declares, in this order, before its model categories.
+pub const STANDARD_CATEGORIES: &[(&str, &str)] = &[
+    ("logStatusWarning", "Messages with status fmi2Warning"),
+    ("logStatusDiscard", "Messages with status fmi2Discard"),
+    ("logStatusError", "Messages with status fmi2Error"),
+    ("logFmiCalls", "Every FMI function call with its arguments"),
+    ("logAll", "All messages of every category"),
+];
+
+pub(crate) const CAT_WARNING: usize = 0;
+pub(crate) const CAT_DISCARD: usize = 1;
+pub(crate) const CAT_ERROR: usize = 2;
+pub(crate) const CAT_CALLS: usize = 3;
+pub(crate) const CAT_ALL: usize = 4;
+
+/// Where messages go.
+pub(crate) enum Sink {
+    /// Dropped.
+    None,
+    /// Kept in memory (tests, in-process use).
+    Capture(Vec<(LogStatus, String, String)>),
+    /// The master's logger (set up by the C-ABI layer).
+    Callback(Box<dyn FnMut(LogStatus, &str, &str) + Send>),
+}
+
+/// A model's and the layer's logger. Categories are the standard ones followed by the
+/// model's own; a message is delivered when its category or `logAll` is enabled.
+pub struct Log {
+    pub(crate) names: Vec<&'static str>,
+    pub(crate) enabled: Vec<bool>,
+    pub(crate) sink: Sink,
+}
+
+impl Log {
+    fn with_sink(model_categories: &[crate::model::LogCategory], sink: Sink) -> Self {
+        let mut names: Vec<&'static str> = STANDARD_CATEGORIES.iter().map(|c| c.0).collect();
+        names.extend(model_categories.iter().map(|c| c.name));
+        let mut enabled = vec![false; names.len()];
+        // Warnings and errors are delivered until the master says otherwise.
+        enabled[CAT_WARNING] = true;
+        enabled[CAT_DISCARD] = true;
+        enabled[CAT_ERROR] = true;
+        Log { names, enabled, sink }
+    }
+
+    /// A logger that drops every message.
+    pub fn silent(model_categories: &[crate::model::LogCategory]) -> Self {
+        Self::with_sink(model_categories, Sink::None)
+    }
+
+    /// A logger that keeps every delivered message; read them with [`Log::captured`].
+    pub fn capture(model_categories: &[crate::model::LogCategory]) -> Self {
+        Self::with_sink(model_categories, Sink::Capture(Vec::new()))
+    }
+
+    pub(crate) fn callback(
+        model_categories: &[crate::model::LogCategory],
+        f: Box<dyn FnMut(LogStatus, &str, &str) + Send>,
+    ) -> Self {
+        Self::with_sink(model_categories, Sink::Callback(f))
+    }
+
+    /// Messages kept by a capturing logger: `(status, category, message)`.
+    pub fn captured(&self) -> &[(LogStatus, String, String)] {
+        match &self.sink {
+            Sink::Capture(v) => v,
+            _ => &[],
+        }
+    }
+
+    /// Enable or disable every category.
+    pub fn set_all(&mut self, on: bool) {
+        self.enabled.iter_mut().for_each(|e| *e = on);
+    }
+
+    /// Enable or disable one category by name; `false` if the name is unknown.
+    pub fn set(&mut self, name: &str, on: bool) -> bool {
+        match self.names.iter().position(|n| *n == name) {
+            Some(i) => {
+                self.enabled[i] = on;
+                true
+            }
+            None => false,
+        }
+    }
+
+    fn index(&self, name: &str) -> Option<usize> {
+        self.names.iter().position(|n| *n == name)
+    }
+
+    /// Whether a message of category `name` would be delivered.
+    pub fn enabled(&self, name: &str) -> bool {
+        self.index(name).is_some_and(|i| self.enabled_at(i))
+    }
+
+    pub(crate) fn enabled_at(&self, i: usize) -> bool {
+        self.enabled.get(i).copied().unwrap_or(false) || self.enabled[CAT_ALL]
+    }
+
+    pub(crate) fn emit_at(&mut self, i: usize, status: LogStatus, args: fmt::Arguments<'_>) {
+        if !self.enabled_at(i) {
+            return;
+        }
+        let category = self.names[i];
+        match &mut self.sink {
+            Sink::None => {}
+            Sink::Capture(v) => v.push((status, category.to_string(), args.to_string())),
+            Sink::Callback(f) => f(status, category, &args.to_string()),
+        }
+    }
+
+    /// A message of a model category (status OK). Unknown categories are delivered only
+    /// under `logAll`.
+    pub fn event(&mut self, category: &str, args: fmt::Arguments<'_>) {
+        let i = self.index(category).unwrap_or(CAT_ALL);
+        self.emit_at(i, LogStatus::Ok, args);
+    }
+
+    /// A warning (category `logStatusWarning`, status fmi2Warning).
+    pub fn warning(&mut self, args: fmt::Arguments<'_>) {
+        self.emit_at(CAT_WARNING, LogStatus::Warning, args);
+    }
+
+    /// An error message (category `logStatusError`, status fmi2Error).
+    pub fn error(&mut self, args: fmt::Arguments<'_>) {
+        self.emit_at(CAT_ERROR, LogStatus::Error, args);
+    }
+
+    pub(crate) fn discard(&mut self, args: fmt::Arguments<'_>) {
+        self.emit_at(CAT_DISCARD, LogStatus::Discard, args);
+    }
+
+    pub(crate) fn call(&mut self, args: fmt::Arguments<'_>) {
+        self.emit_at(CAT_CALLS, LogStatus::Ok, args);
+    }
+
+    pub(crate) fn calls_enabled(&self) -> bool {
+        self.enabled_at(CAT_CALLS)
+    }
+}
+
+/// A C string for the logger; interior NULs are replaced so no message is lost.
+pub(crate) fn c_string(s: &str) -> CString {
+    CString::new(s.replace('\0', "\\0")).unwrap_or_default()
+}

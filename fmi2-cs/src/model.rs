@@ -1,0 +1,314 @@
+//! What a model provides: its variable table, its description and the [`Model`] trait.
+//!
+//! The table ([`Var`]) is the single source of truth for every variable: the XML, the
+//! get/set checks and the documentation are all derived from it.
+
+use serde::{de::DeserializeOwned, Serialize};
+
+use crate::log::Log;
+use crate::values::Values;
+
+/// FMI 2.0 causality.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, serde::Deserialize)]
+pub enum Causality {
+    Parameter,
+    CalculatedParameter,
+    Input,
+    Output,
+    Local,
+    Independent,
+}
+
+/// FMI 2.0 variability.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, serde::Deserialize)]
+pub enum Variability {
+    Constant,
+    Fixed,
+    Tunable,
+    Discrete,
+    Continuous,
+}
+
+/// FMI 2.0 `initial` attribute.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, serde::Deserialize)]
+pub enum Initial {
+    Exact,
+    Approx,
+    Calculated,
+}
+
+/// The FMI base type of a variable. Enumerations name a [`EnumType`] of the model.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum VarType {
+    Real,
+    Integer,
+    Boolean,
+    /// Index into [`ModelInfo::enum_types`].
+    Enumeration(usize),
+}
+
+/// An enumeration type (`TypeDefinitions/SimpleType/Enumeration`).
+#[derive(Clone, Copy, Debug)]
+pub struct EnumType {
+    pub name: &'static str,
+    pub description: &'static str,
+    /// `(name, value, description)`
+    pub items: &'static [(&'static str, i32, &'static str)],
+}
+
+/// One model variable, declared once.
+///
+/// Values of every type are stored as `f64` in [`Values`] (integers, enumerations and booleans
+/// are exactly representable). `vr` must equal the variable's position in the table.
+#[derive(Clone, Copy, Debug)]
+pub struct Var {
+    pub name: &'static str,
+    pub vr: u32,
+    pub ty: VarType,
+    pub causality: Causality,
+    pub variability: Variability,
+    /// `None`: the attribute is omitted from the XML (FMI default for the combination).
+    pub initial: Option<Initial>,
+    pub start: Option<f64>,
+    pub unit: Option<&'static str>,
+    pub min: Option<f64>,
+    pub max: Option<f64>,
+    pub description: &'static str,
+    /// For outputs: the value references of the inputs it depends on directly (its
+    /// `ModelStructure/Outputs` dependencies). Empty: depends on the state only.
+    pub depends_on: &'static [u32],
+}
+
+impl Var {
+    /// A template to fill with struct-update syntax: a continuous local Real.
+    pub const REAL: Var = Var {
+        name: "",
+        vr: 0,
+        ty: VarType::Real,
+        causality: Causality::Local,
+        variability: Variability::Continuous,
+        initial: None,
+        start: None,
+        unit: None,
+        min: None,
+        max: None,
+        description: "",
+        depends_on: &[],
+    };
+
+    /// A fixed Real parameter with a start value.
+    pub const fn param(
+        vr: u32,
+        name: &'static str,
+        start: f64,
+        unit: &'static str,
+        description: &'static str,
+    ) -> Var {
+        Var {
+            name,
+            vr,
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            start: Some(start),
+            unit: Some(unit),
+            description,
+            ..Var::REAL
+        }
+    }
+
+    /// A continuous Real input with a start value.
+    pub const fn input(
+        vr: u32,
+        name: &'static str,
+        start: f64,
+        unit: &'static str,
+        description: &'static str,
+    ) -> Var {
+        Var {
+            name,
+            vr,
+            causality: Causality::Input,
+            variability: Variability::Continuous,
+            start: Some(start),
+            unit: Some(unit),
+            description,
+            ..Var::REAL
+        }
+    }
+
+    /// A continuous Real output that depends on the state only.
+    pub const fn output(
+        vr: u32,
+        name: &'static str,
+        unit: &'static str,
+        description: &'static str,
+    ) -> Var {
+        Var {
+            name,
+            vr,
+            causality: Causality::Output,
+            variability: Variability::Continuous,
+            unit: Some(unit),
+            description,
+            ..Var::REAL
+        }
+    }
+
+    /// A fixed Boolean parameter.
+    pub const fn bool_param(vr: u32, name: &'static str, start: bool, description: &'static str) -> Var {
+        Var {
+            name,
+            vr,
+            ty: VarType::Boolean,
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            start: Some(if start { 1.0 } else { 0.0 }),
+            description,
+            ..Var::REAL
+        }
+    }
+
+    /// A fixed Integer parameter.
+    pub const fn int_param(vr: u32, name: &'static str, start: i32, description: &'static str) -> Var {
+        Var {
+            name,
+            vr,
+            ty: VarType::Integer,
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            start: Some(start as f64),
+            description,
+            ..Var::REAL
+        }
+    }
+
+    /// A fixed Enumeration parameter of the model's enumeration type `ty`.
+    pub const fn enum_param(
+        vr: u32,
+        name: &'static str,
+        ty: usize,
+        start: i32,
+        description: &'static str,
+    ) -> Var {
+        Var {
+            name,
+            vr,
+            ty: VarType::Enumeration(ty),
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            start: Some(start as f64),
+            description,
+            ..Var::REAL
+        }
+    }
+
+    /// Builder: bounds `[min, max]` (inclusive, checked on every set).
+    pub const fn range(mut self, min: f64, max: f64) -> Var {
+        self.min = Some(min);
+        self.max = Some(max);
+        self
+    }
+
+    /// Builder: lower bound only.
+    pub const fn min(mut self, min: f64) -> Var {
+        self.min = Some(min);
+        self
+    }
+
+    /// Builder: make a parameter tunable (settable at communication points).
+    pub const fn tunable(mut self) -> Var {
+        self.variability = Variability::Tunable;
+        self
+    }
+
+    /// Builder: the inputs an output depends on directly (direct feedthrough).
+    pub const fn depends(mut self, vrs: &'static [u32]) -> Var {
+        self.depends_on = vrs;
+        self
+    }
+}
+
+/// A model-specific log category (`LogCategories/Category`).
+#[derive(Clone, Copy, Debug)]
+pub struct LogCategory {
+    pub name: &'static str,
+    pub description: &'static str,
+}
+
+/// The fixed facts of a model that go into modelDescription.xml and the documentation.
+#[derive(Clone, Copy, Debug)]
+pub struct ModelInfo {
+    pub model_name: &'static str,
+    pub model_identifier: &'static str,
+    pub description: &'static str,
+    pub author: &'static str,
+    pub version: &'static str,
+    pub enum_types: &'static [EnumType],
+    /// Model categories, in addition to the layer's standard ones.
+    pub log_categories: &'static [LogCategory],
+    pub default_start_time: f64,
+    pub default_stop_time: f64,
+    pub default_step_size: f64,
+    /// HTML fragment (equations, conventions) for `documentation/index.html`.
+    pub documentation_html: &'static str,
+}
+
+/// How a model call failed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ModelError {
+    /// `true`: the step could not be completed but the instance is intact (`fmi2Discard`);
+    /// `false`: `fmi2Error`.
+    pub discard: bool,
+    pub message: String,
+}
+
+impl ModelError {
+    /// An `fmi2Error` with a message.
+    pub fn error(message: impl Into<String>) -> Self {
+        ModelError { discard: false, message: message.into() }
+    }
+
+    /// An `fmi2Discard` with a message.
+    pub fn discard(message: impl Into<String>) -> Self {
+        ModelError { discard: true, message: message.into() }
+    }
+}
+
+/// A co-simulation model. Implement this and call [`crate::export_fmi2!`] on the type.
+///
+/// The layer owns the [`Values`] store and all FMI rules (state machine, argument and
+/// causality checks, finiteness and range checks on set, rollback on failure, FMU state);
+/// the model owns its internal state and the equations.
+///
+/// The model's struct is cloned (no heap allocation should be needed: keep it to fixed-size
+/// fields) before every step so that a failed step leaves nothing half-computed, and it is
+/// serialized with serde for `fmi2SerializeFMUstate`.
+pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
+    const INFO: ModelInfo;
+    const VARIABLES: &'static [Var];
+
+    /// A model in its initial (not yet initialized) condition.
+    fn new() -> Self;
+
+    /// Validate the parameters, set the internal state from the parameters and start values,
+    /// and compute every output at the start time `t0`. Called at
+    /// `fmi2ExitInitializationMode`, and whenever a value is read in initialization mode after
+    /// a value was set, so it must depend only on `v` and `t0` (idempotent).
+    fn initialize(&mut self, v: &mut Values, t0: f64, log: &mut Log) -> Result<(), ModelError>;
+
+    /// Recompute the outputs that depend directly on inputs (the `depends_on` of the table)
+    /// after inputs or tunable parameters were set at communication point `t`.
+    fn update_outputs(&mut self, v: &mut Values, t: f64, log: &mut Log) -> Result<(), ModelError> {
+        let _ = (v, t, log);
+        Ok(())
+    }
+
+    /// Advance from `t` to `t + h` with the inputs held, and leave every output describing
+    /// time `t + h`. Must not allocate on the success path.
+    fn do_step(&mut self, v: &mut Values, t: f64, h: f64, log: &mut Log) -> Result<(), ModelError>;
+}
+
+/// The variable of a table with this name (the interface binds names, not value references).
+pub fn find_var<'a>(vars: &'a [Var], name: &str) -> Option<&'a Var> {
+    vars.iter().find(|v| v.name == name)
+}

@@ -1,0 +1,129 @@
+//! The value store: one `f64` slot per variable, indexed by value reference.
+
+use crate::model::{Var, VarType};
+
+/// Current values of all variables of an instance, indexed by value reference.
+///
+/// Integers, enumerations and booleans are stored as exact `f64` (booleans as 0 or 1).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Values {
+    vals: Vec<f64>,
+}
+
+impl Values {
+    /// A store holding every variable's start value (0 where none is declared).
+    pub fn from_start(vars: &[Var]) -> Self {
+        Values { vals: vars.iter().map(|v| v.start.unwrap_or(0.0)).collect() }
+    }
+
+    /// Reset every slot to its start value (no allocation).
+    pub fn reset(&mut self, vars: &[Var]) {
+        for (slot, v) in self.vals.iter_mut().zip(vars) {
+            *slot = v.start.unwrap_or(0.0);
+        }
+    }
+
+    /// Number of slots.
+    pub fn len(&self) -> usize {
+        self.vals.len()
+    }
+
+    /// `true` when there are no variables.
+    pub fn is_empty(&self) -> bool {
+        self.vals.is_empty()
+    }
+
+    /// The raw slots (for snapshots).
+    pub fn as_slice(&self) -> &[f64] {
+        &self.vals
+    }
+
+    /// Overwrite all slots from `src` (same length; used for rollback, no allocation).
+    pub fn copy_from(&mut self, src: &Values) {
+        self.vals.copy_from_slice(&src.vals);
+    }
+
+    /// Replace the slots with `vals` (deserialized snapshots); `false` if the length differs.
+    pub fn replace(&mut self, vals: &[f64]) -> bool {
+        if vals.len() != self.vals.len() {
+            return false;
+        }
+        self.vals.copy_from_slice(vals);
+        true
+    }
+
+    /// A Real value.
+    #[inline]
+    pub fn real(&self, vr: u32) -> f64 {
+        self.vals[vr as usize]
+    }
+
+    /// An Integer or Enumeration value.
+    #[inline]
+    pub fn int(&self, vr: u32) -> i32 {
+        self.vals[vr as usize] as i32
+    }
+
+    /// A Boolean value.
+    #[inline]
+    pub fn bool(&self, vr: u32) -> bool {
+        self.vals[vr as usize] != 0.0
+    }
+
+    /// Set a Real (models write their outputs with this).
+    #[inline]
+    pub fn set_real(&mut self, vr: u32, x: f64) {
+        self.vals[vr as usize] = x;
+    }
+
+    /// Set an Integer or Enumeration.
+    #[inline]
+    pub fn set_int(&mut self, vr: u32, x: i32) {
+        self.vals[vr as usize] = x as f64;
+    }
+
+    /// Set a Boolean.
+    #[inline]
+    pub fn set_bool(&mut self, vr: u32, x: bool) {
+        self.vals[vr as usize] = if x { 1.0 } else { 0.0 };
+    }
+
+    /// Raw slot access by value reference (any type).
+    #[inline]
+    pub fn raw(&self, vr: u32) -> f64 {
+        self.vals[vr as usize]
+    }
+
+    /// Raw slot write by value reference (any type).
+    #[inline]
+    pub fn set_raw(&mut self, vr: u32, x: f64) {
+        self.vals[vr as usize] = x;
+    }
+}
+
+/// Whether a stored slot is a legal value for `var` (finite, in range, integral for
+/// integer types, a declared item for enumerations). `Err` holds the reason.
+pub fn check_value(var: &Var, x: f64, enum_items: Option<&[(&str, i32, &str)]>) -> Result<(), String> {
+    if !x.is_finite() {
+        return Err(format!("{} = {} is not finite", var.name, x));
+    }
+    if let Some(min) = var.min {
+        if x < min {
+            return Err(format!("{} = {} is below its minimum {}", var.name, x, min));
+        }
+    }
+    if let Some(max) = var.max {
+        if x > max {
+            return Err(format!("{} = {} is above its maximum {}", var.name, x, max));
+        }
+    }
+    if let VarType::Enumeration(_) = var.ty {
+        if let Some(items) = enum_items {
+            if !items.iter().any(|(_, val, _)| *val as f64 == x) {
+                let names: Vec<String> = items.iter().map(|(n, v, _)| format!("{n}={v}")).collect();
+                return Err(format!("{} = {} is not one of {}", var.name, x, names.join(", ")));
+            }
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,1 @@
+//! QuadrotorController (model code lands with its own issue).

@@ -1,0 +1,1 @@
+//! QuadrotorPlant (stub until the model lands).
