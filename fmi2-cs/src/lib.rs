@@ -8,13 +8,21 @@
 //! Data flows one way: master -> C entry point ([`abi`]) -> [`Instance`] (every FMI rule)
 //! -> the model's trait methods. Models never call back except to log.
 
+pub mod abi;
+pub mod instance;
 pub mod log;
 pub mod model;
+pub mod state;
 pub mod values;
+pub mod xml;
 
+pub use instance::{Instance, Phase, Snapshot, Status};
 pub use log::{Log, LogStatus};
 pub use model::{
-    find_var, Causality, EnumType, Initial, LogCategory, Model, ModelError, ModelInfo, Var, VarType,
-    Variability,
+    find_var, Causality, EnumType, Initial, LogCategory, Model, ModelError, ModelInfo, Var,
+    VarType, Variability,
 };
 pub use values::Values;
+
+/// The FMI 2.0 C types (from `fmi-sys`), for [`export_fmi2!`].
+pub use fmi_sys::fmi2 as sys;

@@ -54,7 +54,11 @@ impl Log {
         enabled[CAT_WARNING] = true;
         enabled[CAT_DISCARD] = true;
         enabled[CAT_ERROR] = true;
-        Log { names, enabled, sink }
+        Log {
+            names,
+            enabled,
+            sink,
+        }
     }
 
     /// A logger that drops every message.

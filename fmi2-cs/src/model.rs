@@ -155,7 +155,12 @@ impl Var {
     }
 
     /// A fixed Boolean parameter.
-    pub const fn bool_param(vr: u32, name: &'static str, start: bool, description: &'static str) -> Var {
+    pub const fn bool_param(
+        vr: u32,
+        name: &'static str,
+        start: bool,
+        description: &'static str,
+    ) -> Var {
         Var {
             name,
             vr,
@@ -169,7 +174,12 @@ impl Var {
     }
 
     /// A fixed Integer parameter.
-    pub const fn int_param(vr: u32, name: &'static str, start: i32, description: &'static str) -> Var {
+    pub const fn int_param(
+        vr: u32,
+        name: &'static str,
+        start: i32,
+        description: &'static str,
+    ) -> Var {
         Var {
             name,
             vr,
@@ -265,12 +275,18 @@ pub struct ModelError {
 impl ModelError {
     /// An `fmi2Error` with a message.
     pub fn error(message: impl Into<String>) -> Self {
-        ModelError { discard: false, message: message.into() }
+        ModelError {
+            discard: false,
+            message: message.into(),
+        }
     }
 
     /// An `fmi2Discard` with a message.
     pub fn discard(message: impl Into<String>) -> Self {
-        ModelError { discard: true, message: message.into() }
+        ModelError {
+            discard: true,
+            message: message.into(),
+        }
     }
 }
 

@@ -13,7 +13,9 @@ pub struct Values {
 impl Values {
     /// A store holding every variable's start value (0 where none is declared).
     pub fn from_start(vars: &[Var]) -> Self {
-        Values { vals: vars.iter().map(|v| v.start.unwrap_or(0.0)).collect() }
+        Values {
+            vals: vars.iter().map(|v| v.start.unwrap_or(0.0)).collect(),
+        }
     }
 
     /// Reset every slot to its start value (no allocation).
@@ -103,7 +105,11 @@ impl Values {
 
 /// Whether a stored slot is a legal value for `var` (finite, in range, integral for
 /// integer types, a declared item for enumerations). `Err` holds the reason.
-pub fn check_value(var: &Var, x: f64, enum_items: Option<&[(&str, i32, &str)]>) -> Result<(), String> {
+pub fn check_value(
+    var: &Var,
+    x: f64,
+    enum_items: Option<&[(&str, i32, &str)]>,
+) -> Result<(), String> {
     if !x.is_finite() {
         return Err(format!("{} = {} is not finite", var.name, x));
     }
@@ -121,7 +127,12 @@ pub fn check_value(var: &Var, x: f64, enum_items: Option<&[(&str, i32, &str)]>) 
         if let Some(items) = enum_items {
             if !items.iter().any(|(_, val, _)| *val as f64 == x) {
                 let names: Vec<String> = items.iter().map(|(n, v, _)| format!("{n}={v}")).collect();
-                return Err(format!("{} = {} is not one of {}", var.name, x, names.join(", ")));
+                return Err(format!(
+                    "{} = {} is not one of {}",
+                    var.name,
+                    x,
+                    names.join(", ")
+                ));
             }
         }
     }

@@ -1,0 +1,969 @@
+//! One FMU instance: the FMI 2.0 co-simulation state machine and every rule of the standard
+//! that does not involve raw pointers. The C entry points in [`crate::abi`] check pointers and
+//! hand the call to these methods; Rust code (tests, in-process masters) may use them directly.
+
+use std::fmt;
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+use serde::{Deserialize, Serialize};
+
+use crate::log::Log;
+use crate::model::{Causality, Model, ModelError, Var, VarType, Variability};
+use crate::values::{check_value, Values};
+
+/// An FMI status (same order and values as `fmi2Status`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Status {
+    Ok = 0,
+    Warning = 1,
+    Discard = 2,
+    Error = 3,
+    Fatal = 4,
+    Pending = 5,
+}
+
+/// The states of the FMI 2.0 co-simulation state machine (standard, section 4.2.4).
+/// `StepInProgress` and `StepCanceled` never occur: `fmi2DoStep` is synchronous.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Phase {
+    Instantiated,
+    InitializationMode,
+    StepComplete,
+    StepFailed,
+    Terminated,
+    Error,
+}
+
+impl fmt::Display for Phase {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let s = match self {
+            Phase::Instantiated => "Instantiated",
+            Phase::InitializationMode => "InitializationMode",
+            Phase::StepComplete => "StepComplete",
+            Phase::StepFailed => "StepFailed",
+            Phase::Terminated => "Terminated",
+            Phase::Error => "Error",
+        };
+        f.write_str(s)
+    }
+}
+
+/// Sets of phases in which a function may be called.
+pub(crate) mod allowed {
+    use super::Phase::{self, *};
+    pub const ANY: &[Phase] = &[
+        Instantiated,
+        InitializationMode,
+        StepComplete,
+        StepFailed,
+        Terminated,
+        Error,
+    ];
+    pub const GET: &[Phase] = &[
+        InitializationMode,
+        StepComplete,
+        StepFailed,
+        Terminated,
+        Error,
+    ];
+    pub const SET: &[Phase] = &[Instantiated, InitializationMode, StepComplete];
+    pub const SETUP: &[Phase] = &[Instantiated];
+    pub const EXIT_INIT: &[Phase] = &[InitializationMode];
+    pub const TERMINATE: &[Phase] = &[StepComplete, StepFailed];
+    pub const DO_STEP: &[Phase] = &[StepComplete];
+    pub const STATUS: &[Phase] = &[StepComplete, StepFailed, Terminated];
+}
+
+/// Everything an FMU state (`fmi2GetFMUstate`) holds.
+#[derive(Clone, Serialize, Deserialize)]
+pub struct Snapshot<M> {
+    pub(crate) phase: Phase,
+    pub(crate) model: M,
+    pub(crate) values: Vec<f64>,
+    pub(crate) time: f64,
+    pub(crate) start_time: f64,
+    pub(crate) stop_time: Option<f64>,
+    pub(crate) tolerance: Option<f64>,
+    pub(crate) last_successful_time: f64,
+    pub(crate) dirty: bool,
+}
+
+/// Relative tolerance for matching the communication point with the end of the last step.
+const TIME_RTOL: f64 = 1e-9;
+
+/// An instance of model `M` behind the FMI 2.0 co-simulation rules.
+pub struct Instance<M: Model> {
+    pub(crate) name: String,
+    pub(crate) phase: Phase,
+    pub(crate) model: M,
+    backup: M,
+    pub(crate) values: Values,
+    backup_values: Values,
+    pub(crate) log: Log,
+    logging_on_at_instantiate: bool,
+    pub(crate) time: f64,
+    pub(crate) start_time: f64,
+    pub(crate) stop_time: Option<f64>,
+    pub(crate) tolerance: Option<f64>,
+    pub(crate) last_successful_time: f64,
+    /// A value was set since the outputs were last computed.
+    dirty: bool,
+}
+
+fn kind(ty: VarType) -> &'static str {
+    match ty {
+        VarType::Real => "Real",
+        VarType::Integer => "Integer",
+        VarType::Boolean => "Boolean",
+        VarType::Enumeration(_) => "Enumeration",
+    }
+}
+
+/// The FMI getter/setter family a value belongs to.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub(crate) enum Access {
+    Real,
+    Integer,
+    Boolean,
+}
+
+impl Access {
+    fn accepts(self, ty: VarType) -> bool {
+        matches!(
+            (self, ty),
+            (Access::Real, VarType::Real)
+                | (Access::Integer, VarType::Integer)
+                | (Access::Integer, VarType::Enumeration(_))
+                | (Access::Boolean, VarType::Boolean)
+        )
+    }
+    fn name(self) -> &'static str {
+        match self {
+            Access::Real => "Real",
+            Access::Integer => "Integer",
+            Access::Boolean => "Boolean",
+        }
+    }
+}
+
+impl<M: Model> Instance<M> {
+    /// A freshly instantiated model (phase `Instantiated`), logging to `log`.
+    /// `logging_on` enables every category (as `fmi2Instantiate`'s `loggingOn`).
+    pub fn new(name: &str, mut log: Log, logging_on: bool) -> Self {
+        if logging_on {
+            log.set_all(true);
+        }
+        let model = M::new();
+        let values = Values::from_start(M::VARIABLES);
+        Instance {
+            name: name.to_string(),
+            phase: Phase::Instantiated,
+            backup: model.clone(),
+            model,
+            backup_values: values.clone(),
+            values,
+            log,
+            logging_on_at_instantiate: logging_on,
+            time: 0.0,
+            start_time: 0.0,
+            stop_time: None,
+            tolerance: None,
+            last_successful_time: 0.0,
+            dirty: true,
+        }
+    }
+
+    /// Check that the model's table is consistent (value references equal positions, start
+    /// values legal, names unique). Returns the first problem found.
+    pub fn check_table() -> Result<(), String> {
+        let vars = M::VARIABLES;
+        for (i, v) in vars.iter().enumerate() {
+            if v.vr as usize != i {
+                return Err(format!(
+                    "variable {} has value reference {} but index {}",
+                    v.name, v.vr, i
+                ));
+            }
+            if v.name.is_empty() {
+                return Err(format!(
+                    "variable with value reference {} has no name",
+                    v.vr
+                ));
+            }
+            if vars[..i].iter().any(|w| w.name == v.name) {
+                return Err(format!("variable name {} is declared twice", v.name));
+            }
+            if let Some(s) = v.start {
+                check_value(v, s, enum_items::<M>(v)).map_err(|e| format!("start value: {e}"))?;
+            }
+            if matches!(v.causality, Causality::Parameter | Causality::Input) && v.start.is_none() {
+                return Err(format!(
+                    "{} ({:?}) needs a start value",
+                    v.name, v.causality
+                ));
+            }
+            if let VarType::Enumeration(t) = v.ty {
+                if t >= M::INFO.enum_types.len() {
+                    return Err(format!(
+                        "{} names enumeration type {} which does not exist",
+                        v.name, t
+                    ));
+                }
+            }
+            for d in v.depends_on {
+                match vars.get(*d as usize) {
+                    Some(w) if w.causality == Causality::Input => {}
+                    _ => return Err(format!("{} depends on {} which is not an input", v.name, d)),
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The value reference of the variable named `name`.
+    pub fn vr(name: &str) -> Option<u32> {
+        crate::model::find_var(M::VARIABLES, name).map(|v| v.vr)
+    }
+
+    /// The instance name given at instantiation.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The current phase of the state machine.
+    pub fn phase(&self) -> Phase {
+        self.phase
+    }
+
+    /// The current time (end of the last completed step).
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// The logger (for in-process users that capture messages).
+    pub fn log(&self) -> &Log {
+        &self.log
+    }
+
+    /// The logger, mutably.
+    pub fn log_mut(&mut self) -> &mut Log {
+        &mut self.log
+    }
+
+    /// The model (read-only, for in-process inspection and tests).
+    pub fn model(&self) -> &M {
+        &self.model
+    }
+
+    /// The value store (read-only).
+    pub fn values(&self) -> &Values {
+        &self.values
+    }
+
+    /// Log an error and return `Status::Error`.
+    pub(crate) fn fail(&mut self, args: fmt::Arguments<'_>) -> Status {
+        self.log.error(args);
+        Status::Error
+    }
+
+    /// Check that `function` may be called in the current phase.
+    pub(crate) fn allowed(&mut self, function: &str, phases: &[Phase]) -> Result<(), Status> {
+        if phases.contains(&self.phase) {
+            Ok(())
+        } else {
+            let phase = self.phase;
+            Err(self.fail(format_args!("{function}: not allowed in state {phase}")))
+        }
+    }
+
+    /// Log an FMI call under `logFmiCalls` (formatted only when enabled).
+    pub(crate) fn trace(&mut self, args: fmt::Arguments<'_>) {
+        if self.log.calls_enabled() {
+            self.log.call(args);
+        }
+    }
+
+    // ---------------------------------------------------------------- life cycle
+
+    /// `fmi2SetupExperiment`.
+    pub fn setup_experiment(
+        &mut self,
+        tolerance: Option<f64>,
+        start: f64,
+        stop: Option<f64>,
+    ) -> Status {
+        self.trace(format_args!(
+            "fmi2SetupExperiment(tolerance={tolerance:?}, startTime={start}, stopTime={stop:?})"
+        ));
+        if let Err(s) = self.allowed("fmi2SetupExperiment", allowed::SETUP) {
+            return s;
+        }
+        if !start.is_finite() {
+            return self.fail(format_args!(
+                "fmi2SetupExperiment: startTime = {start} is not finite"
+            ));
+        }
+        if let Some(tol) = tolerance {
+            if !tol.is_finite() || tol <= 0.0 {
+                return self.fail(format_args!(
+                    "fmi2SetupExperiment: tolerance = {tol} must be finite and > 0"
+                ));
+            }
+        }
+        if let Some(stop) = stop {
+            if !stop.is_finite() || stop < start {
+                return self.fail(format_args!(
+                    "fmi2SetupExperiment: stopTime = {stop} must be finite and >= startTime = {start}"
+                ));
+            }
+        }
+        self.tolerance = tolerance;
+        self.start_time = start;
+        self.stop_time = stop;
+        self.time = start;
+        self.last_successful_time = start;
+        Status::Ok
+    }
+
+    /// `fmi2EnterInitializationMode`.
+    pub fn enter_initialization_mode(&mut self) -> Status {
+        self.trace(format_args!("fmi2EnterInitializationMode()"));
+        if let Err(s) = self.allowed("fmi2EnterInitializationMode", allowed::SETUP) {
+            return s;
+        }
+        self.phase = Phase::InitializationMode;
+        self.dirty = true;
+        Status::Ok
+    }
+
+    /// Run `f` on the model, catching panics (a panic is a bug: reported as an error).
+    fn guarded<R>(
+        &mut self,
+        what: &str,
+        f: impl FnOnce(&mut M, &mut Values, &mut Log) -> Result<R, ModelError>,
+    ) -> Result<R, ModelError> {
+        let (model, values, log) = (&mut self.model, &mut self.values, &mut self.log);
+        match catch_unwind(AssertUnwindSafe(|| f(model, values, log))) {
+            Ok(r) => r,
+            Err(p) => {
+                let msg = p
+                    .downcast_ref::<&str>()
+                    .map(|s| s.to_string())
+                    .or_else(|| p.downcast_ref::<String>().cloned())
+                    .unwrap_or_else(|| "unknown panic".into());
+                Err(ModelError::error(format!(
+                    "internal error in {what}: {msg}"
+                )))
+            }
+        }
+    }
+
+    /// Save model and values so that a failed call can be undone (no allocation).
+    fn save_backup(&mut self) {
+        self.backup.clone_from(&self.model);
+        self.backup_values.copy_from(&self.values);
+    }
+
+    fn restore_backup(&mut self) {
+        self.model.clone_from(&self.backup);
+        self.values.copy_from(&self.backup_values);
+    }
+
+    /// The first variable whose stored value is not finite, if any.
+    fn first_non_finite(&self) -> Option<&'static Var> {
+        M::VARIABLES
+            .iter()
+            .find(|v| !self.values.raw(v.vr).is_finite())
+    }
+
+    /// Run the model's initialization (validation and outputs at the start time).
+    fn run_initialize(&mut self) -> Result<(), ModelError> {
+        self.save_backup();
+        let t0 = self.start_time;
+        let r = self.guarded("initialize", |m, v, log| m.initialize(v, t0, log));
+        let r = r.and_then(|_| match self.first_non_finite() {
+            Some(v) => Err(ModelError::error(format!(
+                "initialization computed {} = {} (not finite)",
+                v.name,
+                self.values.raw(v.vr)
+            ))),
+            None => Ok(()),
+        });
+        match r {
+            Ok(()) => {
+                self.dirty = false;
+                Ok(())
+            }
+            Err(e) => {
+                // Keep what the master set; only model-computed values are undone.
+                self.restore_backup();
+                Err(e)
+            }
+        }
+    }
+
+    /// `fmi2ExitInitializationMode`: validates the parameters and computes the outputs.
+    pub fn exit_initialization_mode(&mut self) -> Status {
+        self.trace(format_args!("fmi2ExitInitializationMode()"));
+        if let Err(s) = self.allowed("fmi2ExitInitializationMode", allowed::EXIT_INIT) {
+            return s;
+        }
+        match self.run_initialize() {
+            Ok(()) => {
+                self.phase = Phase::StepComplete;
+                self.time = self.start_time;
+                self.last_successful_time = self.start_time;
+                Status::Ok
+            }
+            Err(e) => {
+                self.phase = Phase::Error;
+                self.fail(format_args!("fmi2ExitInitializationMode: {}", e.message))
+            }
+        }
+    }
+
+    /// `fmi2Terminate`.
+    pub fn terminate(&mut self) -> Status {
+        self.trace(format_args!("fmi2Terminate()"));
+        if let Err(s) = self.allowed("fmi2Terminate", allowed::TERMINATE) {
+            return s;
+        }
+        self.phase = Phase::Terminated;
+        Status::Ok
+    }
+
+    /// `fmi2Reset`: back to the condition right after `fmi2Instantiate`, every start value
+    /// restored.
+    pub fn reset(&mut self) -> Status {
+        self.trace(format_args!("fmi2Reset()"));
+        if let Err(s) = self.allowed("fmi2Reset", allowed::ANY) {
+            return s;
+        }
+        self.model = M::new();
+        self.values.reset(M::VARIABLES);
+        self.phase = Phase::Instantiated;
+        self.time = 0.0;
+        self.start_time = 0.0;
+        self.stop_time = None;
+        self.tolerance = None;
+        self.last_successful_time = 0.0;
+        self.dirty = true;
+        let on = self.logging_on_at_instantiate;
+        self.log.set_all(on);
+        if !on {
+            // the defaults of a new instance
+            self.log.enabled[crate::log::CAT_WARNING] = true;
+            self.log.enabled[crate::log::CAT_DISCARD] = true;
+            self.log.enabled[crate::log::CAT_ERROR] = true;
+        }
+        Status::Ok
+    }
+
+    /// `fmi2SetDebugLogging`.
+    pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Status {
+        self.trace(format_args!(
+            "fmi2SetDebugLogging(loggingOn={on}, categories={categories:?})"
+        ));
+        if let Err(s) = self.allowed("fmi2SetDebugLogging", allowed::ANY) {
+            return s;
+        }
+        if categories.is_empty() {
+            self.log.set_all(on);
+            return Status::Ok;
+        }
+        // check all names first so that an unknown one changes nothing
+        if let Some(bad) = categories.iter().find(|c| !self.log.names.contains(c)) {
+            let known = self.log.names.join(", ");
+            return self.fail(format_args!(
+                "fmi2SetDebugLogging: unknown log category \"{bad}\" (known: {known})"
+            ));
+        }
+        for c in categories {
+            self.log.set(c, on);
+        }
+        Status::Ok
+    }
+
+    // ---------------------------------------------------------------- get / set
+
+    /// Bring outputs up to date after values were set.
+    fn refresh(&mut self, function: &str) -> Result<(), Status> {
+        if !self.dirty {
+            return Ok(());
+        }
+        match self.phase {
+            Phase::InitializationMode => {
+                if let Err(e) = self.run_initialize() {
+                    // initialization mode stays: the master may correct the parameter
+                    return Err(self.fail(format_args!("{function}: {}", e.message)));
+                }
+            }
+            Phase::StepComplete => {
+                self.save_backup();
+                let t = self.time;
+                let r = self.guarded("update_outputs", |m, v, log| m.update_outputs(v, t, log));
+                let r = r.and_then(|_| match self.first_non_finite() {
+                    Some(v) => Err(ModelError::error(format!("{} is not finite", v.name))),
+                    None => Ok(()),
+                });
+                if let Err(e) = r {
+                    self.restore_backup();
+                    return Err(self.fail(format_args!("{function}: {}", e.message)));
+                }
+                self.dirty = false;
+            }
+            _ => {}
+        }
+        Ok(())
+    }
+
+    /// Look up `vr` for the access family, with an error naming the problem.
+    fn var_for(&mut self, function: &str, vr: u32, access: Access) -> Result<&'static Var, Status> {
+        let Some(var) = M::VARIABLES.get(vr as usize) else {
+            return Err(self.fail(format_args!("{function}: unknown value reference {vr}")));
+        };
+        if !access.accepts(var.ty) {
+            return Err(self.fail(format_args!(
+                "{function}: {} (value reference {vr}) is of type {}, not {}",
+                var.name,
+                kind(var.ty),
+                access.name()
+            )));
+        }
+        Ok(var)
+    }
+
+    pub(crate) fn get_raw(
+        &mut self,
+        function: &str,
+        access: Access,
+        vrs: &[u32],
+        out: &mut [f64],
+    ) -> Status {
+        if let Err(s) = self.allowed(function, allowed::GET) {
+            return s;
+        }
+        if vrs.len() != out.len() {
+            return self.fail(format_args!(
+                "{function}: {} value references but {} values",
+                vrs.len(),
+                out.len()
+            ));
+        }
+        for &vr in vrs {
+            if let Err(s) = self.var_for(function, vr, access) {
+                return s;
+            }
+        }
+        if let Err(s) = self.refresh(function) {
+            return s;
+        }
+        for (o, &vr) in out.iter_mut().zip(vrs) {
+            *o = self.values.raw(vr);
+        }
+        Status::Ok
+    }
+
+    /// Whether `var` may be set now; `Err` holds the reason.
+    fn settable(&self, var: &Var) -> Result<(), String> {
+        let phase = self.phase;
+        let before_init = matches!(phase, Phase::Instantiated | Phase::InitializationMode);
+        let ok = match (var.causality, var.variability) {
+            (_, Variability::Constant) => false,
+            (Causality::Parameter, Variability::Fixed) => before_init,
+            (Causality::Parameter, Variability::Tunable) => {
+                before_init || phase == Phase::StepComplete
+            }
+            (Causality::Input, _) => before_init || phase == Phase::StepComplete,
+            _ => false,
+        };
+        if ok {
+            return Ok(());
+        }
+        let what = match (var.causality, var.variability) {
+            (_, Variability::Constant) => "a constant".to_string(),
+            (Causality::Parameter, Variability::Fixed) => {
+                "a fixed parameter (settable only before fmi2ExitInitializationMode)".to_string()
+            }
+            (Causality::Output, _) => "an output".to_string(),
+            (Causality::CalculatedParameter, _) => "a calculated parameter".to_string(),
+            (Causality::Local, _) => "a local variable".to_string(),
+            (Causality::Independent, _) => "the independent variable".to_string(),
+            (c, v) => format!("{c:?}/{v:?}"),
+        };
+        Err(format!(
+            "{} is {what} and cannot be set in state {phase}",
+            var.name
+        ))
+    }
+
+    pub(crate) fn set_raw(
+        &mut self,
+        function: &str,
+        access: Access,
+        vrs: &[u32],
+        vals: &[f64],
+    ) -> Status {
+        if let Err(s) = self.allowed(function, allowed::SET) {
+            return s;
+        }
+        if vrs.len() != vals.len() {
+            return self.fail(format_args!(
+                "{function}: {} value references but {} values",
+                vrs.len(),
+                vals.len()
+            ));
+        }
+        // validate everything first: a rejected call changes nothing
+        for (&vr, &x) in vrs.iter().zip(vals) {
+            let var = match self.var_for(function, vr, access) {
+                Ok(v) => v,
+                Err(s) => return s,
+            };
+            if let Err(e) = self.settable(var) {
+                return self.fail(format_args!("{function}: {e}"));
+            }
+            if let Err(e) = check_value(var, x, enum_items::<M>(var)) {
+                return self.fail(format_args!("{function}: {e}; value not applied"));
+            }
+        }
+        for (&vr, &x) in vrs.iter().zip(vals) {
+            self.values.set_raw(vr, x);
+        }
+        if !vrs.is_empty() {
+            self.dirty = true;
+        }
+        Status::Ok
+    }
+
+    /// `fmi2GetReal`.
+    pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Status {
+        self.get_raw("fmi2GetReal", Access::Real, vrs, out)
+    }
+
+    /// `fmi2SetReal`.
+    pub fn set_real(&mut self, vrs: &[u32], vals: &[f64]) -> Status {
+        if self.log.calls_enabled() {
+            self.trace(format_args!("fmi2SetReal(vr={vrs:?}, value={vals:?})"));
+        }
+        self.set_raw("fmi2SetReal", Access::Real, vrs, vals)
+    }
+
+    /// `fmi2GetInteger` (Integer and Enumeration variables).
+    pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Status {
+        self.get_typed("fmi2GetInteger", Access::Integer, vrs, out, |x| x as i32)
+    }
+
+    /// Get in chunks through a stack buffer (no allocation), converting each value.
+    fn get_typed<T>(
+        &mut self,
+        function: &str,
+        access: Access,
+        vrs: &[u32],
+        out: &mut [T],
+        conv: impl Fn(f64) -> T,
+    ) -> Status {
+        if let Err(s) = self.allowed(function, allowed::GET) {
+            return s;
+        }
+        if vrs.len() != out.len() {
+            return self.fail(format_args!(
+                "{function}: {} value references but {} values",
+                vrs.len(),
+                out.len()
+            ));
+        }
+        let mut tmp = [0.0f64; 64];
+        for (chunk_vr, chunk_out) in vrs.chunks(64).zip(out.chunks_mut(64)) {
+            let n = chunk_vr.len();
+            let s = self.get_raw(function, access, chunk_vr, &mut tmp[..n]);
+            if s != Status::Ok {
+                return s;
+            }
+            for (o, x) in chunk_out.iter_mut().zip(&tmp[..n]) {
+                *o = conv(*x);
+            }
+        }
+        Status::Ok
+    }
+
+    /// `fmi2SetInteger` (Integer and Enumeration variables).
+    pub fn set_integer(&mut self, vrs: &[u32], vals: &[i32]) -> Status {
+        self.trace(format_args!("fmi2SetInteger(vr={vrs:?}, value={vals:?})"));
+        if vrs.len() != vals.len() {
+            return self.fail(format_args!(
+                "fmi2SetInteger: {} value references but {} values",
+                vrs.len(),
+                vals.len()
+            ));
+        }
+        let v: Vec<f64> = vals.iter().map(|&x| x as f64).collect();
+        self.set_raw("fmi2SetInteger", Access::Integer, vrs, &v)
+    }
+
+    /// `fmi2GetBoolean`.
+    pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> Status {
+        self.get_typed("fmi2GetBoolean", Access::Boolean, vrs, out, |x| x != 0.0)
+    }
+
+    /// `fmi2SetBoolean`.
+    pub fn set_boolean(&mut self, vrs: &[u32], vals: &[bool]) -> Status {
+        self.trace(format_args!("fmi2SetBoolean(vr={vrs:?}, value={vals:?})"));
+        if vrs.len() != vals.len() {
+            return self.fail(format_args!(
+                "fmi2SetBoolean: {} value references but {} values",
+                vrs.len(),
+                vals.len()
+            ));
+        }
+        let v: Vec<f64> = vals.iter().map(|&x| if x { 1.0 } else { 0.0 }).collect();
+        self.set_raw("fmi2SetBoolean", Access::Boolean, vrs, &v)
+    }
+
+    /// `fmi2GetString`: this layer's models have no String variables, so any value
+    /// reference is unknown.
+    pub fn get_string(&mut self, vrs: &[u32]) -> Status {
+        if let Err(s) = self.allowed("fmi2GetString", allowed::GET) {
+            return s;
+        }
+        match vrs.first() {
+            Some(vr) => self.fail(format_args!(
+                "fmi2GetString: unknown value reference {vr} (the model has no String variables)"
+            )),
+            None => Status::Ok,
+        }
+    }
+
+    /// `fmi2SetString`: see [`Instance::get_string`].
+    pub fn set_string(&mut self, vrs: &[u32]) -> Status {
+        if let Err(s) = self.allowed("fmi2SetString", allowed::SET) {
+            return s;
+        }
+        match vrs.first() {
+            Some(vr) => self.fail(format_args!(
+                "fmi2SetString: unknown value reference {vr} (the model has no String variables)"
+            )),
+            None => Status::Ok,
+        }
+    }
+
+    /// Set a variable by name (Real, Integer, Enumeration or Boolean as f64) — a convenience
+    /// for in-process masters and tests; the same rules as the typed setters apply.
+    pub fn set_by_name(&mut self, name: &str, x: f64) -> Status {
+        let Some(var) = crate::model::find_var(M::VARIABLES, name) else {
+            return self.fail(format_args!("set_by_name: unknown variable {name}"));
+        };
+        let access = match var.ty {
+            VarType::Real => Access::Real,
+            VarType::Integer | VarType::Enumeration(_) => Access::Integer,
+            VarType::Boolean => Access::Boolean,
+        };
+        self.set_raw("set_by_name", access, &[var.vr], &[x])
+    }
+
+    /// Get a variable by name as f64 (see [`Instance::set_by_name`]).
+    pub fn get_by_name(&mut self, name: &str) -> Result<f64, Status> {
+        let Some(var) = crate::model::find_var(M::VARIABLES, name) else {
+            return Err(self.fail(format_args!("get_by_name: unknown variable {name}")));
+        };
+        let access = match var.ty {
+            VarType::Real => Access::Real,
+            VarType::Integer | VarType::Enumeration(_) => Access::Integer,
+            VarType::Boolean => Access::Boolean,
+        };
+        let mut out = [0.0];
+        match self.get_raw("get_by_name", access, &[var.vr], &mut out) {
+            Status::Ok => Ok(out[0]),
+            s => Err(s),
+        }
+    }
+
+    // ---------------------------------------------------------------- stepping
+
+    /// `fmi2DoStep`: advance from `t` to `t + h`.
+    pub fn do_step(&mut self, t: f64, h: f64) -> Status {
+        self.trace(format_args!(
+            "fmi2DoStep(currentCommunicationPoint={t}, communicationStepSize={h})"
+        ));
+        if let Err(s) = self.allowed("fmi2DoStep", allowed::DO_STEP) {
+            return s;
+        }
+        if !t.is_finite() || !h.is_finite() {
+            return self.fail(format_args!(
+                "fmi2DoStep: currentCommunicationPoint = {t} and communicationStepSize = {h} must be finite"
+            ));
+        }
+        if h <= 0.0 {
+            return self.fail(format_args!(
+                "fmi2DoStep: communicationStepSize = {h} must be > 0"
+            ));
+        }
+        let tol = TIME_RTOL * self.time.abs().max(1.0);
+        if (t - self.time).abs() > tol {
+            let now = self.time;
+            return self.fail(format_args!(
+                "fmi2DoStep: currentCommunicationPoint = {t} does not match the end of the last step (t = {now})"
+            ));
+        }
+        let t_end = t + h;
+        if t_end <= t {
+            return self.fail(format_args!(
+                "fmi2DoStep: communicationStepSize = {h} is too small to advance from t = {t}"
+            ));
+        }
+        if let Some(stop) = self.stop_time {
+            if t_end > stop + TIME_RTOL * stop.abs().max(1.0) {
+                return self.fail(format_args!(
+                    "fmi2DoStep: the step to t = {t_end} goes beyond the stop time {stop} set in fmi2SetupExperiment"
+                ));
+            }
+        }
+        if let Err(s) = self.refresh("fmi2DoStep") {
+            return s;
+        }
+        self.save_backup();
+        let r = self.guarded("do_step", |m, v, log| m.do_step(v, t, h, log));
+        let r = r.and_then(|_| match self.first_non_finite() {
+            Some(v) => Err(ModelError::error(format!(
+                "the step to t = {t_end} computed {} = {} (not finite)",
+                v.name,
+                self.values.raw(v.vr)
+            ))),
+            None => Ok(()),
+        });
+        match r {
+            Ok(()) => {
+                self.time = t_end;
+                self.last_successful_time = t_end;
+                self.dirty = false;
+                Status::Ok
+            }
+            Err(e) => {
+                // nothing half-computed: the outputs keep the values of the last good point
+                self.restore_backup();
+                self.last_successful_time = self.time;
+                if e.discard {
+                    self.phase = Phase::StepFailed;
+                    self.log.discard(format_args!("fmi2DoStep: {}", e.message));
+                    Status::Discard
+                } else {
+                    self.phase = Phase::Error;
+                    self.fail(format_args!("fmi2DoStep: {}", e.message))
+                }
+            }
+        }
+    }
+
+    /// `fmi2CancelStep`: never valid (steps are synchronous, never pending).
+    pub fn cancel_step(&mut self) -> Status {
+        let phase = self.phase;
+        self.fail(format_args!(
+            "fmi2CancelStep: not allowed in state {phase}: fmi2DoStep is synchronous and never returns fmi2Pending"
+        ))
+    }
+
+    /// `fmi2GetRealStatus`: only `fmi2LastSuccessfulTime`.
+    pub fn last_successful_time(&mut self) -> Result<f64, Status> {
+        self.allowed("fmi2GetRealStatus", allowed::STATUS)?;
+        Ok(self.last_successful_time)
+    }
+
+    /// `fmi2GetBooleanStatus(fmi2Terminated)`: true after a step was discarded.
+    pub fn terminated(&mut self) -> Result<bool, Status> {
+        self.allowed("fmi2GetBooleanStatus", allowed::STATUS)?;
+        Ok(self.phase == Phase::StepFailed)
+    }
+
+    // ---------------------------------------------------------------- FMU state
+
+    /// `fmi2GetFMUstate`: a copy of everything.
+    pub fn snapshot(&mut self) -> Result<Snapshot<M>, Status> {
+        self.trace(format_args!("fmi2GetFMUstate()"));
+        self.allowed("fmi2GetFMUstate", allowed::ANY)?;
+        Ok(Snapshot {
+            phase: self.phase,
+            model: self.model.clone(),
+            values: self.values.as_slice().to_vec(),
+            time: self.time,
+            start_time: self.start_time,
+            stop_time: self.stop_time,
+            tolerance: self.tolerance,
+            last_successful_time: self.last_successful_time,
+            dirty: self.dirty,
+        })
+    }
+
+    /// Update an existing snapshot in place (`fmi2GetFMUstate` with a non-NULL state).
+    pub fn snapshot_into(&mut self, s: &mut Snapshot<M>) -> Status {
+        self.trace(format_args!("fmi2GetFMUstate(existing)"));
+        if let Err(st) = self.allowed("fmi2GetFMUstate", allowed::ANY) {
+            return st;
+        }
+        s.phase = self.phase;
+        s.model.clone_from(&self.model);
+        s.values.clear();
+        s.values.extend_from_slice(self.values.as_slice());
+        s.time = self.time;
+        s.start_time = self.start_time;
+        s.stop_time = self.stop_time;
+        s.tolerance = self.tolerance;
+        s.last_successful_time = self.last_successful_time;
+        s.dirty = self.dirty;
+        Status::Ok
+    }
+
+    /// `fmi2SetFMUstate`.
+    pub fn restore(&mut self, s: &Snapshot<M>) -> Status {
+        self.trace(format_args!("fmi2SetFMUstate()"));
+        if let Err(st) = self.allowed("fmi2SetFMUstate", allowed::ANY) {
+            return st;
+        }
+        if !self.values.replace(&s.values) {
+            return self.fail(format_args!(
+                "fmi2SetFMUstate: the state holds {} values, the model has {}",
+                s.values.len(),
+                self.values.len()
+            ));
+        }
+        self.phase = s.phase;
+        self.model.clone_from(&s.model);
+        self.time = s.time;
+        self.start_time = s.start_time;
+        self.stop_time = s.stop_time;
+        self.tolerance = s.tolerance;
+        self.last_successful_time = s.last_successful_time;
+        self.dirty = s.dirty;
+        Status::Ok
+    }
+
+    /// `fmi2SerializeFMUstate`'s bytes for a snapshot.
+    pub fn serialize(&mut self, s: &Snapshot<M>) -> Result<Vec<u8>, Status> {
+        match crate::state::encode::<M>(s) {
+            Ok(b) => Ok(b),
+            Err(e) => Err(self.fail(format_args!("fmi2SerializeFMUstate: {e}"))),
+        }
+    }
+
+    /// `fmi2DeSerializeFMUstate`: check and decode bytes into a snapshot.
+    pub fn deserialize(&mut self, bytes: &[u8]) -> Result<Snapshot<M>, Status> {
+        self.trace(format_args!(
+            "fmi2DeSerializeFMUstate({} bytes)",
+            bytes.len()
+        ));
+        self.allowed("fmi2DeSerializeFMUstate", allowed::ANY)?;
+        match crate::state::decode::<M>(bytes) {
+            Ok(s) => Ok(s),
+            Err(e) => Err(self.fail(format_args!("fmi2DeSerializeFMUstate: {e}"))),
+        }
+    }
+}
+
+/// The items of `var`'s enumeration type, if it has one.
+pub(crate) fn enum_items<M: Model>(
+    var: &Var,
+) -> Option<&'static [(&'static str, i32, &'static str)]> {
+    match var.ty {
+        VarType::Enumeration(t) => M::INFO.enum_types.get(t).map(|e| e.items),
+        _ => None,
+    }
+}
