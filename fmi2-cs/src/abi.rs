@@ -175,11 +175,7 @@ type LoggerFn = unsafe extern "C" fn(
     ...
 );
 
-fn c_logger(
-    logger: LoggerFn,
-    env: *mut c_void,
-    name: &str,
-) -> Box<dyn FnMut(LogStatus, &str, &str) + Send> {
+fn c_logger(logger: LoggerFn, env: *mut c_void, name: &str) -> crate::log::SinkFn {
     let env = SendPtr(env);
     let name = c_string(name);
     Box::new(move |st, category, msg| {

@@ -9,6 +9,7 @@
 //! -> the model's trait methods. Models never call back except to log.
 
 pub mod abi;
+pub mod html;
 pub mod instance;
 pub mod log;
 pub mod model;

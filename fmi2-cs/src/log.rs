@@ -27,6 +27,9 @@ pub(crate) const CAT_ERROR: usize = 2;
 pub(crate) const CAT_CALLS: usize = 3;
 pub(crate) const CAT_ALL: usize = 4;
 
+/// A message consumer: `(status, category, message)`.
+pub(crate) type SinkFn = Box<dyn FnMut(LogStatus, &str, &str) + Send>;
+
 /// Where messages go.
 pub(crate) enum Sink {
     /// Dropped.
@@ -34,7 +37,7 @@ pub(crate) enum Sink {
     /// Kept in memory (tests, in-process use).
     Capture(Vec<(LogStatus, String, String)>),
     /// The master's logger (set up by the C-ABI layer).
-    Callback(Box<dyn FnMut(LogStatus, &str, &str) + Send>),
+    Callback(SinkFn),
 }
 
 /// A model's and the layer's logger. Categories are the standard ones followed by the
@@ -71,10 +74,7 @@ impl Log {
         Self::with_sink(model_categories, Sink::Capture(Vec::new()))
     }
 
-    pub(crate) fn callback(
-        model_categories: &[crate::model::LogCategory],
-        f: Box<dyn FnMut(LogStatus, &str, &str) + Send>,
-    ) -> Self {
+    pub(crate) fn callback(model_categories: &[crate::model::LogCategory], f: SinkFn) -> Self {
         Self::with_sink(model_categories, Sink::Callback(f))
     }
 

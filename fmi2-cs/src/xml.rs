@@ -10,6 +10,7 @@ use crate::model::{Causality, Initial, Model, Var, VarType, Variability};
 
 type W = Writer<Vec<u8>>;
 type Attrs = Vec<(&'static str, String)>;
+type Inner<'a> = &'a dyn Fn(&mut W) -> io::Result<()>;
 
 /// Format a Real the way the XML carries it (shortest representation that round-trips).
 pub fn real_str(x: f64) -> String {
@@ -57,6 +58,9 @@ pub fn base_units(unit: &str) -> Result<[i32; 8], String> {
     };
     let mut add = |factors: &str, sign: i32| -> Result<(), String> {
         for f in factors.split('.') {
+            if f == "1" {
+                continue; // dimensionless factor, as in "1" or "1/s"
+            }
             let split = f
                 .find(|c: char| c.is_ascii_digit() || c == '-')
                 .unwrap_or(f.len());
@@ -77,7 +81,6 @@ pub fn base_units(unit: &str) -> Result<[i32; 8], String> {
                 "cd" => [0, 0, 0, 0, 0, 0, 1, 0],
                 "rad" => [0, 0, 0, 0, 0, 0, 0, 1],
                 "N" => [1, 1, -2, 0, 0, 0, 0, 0],
-                "1" => [0; 8],
                 _ => return Err(format!("unknown unit symbol {sym:?} in unit {unit:?}")),
             };
             for (x, y) in exps.iter_mut().zip(e) {
@@ -93,12 +96,7 @@ pub fn base_units(unit: &str) -> Result<[i32; 8], String> {
     Ok(exps)
 }
 
-fn elem(
-    w: &mut W,
-    name: &str,
-    attrs: &Attrs,
-    inner: Option<&dyn Fn(&mut W) -> io::Result<()>>,
-) -> io::Result<()> {
+fn elem(w: &mut W, name: &str, attrs: &Attrs, inner: Option<Inner<'_>>) -> io::Result<()> {
     let mut e = w.create_element(name);
     for (k, v) in attrs {
         e = e.with_attribute((*k, v.as_str()));
