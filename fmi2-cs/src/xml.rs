@@ -200,6 +200,11 @@ fn write_md<M: Model>(guid: &str) -> io::Result<Vec<u8>> {
         if !units.is_empty() {
             let defs = |w: &mut W| -> io::Result<()> {
                 for u in &units {
+                    if u.contains("sqrt(") {
+                        // half-integer exponents (e.g. Levant gains) have no BaseUnit in FMI 2.0
+                        elem(w, "Unit", &vec![("name", u.to_string())], None)?;
+                        continue;
+                    }
                     let e = base_units(u).map_err(io::Error::other)?;
                     let names = ["kg", "m", "s", "A", "K", "mol", "cd", "rad"];
                     let bu: Attrs = names

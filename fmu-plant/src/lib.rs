@@ -1,1 +1,436 @@
-//! QuadrotorPlant (stub until the model lands).
+//! QuadrotorPlant: the 6-DOF quadrotor of the paper (eq. 1, Table 1) as an FMI 2.0
+//! co-simulation model, with rotor mixing, linear drag, built-in and external disturbances,
+//! a seeded sensor and ground contact.
+//!
+//! The equations are those of `/work/shared/design/model.md` (section "Plant"); the variable
+//! names are the contract of `/work/shared/design/interface.md`. This file plugs the model
+//! into `fmi2-cs`: [`Plant`] implements [`fmi2_cs::Model`].
+//!
+//! - [`variables`]: the variable table and the value-reference constants [`vr`].
+//! - [`dynamics`]: mixing, the derivative function, RK4.
+//! - [`disturbance`]: built-in profiles, random held samples, jump instants.
+//! - [`sensor`]: seeded measurement noise.
+
+pub mod disturbance;
+pub mod dynamics;
+pub mod sensor;
+pub mod variables;
+
+use fmi2_cs::{Log, LogCategory, Model, ModelError, ModelInfo, Values, Var};
+use serde::{Deserialize, Serialize};
+
+use disturbance::{time_tol, Profiles, Segment};
+use dynamics::{
+    applied_speeds, mix, rk4_step, substeps, Mixing, Params, State, RATES, STATE_NAMES,
+};
+use sensor::Sensor;
+pub use variables::{vr, HOVER_OMEGA, VARIABLES};
+
+/// A communication step needing more internal steps than this is refused.
+pub const MAX_INTERNAL_STEPS: u64 = 10_000_000;
+/// Divergence bound on |x|, |y|, |z| [m].
+pub const POSITION_BOUND: f64 = 1e6;
+/// Divergence bound on |vx|, |vy|, |vz| [m/s].
+pub const VELOCITY_BOUND: f64 = 1e4;
+/// Divergence bound on the Euler-angle rates [rad/s].
+pub const RATE_BOUND: f64 = 1e4;
+
+/// The model's own log categories.
+pub const LOG_CATEGORIES: &[LogCategory] = &[LogCategory {
+    name: "logEvents",
+    description: "Ground-contact events: touchdown (inelastic landing) and lift-off",
+}];
+
+/// How a parameter is checked at initialization.
+#[derive(Clone, Copy)]
+enum Rule {
+    Positive,
+    NonNegative,
+    Finite,
+}
+
+/// Every real parameter and its rule (all must also be finite).
+const PARAM_RULES: &[(u32, Rule)] = &[
+    (vr::MASS, Rule::Positive),
+    (vr::ARM_LENGTH, Rule::Positive),
+    (vr::THRUST_COEFF, Rule::Positive),
+    (vr::TORQUE_COEFF, Rule::Positive),
+    (vr::ROTOR_INERTIA, Rule::NonNegative),
+    (vr::IX, Rule::Positive),
+    (vr::IY, Rule::Positive),
+    (vr::IZ, Rule::Positive),
+    (vr::AX, Rule::NonNegative),
+    (vr::AY, Rule::NonNegative),
+    (vr::AZ, Rule::NonNegative),
+    (vr::G, Rule::NonNegative),
+    (vr::X0, Rule::Finite),
+    (vr::Y0, Rule::Finite),
+    (vr::Z0, Rule::Finite),
+    (vr::PHI0, Rule::Finite),
+    (vr::THETA0, Rule::Finite),
+    (vr::PSI0, Rule::Finite),
+    (vr::VX0, Rule::Finite),
+    (vr::VY0, Rule::Finite),
+    (vr::VZ0, Rule::Finite),
+    (vr::PHI_DOT0, Rule::Finite),
+    (vr::THETA_DOT0, Rule::Finite),
+    (vr::PSI_DOT0, Rule::Finite),
+    (vr::DIST_GAIN_X, Rule::Finite),
+    (vr::DIST_GAIN_Y, Rule::Finite),
+    (vr::DIST_GAIN_Z, Rule::Finite),
+    (vr::DIST_GAIN_PHI, Rule::Finite),
+    (vr::DIST_GAIN_THETA, Rule::Finite),
+    (vr::DIST_GAIN_PSI, Rule::Finite),
+    (vr::NOISE_STD_POS, Rule::NonNegative),
+    (vr::NOISE_STD_ATT, Rule::NonNegative),
+    (vr::OMEGA_MAX, Rule::Positive),
+    (vr::MAX_INTERNAL_STEP, Rule::Positive),
+];
+
+fn name_of(r: u32) -> &'static str {
+    VARIABLES[r as usize].name
+}
+
+fn check_param(v: &Values, r: u32, rule: Rule) -> Result<f64, ModelError> {
+    let x = v.real(r);
+    let name = name_of(r);
+    if !x.is_finite() {
+        return Err(ModelError::error(format!("{name} = {x} must be finite")));
+    }
+    match rule {
+        Rule::Positive if x <= 0.0 => Err(ModelError::error(format!("{name} = {x} must be > 0"))),
+        Rule::NonNegative if x < 0.0 => {
+            Err(ModelError::error(format!("{name} = {x} must be >= 0")))
+        }
+        _ => Ok(x),
+    }
+}
+
+/// The held inputs of a step: commanded rotor speeds and external disturbances.
+fn read_inputs(v: &Values) -> Result<([f64; 4], [f64; 6]), ModelError> {
+    let mut w = [0.0; 4];
+    for (wi, &r) in w.iter_mut().zip(&vr::OMEGAS) {
+        *wi = finite_input(v, r)?;
+    }
+    let mut ext = [0.0; 6];
+    for (e, &r) in ext.iter_mut().zip(&vr::D_EXTS) {
+        *e = finite_input(v, r)?;
+    }
+    Ok((w, ext))
+}
+
+fn finite_input(v: &Values, r: u32) -> Result<f64, ModelError> {
+    let x = v.real(r);
+    if x.is_finite() {
+        Ok(x)
+    } else {
+        Err(ModelError::error(format!(
+            "input {} = {x} is not finite",
+            name_of(r)
+        )))
+    }
+}
+
+/// The (tunable) scales of the built-in profiles.
+fn read_gains(v: &Values) -> Result<[f64; 6], ModelError> {
+    let mut g = [0.0; 6];
+    for (gi, &r) in g.iter_mut().zip(&vr::DIST_GAINS) {
+        *gi = check_param(v, r, Rule::Finite)?;
+    }
+    Ok(g)
+}
+
+/// The plant's internal state (the FMU state together with the layer's value store).
+/// Fixed-size fields only: cloned before every step and serialized with serde.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Plant {
+    p: Params,
+    omega_max: f64,
+    max_internal_step: f64,
+    /// Paper order x1..x12.
+    x: State,
+    /// In contact with the ground (ground_contact on, z <= 0, vz <= 0).
+    on_ground: bool,
+    profiles: Profiles,
+    sensor: Sensor,
+}
+
+impl Plant {
+    /// The state in the paper's order `phi, phi_dot, theta, theta_dot, psi, psi_dot, x, vx,
+    /// y, vy, z, vz`.
+    pub fn state(&self) -> &State {
+        &self.x
+    }
+
+    /// Whether the vehicle is in contact with the ground.
+    pub fn on_ground(&self) -> bool {
+        self.on_ground
+    }
+
+    /// The built-in disturbance profiles (random channels included).
+    pub fn profiles(&self) -> &Profiles {
+        &self.profiles
+    }
+
+    fn write_state_outputs(&self, v: &mut Values) {
+        for (&r, &xi) in vr::STATE.iter().zip(&self.x) {
+            v.set_real(r, xi);
+        }
+        let x = &self.x;
+        use dynamics as d;
+        let meas =
+            self.sensor
+                .measure(&[x[d::X], x[d::Y], x[d::Z], x[d::PHI], x[d::THETA], x[d::PSI]]);
+        for (&r, m) in vr::MEAS.iter().zip(meas) {
+            v.set_real(r, m);
+        }
+        v.set_bool(vr::ON_GROUND, self.on_ground);
+    }
+
+    /// The outputs that depend directly on inputs: mixing of the applied speeds and the
+    /// total disturbance acting on `[t, t + h)`.
+    fn write_input_outputs(&mut self, v: &mut Values, t: f64) -> Result<(), ModelError> {
+        let (w_cmd, ext) = read_inputs(v)?;
+        let gains = read_gains(v)?;
+        let u = self.mixing(&w_cmd);
+        v.set_real(vr::U_P, u.u_p);
+        v.set_real(vr::U_PHI, u.u_phi);
+        v.set_real(vr::U_THETA, u.u_theta);
+        v.set_real(vr::U_PSI, u.u_psi);
+        v.set_real(vr::OMEGA_R, u.omega_r);
+        for i in 0..4 {
+            v.set_real(vr::FS[i], u.f[i]);
+            v.set_real(vr::TAUS[i], u.tau[i]);
+        }
+        let d = self.profiles.segment(t, &gains, &ext).at(t);
+        for (&r, di) in vr::DS.iter().zip(d) {
+            v.set_real(r, di);
+        }
+        Ok(())
+    }
+
+    fn mixing(&self, w_cmd: &[f64; 4]) -> Mixing {
+        // model.md, Plant: rotor speeds applied = inputs clamped to [0, omega_max]
+        mix(self.p.b, self.p.d, &applied_speeds(*w_cmd, self.omega_max))
+    }
+
+    /// Divergence check after an internal step ending at `t`.
+    fn check_state(&self, t: f64) -> Result<(), ModelError> {
+        use dynamics as d;
+        for (i, &xi) in self.x.iter().enumerate() {
+            let (bound, unit) = match i {
+                d::X | d::Y | d::Z => (POSITION_BOUND, "m"),
+                d::VX | d::VY | d::VZ => (VELOCITY_BOUND, "m/s"),
+                d::PHI_DOT | d::THETA_DOT | d::PSI_DOT => (RATE_BOUND, "rad/s"),
+                _ => (f64::INFINITY, "rad"),
+            };
+            if !xi.is_finite() {
+                return Err(ModelError::error(format!(
+                    "state {} = {xi} at t = {t} s: the flight diverged",
+                    STATE_NAMES[i]
+                )));
+            }
+            if xi.abs() > bound {
+                return Err(ModelError::error(format!(
+                    "state {} = {xi} at t = {t} s exceeds the bound |{}| <= {bound} {unit}: the flight diverged",
+                    STATE_NAMES[i], STATE_NAMES[i]
+                )));
+            }
+        }
+        Ok(())
+    }
+
+    /// Ground contact after an internal step ending at `t`: an inelastic landing when the
+    /// vehicle is at or below the ground and not rising; lift-off when it leaves it.
+    fn ground_contact(&mut self, t: f64, log: &mut Log) {
+        use dynamics as d;
+        if !self.p.ground_contact {
+            return;
+        }
+        let x = &mut self.x;
+        if x[d::Z] < 0.0 || (x[d::Z] <= 0.0 && x[d::VZ] <= 0.0) {
+            let (z, vz) = (x[d::Z], x[d::VZ]);
+            // Inelastic landing (or resting): z = 0, every velocity and angular rate 0.
+            x[d::Z] = 0.0;
+            for i in RATES {
+                x[i] = 0.0;
+            }
+            if !self.on_ground {
+                self.on_ground = true;
+                log.event(
+                    "logEvents",
+                    format_args!(
+                        "touchdown at t = {t} s (z = {z} m, vz = {vz} m/s): z set to 0, velocities and rates to 0"
+                    ),
+                );
+            }
+        } else if self.on_ground {
+            self.on_ground = false;
+            log.event(
+                "logEvents",
+                format_args!(
+                    "lift-off at t = {t} s (z = {} m, vz = {} m/s)",
+                    x[d::Z],
+                    x[d::VZ]
+                ),
+            );
+        }
+    }
+
+    /// Integrate one segment `[a, b]` (no profile jump inside) with RK4 substeps.
+    fn integrate_segment(
+        &mut self,
+        a: f64,
+        b: f64,
+        u: &Mixing,
+        seg: &Segment,
+        log: &mut Log,
+    ) -> Result<(), ModelError> {
+        let n = substeps(b - a, self.max_internal_step);
+        let dt = (b - a) / n as f64;
+        for i in 0..n {
+            let ti = a + i as f64 * dt;
+            // Continuous profiles at each RK4 stage time, held ones constant on the segment.
+            self.x = rk4_step(&self.p, u, &self.x, ti, dt, |s| seg.at(s));
+            let t_after = if i + 1 == n {
+                b
+            } else {
+                a + (i + 1) as f64 * dt
+            };
+            self.check_state(t_after)?;
+            self.ground_contact(t_after, log);
+        }
+        Ok(())
+    }
+}
+
+impl Model for Plant {
+    const INFO: ModelInfo = ModelInfo {
+        model_name: "QuadrotorPlant",
+        model_identifier: "QuadrotorPlant",
+        description: "6-DOF quadrotor (paper eq. 1, Table 1): plus-configuration rotor mixing, \
+                      gyroscopic term, linear drag, built-in and external disturbances, seeded \
+                      sensor noise, ground contact; fixed-step RK4",
+        author: "",
+        version: env!("CARGO_PKG_VERSION"),
+        enum_types: &[],
+        log_categories: LOG_CATEGORIES,
+        default_start_time: 0.0,
+        default_stop_time: 120.0,
+        default_step_size: 0.001,
+        documentation_html: include_str!("doc.html"),
+    };
+    const VARIABLES: &'static [Var] = VARIABLES;
+
+    fn new() -> Self {
+        Plant {
+            p: Params::TABLE1,
+            omega_max: 1500.0,
+            max_internal_step: 1e-3,
+            x: [0.0; 12],
+            on_ground: false,
+            profiles: Profiles::new(true, 1, 0.0),
+            sensor: Sensor::new(2, 0.0, 0.0),
+        }
+    }
+
+    fn initialize(&mut self, v: &mut Values, t0: f64, _log: &mut Log) -> Result<(), ModelError> {
+        if !t0.is_finite() {
+            return Err(ModelError::error(format!(
+                "start time t0 = {t0} must be finite"
+            )));
+        }
+        for &(r, rule) in PARAM_RULES {
+            check_param(v, r, rule)?;
+        }
+        let p = Params {
+            m: v.real(vr::MASS),
+            l: v.real(vr::ARM_LENGTH),
+            b: v.real(vr::THRUST_COEFF),
+            d: v.real(vr::TORQUE_COEFF),
+            jr: v.real(vr::ROTOR_INERTIA),
+            ix: v.real(vr::IX),
+            iy: v.real(vr::IY),
+            iz: v.real(vr::IZ),
+            ax: v.real(vr::AX),
+            ay: v.real(vr::AY),
+            az: v.real(vr::AZ),
+            g: v.real(vr::G),
+            ground_contact: v.bool(vr::GROUND_CONTACT),
+        };
+        let mut x = [0.0; 12];
+        for (xi, &r) in x.iter_mut().zip(&vr::STATE0) {
+            *xi = v.real(r);
+        }
+        if p.ground_contact && x[dynamics::Z] < 0.0 {
+            return Err(ModelError::error(format!(
+                "z0 = {} must be >= 0 when ground_contact is true (the ground is at z = 0)",
+                x[dynamics::Z]
+            )));
+        }
+        *self = Plant {
+            p,
+            omega_max: v.real(vr::OMEGA_MAX),
+            max_internal_step: v.real(vr::MAX_INTERNAL_STEP),
+            x,
+            on_ground: p.ground_contact && x[dynamics::Z] <= 0.0 && x[dynamics::VZ] <= 0.0,
+            // seeds the three random channels and draws their k = 0 samples
+            profiles: Profiles::new(v.bool(vr::DISTURBANCES), v.int(vr::DISTURBANCE_SEED), t0),
+            // seeds the sensor and draws the noise of the first communication point
+            sensor: Sensor::new(
+                v.int(vr::NOISE_SEED),
+                v.real(vr::NOISE_STD_POS),
+                v.real(vr::NOISE_STD_ATT),
+            ),
+        };
+        self.write_state_outputs(v);
+        self.write_input_outputs(v, t0)
+    }
+
+    fn update_outputs(&mut self, v: &mut Values, t: f64, _log: &mut Log) -> Result<(), ModelError> {
+        self.write_input_outputs(v, t)
+    }
+
+    fn do_step(&mut self, v: &mut Values, t: f64, h: f64, log: &mut Log) -> Result<(), ModelError> {
+        if !(t.is_finite() && h.is_finite() && h >= 0.0) {
+            return Err(ModelError::error(format!(
+                "step from t = {t} s of size h = {h} s: t must be finite and h finite and >= 0"
+            )));
+        }
+        let (w_cmd, ext) = read_inputs(v)?;
+        let gains = read_gains(v)?;
+        let needed = h / self.max_internal_step;
+        if needed > MAX_INTERNAL_STEPS as f64 {
+            return Err(ModelError::error(format!(
+                "communication step h = {h} s needs {needed:.0} internal steps of \
+                 max_internal_step = {} s, more than the limit of {MAX_INTERNAL_STEPS}: \
+                 increase max_internal_step or take smaller communication steps",
+                self.max_internal_step
+            )));
+        }
+        // Inputs held over the step (zero-order hold).
+        let u = self.mixing(&w_cmd);
+        let t_end = t + h;
+        let mut a = t;
+        // Split the step at every profile jump inside it.
+        while a < t_end {
+            let nj = self.profiles.next_jump(a);
+            let b = if nj >= t_end - time_tol(t_end) || nj <= a {
+                t_end
+            } else {
+                nj
+            };
+            let seg = self.profiles.segment(a, &gains, &ext);
+            self.integrate_segment(a, b, &u, &seg, log)?;
+            a = b;
+        }
+        // A new communication point: new sensor noise, outputs at t + h.
+        self.sensor.draw();
+        self.write_state_outputs(v);
+        self.write_input_outputs(v, t_end)
+    }
+}
+
+// The FMI 2.0 C entry points (only in the packaged shared library, see Cargo.toml).
+#[cfg(feature = "export")]
+fmi2_cs::export_fmi2!(Plant);

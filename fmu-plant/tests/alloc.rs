@@ -1,0 +1,85 @@
+//! `do_step` (and `update_outputs`) allocate nothing after `initialize`: counted with a
+//! global allocator that counts the allocations of the current thread.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+use fmi2_cs::{find_var, Log, Model, Values};
+use fmu_plant::{Plant, HOVER_OMEGA};
+
+struct Counting;
+
+thread_local! {
+    static ALLOCS: Cell<u64> = const { Cell::new(0) };
+}
+
+// SAFETY: every call is forwarded to the system allocator unchanged; the counter is a
+// const-initialized thread-local Cell, which does not allocate.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        let _ = ALLOCS.try_with(|c| c.set(c.get() + 1));
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
+        let _ = ALLOCS.try_with(|c| c.set(c.get() + 1));
+        unsafe { System.alloc_zeroed(layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        let _ = ALLOCS.try_with(|c| c.set(c.get() + 1));
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocs() -> u64 {
+    ALLOCS.with(|c| c.get())
+}
+
+#[test]
+fn do_step_does_not_allocate() {
+    let vars = Plant::VARIABLES;
+    let vr = |n: &str| find_var(vars, n).unwrap().vr;
+    let mut v = Values::from_start(vars);
+    // everything on: disturbances, noise, ground contact with a lift-off and a touchdown
+    v.set_real(vr("noise_std_pos"), 0.01);
+    v.set_real(vr("noise_std_att"), 0.001);
+    let (w1, w2, w3, w4) = (vr("omega1"), vr("omega2"), vr("omega3"), vr("omega4"));
+    let mut log = Log::silent(Plant::INFO.log_categories);
+    // a capturing logger with the category off must not allocate either
+    let mut cap = Log::capture(Plant::INFO.log_categories);
+    let mut p = Plant::new();
+    p.initialize(&mut v, 0.0, &mut log).unwrap();
+
+    let before = allocs();
+    let mut t = 0.0;
+    let h = 7e-3;
+    for n in 0..3000 {
+        // climb for 1 s, then fall back to the ground
+        let w = if n < 150 { 1.2 * HOVER_OMEGA } else { 0.0 };
+        for r in [w1, w2, w3, w4] {
+            v.set_real(r, w);
+        }
+        p.update_outputs(&mut v, t, &mut log).unwrap();
+        let l = if n % 2 == 0 { &mut log } else { &mut cap };
+        p.do_step(&mut v, t, h, l).unwrap();
+        t += h;
+    }
+    let after = allocs();
+    assert_eq!(
+        after - before,
+        0,
+        "do_step allocated {} times",
+        after - before
+    );
+    assert!(p.on_ground(), "the flight should have landed");
+    assert!(cap.captured().is_empty());
+    // the counter does see allocations
+    let probe = std::hint::black_box(vec![0u8; 16]);
+    assert!(allocs() > after);
+    drop(probe);
+}
