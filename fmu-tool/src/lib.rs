@@ -13,17 +13,27 @@ pub struct Fmu {
 }
 
 fn fmu<M: Model>() -> Fmu {
-    Fmu { id: M::INFO.model_identifier, xml: fmi2_cs::xml::model_description::<M>, html: fmi2_cs::html::documentation::<M> }
+    Fmu {
+        id: M::INFO.model_identifier,
+        xml: fmi2_cs::xml::model_description::<M>,
+        html: fmi2_cs::html::documentation::<M>,
+    }
 }
 
 /// Every FMU of the workspace.
 pub fn fmus() -> Vec<Fmu> {
-    vec![fmu::<fmu_plant::Plant>(), fmu::<fmu_controller::Controller>()]
+    vec![
+        fmu::<fmu_plant::Plant>(),
+        fmu::<fmu_controller::Controller>(),
+    ]
 }
 
 /// The workspace root.
 pub fn root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("workspace root").to_path_buf()
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .expect("workspace root")
+        .to_path_buf()
 }
 
 /// Where the checked-in modelDescription of `id` lives.

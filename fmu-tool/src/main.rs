@@ -25,12 +25,18 @@ fn main() -> ExitCode {
     let mut failed = false;
     for f in fmus() {
         let xml_path = xml_path(f.id);
-        let doc_path = root.join("target").join("fmu-docs").join(f.id).join("index.html");
+        let doc_path = root
+            .join("target")
+            .join("fmu-docs")
+            .join(f.id)
+            .join("index.html");
         let r = match cmd.as_str() {
             "gen" => write(&xml_path, &(f.xml)())
                 .and_then(|_| write(&doc_path, &(f.html)()))
                 .map(|_| println!("wrote {} and {}", xml_path.display(), doc_path.display())),
-            "docs" => write(&doc_path, &(f.html)()).map(|_| println!("wrote {}", doc_path.display())),
+            "docs" => {
+                write(&doc_path, &(f.html)()).map(|_| println!("wrote {}", doc_path.display()))
+            }
             "check" => {
                 match std::fs::read_to_string(&xml_path) {
                     Ok(s) if s == (f.xml)() => println!("{}: up to date", xml_path.display()),
@@ -42,7 +48,10 @@ fn main() -> ExitCode {
                         failed = true;
                     }
                     Err(e) => {
-                        eprintln!("{}: {e}: run scripts/gen_model_description.sh", xml_path.display());
+                        eprintln!(
+                            "{}: {e}: run scripts/gen_model_description.sh",
+                            xml_path.display()
+                        );
                         failed = true;
                     }
                 }

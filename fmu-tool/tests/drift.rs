@@ -4,8 +4,12 @@
 fn checked_in_model_descriptions_match_the_code() {
     for f in fmu_tool::fmus() {
         let path = fmu_tool::xml_path(f.id);
-        let checked_in = std::fs::read_to_string(&path)
-            .unwrap_or_else(|e| panic!("{}: {e}; run scripts/gen_model_description.sh", path.display()));
+        let checked_in = std::fs::read_to_string(&path).unwrap_or_else(|e| {
+            panic!(
+                "{}: {e}; run scripts/gen_model_description.sh",
+                path.display()
+            )
+        });
         let generated = (f.xml)();
         if checked_in != generated {
             let line = checked_in
