@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="QuadrotorController" guid="{8dbb40ac-c161-b1b7-322d-4ef67d48b87d}" description="Command-filtered backstepping quadrotor controller with a disturbance observer and a high-gain observer (Mustafa 2025), sampled-data, with a cascaded PID baseline" author="fmu-controller" version="0.1.0" generationTool="fmi2-cs (quadrotor FMUs, Rust)" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="QuadrotorController" guid="{5ab6dd24-5009-8ce0-abf2-61db3a440970}" description="Command-filtered backstepping quadrotor controller with a disturbance observer and a high-gain observer (Mustafa 2025), sampled-data, with a cascaded PID baseline" author="fmu-controller" version="0.1.0" generationTool="fmi2-cs (quadrotor FMUs, Rust)" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="QuadrotorController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -35,6 +35,8 @@
     <Unit name="s">
       <BaseUnit s="1"/>
     </Unit>
+    <Unit name="sqrt(rad)/s"/>
+    <Unit name="sqrt(m)/s"/>
     <Unit name="kg">
       <BaseUnit kg="1"/>
     </Unit>
@@ -393,23 +395,23 @@
     <ScalarVariable name="eps_z" valueReference="103" description="High-gain observer parameter eps (&gt; 0), z channel" causality="parameter" variability="fixed">
       <Real unit="s" start="1e-5" min="0"/>
     </ScalarVariable>
-    <ScalarVariable name="m1_phi" valueReference="104" description="Command-filter (Levant) gain m1, roll channel [sqrt(rad)/s; no unit attribute: half-integer exponent]" causality="parameter" variability="fixed">
-      <Real start="5" min="0"/>
+    <ScalarVariable name="m1_phi" valueReference="104" description="Command-filter (Levant) gain m1, roll channel" causality="parameter" variability="fixed">
+      <Real unit="sqrt(rad)/s" start="5" min="0"/>
     </ScalarVariable>
-    <ScalarVariable name="m1_theta" valueReference="105" description="Command-filter (Levant) gain m1, pitch channel [sqrt(rad)/s; no unit attribute: half-integer exponent]" causality="parameter" variability="fixed">
-      <Real start="5" min="0"/>
+    <ScalarVariable name="m1_theta" valueReference="105" description="Command-filter (Levant) gain m1, pitch channel" causality="parameter" variability="fixed">
+      <Real unit="sqrt(rad)/s" start="5" min="0"/>
     </ScalarVariable>
-    <ScalarVariable name="m1_psi" valueReference="106" description="Command-filter (Levant) gain m1, yaw channel [sqrt(rad)/s; no unit attribute: half-integer exponent]" causality="parameter" variability="fixed">
-      <Real start="5" min="0"/>
+    <ScalarVariable name="m1_psi" valueReference="106" description="Command-filter (Levant) gain m1, yaw channel" causality="parameter" variability="fixed">
+      <Real unit="sqrt(rad)/s" start="5" min="0"/>
     </ScalarVariable>
-    <ScalarVariable name="m1_x" valueReference="107" description="Command-filter (Levant) gain m1, x channel [sqrt(m)/s; no unit attribute: half-integer exponent]" causality="parameter" variability="fixed">
-      <Real start="1.5" min="0"/>
+    <ScalarVariable name="m1_x" valueReference="107" description="Command-filter (Levant) gain m1, x channel" causality="parameter" variability="fixed">
+      <Real unit="sqrt(m)/s" start="1.5" min="0"/>
     </ScalarVariable>
-    <ScalarVariable name="m1_y" valueReference="108" description="Command-filter (Levant) gain m1, y channel [sqrt(m)/s; no unit attribute: half-integer exponent]" causality="parameter" variability="fixed">
-      <Real start="1.5" min="0"/>
+    <ScalarVariable name="m1_y" valueReference="108" description="Command-filter (Levant) gain m1, y channel" causality="parameter" variability="fixed">
+      <Real unit="sqrt(m)/s" start="1.5" min="0"/>
     </ScalarVariable>
-    <ScalarVariable name="m1_z" valueReference="109" description="Command-filter (Levant) gain m1, z channel [sqrt(m)/s; no unit attribute: half-integer exponent]" causality="parameter" variability="fixed">
-      <Real start="1.5" min="0"/>
+    <ScalarVariable name="m1_z" valueReference="109" description="Command-filter (Levant) gain m1, z channel" causality="parameter" variability="fixed">
+      <Real unit="sqrt(m)/s" start="1.5" min="0"/>
     </ScalarVariable>
     <ScalarVariable name="m2_phi" valueReference="110" description="Command-filter (Levant) gain m2 (must exceed the reference&apos;s max |r&apos;&apos;|), roll channel" causality="parameter" variability="fixed">
       <Real unit="rad/s2" start="10" min="0"/>

@@ -49,8 +49,18 @@ fn initial_str(i: Initial) -> &'static str {
 
 /// SI base-unit exponents `(kg, m, s, A, K, mol, cd, rad)` of a unit string such as
 /// `m/s2`, `N.m.s2` or `kg.m2`: factors joined by `.`, an optional `/` before the
-/// denominator, each factor a symbol with an optional integer exponent.
-pub fn base_units(unit: &str) -> Result<[i32; 8], String> {
+/// denominator, each factor a symbol with an optional integer exponent. A unit with a
+/// `sqrt(...)` factor (half-integer exponents, e.g. Levant gains in `sqrt(m)/s`) is checked
+/// for known symbols and gives `None`: FMI 2.0's `BaseUnit` has integer exponents only.
+pub fn base_units(unit: &str) -> Result<Option<[i32; 8]>, String> {
+    if unit.contains("sqrt(") {
+        let plain = unit.replace("sqrt(", "").replace(')', "");
+        return integer_base_units(&plain).map(|_| None);
+    }
+    integer_base_units(unit).map(Some)
+}
+
+fn integer_base_units(unit: &str) -> Result<[i32; 8], String> {
     let mut exps = [0i32; 8];
     let (num, den) = match unit.split_once('/') {
         Some((n, d)) => (n, Some(d)),
@@ -200,12 +210,11 @@ fn write_md<M: Model>(guid: &str) -> io::Result<Vec<u8>> {
         if !units.is_empty() {
             let defs = |w: &mut W| -> io::Result<()> {
                 for u in &units {
-                    if u.contains("sqrt(") {
+                    let Some(e) = base_units(u).map_err(io::Error::other)? else {
                         // half-integer exponents (e.g. Levant gains) have no BaseUnit in FMI 2.0
                         elem(w, "Unit", &vec![("name", u.to_string())], None)?;
                         continue;
-                    }
-                    let e = base_units(u).map_err(io::Error::other)?;
+                    };
                     let names = ["kg", "m", "s", "A", "K", "mol", "cd", "rad"];
                     let bu: Attrs = names
                         .iter()

@@ -113,13 +113,21 @@ fn model_description_follows_the_table() {
 #[test]
 fn base_units_of_unit_strings() {
     use fmi2_cs::xml::base_units;
-    assert_eq!(base_units("m/s2").unwrap(), [0, 1, -2, 0, 0, 0, 0, 0]);
-    assert_eq!(base_units("N.m.s2").unwrap(), [1, 2, 0, 0, 0, 0, 0, 0]);
-    assert_eq!(base_units("kg.m2").unwrap(), [1, 2, 0, 0, 0, 0, 0, 0]);
-    assert_eq!(base_units("rad/s").unwrap(), [0, 0, -1, 0, 0, 0, 0, 1]);
-    assert_eq!(base_units("1/s").unwrap(), [0, 0, -1, 0, 0, 0, 0, 0]);
-    assert_eq!(base_units("1").unwrap(), [0; 8]);
+    assert_eq!(base_units("m/s2").unwrap(), Some([0, 1, -2, 0, 0, 0, 0, 0]));
+    assert_eq!(
+        base_units("N.m.s2").unwrap(),
+        Some([1, 2, 0, 0, 0, 0, 0, 0])
+    );
+    assert_eq!(base_units("kg.m2").unwrap(), Some([1, 2, 0, 0, 0, 0, 0, 0]));
+    assert_eq!(
+        base_units("rad/s").unwrap(),
+        Some([0, 0, -1, 0, 0, 0, 0, 1])
+    );
+    assert_eq!(base_units("1/s").unwrap(), Some([0, 0, -1, 0, 0, 0, 0, 0]));
+    assert_eq!(base_units("1").unwrap(), Some([0; 8]));
     assert!(base_units("furlong").is_err());
+    assert_eq!(base_units("sqrt(m)/s").unwrap(), None);
+    assert!(base_units("sqrt(furlong)/s").is_err());
 }
 
 #[test]
