@@ -1,5 +1,5 @@
 //! Fly the paper mission in process and print the figures of every configuration of
-//! NOTES.md: `cargo run --release -p fmu-controller --example mission [name...]`.
+//! docs/controller.md: `cargo run --release -p fmu-controller --example mission [name...]`.
 
 #[path = "../tests/common/mod.rs"]
 mod common;

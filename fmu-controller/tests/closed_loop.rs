@@ -1,6 +1,6 @@
 //! The paper mission flown in process by the two model crates (no FFI): 120 s at a 1 ms
 //! communication step, plant at rest on the ground at (0, 2, 0), default disturbances on.
-//! The numbers are the acceptance criteria of the controller's issue; NOTES.md lists the
+//! The numbers are the acceptance criteria of the controller's issue; docs/controller.md lists the
 //! figures these runs print (`cargo test -p fmu-controller --test closed_loop -- --nocapture`).
 
 mod common;
@@ -154,7 +154,7 @@ fn tolerates_plus_minus_20_percent_mass_and_inertia_mismatch() {
             .plant("Iy", 7.5e-3 * s)
             .plant("Iz", 1.3e-3 * s));
         // The take-off overshoot is not part of this criterion: with a lighter plant the
-        // first thrust is 25 % too large until the DO has learnt it (NOTES.md).
+        // first thrust is 25 % too large until the DO has learnt it (docs/controller.md).
         assert_tracks(&format!("plant mass/inertia x {s}"), &f, false);
     }
 }
