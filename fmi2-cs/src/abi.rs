@@ -46,7 +46,8 @@ fn orphan(function: &str, msg: &str) {
     eprintln!("[fmi2-cs] {function}: {msg}");
 }
 
-fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
+/// The text of a caught panic.
+pub(crate) fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
     p.downcast_ref::<&str>()
         .map(|s| s.to_string())
         .or_else(|| p.downcast_ref::<String>().cloned())
@@ -416,77 +417,102 @@ pub unsafe fn do_step<M: Model>(
     unsafe { with::<M>(c, "fmi2DoStep", |comp| status(comp.inst.do_step(t, h))) }
 }
 
-/// `fmi2GetReal`.
+/// Check the arrays of a getter and hand them to `get`.
 ///
 /// # Safety
 /// As [`component`]; `vr` and `value` are NULL or hold `nvr` elements.
+unsafe fn get_array<M: Model, T>(
+    c: fmi2Component,
+    function: &'static str,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut T,
+    get: impl FnOnce(&mut Instance<M>, &[u32], &mut [T]) -> Status,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        with::<M>(c, function, |comp| {
+            let inst = &mut comp.inst;
+            let (Some(vrs), Some(out)) = (
+                slice(inst, function, "vr", vr, nvr),
+                slice_mut(inst, function, "value", value, nvr),
+            ) else {
+                return ERROR;
+            };
+            status(get(inst, vrs, out))
+        })
+    }
+}
+
+/// Check the arrays of a setter and hand them to `set`.
+///
+/// # Safety
+/// As [`get_array`].
+unsafe fn set_array<M: Model, T>(
+    c: fmi2Component,
+    function: &'static str,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const T,
+    set: impl FnOnce(&mut Instance<M>, &[u32], &[T]) -> Status,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        with::<M>(c, function, |comp| {
+            let inst = &mut comp.inst;
+            let (Some(vrs), Some(vals)) = (
+                slice(inst, function, "vr", vr, nvr),
+                slice(inst, function, "value", value, nvr),
+            ) else {
+                return ERROR;
+            };
+            status(set(inst, vrs, vals))
+        })
+    }
+}
+
+/// `fmi2GetReal`.
+///
+/// # Safety
+/// As [`get_array`].
 pub unsafe fn get_real<M: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
     value: *mut fmi2Real,
 ) -> fmi2Status {
-    const F: &str = "fmi2GetReal";
     // SAFETY: forwarded contract.
-    unsafe {
-        with::<M>(c, F, |comp| {
-            let (Some(vrs), Some(out)) = (
-                slice(&mut comp.inst, F, "vr", vr, nvr),
-                slice_mut(&mut comp.inst, F, "value", value, nvr),
-            ) else {
-                return ERROR;
-            };
-            status(comp.inst.get_real(vrs, out))
-        })
-    }
+    unsafe { get_array::<M, _>(c, "fmi2GetReal", vr, nvr, value, |i, v, o| i.get_real(v, o)) }
 }
 
 /// `fmi2SetReal`.
 ///
 /// # Safety
-/// As [`get_real`].
+/// As [`get_array`].
 pub unsafe fn set_real<M: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
     value: *const fmi2Real,
 ) -> fmi2Status {
-    const F: &str = "fmi2SetReal";
     // SAFETY: forwarded contract.
-    unsafe {
-        with::<M>(c, F, |comp| {
-            let (Some(vrs), Some(vals)) = (
-                slice(&mut comp.inst, F, "vr", vr, nvr),
-                slice(&mut comp.inst, F, "value", value, nvr),
-            ) else {
-                return ERROR;
-            };
-            status(comp.inst.set_real(vrs, vals))
-        })
-    }
+    unsafe { set_array::<M, _>(c, "fmi2SetReal", vr, nvr, value, |i, v, x| i.set_real(v, x)) }
 }
 
 /// `fmi2GetInteger`.
 ///
 /// # Safety
-/// As [`get_real`].
+/// As [`get_array`].
 pub unsafe fn get_integer<M: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
     value: *mut fmi2Integer,
 ) -> fmi2Status {
-    const F: &str = "fmi2GetInteger";
     // SAFETY: forwarded contract.
     unsafe {
-        with::<M>(c, F, |comp| {
-            let (Some(vrs), Some(out)) = (
-                slice(&mut comp.inst, F, "vr", vr, nvr),
-                slice_mut(&mut comp.inst, F, "value", value, nvr),
-            ) else {
-                return ERROR;
-            };
-            status(comp.inst.get_integer(vrs, out))
+        get_array::<M, _>(c, "fmi2GetInteger", vr, nvr, value, |i, v, o| {
+            i.get_integer(v, o)
         })
     }
 }
@@ -494,24 +520,17 @@ pub unsafe fn get_integer<M: Model>(
 /// `fmi2SetInteger`.
 ///
 /// # Safety
-/// As [`get_real`].
+/// As [`get_array`].
 pub unsafe fn set_integer<M: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
     value: *const fmi2Integer,
 ) -> fmi2Status {
-    const F: &str = "fmi2SetInteger";
     // SAFETY: forwarded contract.
     unsafe {
-        with::<M>(c, F, |comp| {
-            let (Some(vrs), Some(vals)) = (
-                slice(&mut comp.inst, F, "vr", vr, nvr),
-                slice(&mut comp.inst, F, "value", value, nvr),
-            ) else {
-                return ERROR;
-            };
-            status(comp.inst.set_integer(vrs, vals))
+        set_array::<M, _>(c, "fmi2SetInteger", vr, nvr, value, |i, v, x| {
+            i.set_integer(v, x)
         })
     }
 }
@@ -519,31 +538,24 @@ pub unsafe fn set_integer<M: Model>(
 /// `fmi2GetBoolean`.
 ///
 /// # Safety
-/// As [`get_real`].
+/// As [`get_array`].
 pub unsafe fn get_boolean<M: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
-    const F: &str = "fmi2GetBoolean";
     // SAFETY: forwarded contract.
     unsafe {
-        with::<M>(c, F, |comp| {
-            let (Some(vrs), Some(out)) = (
-                slice(&mut comp.inst, F, "vr", vr, nvr),
-                slice_mut(&mut comp.inst, F, "value", value, nvr),
-            ) else {
-                return ERROR;
-            };
-            let mut tmp = vec![false; nvr];
-            let s = comp.inst.get_boolean(vrs, &mut tmp);
+        get_array::<M, _>(c, "fmi2GetBoolean", vr, nvr, value, |i, v, out| {
+            let mut tmp = vec![false; v.len()];
+            let s = i.get_boolean(v, &mut tmp);
             if s == Status::Ok {
                 for (o, b) in out.iter_mut().zip(&tmp) {
                     *o = *b as fmi2Boolean;
                 }
             }
-            status(s)
+            s
         })
     }
 }
@@ -551,25 +563,18 @@ pub unsafe fn get_boolean<M: Model>(
 /// `fmi2SetBoolean`.
 ///
 /// # Safety
-/// As [`get_real`].
+/// As [`get_array`].
 pub unsafe fn set_boolean<M: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
     value: *const fmi2Boolean,
 ) -> fmi2Status {
-    const F: &str = "fmi2SetBoolean";
     // SAFETY: forwarded contract.
     unsafe {
-        with::<M>(c, F, |comp| {
-            let (Some(vrs), Some(vals)) = (
-                slice(&mut comp.inst, F, "vr", vr, nvr),
-                slice(&mut comp.inst, F, "value", value, nvr),
-            ) else {
-                return ERROR;
-            };
-            let vals: Vec<bool> = vals.iter().map(|&b| b != 0).collect();
-            status(comp.inst.set_boolean(vrs, &vals))
+        set_array::<M, _>(c, "fmi2SetBoolean", vr, nvr, value, |i, v, x| {
+            let vals: Vec<bool> = x.iter().map(|&b| b != 0).collect();
+            i.set_boolean(v, &vals)
         })
     }
 }
@@ -577,24 +582,17 @@ pub unsafe fn set_boolean<M: Model>(
 /// `fmi2GetString` (the models have no String variables).
 ///
 /// # Safety
-/// As [`get_real`].
+/// As [`get_array`].
 pub unsafe fn get_string<M: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
     value: *mut fmi2String,
 ) -> fmi2Status {
-    const F: &str = "fmi2GetString";
     // SAFETY: forwarded contract.
     unsafe {
-        with::<M>(c, F, |comp| {
-            let (Some(vrs), Some(_)) = (
-                slice(&mut comp.inst, F, "vr", vr, nvr),
-                slice_mut(&mut comp.inst, F, "value", value, nvr),
-            ) else {
-                return ERROR;
-            };
-            status(comp.inst.get_string(vrs))
+        get_array::<M, _>(c, "fmi2GetString", vr, nvr, value, |i, v, _| {
+            i.get_string(v)
         })
     }
 }
@@ -602,24 +600,17 @@ pub unsafe fn get_string<M: Model>(
 /// `fmi2SetString` (the models have no String variables).
 ///
 /// # Safety
-/// As [`get_real`].
+/// As [`get_array`].
 pub unsafe fn set_string<M: Model>(
     c: fmi2Component,
     vr: *const fmi2ValueReference,
     nvr: usize,
     value: *const fmi2String,
 ) -> fmi2Status {
-    const F: &str = "fmi2SetString";
     // SAFETY: forwarded contract.
     unsafe {
-        with::<M>(c, F, |comp| {
-            let (Some(vrs), Some(_)) = (
-                slice(&mut comp.inst, F, "vr", vr, nvr),
-                slice(&mut comp.inst, F, "value", value, nvr),
-            ) else {
-                return ERROR;
-            };
-            status(comp.inst.set_string(vrs))
+        set_array::<M, _>(c, "fmi2SetString", vr, nvr, value, |i, v, _| {
+            i.set_string(v)
         })
     }
 }
@@ -932,7 +923,28 @@ fn status_unavailable<M: Model>(
     fmi2Status_fmi2Discard
 }
 
-/// `fmi2GetStatus`.
+/// A status query of a kind this slave never has: `value` checked, then [`status_unavailable`].
+///
+/// # Safety
+/// As [`component`].
+unsafe fn never_available<M: Model, T>(
+    c: fmi2Component,
+    function: &'static str,
+    kind: fmi2StatusKind,
+    value: *mut T,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        with::<M>(c, function, |comp| {
+            if value.is_null() {
+                return status(comp.inst.fail(format_args!("{function}: value is NULL")));
+            }
+            status_unavailable(comp, function, kind)
+        })
+    }
+}
+
+/// `fmi2GetStatus` (steps are synchronous: no status of this kind exists).
 ///
 /// # Safety
 /// As [`component`].
@@ -941,16 +953,8 @@ pub unsafe fn get_status<M: Model>(
     kind: fmi2StatusKind,
     value: *mut fmi2Status,
 ) -> fmi2Status {
-    const F: &str = "fmi2GetStatus";
     // SAFETY: forwarded contract.
-    unsafe {
-        with::<M>(c, F, |comp| {
-            if value.is_null() {
-                return status(comp.inst.fail(format_args!("{F}: value is NULL")));
-            }
-            status_unavailable(comp, F, kind)
-        })
-    }
+    unsafe { never_available::<M, _>(c, "fmi2GetStatus", kind, value) }
 }
 
 /// `fmi2GetRealStatus` (`fmi2LastSuccessfulTime`).
@@ -992,16 +996,8 @@ pub unsafe fn get_integer_status<M: Model>(
     kind: fmi2StatusKind,
     value: *mut fmi2Integer,
 ) -> fmi2Status {
-    const F: &str = "fmi2GetIntegerStatus";
     // SAFETY: forwarded contract.
-    unsafe {
-        with::<M>(c, F, |comp| {
-            if value.is_null() {
-                return status(comp.inst.fail(format_args!("{F}: value is NULL")));
-            }
-            status_unavailable(comp, F, kind)
-        })
-    }
+    unsafe { never_available::<M, _>(c, "fmi2GetIntegerStatus", kind, value) }
 }
 
 /// `fmi2GetBooleanStatus` (`fmi2Terminated`).
@@ -1043,16 +1039,8 @@ pub unsafe fn get_string_status<M: Model>(
     kind: fmi2StatusKind,
     value: *mut fmi2String,
 ) -> fmi2Status {
-    const F: &str = "fmi2GetStringStatus";
     // SAFETY: forwarded contract.
-    unsafe {
-        with::<M>(c, F, |comp| {
-            if value.is_null() {
-                return status(comp.inst.fail(format_args!("{F}: value is NULL")));
-            }
-            status_unavailable(comp, F, kind)
-        })
-    }
+    unsafe { never_available::<M, _>(c, "fmi2GetStringStatus", kind, value) }
 }
 
 /// Emit every FMI 2.0 common and co-simulation entry point for model type `$model`.

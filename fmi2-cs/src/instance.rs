@@ -339,20 +339,17 @@ impl<M: Model> Instance<M> {
     /// Run `f` on the model, catching panics (a panic is a bug: reported as an error).
     fn guarded<R>(
         &mut self,
-        what: &str,
+        what: &dyn Fn() -> String,
         f: impl FnOnce(&mut M, &mut Values, &mut Log) -> Result<R, ModelError>,
     ) -> Result<R, ModelError> {
         let (model, values, log) = (&mut self.model, &mut self.values, &mut self.log);
         match catch_unwind(AssertUnwindSafe(|| f(model, values, log))) {
             Ok(r) => r,
             Err(p) => {
-                let msg = p
-                    .downcast_ref::<&str>()
-                    .map(|s| s.to_string())
-                    .or_else(|| p.downcast_ref::<String>().cloned())
-                    .unwrap_or_else(|| "unknown panic".into());
+                let msg = crate::abi::panic_message(&*p);
                 Err(ModelError::error(format!(
-                    "internal error in {what}: {msg}"
+                    "internal error in {}: {msg}",
+                    what()
                 )))
             }
         }
@@ -376,19 +373,26 @@ impl<M: Model> Instance<M> {
             .find(|v| !self.values.raw(v.vr).is_finite())
     }
 
-    /// Run the model's initialization (validation and outputs at the start time).
-    fn run_initialize(&mut self) -> Result<(), ModelError> {
+    /// Run a model call with the layer's guarantees: a panic becomes an error, a non-finite
+    /// value anywhere is an error naming the variable, and on error model and values are
+    /// restored to what they were before. `what` describes the call (built only on error).
+    fn run_model(
+        &mut self,
+        what: impl Fn() -> String,
+        f: impl FnOnce(&mut M, &mut Values, &mut Log) -> Result<(), ModelError>,
+    ) -> Result<(), ModelError> {
         self.save_backup();
-        let t0 = self.start_time;
-        let r = self.guarded("initialize", |m, v, log| m.initialize(v, t0, log));
-        let r = r.and_then(|_| match self.first_non_finite() {
-            Some(v) => Err(ModelError::error(format!(
-                "initialization computed {} = {} (not finite)",
-                v.name,
-                self.values.raw(v.vr)
-            ))),
-            None => Ok(()),
-        });
+        let r = self
+            .guarded(&what, f)
+            .and_then(|_| match self.first_non_finite() {
+                Some(v) => Err(ModelError::error(format!(
+                    "{} computed {} = {} (not finite)",
+                    what(),
+                    v.name,
+                    self.values.raw(v.vr)
+                ))),
+                None => Ok(()),
+            });
         match r {
             Ok(()) => {
                 self.dirty = false;
@@ -400,6 +404,15 @@ impl<M: Model> Instance<M> {
                 Err(e)
             }
         }
+    }
+
+    /// Run the model's initialization (validation and outputs at the start time).
+    fn run_initialize(&mut self) -> Result<(), ModelError> {
+        let t0 = self.start_time;
+        self.run_model(
+            || "initialization".into(),
+            |m, v, log| m.initialize(v, t0, log),
+        )
     }
 
     /// `fmi2ExitInitializationMode`: validates the parameters and computes the outputs.
@@ -499,18 +512,14 @@ impl<M: Model> Instance<M> {
                 }
             }
             Phase::StepComplete => {
-                self.save_backup();
                 let t = self.time;
-                let r = self.guarded("update_outputs", |m, v, log| m.update_outputs(v, t, log));
-                let r = r.and_then(|_| match self.first_non_finite() {
-                    Some(v) => Err(ModelError::error(format!("{} is not finite", v.name))),
-                    None => Ok(()),
-                });
+                let r = self.run_model(
+                    || format!("updating the outputs at t = {t} after a set"),
+                    |m, v, log| m.update_outputs(v, t, log),
+                );
                 if let Err(e) = r {
-                    self.restore_backup();
                     return Err(self.fail(format_args!("{function}: {}", e.message)));
                 }
-                self.dirty = false;
             }
             _ => {}
         }
@@ -821,16 +830,10 @@ impl<M: Model> Instance<M> {
         if let Err(s) = self.refresh("fmi2DoStep") {
             return s;
         }
-        self.save_backup();
-        let r = self.guarded("do_step", |m, v, log| m.do_step(v, t, h, log));
-        let r = r.and_then(|_| match self.first_non_finite() {
-            Some(v) => Err(ModelError::error(format!(
-                "the step to t = {t_end} computed {} = {} (not finite)",
-                v.name,
-                self.values.raw(v.vr)
-            ))),
-            None => Ok(()),
-        });
+        let r = self.run_model(
+            || format!("the step to t = {t_end}"),
+            |m, v, log| m.do_step(v, t, h, log),
+        );
         match r {
             Ok(()) => {
                 self.time = t_end;
@@ -839,8 +842,8 @@ impl<M: Model> Instance<M> {
                 Status::Ok
             }
             Err(e) => {
-                // nothing half-computed: the outputs keep the values of the last good point
-                self.restore_backup();
+                // nothing half-computed (run_model restored model and values): the outputs
+                // keep the values of the last good communication point
                 self.last_successful_time = self.time;
                 if e.discard {
                     self.phase = Phase::StepFailed;
