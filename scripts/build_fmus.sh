@@ -59,4 +59,8 @@ mkdir -p dist
 for id in "${IDS[@]}"; do
     "$PY" scripts/package_fmu.py --id "$id" --lib "$STAGE/$id.so" --crate "${CRATE[$id]}" --out dist
 done
-log "done: $(cd dist && ls -1 *.fmu | tr '\n' ' ')"
+if [ -f dist/QuadrotorPlant.fmu ] && [ -f dist/QuadrotorController.fmu ]; then
+    log "packing the closed loop: dist/QuadrotorClosedLoop.ssp"
+    "$PY" scripts/build_ssp.py --dist dist
+fi
+log "done: $(cd dist && ls -1 *.fmu *.ssp 2>/dev/null | tr '\n' ' ')"

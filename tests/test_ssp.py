@@ -1,0 +1,424 @@
+"""dist/QuadrotorClosedLoop.ssp (scripts/build_ssp.py): schema validity, its contents, and the
+closed loop it describes run in libcosim and in fmpy's simulate_ssp (docs/ssp.md).
+
+The reference for libcosim is a Jacobi loop written here on fmpy's FMU2Slave that follows
+docs/scenario-format.md step by step (`jacobi_loop`) at libcosim's communication points; the
+final states agree to 1e-6 (in fact bit for bit). With the docs' clock (t_k = k h) instead they
+differ by ~1e-4: the controller amplifies one-ulp changes of h (docs/ssp.md). `fmpy_emulation` is the same loop as fmpy's simulate_ssp runs it
+(no parameters unless given, every input connector starting at 0, time accumulated), which
+reproduces simulate_ssp's table to 1e-12 and shows what its zero start does.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import shutil
+import sys
+import tempfile
+import zipfile
+from pathlib import Path
+
+import numpy as np
+import pytest
+from lxml import etree
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "scripts"))
+
+import build_ssp  # noqa: E402
+import run_ssp  # noqa: E402
+
+SSP = ROOT / "dist" / "QuadrotorClosedLoop.ssp"
+DURATION, STEP = 20.0, 0.001
+N = int(round(DURATION / STEP))
+STATE = ["x", "y", "z", "vx", "vy", "vz", "phi", "theta", "psi", "phi_dot", "theta_dot", "psi_dot"]
+PLANT_TO_CONTROLLER = ([f"meas_{n}" for n in ["x", "y", "z", "phi", "theta", "psi"]]
+                       + ["vx", "vy", "vz", "phi_dot", "theta_dot", "psi_dot"])
+OMEGAS = ["omega1", "omega2", "omega3", "omega4"]
+TOL = 1e-6
+
+
+# --- fixtures -----------------------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def ssp(tmp_path_factory) -> Path:
+    """The SSP built now from dist/*.fmu (into a temporary folder: dist/ is the lead's)."""
+    for f in ("QuadrotorPlant.fmu", "QuadrotorController.fmu"):
+        if not (ROOT / "dist" / f).is_file():
+            pytest.fail(f"dist/{f} is missing: run scripts/build_fmus.sh first", pytrace=False)
+    out = tmp_path_factory.mktemp("ssp") / "QuadrotorClosedLoop.ssp"
+    return build_ssp.build(ROOT / "dist", out, check=True)
+
+
+@pytest.fixture(scope="module")
+def extracted(ssp, tmp_path_factory) -> Path:
+    d = tmp_path_factory.mktemp("ssp-extracted")
+    with zipfile.ZipFile(ssp) as zf:
+        zf.extractall(d)
+    return d
+
+
+@pytest.fixture(scope="module")
+def libcosim_runs(ssp):
+    pytest.importorskip("libcosimpy", reason="libcosimpy is in requirements.txt (# SSP)")
+    run_ssp.set_log_level("error")
+    return {p: run_ssp.run_libcosim(ssp, p, DURATION, STEP) for p in ("default", "table2")}
+
+
+@pytest.fixture(scope="module")
+def own_runs(extracted):
+    return {p: jacobi_loop(extracted, p) for p in ("default", "table2")}
+
+
+@pytest.fixture(scope="module")
+def own_runs_scenario_clock(extracted):
+    return {p: jacobi_loop(extracted, p, clock="scenario") for p in ("default", "table2")}
+
+
+# --- our Jacobi loop (docs/scenario-format.md) ----------------------------------------------
+
+class Fmu:
+    def __init__(self, folder: Path, fmu_name: str, instance: str):
+        from fmpy import extract, read_model_description
+        from fmpy.fmi2 import FMU2Slave
+        path = folder / "resources" / fmu_name
+        self.md = read_model_description(str(path))
+        self.dir = extract(str(path))
+        self.vars = {v.name: v for v in self.md.modelVariables}
+        self.slave = FMU2Slave(guid=self.md.guid, unzipDirectory=self.dir,
+                               modelIdentifier=self.md.coSimulation.modelIdentifier,
+                               instanceName=instance)
+        self.slave.instantiate()
+
+    def vr(self, names):
+        return [self.vars[n].valueReference for n in names]
+
+    def set_values(self, values: dict):
+        for name, v in values.items():
+            var = self.vars[name]
+            if var.type == "Real":
+                self.slave.setReal([var.valueReference], [float(v)])
+            elif var.type == "Boolean":
+                self.slave.setBoolean([var.valueReference], [bool(v)])
+            else:
+                self.slave.setInteger([var.valueReference], [int(v)])
+
+    def free(self):
+        self.slave.terminate()
+        self.slave.freeInstance()
+        shutil.rmtree(self.dir, ignore_errors=True)
+
+
+def ssv(folder: Path, name: str) -> dict:
+    return run_ssp.read_ssv_values(folder / "resources" / f"{name}.ssv")
+
+
+def communication_points(n: int, step: float, t0: float, clock: str):
+    """(t_k, h_k) for k = 0..n-1.
+
+    clock 'scenario': docs/scenario-format.md, t_k = t0 + k*step, h_k = step.
+    clock 'libcosim': libcosim keeps time in integer nanoseconds and converts at each call
+    (cosim/time.hpp): t_k = (t0_ns + k*h_ns) / 1e9, h_k = t_{k+1} - t_k (to_double_duration),
+    so h_k is 0.001 give or take one ulp of t_k."""
+    if clock == "scenario":
+        return [(t0 + k * step, step) for k in range(n)]
+    t0_ns, h_ns = int(round(t0 * 1e9)), int(round(step * 1e9))
+    pts = [(t0_ns + k * h_ns) / 1e9 for k in range(n + 1)]
+    return [(pts[k], pts[k + 1] - pts[k]) for k in range(n)]
+
+
+def jacobi_loop(folder: Path, preset: str, duration=DURATION, step=STEP, t0=0.0, clock="libcosim"):
+    """docs/scenario-format.md, algorithm jacobi, with the SSP's own .ssv values, at the
+    communication points of `clock` (see communication_points).
+
+    Returns {'plant.<state>': final value, ...} and the trajectory of x, y, z."""
+    plant = Fmu(folder, "QuadrotorPlant.fmu", "plant")
+    ctrl = Fmu(folder, "QuadrotorController.fmu", "controller")
+    try:
+        n = int(round(duration / step))
+        # 1.-3.
+        for f in (plant, ctrl):
+            f.slave.setupExperiment(tolerance=None, startTime=t0, stopTime=t0 + duration)
+        plant.set_values(ssv(folder, "mission"))
+        ctrl.set_values(ssv(folder, preset))
+        plant.slave.enterInitializationMode()
+        ctrl.slave.enterInitializationMode()
+        p_out, c_in = plant.vr(PLANT_TO_CONTROLLER), ctrl.vr(PLANT_TO_CONTROLLER)
+        c_out, p_in = ctrl.vr(OMEGAS), plant.vr(OMEGAS)
+        # 4.-6.
+        ctrl.slave.setReal(c_in, plant.slave.getReal(p_out))
+        plant.slave.exitInitializationMode()
+        ctrl.slave.exitInitializationMode()
+        plant.slave.setReal(p_in, ctrl.slave.getReal(c_out))
+        xyz_vr = plant.vr(["x", "y", "z"])
+        traj = [plant.slave.getReal(xyz_vr)]
+        for t, h in communication_points(n, step, t0, clock):
+            meas = plant.slave.getReal(p_out)
+            omega = ctrl.slave.getReal(c_out)
+            ctrl.slave.setReal(c_in, meas)
+            plant.slave.setReal(p_in, omega)
+            plant.slave.doStep(t, h)
+            ctrl.slave.doStep(t, h)
+            traj.append(plant.slave.getReal(xyz_vr))
+        final = dict(zip([f"plant.{s}" for s in STATE], plant.slave.getReal(plant.vr(STATE))))
+        final.update(zip([f"controller.{r}" for r in ("ref_x", "ref_y", "ref_z")],
+                         ctrl.slave.getReal(ctrl.vr(["ref_x", "ref_y", "ref_z"]))))
+        return final, np.array(traj)
+    finally:
+        plant.free()
+        ctrl.free()
+
+
+def fmpy_emulation(folder: Path, plant_values=None, ctrl_values=None, duration=DURATION, step=STEP):
+    """What fmpy 0.3.32's simulate_ssp does: setupExperiment(start) (no stop time), the given
+    parameters, enter + exit initialization with nothing connected, every input connector 0 at
+    the first step, then Jacobi; time accumulated (`time += step_size`), a row after each step
+    labelled with the step's start time."""
+    plant = Fmu(folder, "QuadrotorPlant.fmu", "plant")
+    ctrl = Fmu(folder, "QuadrotorController.fmu", "controller")
+    try:
+        for f, vals in ((plant, plant_values), (ctrl, ctrl_values)):
+            f.slave.setupExperiment(startTime=0.0)
+            if vals:
+                f.set_values(vals)
+            f.slave.enterInitializationMode()
+            f.slave.exitInitializationMode()
+        p_out, c_in = plant.vr(PLANT_TO_CONTROLLER), ctrl.vr(PLANT_TO_CONTROLLER)
+        c_out, p_in = ctrl.vr(OMEGAS), plant.vr(OMEGAS)
+        to_ctrl, to_plant = [0.0] * len(c_in), [0.0] * len(p_in)
+        xyz_vr = plant.vr(["x", "y", "z"])
+        t, times, traj, thrust0 = 0.0, [], [], None
+        while t < duration:
+            plant.slave.setReal(p_in, to_plant)
+            plant.slave.doStep(t, step)
+            meas = plant.slave.getReal(p_out)
+            if thrust0 is None:
+                thrust0 = plant.slave.getReal(plant.vr(["U_p"]))[0]
+            ctrl.slave.setReal(c_in, to_ctrl)
+            ctrl.slave.doStep(t, step)
+            to_ctrl, to_plant = meas, ctrl.slave.getReal(c_out)
+            times.append(t)
+            traj.append(plant.slave.getReal(xyz_vr))
+            t += step
+        return np.array(times), np.array(traj), thrust0
+    finally:
+        plant.free()
+        ctrl.free()
+
+
+def final_diff(a: dict, b: dict) -> float:
+    return max(abs(a[k] - b[k]) for k in a)
+
+
+# --- the package --------------------------------------------------------------------------
+
+def test_schema_valid(ssp):
+    assert build_ssp.validate_ssp(ssp) == []
+
+
+def test_dist_ssp_valid_if_built():
+    """dist/QuadrotorClosedLoop.ssp as packaged (when it was built) is valid too."""
+    if not SSP.is_file():
+        pytest.skip("dist/QuadrotorClosedLoop.ssp not built (python scripts/build_ssp.py)")
+    assert build_ssp.validate_ssp(SSP) == []
+
+
+def test_schema_rejects_a_broken_ssd(ssp):
+    """The validation is real: a connection without endConnector and an ssv Real without
+    value are errors."""
+    with zipfile.ZipFile(ssp) as zf:
+        ssd = etree.fromstring(zf.read("SystemStructure.ssd"))
+        ssv_doc = etree.fromstring(zf.read("resources/table2.ssv"))
+    conn = ssd.find(".//ssd:Connection", run_ssp.NS)
+    del conn.attrib["endConnector"]
+    assert build_ssp.validate(ssd, "SystemStructureDescription.xsd", "ssd")
+    real = ssv_doc.find(".//ssv:Real", run_ssp.NS)
+    del real.attrib["value"]
+    assert build_ssp.validate(ssv_doc, "SystemStructureParameterValues.xsd", "ssv")
+
+
+def test_contents(ssp):
+    with zipfile.ZipFile(ssp) as zf:
+        names = set(zf.namelist())
+        ssd = etree.fromstring(zf.read("SystemStructure.ssd"))
+        for fmu in ("QuadrotorPlant.fmu", "QuadrotorController.fmu"):
+            assert zf.read(f"resources/{fmu}") == (ROOT / "dist" / fmu).read_bytes()
+    assert names == {"SystemStructure.ssd", "resources/QuadrotorPlant.fmu",
+                     "resources/QuadrotorController.fmu", "resources/mission.ssv",
+                     "resources/default.ssv", "resources/table2.ssv", "resources/authors_code.ssv"}
+    ns = run_ssp.NS
+    comps = {c.get("name"): c for c in ssd.iterfind(".//ssd:Component", ns)}
+    assert set(comps) == {"plant", "controller"}
+    assert comps["plant"].get("source") == "resources/QuadrotorPlant.fmu"
+    binding = {n: [b.get("source") for b in c.iterfind("ssd:ParameterBindings/ssd:ParameterBinding", ns)]
+               for n, c in comps.items()}
+    assert binding == {"plant": ["resources/mission.ssv"], "controller": ["resources/default.ssv"]}
+    conns = {(c.get("startElement"), c.get("startConnector"), c.get("endElement"), c.get("endConnector"))
+             for c in ssd.iterfind(".//ssd:Connection", ns)}
+    want = ({("plant", n, "controller", n) for n in PLANT_TO_CONTROLLER}
+            | {("controller", w, "plant", w) for w in OMEGAS})
+    assert conns == want
+    de = ssd.find("ssd:DefaultExperiment", ns)
+    assert (float(de.get("startTime")), float(de.get("stopTime"))) == (0.0, 120.0)
+    assert run_ssp.read_experiment(ssp) == {"start": 0.0, "stop": 120.0, "step": 0.001}
+    # units: every connector's unit is declared, with the FMU's base units
+    units = {u.get("name") for u in ssd.iterfind("ssd:Units/ssc:Unit", ns)}
+    used = {r.get("unit") for r in ssd.iterfind(".//ssd:Connector/ssc:Real", ns)}
+    assert used <= units and {"m", "rad", "m/s", "rad/s", "N"} <= used
+
+
+def test_parameter_sets_equal_presets(extracted):
+    for p in ("default", "table2", "authors_code"):
+        preset = json.loads((ROOT / "fmu-controller" / "presets" / f"{p}.json").read_text())
+        assert ssv(extracted, p) == preset["parameters"], p
+    mission = ssv(extracted, "mission")
+    assert (mission["x0"], mission["y0"], mission["z0"]) == (0.0, 2.0, 0.0)
+    assert mission["disturbances"] is True
+    assert all(mission[k] == 0.0 for k in mission if k.endswith("0") and k[0] in "vpt")
+
+
+def test_build_is_deterministic(ssp, tmp_path):
+    again = build_ssp.build(ROOT / "dist", tmp_path / "again.ssp")
+    assert again.read_bytes() == ssp.read_bytes()
+
+
+# --- libcosim -----------------------------------------------------------------------------
+
+@pytest.mark.parametrize("preset", ["default", "table2"])
+def test_libcosim_applies_the_parameter_set(libcosim_runs, extracted, preset):
+    run = libcosim_runs[preset]
+    assert run.ok, run.error
+    assert run.steps == N
+    for name, value in ssv(extracted, preset).items():
+        assert run.parameters[f"controller.{name}"] == value, name
+    for name, value in ssv(extracted, "mission").items():
+        if isinstance(value, float):
+            assert run.parameters[f"plant.{name}"] == value, name
+
+
+@pytest.mark.parametrize("preset", ["default", "table2"])
+def test_libcosim_agrees_with_our_jacobi_loop(libcosim_runs, own_runs, preset):
+    lc, (own, traj) = libcosim_runs[preset], own_runs[preset]
+    diff = final_diff(own, lc.final)
+    print(f"{preset}: max |libcosim - own Jacobi loop| over the final state = {diff:.3e}")
+    assert diff < TOL
+    # the whole trajectory, not just the end
+    assert np.abs(lc.data[:, 1:4] - traj).max() < TOL
+    # row 0 is the start: at rest on the ground at (0, 2, 0)
+    assert list(lc.data[0, 1:4]) == [0.0, 2.0, 0.0]
+    # and the flight is the paper's: on the helix after 20 s
+    pos = [lc.final[f"plant.{a}"] for a in "xyz"]
+    ref = [lc.final[f"controller.ref_{a}"] for a in "xyz"]
+    assert math.dist(pos, ref) < 0.05
+
+
+@pytest.mark.parametrize("preset", ["default", "table2"])
+def test_libcosim_vs_scenario_clock(libcosim_runs, own_runs_scenario_clock, preset):
+    """With the docs' clock (h = 0.001 exactly) instead of libcosim's (h = 0.001 +- 1 ulp) the
+    flight differs by ~1e-4 m after 20 s: the controller amplifies the last bit of h (the
+    plant alone moves by ~1e-12). Documented in docs/ssp.md; bounded here."""
+    own, _ = own_runs_scenario_clock[preset]
+    diff = final_diff(own, libcosim_runs[preset].final)
+    print(f"{preset}: max |libcosim - own loop with t_k = k h, h = 0.001| = {diff:.3e}")
+    assert diff < 2e-3
+
+
+def test_table2_differs_from_default(libcosim_runs):
+    a, b = libcosim_runs["default"].final, libcosim_runs["table2"].final
+    assert final_diff(a, b) > 1e-4
+
+
+def test_quadsim_jacobi_agrees_if_available(own_runs_scenario_clock, libcosim_runs):
+    """The project's fmpy master (scripts/quadsim) in Jacobi mode flies our loop's flight
+    (same clock: t_k = k h) and so libcosim's within the clock sensitivity."""
+    try:
+        from quadsim import run_scenario
+    except Exception as e:  # being written in parallel
+        pytest.skip(f"scripts/quadsim not importable: {e}")
+    scenario = {"name": "ssp_check", "duration": DURATION, "step": STEP, "algorithm": "jacobi",
+                "plant": {"parameters": {"x0": 0.0, "y0": 2.0, "z0": 0.0, "disturbances": True}},
+                "controller": {"preset": "default"}}
+    res = run_scenario(scenario, out_dir=None, progress=False, figures=False, csv=False)
+    assert res.ok, res.error
+    final = {f"plant.{s}": res.column(f"plant.{s}")[-1] for s in STATE}
+    own, _ = own_runs_scenario_clock["default"]
+    diff = max(abs(final[k] - own[k]) for k in final)
+    diff_lc = max(abs(final[k] - libcosim_runs["default"].final[k]) for k in final)
+    print(f"quadsim jacobi vs our loop (scenario clock): {diff:.3e}; vs libcosim: {diff_lc:.3e}")
+    assert diff < TOL
+    assert diff_lc < 2e-3
+
+
+# --- fmpy's simulate_ssp ------------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def fmpy_runs(ssp, tmp_path_factory):
+    from fmpy.ssp.ssd import read_ssv
+    d = tmp_path_factory.mktemp("fmpy")
+    t2 = run_ssp.ssp_variant(ssp, "table2", d / "table2.ssp")
+    return {
+        "default": run_ssp.run_fmpy(ssp, DURATION, STEP),
+        "table2_bound": run_ssp.run_fmpy(t2, DURATION, STEP),
+        "table2_raw": run_ssp.run_fmpy(t2, DURATION, STEP,
+                                       parameter_set=read_ssv(str(t2), resource="resources/table2.ssv")),
+        "table2_prefixed": run_ssp.run_fmpy(ssp, DURATION, STEP,
+                                            parameter_set=run_ssp.prefixed_parameter_set(ssp, "table2")),
+    }
+
+
+def test_fmpy_ignores_parameter_bindings(fmpy_runs):
+    """Binding table2.ssv instead of default.ssv changes nothing in simulate_ssp, nor does
+    passing the .ssv as read_ssv gives it (bare names; fmpy wants '<component>.<name>')."""
+    a = fmpy_runs["default"]
+    for key in ("table2_bound", "table2_raw"):
+        b = fmpy_runs[key]
+        assert all(np.array_equal(a[c], b[c]) for c in a.dtype.names), key
+    assert not np.array_equal(a["plant.x"], fmpy_runs["table2_prefixed"]["plant.x"])
+
+
+def test_fmpy_table_layout(fmpy_runs):
+    """One row per step, none at t = 0 before the first step; each row's values are the
+    outputs after the step but labelled with its start time; only connectors are columns."""
+    r = fmpy_runs["default"]
+    assert len(r) == N
+    assert r["time"][0] == 0.0
+    assert r["plant.omega1"][0] != 0.0   # already the controller's command after its step 1
+    assert abs(r["time"][-1] - (DURATION - STEP)) < 1e-9
+    assert "plant.x" in r.dtype.names and "controller.ref_x" in r.dtype.names
+    assert "controller.p_phi" not in r.dtype.names
+
+
+def test_fmpy_starts_connections_at_zero(fmpy_runs, extracted, libcosim_runs):
+    """simulate_ssp == our loop with every input connector 0 at the first step: the plant
+    flies its first step with omega1..4 = 0 (thrust 0, not the controller's first command nor
+    the FMU's start value), the controller sees meas_y = 0 while the plant is at y = 2."""
+    r = fmpy_runs["default"]
+    times, traj, thrust0 = fmpy_emulation(extracted)
+    assert thrust0 == 0.0 and r["plant.U_p"][0] == 0.0
+    assert np.array_equal(times, r["time"])
+    xyz = np.column_stack([r["plant.x"], r["plant.y"], r["plant.z"]])
+    assert np.abs(xyz - traj).max() < 1e-12
+    # the flight with the default gains still works (close to libcosim's), but is not the same
+    lc = libcosim_runs["default"].final
+    fin = {a: r[f"plant.{a}"][-1] for a in "xyz"}
+    d = max(abs(fin[a] - lc[f"plant.{a}"]) for a in "xyz")
+    print(f"fmpy simulate_ssp (default, bindings ignored) vs libcosim at 20 s: {d:.3e} m")
+    assert 1e-6 < d < 1e-2
+
+
+def test_fmpy_zero_start_with_table2_gains(fmpy_runs, extracted, libcosim_runs):
+    """With table2's gains applied (prefixed parameter_set), fmpy's zero start is not harmless:
+    the flight differs from libcosim's by far more than the default set's does."""
+    r = fmpy_runs["table2_prefixed"]
+    times, traj, _ = fmpy_emulation(extracted, ssv(extracted, "mission"), ssv(extracted, "table2"))
+    xyz = np.column_stack([r["plant.x"], r["plant.y"], r["plant.z"]])
+    assert np.abs(xyz - traj).max() < 1e-12
+    lc = libcosim_runs["table2"].final
+    d = max(abs(r[f"plant.{a}"][-1] - lc[f"plant.{a}"]) for a in "xyz")
+    print(f"fmpy simulate_ssp (table2 applied) vs libcosim table2 at 20 s: {d:.3e} m")
+    # libcosim (and our loop) fly table2 onto the helix; fmpy's zero start makes the
+    # controller's first step see meas_y = 0 with the plant at y = 2: it saturates the
+    # rotors, the quadrotor tumbles and lies on the ground (z = 0, tilted) from t ~ 2 s.
+    assert d > 1.0
+    assert r["plant.z"][-1] < 0.05 and abs(r["plant.phi"][-1]) > 0.5
