@@ -1,0 +1,431 @@
+//! Scenario files (docs/scenario-format.md): parsed by hand from JSON so that every unknown key
+//! and every wrong type is a clear error naming the key.
+
+use std::path::Path;
+
+use serde_json::{Map, Value};
+
+use crate::Error;
+
+/// The coupling algorithm of the loop.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Algorithm {
+    /// Plant first, then the controller with the plant's new outputs.
+    GaussSeidel,
+    /// Both FMUs step from the outputs at the start of the step.
+    Jacobi,
+}
+
+impl Algorithm {
+    /// The name used in scenario files and on the command line.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Algorithm::GaussSeidel => "gauss-seidel",
+            Algorithm::Jacobi => "jacobi",
+        }
+    }
+}
+
+impl std::str::FromStr for Algorithm {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self, Error> {
+        match s {
+            "gauss-seidel" => Ok(Algorithm::GaussSeidel),
+            "jacobi" => Ok(Algorithm::Jacobi),
+            other => Err(Error::Scenario(format!(
+                "unknown algorithm {other:?}: expected \"gauss-seidel\" or \"jacobi\""
+            ))),
+        }
+    }
+}
+
+/// The reference the controller follows.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Reference {
+    /// The controller's own helix (`reference` = paper_helix = 1).
+    PaperHelix,
+    /// The controller's own hover point (`reference` = hover = 3).
+    Hover,
+    /// External (`reference` = external = 2): `x = cx + a sin(w t)`, `y = cy + b sin(2 w t)`,
+    /// `z = cz + climb t`, `psi = psi`, `w = 2 pi / period`.
+    FigureEight {
+        center: [f64; 3],
+        a: f64,
+        b: f64,
+        period: f64,
+        climb: f64,
+        psi: f64,
+    },
+    /// External: rows `[t, x, y, z, psi]`, linear in t, held outside.
+    Table { points: Vec<[f64; 5]> },
+}
+
+impl Reference {
+    /// The value of the controller's `reference` enumeration for this kind.
+    pub fn enum_value(&self) -> i32 {
+        match self {
+            Reference::PaperHelix => 1,
+            Reference::FigureEight { .. } | Reference::Table { .. } => 2,
+            Reference::Hover => 3,
+        }
+    }
+
+    /// Whether the master sets `x_ref y_ref z_ref psi_ref`.
+    pub fn is_external(&self) -> bool {
+        self.enum_value() == 2
+    }
+
+    /// `[x, y, z, psi]` of an external reference at `t` (zeros for the controller's own).
+    #[inline]
+    pub fn eval(&self, t: f64) -> [f64; 4] {
+        match self {
+            Reference::PaperHelix | Reference::Hover => [0.0; 4],
+            Reference::FigureEight {
+                center,
+                a,
+                b,
+                period,
+                climb,
+                psi,
+            } => {
+                let w = 2.0 * std::f64::consts::PI / period;
+                [
+                    center[0] + a * (w * t).sin(),
+                    center[1] + b * (2.0 * w * t).sin(),
+                    center[2] + climb * t,
+                    *psi,
+                ]
+            }
+            Reference::Table { points } => {
+                let first = &points[0];
+                let last = &points[points.len() - 1];
+                if t <= first[0] {
+                    return [first[1], first[2], first[3], first[4]];
+                }
+                if t >= last[0] {
+                    return [last[1], last[2], last[3], last[4]];
+                }
+                // j with t_j <= t < t_j+1, then numpy.interp's arithmetic (the fmpy master
+                // uses it): slope * (t - t_j) + y_j, exactly y_j at t_j
+                let i = points.partition_point(|p| p[0] <= t);
+                let (p0, p1) = (&points[i - 1], &points[i]);
+                let mut out = [0.0; 4];
+                for (j, o) in out.iter_mut().enumerate() {
+                    *o = if t == p0[0] {
+                        p0[j + 1]
+                    } else {
+                        let slope = (p1[j + 1] - p0[j + 1]) / (p1[0] - p0[0]);
+                        slope * (t - p0[0]) + p0[j + 1]
+                    };
+                }
+                out
+            }
+        }
+    }
+}
+
+/// A parsed scenario file.
+#[derive(Clone, Debug)]
+pub struct Scenario {
+    pub name: String,
+    pub description: Option<String>,
+    pub duration: f64,
+    pub start_time: f64,
+    pub step: f64,
+    pub algorithm: Algorithm,
+    /// Row spacing in seconds; `None` = every step.
+    pub output_interval: Option<f64>,
+    /// Plant start values by name (JSON values, type-checked against modelDescription.xml).
+    pub plant_parameters: Vec<(String, Value)>,
+    /// A preset of `fmu-controller/presets/<name>.json`, applied before `controller_parameters`.
+    pub controller_preset: Option<String>,
+    pub controller_parameters: Vec<(String, Value)>,
+    pub reference: Reference,
+}
+
+impl Default for Scenario {
+    fn default() -> Self {
+        Scenario {
+            name: "scenario".into(),
+            description: None,
+            duration: 120.0,
+            start_time: 0.0,
+            step: 0.001,
+            algorithm: Algorithm::GaussSeidel,
+            output_interval: None,
+            plant_parameters: Vec::new(),
+            controller_preset: None,
+            controller_parameters: Vec::new(),
+            reference: Reference::PaperHelix,
+        }
+    }
+}
+
+fn err(msg: String) -> Error {
+    Error::Scenario(msg)
+}
+
+fn check_keys(obj: &Map<String, Value>, what: &str, known: &[&str]) -> Result<(), Error> {
+    for k in obj.keys() {
+        if !known.contains(&k.as_str()) {
+            return Err(err(format!(
+                "unknown key {k:?} in {what} (known keys: {})",
+                known.join(", ")
+            )));
+        }
+    }
+    Ok(())
+}
+
+fn as_object<'a>(v: &'a Value, what: &str) -> Result<&'a Map<String, Value>, Error> {
+    v.as_object()
+        .ok_or_else(|| err(format!("{what} must be a JSON object, got {v}")))
+}
+
+fn as_f64(v: &Value, what: &str) -> Result<f64, Error> {
+    match v.as_f64() {
+        Some(x) if x.is_finite() => Ok(x),
+        _ => Err(err(format!("{what} must be a finite number, got {v}"))),
+    }
+}
+
+fn as_str<'a>(v: &'a Value, what: &str) -> Result<&'a str, Error> {
+    v.as_str()
+        .ok_or_else(|| err(format!("{what} must be a string, got {v}")))
+}
+
+fn parameters(v: &Value, what: &str) -> Result<Vec<(String, Value)>, Error> {
+    Ok(as_object(v, what)?
+        .iter()
+        .map(|(k, v)| (k.clone(), v.clone()))
+        .collect())
+}
+
+fn parse_reference(v: &Value) -> Result<Reference, Error> {
+    let obj = as_object(v, "\"reference\"")?;
+    let kind = as_str(
+        obj.get("kind")
+            .ok_or_else(|| err("\"reference\" needs a \"kind\"".into()))?,
+        "reference.kind",
+    )?;
+    let num = |key: &str, default: Option<f64>| -> Result<f64, Error> {
+        match (obj.get(key), default) {
+            (Some(v), _) => as_f64(v, &format!("reference.{key}")),
+            (None, Some(d)) => Ok(d),
+            (None, None) => Err(err(format!(
+                "reference kind {kind:?} needs the key \"{key}\""
+            ))),
+        }
+    };
+    match kind {
+        "paper_helix" | "hover" => {
+            check_keys(obj, "\"reference\"", &["kind"])?;
+            Ok(if kind == "hover" {
+                Reference::Hover
+            } else {
+                Reference::PaperHelix
+            })
+        }
+        "figure_eight" => {
+            check_keys(
+                obj,
+                "\"reference\" (figure_eight)",
+                &["kind", "center", "a", "b", "period", "climb", "psi"],
+            )?;
+            let c = obj
+                .get("center")
+                .ok_or_else(|| err("reference kind \"figure_eight\" needs \"center\"".into()))?;
+            let arr = c
+                .as_array()
+                .filter(|a| a.len() == 3)
+                .ok_or_else(|| err(format!("reference.center must be [cx, cy, cz], got {c}")))?;
+            let mut center = [0.0; 3];
+            for (i, x) in arr.iter().enumerate() {
+                center[i] = as_f64(x, "reference.center[i]")?;
+            }
+            let period = num("period", Some(40.0))?;
+            if period <= 0.0 {
+                return Err(err(format!("reference.period must be > 0, got {period}")));
+            }
+            Ok(Reference::FigureEight {
+                center,
+                a: num("a", Some(2.0))?,
+                b: num("b", Some(1.0))?,
+                period,
+                climb: num("climb", Some(0.0))?,
+                psi: num("psi", Some(0.0))?,
+            })
+        }
+        "table" => {
+            check_keys(obj, "\"reference\" (table)", &["kind", "points"])?;
+            let pts = obj.get("points").and_then(Value::as_array).ok_or_else(|| {
+                err("reference kind \"table\" needs \"points\": [[t, x, y, z, psi], ...]".into())
+            })?;
+            if pts.is_empty() {
+                return Err(err("reference.points is empty".into()));
+            }
+            let mut points = Vec::with_capacity(pts.len());
+            for (i, p) in pts.iter().enumerate() {
+                let row = p.as_array().filter(|r| r.len() == 5).ok_or_else(|| {
+                    err(format!(
+                        "reference.points[{i}] must be [t, x, y, z, psi], got {p}"
+                    ))
+                })?;
+                let mut r = [0.0; 5];
+                for (j, x) in row.iter().enumerate() {
+                    r[j] = as_f64(x, &format!("reference.points[{i}][{j}]"))?;
+                }
+                if let Some(prev) = points.last().map(|q: &[f64; 5]| q[0]) {
+                    if r[0] <= prev {
+                        return Err(err(format!(
+                            "reference.points must have strictly increasing t: points[{i}] has t = {} after {prev}",
+                            r[0]
+                        )));
+                    }
+                }
+                points.push(r);
+            }
+            Ok(Reference::Table { points })
+        }
+        other => Err(err(format!(
+            "unknown reference kind {other:?} (known: paper_helix, hover, figure_eight, table)"
+        ))),
+    }
+}
+
+impl Scenario {
+    /// Read a scenario file; the name defaults to the file name without `.json`.
+    pub fn from_path(path: impl AsRef<Path>) -> Result<Scenario, Error> {
+        let path = path.as_ref();
+        let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
+            path: path.to_path_buf(),
+            what: "cannot read the scenario file".into(),
+            source: e,
+        })?;
+        let stem = path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "scenario".into());
+        Scenario::from_json_str(&text, &stem)
+            .map_err(|e| Error::Scenario(format!("{}: {}", path.display(), e.message())))
+    }
+
+    /// Parse scenario JSON text; `default_name` names it when it has no `"name"`.
+    pub fn from_json_str(text: &str, default_name: &str) -> Result<Scenario, Error> {
+        let v: Value = serde_json::from_str(text).map_err(|e| err(format!("invalid JSON: {e}")))?;
+        Scenario::from_json(&v, default_name)
+    }
+
+    /// Build from a parsed JSON value.
+    pub fn from_json(v: &Value, default_name: &str) -> Result<Scenario, Error> {
+        let obj = as_object(v, "the scenario")?;
+        check_keys(
+            obj,
+            "the scenario",
+            &[
+                "name",
+                "description",
+                "duration",
+                "start_time",
+                "step",
+                "algorithm",
+                "output_interval",
+                "plant",
+                "controller",
+                "reference",
+            ],
+        )?;
+        let mut s = Scenario {
+            name: default_name.to_string(),
+            ..Scenario::default()
+        };
+        if let Some(v) = obj.get("name") {
+            s.name = as_str(v, "\"name\"")?.to_string();
+        }
+        if s.name.is_empty() || s.name.contains(['/', '\\']) || s.name == "." || s.name == ".." {
+            return Err(err(format!(
+                "\"name\" {:?} cannot name a folder under out/",
+                s.name
+            )));
+        }
+        if let Some(v) = obj.get("description") {
+            s.description = Some(as_str(v, "\"description\"")?.to_string());
+        }
+        if let Some(v) = obj.get("duration") {
+            s.duration = as_f64(v, "\"duration\"")?;
+        }
+        if let Some(v) = obj.get("start_time") {
+            s.start_time = as_f64(v, "\"start_time\"")?;
+        }
+        if let Some(v) = obj.get("step") {
+            s.step = as_f64(v, "\"step\"")?;
+        }
+        if let Some(v) = obj.get("algorithm") {
+            s.algorithm = as_str(v, "\"algorithm\"")?.parse()?;
+        }
+        if let Some(v) = obj.get("output_interval") {
+            s.output_interval = Some(as_f64(v, "\"output_interval\"")?);
+        }
+        if let Some(v) = obj.get("plant") {
+            let p = as_object(v, "\"plant\"")?;
+            check_keys(p, "\"plant\"", &["parameters"])?;
+            if let Some(v) = p.get("parameters") {
+                s.plant_parameters = parameters(v, "plant.parameters")?;
+            }
+        }
+        if let Some(v) = obj.get("controller") {
+            let c = as_object(v, "\"controller\"")?;
+            check_keys(c, "\"controller\"", &["preset", "parameters"])?;
+            if let Some(v) = c.get("preset") {
+                s.controller_preset = Some(as_str(v, "controller.preset")?.to_string());
+            }
+            if let Some(v) = c.get("parameters") {
+                s.controller_parameters = parameters(v, "controller.parameters")?;
+            }
+        }
+        if let Some(v) = obj.get("reference") {
+            s.reference = parse_reference(v)?;
+        }
+        s.validate()?;
+        Ok(s)
+    }
+
+    /// Check the numbers (also after command-line overrides).
+    pub fn validate(&self) -> Result<(), Error> {
+        if !(self.step > 0.0 && self.step.is_finite()) {
+            return Err(err(format!("\"step\" must be > 0, got {}", self.step)));
+        }
+        if !(self.duration > 0.0 && self.duration.is_finite()) {
+            return Err(err(format!(
+                "\"duration\" must be > 0, got {}",
+                self.duration
+            )));
+        }
+        let n = self.num_steps();
+        if n < 1 || (n as f64 * self.step - self.duration).abs() > 1e-9 * self.duration.max(1.0) {
+            return Err(err(format!(
+                "\"duration\" = {} s is not a whole number of steps of {} s (the last step would pass the stop time)",
+                self.duration, self.step
+            )));
+        }
+        if let Some(dt) = self.output_interval {
+            if !(dt > 0.0 && dt.is_finite()) {
+                return Err(err(format!("\"output_interval\" must be > 0, got {dt}")));
+            }
+        }
+        Ok(())
+    }
+
+    /// `N = round(duration / step)` (half away from zero, as the fmpy master).
+    pub fn num_steps(&self) -> u64 {
+        (self.duration / self.step).round().max(0.0) as u64
+    }
+
+    /// Steps per CSV row: `output_interval / step` rounded, at least 1.
+    pub fn output_every(&self) -> u64 {
+        match self.output_interval {
+            None => 1,
+            Some(dt) => ((dt / self.step).round() as u64).max(1),
+        }
+    }
+}

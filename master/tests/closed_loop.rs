@@ -1,0 +1,299 @@
+//! The Rust master flies short scenarios on the packed FMUs (`dist/*.fmu`, made by
+//! `scripts/build_fmus.sh`; missing FMUs fail this test, they do not skip it) in both
+//! algorithms and the flights are physically sane: finite, off the ground, on the reference,
+//! and Jacobi close to Gauss-Seidel.
+
+use std::path::PathBuf;
+
+use master::{Algorithm, Options, Run, Scenario};
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+fn options(algorithm: Algorithm) -> Options {
+    let r = root();
+    let opts = Options {
+        plant: r.join("dist/QuadrotorPlant.fmu"),
+        controller: r.join("dist/QuadrotorController.fmu"),
+        presets_dir: r.join("fmu-controller/presets"),
+        algorithm: Some(algorithm),
+        ..Options::default()
+    };
+    for p in [&opts.plant, &opts.controller] {
+        assert!(
+            p.is_file(),
+            "{} not found: run scripts/build_fmus.sh first (this test flies the packed FMUs)",
+            p.display()
+        );
+    }
+    opts
+}
+
+fn scenario(json: &str) -> Scenario {
+    Scenario::from_json_str(json, "test").unwrap_or_else(|e| panic!("bad test scenario: {e}"))
+}
+
+/// Hover from the ground at (0, 2, 0) to (0, 2, 1), disturbances off.
+const HOVER: &str = r#"{
+    "name": "test_hover", "duration": 2.0, "step": 0.001,
+    "plant": {"parameters": {"x0": 0.0, "y0": 2.0, "z0": 0.0, "disturbances": false}},
+    "controller": {"preset": "default", "parameters": {"hover_x": 0.0, "hover_y": 2.0, "hover_z": 1.0}},
+    "reference": {"kind": "hover"}
+}"#;
+
+/// The paper mission from the ground (its initial state).
+const PAPER: &str = r#"{
+    "name": "test_paper", "duration": 2.0, "step": 0.001,
+    "plant": {"parameters": {"x0": 0.0, "y0": 2.0, "z0": 0.0, "disturbances": true}},
+    "controller": {"preset": "default", "parameters": {"use_disturbance_observer": true}},
+    "reference": {"kind": "paper_helix"}
+}"#;
+
+/// The paper mission started on the helix (z0 = 1), so tracking is tight from the start.
+const PAPER_ON_HELIX: &str = r#"{
+    "name": "test_paper_on_helix", "duration": 2.0, "step": 0.001,
+    "plant": {"parameters": {"x0": 0.0, "y0": 2.0, "z0": 1.0, "disturbances": true}},
+    "controller": {"preset": "default"},
+    "reference": {"kind": "paper_helix"}
+}"#;
+
+fn fly(json: &str, algorithm: Algorithm) -> Run {
+    let sc = scenario(json);
+    let run = master::run(&sc, &options(algorithm))
+        .unwrap_or_else(|e| panic!("{}: setup failed: {e}", sc.name));
+    if let Some(f) = &run.failure {
+        panic!("{} ({}): {f}", sc.name, algorithm.as_str());
+    }
+    assert_eq!(run.steps, 2000);
+    assert_eq!(run.nrows(), 2001);
+    assert!(
+        run.data.iter().all(|x| x.is_finite()),
+        "{}: a recorded value is not finite",
+        sc.name
+    );
+    let t = run.column("time").unwrap();
+    assert_eq!(t[0], 0.0);
+    assert!((t[2000] - 2.0).abs() < 1e-12);
+    run
+}
+
+fn col(run: &Run, name: &str) -> Vec<f64> {
+    run.column(name)
+        .unwrap_or_else(|| panic!("no column {name} in {:?}", run.header))
+}
+
+fn last(run: &Run, name: &str) -> f64 {
+    *col(run, name).last().unwrap()
+}
+
+fn max_abs_diff(a: &Run, b: &Run, name: &str) -> f64 {
+    col(a, name)
+        .iter()
+        .zip(col(b, name))
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn header_is_time_plant_controller() {
+    let run = fly(HOVER, Algorithm::GaussSeidel);
+    assert_eq!(run.header[0], "time");
+    assert_eq!(run.header[1], "plant.x");
+    let first_ctrl = run
+        .header
+        .iter()
+        .position(|h| h.starts_with("controller."))
+        .unwrap();
+    assert!(run.header[1..first_ctrl]
+        .iter()
+        .all(|h| h.starts_with("plant.")));
+    assert_eq!(run.header[first_ctrl], "controller.omega1");
+    for n in ["plant.on_ground", "controller.ref_x", "controller.ref_z"] {
+        assert!(run.column_index(n).is_some(), "no column {n}");
+    }
+}
+
+#[test]
+fn hover_lifts_off_and_holds_both_algorithms() {
+    let gs = fly(HOVER, Algorithm::GaussSeidel);
+    let ja = fly(HOVER, Algorithm::Jacobi);
+    for run in [&gs, &ja] {
+        let alg = run.scenario.algorithm.as_str();
+        let z = col(run, "plant.z");
+        assert!(
+            z[0].abs() < 1e-12,
+            "{alg}: starts on the ground, z0 = {}",
+            z[0]
+        );
+        assert!(
+            z.iter().all(|&z| z > -1e-9),
+            "{alg}: the vehicle went below the ground"
+        );
+        assert!(
+            last(run, "plant.z") > 0.5,
+            "{alg}: no lift-off in 2 s: z = {}",
+            last(run, "plant.z")
+        );
+        assert_eq!(
+            last(run, "plant.on_ground"),
+            0.0,
+            "{alg}: still on the ground"
+        );
+        // the reference is the hover point; no disturbances: x and y stay within a few cm
+        assert!((last(run, "controller.ref_z") - 1.0).abs() < 1e-12);
+        for a in ["x", "y"] {
+            let e = col(run, &format!("plant.{a}"))
+                .iter()
+                .zip(col(run, &format!("controller.ref_{a}")))
+                .map(|(p, r)| (p - r).abs())
+                .fold(0.0, f64::max);
+            assert!(e < 0.03, "{alg}: |{a} - ref_{a}| reached {e} m in hover");
+        }
+        let omega = col(run, "controller.omega1");
+        assert!(omega.iter().all(|&w| (0.0..=1500.0).contains(&w)));
+    }
+    let dz = max_abs_diff(&gs, &ja, "plant.z");
+    assert!(dz < 0.02, "Jacobi and Gauss-Seidel differ by {dz} m in z");
+}
+
+#[test]
+fn paper_mission_takes_off_and_tracks_both_algorithms() {
+    for alg in [Algorithm::GaussSeidel, Algorithm::Jacobi] {
+        let run = fly(PAPER, alg);
+        let z = col(&run, "plant.z");
+        assert!(
+            z[2000] > 0.3,
+            "{}: no lift-off: z(2 s) = {}",
+            alg.as_str(),
+            z[2000]
+        );
+        // the helix starts at (0, 2, 1): horizontally the vehicle is on it from the start
+        for a in ["x", "y"] {
+            let e = (last(&run, &format!("plant.{a}"))
+                - last(&run, &format!("controller.ref_{a}")))
+            .abs();
+            assert!(e < 0.05, "{}: {a} error {e} m at 2 s", alg.as_str());
+        }
+    }
+}
+
+#[test]
+fn paper_mission_on_the_helix_within_a_few_cm() {
+    let gs = fly(PAPER_ON_HELIX, Algorithm::GaussSeidel);
+    let ja = fly(PAPER_ON_HELIX, Algorithm::Jacobi);
+    for run in [&gs, &ja] {
+        let tr = run.tracking(0.0);
+        assert_eq!(tr.rows, 2001);
+        for (a, e) in ["x", "y", "z"].iter().zip(tr.max_abs) {
+            assert!(
+                e < 0.05,
+                "{}: max |{a} - ref_{a}| = {e} m over 2 s on the helix",
+                run.scenario.algorithm.as_str()
+            );
+        }
+    }
+    for a in ["plant.x", "plant.y", "plant.z"] {
+        let d = max_abs_diff(&gs, &ja, a);
+        assert!(d < 0.01, "Jacobi and Gauss-Seidel differ by {d} m in {a}");
+    }
+}
+
+#[test]
+fn figure_eight_external_reference_reaches_the_controller() {
+    let json = r#"{
+        "name": "test_figure8", "duration": 2.0, "step": 0.001,
+        "plant": {"parameters": {"x0": 0.0, "y0": 2.0, "z0": 1.5, "disturbances": false}},
+        "controller": {"preset": "default"},
+        "reference": {"kind": "figure_eight", "center": [0.0, 2.0, 1.5], "a": 3.0, "b": 1.0,
+                      "period": 40.0, "climb": 0.0, "psi": 0.0}
+    }"#;
+    for alg in [Algorithm::GaussSeidel, Algorithm::Jacobi] {
+        let run = fly(json, alg);
+        let sc = &run.scenario;
+        let t = col(&run, "time");
+        let rx = col(&run, "controller.ref_x");
+        // Gauss-Seidel gives the controller the reference at t_k+1, Jacobi at t_k (held)
+        for i in [0usize, 1000, 2000] {
+            let t_in = match alg {
+                Algorithm::Jacobi if i > 0 => t[i - 1],
+                _ => t[i],
+            };
+            let want = sc.reference.eval(t_in)[0];
+            assert!(
+                (rx[i] - want).abs() < 1e-12,
+                "{}: ref_x({}) = {} but the figure-eight gives {want}",
+                alg.as_str(),
+                t[i],
+                rx[i]
+            );
+        }
+        // it starts at rest while the reference moves at a w = 0.47 m/s: a lag of some cm
+        let tr = run.tracking(0.0);
+        assert!(tr.max_abs.iter().all(|&e| e < 0.2), "{tr:?}");
+    }
+}
+
+#[test]
+fn bad_input_is_a_clear_error() {
+    let opts = options(Algorithm::GaussSeidel);
+    let msg = |json: &str| -> String {
+        match Scenario::from_json_str(json, "bad").and_then(|s| master::run(&s, &opts)) {
+            Ok(_) => panic!("accepted: {json}"),
+            Err(e) => e.to_string(),
+        }
+    };
+    let m = msg(r#"{"durration": 1.0}"#);
+    assert!(m.contains("unknown key \"durration\""), "{m}");
+    let m = msg(r#"{"duration": 0.01, "plant": {"parameters": {"mas": 1.0}}}"#);
+    assert!(m.contains("no variable \"mas\""), "{m}");
+    let m = msg(r#"{"duration": 0.01, "plant": {"parameters": {"disturbances": 1}}}"#);
+    assert!(m.contains("Boolean"), "{m}");
+    let m = msg(r#"{"duration": 0.01, "controller": {"parameters": {"control_law": "lqr"}}}"#);
+    assert!(m.contains("backstepping") && m.contains("pid"), "{m}");
+    let m = msg(r#"{"duration": 0.01, "controller": {"parameters": {"x": 1.0}}}"#);
+    assert!(m.contains("no variable \"x\""), "{m}");
+    let m = msg(r#"{"duration": 0.01, "controller": {"preset": "nope"}}"#);
+    assert!(m.contains("default"), "{m}");
+    let m = msg(r#"{"duration": 0.01, "reference": {"kind": "circle"}}"#);
+    assert!(m.contains("unknown reference kind"), "{m}");
+    // an Enumeration by item name or by integer is fine
+    for v in ["\"pid\"", "2"] {
+        let s = scenario(&format!(
+            r#"{{"duration": 0.01, "controller": {{"parameters": {{"control_law": {v}}}}}}}"#
+        ));
+        let run = master::run(&s, &opts).expect("control_law by name or integer");
+        assert!(run.ok());
+    }
+}
+
+#[test]
+fn a_non_ok_status_ends_the_run_and_is_reported() {
+    // the plant rejects mass = -1 (fmi2Error at its first fmi2GetReal in initialization mode)
+    let sc = scenario(
+        r#"{"name": "test_failure", "duration": 0.5, "plant": {"parameters": {"mass": -1.0}}}"#,
+    );
+    let run = master::run(&sc, &options(Algorithm::GaussSeidel)).expect("setup is fine");
+    let f = run.failure.as_ref().expect("the run must fail");
+    assert_eq!(f.fmu, "plant");
+    assert_eq!(f.status, "fmi2Error");
+    assert_eq!(f.time, 0.0);
+    assert!(f.call.starts_with("fmi2"), "{f}");
+    assert!(
+        f.log.iter().any(|l| l.contains("mass")),
+        "the FMU's log lines are reported: {:?}",
+        f.log
+    );
+    assert_eq!(run.steps, 0);
+    // the CSV is still written (header only) and summary.json says what failed
+    let out = std::env::temp_dir().join(format!("quadsim-test-{}", std::process::id()));
+    let dir = master::write_outputs(&run, &out).expect("write_outputs");
+    let csv = std::fs::read_to_string(dir.join("trajectory.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1);
+    assert!(csv.starts_with("time,plant.x,"));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["status"], "failed");
+    assert_eq!(summary["failure"]["status"], "fmi2Error");
+    let _ = std::fs::remove_dir_all(&out);
+}

@@ -1,0 +1,178 @@
+"""The two closed-loop masters agree: the native Rust master (``target/release/quadsim``, crate
+``master/``) and the fmpy master (``scripts/quadsim/``) fly the same short scenarios and write the
+same ``trajectory.csv`` header and numbers to 1e-9 (docs/scenario-format.md is their contract).
+
+Scenarios: a few seconds of the paper mission in Gauss-Seidel and in Jacobi, an external
+figure-eight reference in both algorithms, an external table reference (held before its first
+and after its last point), and a coarser output interval with a non-zero start time. The Rust master is
+built here (``cargo build --release -p master``) when its binary is missing; the FMUs must be in
+``dist/`` (``scripts/build_fmus.sh``): the test fails rather than skips without them.
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+DIST = ROOT / "dist"
+PLANT_FMU = DIST / "QuadrotorPlant.fmu"
+CONTROLLER_FMU = DIST / "QuadrotorController.fmu"
+QUADSIM_BIN = ROOT / "target" / "release" / "quadsim"
+TOL = 1e-9
+
+PAPER = {
+    "name": "agree_paper",
+    "description": "the paper's mission, shortened",
+    "duration": 3.0,
+    "step": 0.001,
+    "algorithm": "gauss-seidel",
+    "output_interval": 0.001,
+    "plant": {"parameters": {"x0": 0.0, "y0": 2.0, "z0": 0.0, "disturbances": True}},
+    "controller": {"preset": "default", "parameters": {"use_disturbance_observer": True}},
+    "reference": {"kind": "paper_helix"},
+}
+FIGURE_EIGHT = {
+    "kind": "figure_eight", "center": [0.0, 2.0, 1.5], "a": 3.0, "b": 1.0, "period": 40.0,
+    "climb": 0.05, "psi": 0.1,
+}
+
+
+def _variant(name, **changes):
+    s = copy.deepcopy(PAPER)
+    s["name"] = name
+    s.update(changes)
+    return s
+
+
+SCENARIOS = {
+    "paper_gs": _variant("agree_paper_gs"),
+    "paper_jacobi": _variant("agree_paper_jacobi", algorithm="jacobi"),
+    "figure8_gs": _variant("agree_figure8_gs", reference=FIGURE_EIGHT),
+    "figure8_jacobi": _variant("agree_figure8_jacobi", algorithm="jacobi", reference=FIGURE_EIGHT),
+    "table_jacobi": _variant("agree_table_jacobi", algorithm="jacobi", reference={
+        "kind": "table",
+        "points": [[0.5, 0.0, 2.0, 0.8, 0.0], [1.5, 0.3, 2.2, 1.2, 0.05],
+                   [2.2, 0.1, 1.9, 1.0, -0.05]]}),
+    "paper_every10_start1": _variant("agree_paper_every10", output_interval=0.01, start_time=1.0,
+                                     duration=2.0),
+}
+
+
+@pytest.fixture(scope="session")
+def fmus():
+    for p in (PLANT_FMU, CONTROLLER_FMU):
+        if not p.is_file():
+            pytest.fail(f"{p.relative_to(ROOT)} is missing: run scripts/build_fmus.sh first "
+                        "(both masters run the packed FMUs)", pytrace=False)
+    return PLANT_FMU, CONTROLLER_FMU
+
+
+@pytest.fixture(scope="session")
+def rust_master():
+    """target/release/quadsim, built once when missing."""
+    if not QUADSIM_BIN.is_file():
+        r = subprocess.run(["cargo", "build", "--release", "-p", "master"], cwd=ROOT,
+                           capture_output=True, text=True)
+        if r.returncode != 0 or not QUADSIM_BIN.is_file():
+            pytest.fail(f"cargo build --release -p master failed:\n{r.stderr[-4000:]}",
+                        pytrace=False)
+    return QUADSIM_BIN
+
+
+@pytest.fixture(scope="session")
+def fmpy_master():
+    """The fmpy master package scripts/quadsim."""
+    scripts = str(ROOT / "scripts")
+    if scripts not in sys.path:
+        sys.path.insert(0, scripts)
+    try:
+        import quadsim
+    except ImportError as e:
+        pytest.fail(f"the fmpy master scripts/quadsim cannot be imported: {e}", pytrace=False)
+    return quadsim
+
+
+def _read_csv(path: Path):
+    with open(path) as f:
+        header = f.readline().rstrip("\n").split(",")
+    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    return header, data
+
+
+def _run_rust(binary, scenario, tmp: Path):
+    sc_path = tmp / f"{scenario['name']}.json"
+    sc_path.write_text(json.dumps(scenario))
+    out = tmp / "rust"
+    r = subprocess.run([str(binary), "--quiet", "--plant", str(PLANT_FMU), "--controller",
+                        str(CONTROLLER_FMU), "--out", str(out), str(sc_path)],
+                       cwd=ROOT, capture_output=True, text=True)
+    assert r.returncode == 0, f"quadsim exited with {r.returncode}:\n{r.stderr}"
+    folder = out / scenario["name"]
+    summary = json.loads((folder / "summary.json").read_text())
+    assert summary["status"] == "ok", summary
+    return (*_read_csv(folder / "trajectory.csv"), folder / "trajectory.csv")
+
+
+def _run_fmpy(quadsim, scenario, tmp: Path):
+    out = tmp / "fmpy"
+    res = quadsim.run_scenario(copy.deepcopy(scenario), out_dir=out, progress=False,
+                               plant_fmu=PLANT_FMU, controller_fmu=CONTROLLER_FMU, figures=False)
+    assert res.ok, res.error
+    path = out / scenario["name"] / "trajectory.csv"
+    return (*_read_csv(path), path)
+
+
+@pytest.mark.parametrize("key", list(SCENARIOS))
+def test_masters_agree(key, fmus, rust_master, fmpy_master, tmp_path):
+    scenario = SCENARIOS[key]
+    h_rust, d_rust, csv_rust = _run_rust(rust_master, scenario, tmp_path)
+    h_fmpy, d_fmpy, csv_fmpy = _run_fmpy(fmpy_master, scenario, tmp_path)
+
+    assert h_rust == h_fmpy, (
+        "headers differ: first difference at column "
+        + str(next((i, a, b) for i, (a, b) in enumerate(zip(h_rust + [None] * len(h_fmpy),
+                                                             h_fmpy + [None] * len(h_rust)))
+                   if a != b)))
+    n = round(scenario["duration"] / scenario["step"])
+    every = max(1, round(scenario["output_interval"] / scenario["step"]))
+    assert d_rust.shape == d_fmpy.shape == (n // every + 1, len(h_rust)), (d_rust.shape,
+                                                                           d_fmpy.shape)
+    t_expected = scenario.get("start_time", 0.0) + np.arange(0, n + 1, every) * scenario["step"]
+    np.testing.assert_allclose(d_rust[:, 0], t_expected, rtol=0, atol=1e-12)
+    assert np.isfinite(d_rust).all()
+
+    diff = np.abs(d_rust - d_fmpy)
+    bad = np.argwhere(diff > TOL)
+    if len(bad):
+        i, j = bad[0]
+        pytest.fail(f"{key}: {len(bad)} value(s) differ by more than {TOL}; first at "
+                    f"t = {d_rust[i, 0]!r} s, column {h_rust[j]}: rust {d_rust[i, j]!r}, "
+                    f"fmpy {d_fmpy[i, j]!r} (max difference {diff.max():.3g} in "
+                    f"{h_rust[int(np.argmax(diff.max(axis=0)))]})", pytrace=False)
+    # the vehicle flew: off the ground and moving (a check that the runs are not both trivial)
+    z = d_rust[:, h_rust.index("plant.z")]
+    assert z.max() > 0.05, f"{key}: the vehicle never lifted off (max z = {z.max()})"
+
+
+def test_csv_text_identical(fmus, rust_master, fmpy_master, tmp_path):
+    """Both write %.17g: on the same doubles the files are the same text (a stricter check than
+    1e-9, kept separate so a last-digit difference shows as this test alone)."""
+    scenario = _variant("agree_text", duration=1.0)
+    *_, csv_rust = _run_rust(rust_master, scenario, tmp_path)
+    *_, csv_fmpy = _run_fmpy(fmpy_master, scenario, tmp_path)
+    a = csv_rust.read_text().splitlines()
+    b = csv_fmpy.read_text().splitlines()
+    assert len(a) == len(b)
+    for k, (la, lb) in enumerate(zip(a, b)):
+        if la != lb:
+            fa, fb = la.split(","), lb.split(",")
+            j = next(j for j, (x, y) in enumerate(zip(fa, fb)) if x != y)
+            pytest.fail(f"line {k + 1} differs first in column {a[0].split(',')[j]}: "
+                        f"rust {fa[j]!r}, fmpy {fb[j]!r}", pytrace=False)
