@@ -89,31 +89,50 @@ def fmu_info(path) -> FMUInfo:
 
 
 class Logger:
-    """fmi2CallbackFunctions whose logger keeps the FMU's messages (the last ``keep``)."""
+    """Keeps one instance's log messages (the last ``keep`` lines, counts, first warnings)."""
 
     def __init__(self, keep: int = 200):
         self.lines: deque = deque(maxlen=keep)
         self.counts = {"warning": 0, "error": 0}
         self.first_warnings: list = []
 
-        def log(_env, instance, status, category, message):
-            dec = lambda b: b.decode("utf-8", "replace") if b else ""  # noqa: E731
-            line = f"[{status_name(status)}] {dec(category)}: {dec(message)}"
-            self.lines.append(line)
-            if status == 1:
-                self.counts["warning"] += 1
-                if len(self.first_warnings) < 10:
-                    self.first_warnings.append(line)
-            elif status >= 2:
-                self.counts["error"] += 1
+    def add(self, status, category, message):
+        line = f"[{status_name(status)}] {category}: {message}"
+        self.lines.append(line)
+        if status == 1:
+            self.counts["warning"] += 1
+            if len(self.first_warnings) < 10:
+                self.first_warnings.append(line)
+        elif status >= 2:
+            self.counts["error"] += 1
 
-        # every ctypes object must stay alive as long as the instance
-        self._log = fmi2CallbackLoggerTYPE(log)
-        self.callbacks = fmi2CallbackFunctions()
-        self.callbacks.logger = self._log
-        self.callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
-        self.callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-        addLoggerProxy(ctypes.byref(self.callbacks))  # the C logger is variadic
+
+# fmpy's native logger proxy (it formats the variadic message) keeps ONE Python logger in a
+# process-wide global: the last addLoggerProxy wins. So all instances share one callback that
+# dispatches on the instance name, and it is registered again before every instantiation.
+_SINKS: dict = {}
+_COUNTER = [0]
+
+
+def _dispatch(_env, instance, status, category, message):
+    dec = lambda b: b.decode("utf-8", "replace") if b else ""  # noqa: E731
+    sink = _SINKS.get(dec(instance))
+    if sink is not None:
+        sink.add(status, dec(category), dec(message))
+
+
+_LOGGER_FN = fmi2CallbackLoggerTYPE(_dispatch)
+_ALLOC = fmi2CallbackAllocateMemoryTYPE(calloc)
+_FREE = fmi2CallbackFreeMemoryTYPE(free)
+
+
+def _callbacks():
+    cb = fmi2CallbackFunctions()
+    cb.logger = _LOGGER_FN
+    cb.allocateMemory = _ALLOC
+    cb.freeMemory = _FREE
+    addLoggerProxy(ctypes.byref(cb))
+    return cb
 
 
 def vr_array(vrs):
@@ -128,9 +147,11 @@ class Slave:
         self.info, self.role = info, role
         md = info.model_description
         self.logger = Logger()
+        _COUNTER[0] += 1
+        self.instance_name = instance_name or f"{role}-{_COUNTER[0]}"
         self.fmu = FMU2Slave(guid=md.guid, unzipDirectory=info.unzipdir,
                              modelIdentifier=md.coSimulation.modelIdentifier,
-                             instanceName=instance_name or role)
+                             instanceName=self.instance_name)
         self.instantiated = False
         self.initialized = False
         self.failed = False
@@ -152,8 +173,10 @@ class Slave:
 
     # ---- life cycle -------------------------------------------------------------------------
     def instantiate(self):
+        _SINKS[self.instance_name] = self.logger
+        self._cb = _callbacks()  # kept alive as long as the instance
         try:
-            self.fmu.instantiate(callbacks=self.logger.callbacks, loggingOn=False)
+            self.fmu.instantiate(callbacks=self._cb, loggingOn=False)
         except Exception as e:  # fmpy raises a bare Exception when fmi2Instantiate returns NULL
             self.failed = True
             raise FMUCallError(self.role, "fmi2Instantiate", 3, f" ({e})") from None
@@ -205,6 +228,7 @@ class Slave:
             except Exception:
                 pass
             self.instantiated = False
+        _SINKS.pop(self.instance_name, None)
         try:
             self.fmu.freeLibrary()
         except Exception:

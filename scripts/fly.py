@@ -1,0 +1,20 @@
+#!/usr/bin/env python3
+"""Fly scenarios through the fmpy master and print the summary table.
+
+    .venv/bin/python scripts/fly.py                          # the paper mission
+    .venv/bin/python scripts/fly.py scenarios/pid.json scenarios/figure_eight.json
+    .venv/bin/python scripts/fly.py --no-figures --out /tmp/out scenarios/*.json
+
+Each run writes out/<scenario name>/trajectory.csv, summary.json and the figures.
+Exit status: 0 when every run succeeded, 1 when a run failed, 2 for a bad scenario.
+"""
+
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from quadsim.cli import main  # noqa: E402
+
+if __name__ == "__main__":
+    sys.exit(main(prog="fly.py"))

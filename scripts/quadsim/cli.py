@@ -1,0 +1,73 @@
+"""Command line: fly scenarios, write out/<name>/, print the summary table."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from . import scenario as sc
+from .master import run_scenario
+from .scenario import ScenarioError
+
+DEFAULT_SCENARIO = sc.SCENARIOS / "paper_mission.json"
+
+
+def _f(x, fmt="{:.4f}"):
+    return "-" if x is None else fmt.format(x)
+
+
+def summary_table(results) -> str:
+    head = ("| scenario | ok | RMSE x / y / z [m] | max err x / y / z [m] | z overshoot [m] | "
+            "max abs roll / pitch [rad] | DO RMSE x / y / z [m/s2] | sat. [s] | wall [s] |")
+    lines = [head, "|" + "---|" * 9]
+    for r in results:
+        s = r.summary
+        rm, mx, do = s.get("rmse", {}), s.get("max_error", {}), s.get("rmse_disturbance_estimate", {})
+        lines.append(
+            f"| {s['name']} | {'yes' if r.ok else 'FAILED'} | "
+            f"{' / '.join(_f(rm.get(a)) for a in 'xyz')} | {' / '.join(_f(mx.get(a)) for a in 'xyz')} | "
+            f"{_f(s.get('takeoff_overshoot_z'))} | {_f(s.get('max_abs_roll'), '{:.3f}')} / "
+            f"{_f(s.get('max_abs_pitch'), '{:.3f}')} | {' / '.join(_f(do.get(a)) for a in 'xyz')} | "
+            f"{_f(s.get('saturation_time_s'), '{:.3f}')} | {_f(s.get('wall_time_s'), '{:.1f}')} |")
+    return "\n".join(lines)
+
+
+def parser(prog="quadsim"):
+    p = argparse.ArgumentParser(prog=prog, description=__doc__)
+    p.add_argument("scenarios", nargs="*", type=Path,
+                   help=f"scenario JSON files (default: {DEFAULT_SCENARIO.relative_to(sc.ROOT)})")
+    p.add_argument("--out", type=Path, default=sc.ROOT / "out", help="output folder (default: out/)")
+    p.add_argument("--plant", type=Path, default=sc.PLANT_FMU, help="plant FMU")
+    p.add_argument("--controller", type=Path, default=sc.CONTROLLER_FMU, help="controller FMU")
+    p.add_argument("--no-figures", action="store_true", help="write no PNG figures")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    return p
+
+
+def main(argv=None, prog="quadsim") -> int:
+    args = parser(prog).parse_args(argv)
+    paths = args.scenarios or [DEFAULT_SCENARIO]
+    for f in (args.plant, args.controller):
+        if not f.is_file():
+            print(f"error: {f} does not exist: build the FMUs with `bash scripts/build_fmus.sh`",
+                  file=sys.stderr)
+            return 2
+    try:  # validate all first: a typo in the third file should not wait for two flights
+        scenarios = [sc.load_scenario(p, args.plant, args.controller) for p in paths]
+    except ScenarioError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    results = []
+    for s in scenarios:
+        r = run_scenario(s, out_dir=args.out, progress=not args.no_progress,
+                         plant_fmu=args.plant, controller_fmu=args.controller,
+                         figures=not args.no_figures)
+        results.append(r)
+        where = r.out_dir if r.out_dir else ""
+        print(f"{s['name']}: {'ok' if r.ok else 'FAILED'} ({r.summary['rows']} rows, "
+              f"{r.summary['wall_time_s']:.1f} s wall) -> {where}", file=sys.stderr)
+        if not r.ok:
+            print(f"  error: {r.error}", file=sys.stderr)
+    print(summary_table(results))
+    return 0 if all(r.ok for r in results) else 1

@@ -1,0 +1,205 @@
+"""The paper's figures (section 5) from one run, as PNGs (matplotlib, Agg)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+MAX_POINTS = 30000
+AX_LABEL = {"x": "x [m]", "y": "y [m]", "z": "z [m]"}
+ANG = {"phi": "roll φ", "theta": "pitch θ", "psi": "yaw ψ"}
+
+
+class _Cols:
+    def __init__(self, res):
+        stride = max(1, int(np.ceil(len(res.data) / MAX_POINTS)))
+        self.D = res.data[::stride]
+        self.idx = {c: i for i, c in enumerate(res.columns)}
+        self.t = self.D[:, 0]
+
+    def __call__(self, name):
+        return self.D[:, self.idx[name]]
+
+
+def _finish(fig, path, title):
+    fig.suptitle(title)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path.name
+
+
+def _time_axis(ax, label=True):
+    if label:
+        ax.set_xlabel("time t [s]")
+    ax.grid(True, alpha=0.3)
+
+
+def _clip_transient(ax, t, e, t_from):
+    """Zoom an error axis on t >= t_from when the take-off transient would flatten the rest."""
+    late = t >= t_from
+    if late.sum() < 10 or (~late).sum() == 0:
+        return
+    lo, hi = float(np.min(e[late])), float(np.max(e[late]))
+    full = float(np.max(np.abs(e)))
+    span = max(hi - lo, 1e-12)
+    if full > 3 * max(abs(lo), abs(hi), 1e-300):
+        ax.set_ylim(lo - 0.15 * span, hi + 0.15 * span)
+        ax.text(0.01, 0.02, f"take-off transient clipped (peak |e| = {full:.3g})",
+                transform=ax.transAxes, fontsize=7, color="0.35")
+
+
+def fig_trajectory(c, name, path):
+    fig = plt.figure(figsize=(13.5, 6.5), layout="constrained")
+    gs = fig.add_gridspec(3, 2, width_ratios=[1.5, 1], wspace=0.08)
+    ax = fig.add_subplot(gs[:, 0], projection="3d")
+    ax.plot(c("controller.ref_x"), c("controller.ref_y"), c("controller.ref_z"), "k--", lw=1.2,
+            label="reference")
+    ax.plot(c("plant.x"), c("plant.y"), c("plant.z"), "C0", lw=1.0, label="quadrotor")
+    ax.scatter([c("plant.x")[0]], [c("plant.y")[0]], [c("plant.z")[0]], color="C3", s=25,
+               label="start")
+    ax.set_xlabel("x [m]"); ax.set_ylabel("y [m]"); ax.set_zlabel("z [m]", labelpad=6)
+    ax.set_title("3-D trajectory")
+    ax.legend(loc="upper left")
+    for i, a in enumerate("xyz"):
+        axi = fig.add_subplot(gs[i, 1])
+        axi.plot(c.t, c(f"controller.ref_{a}"), "k--", lw=1.2, label=f"{a} reference")
+        axi.plot(c.t, c(f"plant.{a}"), "C0", lw=1.0, label=a)
+        axi.set_ylabel(AX_LABEL[a]); _time_axis(axi, i == 2); axi.legend(loc="best", fontsize=8)
+    return _finish(fig, path, f"{name}: trajectory tracking")
+
+
+def _pair_figure(c, path, title, rows, left_title, right_title, clip_from=None):
+    """rows: [(ylabel_left, [(y, style, label)], ylabel_right, [(e, style, label)])]."""
+    fig, axs = plt.subplots(len(rows), 2, figsize=(12, 2.4 * len(rows) + 0.8), sharex=True,
+                            squeeze=False, layout="constrained")
+    for i, (yl, left, el, right) in enumerate(rows):
+        for y, style, label in left:
+            axs[i, 0].plot(c.t, y, style, lw=1.0, label=label)
+        for e, style, label in right:
+            axs[i, 1].plot(c.t, e, style, lw=0.9, label=label)
+            if clip_from is not None:
+                _clip_transient(axs[i, 1], c.t, e, clip_from)
+        axs[i, 0].set_ylabel(yl); axs[i, 1].set_ylabel(el)
+        for ax in axs[i]:
+            _time_axis(ax, label=(i == len(rows) - 1)); ax.legend(loc="best", fontsize=8)
+    axs[0, 0].set_title(left_title); axs[0, 1].set_title(right_title)
+    return _finish(fig, path, title)
+
+
+def fig_position(c, name, path):
+    rows = [(AX_LABEL[a], [(c(f"controller.ref_{a}"), "k--", f"{a}_ref"), (c(f"plant.{a}"), "C0", a)],
+             f"e_{a} [m]", [(c(f"plant.{a}") - c(f"controller.ref_{a}"), "C3", f"{a} - {a}_ref")])
+            for a in "xyz"]
+    return _pair_figure(c, path, f"{name}: position and tracking errors", rows,
+                        "position", "tracking error", clip_from=c.t[0] + 10.0)
+
+
+def fig_attitude(c, name, path):
+    rows = [(f"{ANG[a]} [rad]", [(c(f"controller.{a}_des"), "k--", f"{a}_des"), (c(f"plant.{a}"), "C0", a)],
+             f"e_{a} [rad]", [(c(f"plant.{a}") - c(f"controller.{a}_des"), "C3", f"{a} - {a}_des")])
+            for a in ANG]
+    return _pair_figure(c, path, f"{name}: attitude and tracking errors", rows,
+                        "attitude", "tracking error", clip_from=c.t[0] + 10.0)
+
+
+def _hgo_rows(c, items):
+    rows = []
+    for a, unit in items:
+        rows.append((f"{a} [{unit}]", [(c(f"plant.{a}"), "k--", f"{a} (true)"),
+                                      (c(f"controller.{a}_hat"), "C1", f"{a}_hat")],
+                     f"{a}_hat - {a} [{unit}]",
+                     [(c(f"controller.{a}_hat") - c(f"plant.{a}"), "C3", f"{a}_hat - {a}")]))
+    return rows
+
+
+def fig_hgo_position(c, name, path):
+    rows = _hgo_rows(c, (("x", "m"), ("y", "m"), ("z", "m"), ("vx", "m/s"), ("vy", "m/s"),
+                         ("vz", "m/s")))
+    return _pair_figure(c, path, f"{name}: estimated position (high-gain observer) and estimation "
+                        "errors", rows, "estimate against the true state", "estimation error")
+
+
+def fig_hgo_attitude(c, name, path):
+    rows = _hgo_rows(c, (("phi", "rad"), ("theta", "rad"), ("psi", "rad"), ("phi_dot", "rad/s"),
+                         ("theta_dot", "rad/s"), ("psi_dot", "rad/s")))
+    return _pair_figure(c, path, f"{name}: estimated attitude (high-gain observer) and estimation "
+                        "errors", rows, "estimate against the true state", "estimation error")
+
+
+def fig_do(c, name, path):
+    rows = []
+    for a, unit in (("x", "m/s²"), ("y", "m/s²"), ("z", "m/s²"),
+                    ("phi", "rad/s²"), ("theta", "rad/s²"), ("psi", "rad/s²")):
+        rows.append((f"d_{a} [{unit}]", [(c(f"plant.d_{a}"), "k-", f"d_{a} (true)"),
+                                        (c(f"controller.d_hat_{a}"), "C1--", f"d_hat_{a}")],
+                     f"error [{unit}]",
+                     [(c(f"controller.d_hat_{a}") - c(f"plant.d_{a}"), "C3", f"d_hat_{a} - d_{a}")]))
+    return _pair_figure(c, path, f"{name}: disturbance observer, estimates and errors", rows,
+                        "estimate against the injected disturbance", "estimation error")
+
+
+def fig_controls(c, name, path):
+    fig, axs = plt.subplots(4, 1, figsize=(11, 9), sharex=True, layout="constrained")
+    for ax, (u, unit) in zip(axs, (("U_p", "N"), ("U_phi", "N"), ("U_theta", "N"), ("U_psi", "N m"))):
+        ax.plot(c.t, c(f"controller.{u}"), "C0", lw=0.9, label=u)
+        ax.set_ylabel(f"{u} [{unit}]"); _time_axis(ax, ax is axs[-1]); ax.legend(loc="best", fontsize=8)
+    return _finish(fig, path, f"{name}: control inputs")
+
+
+def fig_rotors(c, name, path):
+    fig, axs = plt.subplots(3, 1, figsize=(11, 9), sharex=True, layout="constrained")
+    for i in range(1, 5):
+        axs[0].plot(c.t, c(f"plant.f{i}"), lw=0.9, label=f"f{i}")
+        axs[1].plot(c.t, c(f"plant.tau{i}"), lw=0.9, label=f"τ{i}")
+    for a in "xyz":
+        axs[2].plot(c.t, c(f"controller.U_{a}"), lw=0.9, label=f"U_{a}")
+    axs[0].set_ylabel("rotor thrust f_i [N]")
+    axs[1].set_ylabel("rotor torque τ_i [N m]")
+    axs[2].set_ylabel("virtual control [m/s²]")
+    for ax in axs:
+        _time_axis(ax, ax is axs[-1]); ax.legend(loc="best", fontsize=8, ncol=4)
+    return _finish(fig, path, f"{name}: rotor forces and torques, virtual position controls")
+
+
+def fig_rmse(summary, name, path):
+    fig, axs = plt.subplots(1, 2, figsize=(11, 4.4), layout="constrained")
+    x = np.arange(3)
+    panels = (
+        (axs[0], "xyz", ["x", "y", "z"], summary["rmse"], summary["rmse_estimated_position"],
+         "RMSE [m]", f"position against the reference ({summary.get('metric_window', '')})"),
+        (axs[1], ("phi", "theta", "psi"), ["roll φ", "pitch θ", "yaw ψ"], summary["rmse_attitude"],
+         summary["rmse_estimated_attitude"], "RMSE [rad]", "attitude against φ_des, θ_des, ψ_des"),
+    )
+    for ax, keys, ticks, real, est, ylabel, title in panels:
+        r = [real[k] or 0.0 for k in keys]
+        e = [est[k] or 0.0 for k in keys]
+        ax.bar(x - 0.2, r, 0.4, label="real")
+        ax.bar(x + 0.2, e, 0.4, label="estimated (observer)")
+        top = max(r + e + [1e-12])
+        ax.set_ylim(0, 1.3 * top)
+        ax.set_xticks(x, ticks); ax.set_ylabel(ylabel); ax.set_xlabel("axis"); ax.set_title(title)
+        ax.legend(loc="upper center", ncol=2, fontsize=8); ax.grid(True, axis="y", alpha=0.3)
+    return _finish(fig, path, f"{name}: root mean square tracking errors")
+
+
+def make_figures(res, folder: Path) -> list:
+    c = _Cols(res)
+    name = res.scenario["name"]
+    folder = Path(folder)
+    out = [
+        fig_trajectory(c, name, folder / "trajectory_3d.png"),
+        fig_position(c, name, folder / "position.png"),
+        fig_attitude(c, name, folder / "attitude.png"),
+        fig_rmse(res.summary, name, folder / "rmse_bars.png"),
+        fig_hgo_position(c, name, folder / "state_estimation_position.png"),
+        fig_hgo_attitude(c, name, folder / "state_estimation_attitude.png"),
+        fig_do(c, name, folder / "disturbance_estimation.png"),
+        fig_controls(c, name, folder / "control_inputs.png"),
+        fig_rotors(c, name, folder / "rotor_forces_torques.png"),
+    ]
+    return out

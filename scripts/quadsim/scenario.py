@@ -1,0 +1,326 @@
+"""Scenario files (docs/scenario-format.md): loading, validation, defaults, references.
+
+Every user mistake raises :class:`ScenarioError` with a message that names the file, the key and
+what is allowed; nothing is silently ignored (a typo must not fly the default mission).
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[2]
+DIST = ROOT / "dist"
+PLANT_FMU = DIST / "QuadrotorPlant.fmu"
+CONTROLLER_FMU = DIST / "QuadrotorController.fmu"
+PRESETS = ROOT / "fmu-controller" / "presets"
+SCENARIOS = ROOT / "scenarios"
+
+TOP_KEYS = {"name", "description", "duration", "start_time", "step", "algorithm",
+            "output_interval", "plant", "controller", "reference"}
+ALGORITHMS = ("gauss-seidel", "jacobi")
+REFERENCE_KINDS = {"paper_helix": 1, "hover": 3, "figure_eight": 2, "table": 2}
+FIGURE_EIGHT_DEFAULTS = {"a": 2.0, "b": 1.0, "period": 40.0, "climb": 0.0, "psi": 0.0}
+
+# inputs the master drives itself: a start value for them would be overwritten at once
+WIRED_INPUTS = {
+    "plant": {"omega1", "omega2", "omega3", "omega4"},
+    "controller": {"meas_x", "meas_y", "meas_z", "meas_phi", "meas_theta", "meas_psi",
+                   "vx", "vy", "vz", "phi_dot", "theta_dot", "psi_dot",
+                   "x_ref", "y_ref", "z_ref", "psi_ref"},
+}
+
+
+class ScenarioError(ValueError):
+    """A scenario that cannot be flown as written (the message says why)."""
+
+
+def round_half_away(x: float) -> int:
+    """Rounding as Rust's f64::round (half away from zero), not Python's round-half-even."""
+    return int(math.floor(abs(x) + 0.5)) * (1 if x >= 0 else -1)
+
+
+def _number(where, value, positive=False):
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ScenarioError(f"{where} must be a number, got {json.dumps(value)}")
+    value = float(value)
+    if not math.isfinite(value):
+        raise ScenarioError(f"{where} must be finite, got {value}")
+    if positive and value <= 0:
+        raise ScenarioError(f"{where} must be > 0, got {value}")
+    return value
+
+
+def _check_keys(where, d, allowed):
+    if not isinstance(d, dict):
+        raise ScenarioError(f"{where} must be a JSON object, got {json.dumps(d)}")
+    unknown = sorted(set(d) - set(allowed))
+    if unknown:
+        raise ScenarioError(f"{where}: unknown key(s) {', '.join(map(repr, unknown))}; "
+                            f"allowed: {', '.join(sorted(allowed))}")
+
+
+def list_presets():
+    return sorted(p.stem for p in PRESETS.glob("*.json"))
+
+
+def load_preset(name: str) -> dict:
+    """The parameters of fmu-controller/presets/<name>.json."""
+    if not isinstance(name, str) or not name or "/" in name or "\\" in name:
+        raise ScenarioError(f"controller.preset must be a preset name, got {json.dumps(name)}; "
+                            f"available: {', '.join(list_presets())}")
+    path = PRESETS / f"{name}.json"
+    if not path.is_file():
+        raise ScenarioError(f"controller.preset: no preset {name!r} in {PRESETS}; "
+                            f"available: {', '.join(list_presets())}")
+    try:
+        data = json.loads(path.read_text())
+    except json.JSONDecodeError as e:
+        raise ScenarioError(f"preset file {path} is not valid JSON: {e}") from None
+    params = data.get("parameters") if isinstance(data, dict) else None
+    if not isinstance(params, dict):
+        raise ScenarioError(f"preset file {path} has no \"parameters\" object")
+    return params
+
+
+# ---- parameter values against the modelDescription ---------------------------------------
+def convert_value(role: str, var, value, where: str):
+    """A JSON value as the start value of ``var`` (Real, Integer, Boolean, Enumeration)."""
+    t = var.type
+    if t == "Real":
+        x = _number(where, value)
+    elif t == "Boolean":
+        if not isinstance(value, bool):
+            raise ScenarioError(f"{where} is a Boolean: write true or false, got {json.dumps(value)}")
+        return value
+    elif t == "Integer":
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise ScenarioError(f"{where} is an Integer, got {json.dumps(value)}")
+        x = value
+    elif t == "Enumeration":
+        items = {it.name: int(it.value) for it in var.declaredType.items}
+        if isinstance(value, str):
+            if value not in items:
+                raise ScenarioError(f"{where}: {value!r} is not an item of {var.declaredType.name}; "
+                                    f"items: " + ", ".join(f"{k} (= {v})" for k, v in items.items()))
+            return items[value]
+        if isinstance(value, bool) or not isinstance(value, int) or value not in items.values():
+            raise ScenarioError(f"{where}: {json.dumps(value)} is not a value of "
+                                f"{var.declaredType.name}; items: "
+                                + ", ".join(f"{k} (= {v})" for k, v in items.items()))
+        return value
+    else:
+        raise ScenarioError(f"{where}: variables of type {t} cannot be set from a scenario")
+    lo = getattr(var, "min", None)
+    hi = getattr(var, "max", None)
+    if lo is not None and x < float(lo):
+        raise ScenarioError(f"{where} = {x} is below its minimum {lo} (modelDescription.xml)")
+    if hi is not None and x > float(hi):
+        raise ScenarioError(f"{where} = {x} is above its maximum {hi} (modelDescription.xml)")
+    return x
+
+
+def resolve_start_values(role: str, info, params: dict, where: str):
+    """[(ScalarVariable, value)] for a parameters object, checked against the FMU."""
+    out = []
+    for name, value in params.items():
+        v = info.variables.get(name)
+        w = f"{where}.{name}"
+        if v is None:
+            import difflib
+            close = difflib.get_close_matches(name, info.variables, n=3)
+            hint = f" (did you mean {', '.join(close)}?)" if close else ""
+            raise ScenarioError(f"{w}: {info.identifier} has no variable named {name!r}{hint}")
+        if v.causality not in ("parameter", "input") or v.variability == "constant":
+            raise ScenarioError(f"{w}: {name!r} is a {v.causality} of {info.identifier}, "
+                                "not a parameter (only parameters and unwired inputs take start values)")
+        if name in WIRED_INPUTS[role]:
+            raise ScenarioError(f"{w}: {name!r} is an input the master drives every step "
+                                "(it cannot take a start value)")
+        if role == "controller" and name == "reference":
+            raise ScenarioError(f"{w}: the controller's reference is chosen by the scenario's "
+                                "\"reference\" key ({\"kind\": \"paper_helix\" | \"hover\" | "
+                                "\"figure_eight\" | \"table\"}), not as a parameter")
+        out.append((v, convert_value(role, v, value, w)))
+    return out
+
+
+# ---- the scenario -------------------------------------------------------------------------
+def _validate_reference(ref, where="reference"):
+    if ref is None:
+        return {"kind": "paper_helix"}
+    if not isinstance(ref, dict) or "kind" not in ref:
+        raise ScenarioError(f"{where} must be an object with a \"kind\": "
+                            f"one of {', '.join(REFERENCE_KINDS)}")
+    kind = ref["kind"]
+    if kind not in REFERENCE_KINDS:
+        raise ScenarioError(f"{where}.kind: unknown kind {json.dumps(kind)}; "
+                            f"one of {', '.join(REFERENCE_KINDS)}")
+    if kind in ("paper_helix", "hover"):
+        _check_keys(where, ref, {"kind"})
+        return {"kind": kind}
+    if kind == "figure_eight":
+        _check_keys(where, ref, {"kind", "center"} | set(FIGURE_EIGHT_DEFAULTS))
+        if "center" not in ref:
+            raise ScenarioError(f"{where}: a figure_eight needs \"center\": [cx, cy, cz] (m)")
+        c = ref["center"]
+        if not isinstance(c, list) or len(c) != 3:
+            raise ScenarioError(f"{where}.center must be [cx, cy, cz], got {json.dumps(c)}")
+        out = {"kind": kind, "center": [_number(f"{where}.center[{i}]", x) for i, x in enumerate(c)]}
+        for k, d in FIGURE_EIGHT_DEFAULTS.items():
+            out[k] = _number(f"{where}.{k}", ref.get(k, d), positive=(k == "period"))
+        return out
+    # table
+    _check_keys(where, ref, {"kind", "points"})
+    pts = ref.get("points")
+    if not isinstance(pts, list) or not pts:
+        raise ScenarioError(f"{where}.points must be a non-empty list of [t, x, y, z, psi]")
+    rows = []
+    for i, p in enumerate(pts):
+        if not isinstance(p, list) or len(p) != 5:
+            raise ScenarioError(f"{where}.points[{i}] must be [t, x, y, z, psi], got {json.dumps(p)}")
+        rows.append([_number(f"{where}.points[{i}][{j}]", x) for j, x in enumerate(p)])
+    for i in range(1, len(rows)):
+        if rows[i][0] <= rows[i - 1][0]:
+            raise ScenarioError(f"{where}.points: times must increase strictly "
+                                f"(point {i} at t = {rows[i][0]} after t = {rows[i - 1][0]})")
+    return {"kind": kind, "points": rows}
+
+
+def load_scenario(path_or_dict, plant_fmu=PLANT_FMU, controller_fmu=CONTROLLER_FMU) -> dict:
+    """Read and validate a scenario (a path to a JSON file or a dict); return it normalized,
+    every default filled in. Parameter names are checked against the FMUs' modelDescription.xml
+    (pass ``plant_fmu=None, controller_fmu=None`` to skip that check)."""
+    if isinstance(path_or_dict, dict):
+        raw, src, stem = copy.deepcopy(path_or_dict), "scenario", None
+    else:
+        p = Path(path_or_dict)
+        if not p.is_file():
+            raise ScenarioError(f"scenario file {p} does not exist")
+        try:
+            raw = json.loads(p.read_text())
+        except json.JSONDecodeError as e:
+            raise ScenarioError(f"{p} is not valid JSON: {e}") from None
+        src, stem = str(p), p.stem
+    try:
+        return _normalize(raw, stem, plant_fmu, controller_fmu)
+    except ScenarioError as e:
+        raise ScenarioError(f"{src}: {e}") from None
+
+
+def _normalize(raw, stem, plant_fmu, controller_fmu):
+    _check_keys("scenario", raw, TOP_KEYS)
+    name = raw.get("name", stem or "scenario")
+    if not isinstance(name, str) or not name or any(c in name for c in "/\\\0") or name in (".", ".."):
+        raise ScenarioError(f"name must be a non-empty folder name, got {json.dumps(name)}")
+    s = {"name": name}
+    if "description" in raw:
+        if not isinstance(raw["description"], str):
+            raise ScenarioError("description must be a string")
+        s["description"] = raw["description"]
+    s["duration"] = _number("duration", raw.get("duration", 120.0), positive=True)
+    s["start_time"] = _number("start_time", raw.get("start_time", 0.0))
+    s["step"] = _number("step", raw.get("step", 0.001), positive=True)
+    n = round_half_away(s["duration"] / s["step"])
+    if n < 1 or abs(n * s["step"] - s["duration"]) > 1e-9 * max(1.0, s["duration"]):
+        raise ScenarioError(f"duration = {s['duration']} s is not a whole number of steps of "
+                            f"{s['step']} s (the last step would pass the stop time)")
+    algo = raw.get("algorithm", "gauss-seidel")
+    if algo not in ALGORITHMS:
+        raise ScenarioError(f"algorithm: {json.dumps(algo)} is not one of {', '.join(ALGORITHMS)}")
+    s["algorithm"] = algo
+    s["output_interval"] = _number("output_interval", raw.get("output_interval", s["step"]),
+                                   positive=True)
+
+    plant = raw.get("plant", {})
+    _check_keys("plant", plant, {"parameters"})
+    pp = plant.get("parameters", {})
+    if not isinstance(pp, dict):
+        raise ScenarioError("plant.parameters must be an object of name: value")
+    s["plant"] = {"parameters": dict(pp)}
+
+    ctrl = raw.get("controller", {})
+    _check_keys("controller", ctrl, {"preset", "parameters"})
+    cp = ctrl.get("parameters", {})
+    if not isinstance(cp, dict):
+        raise ScenarioError("controller.parameters must be an object of name: value")
+    s["controller"] = {"parameters": dict(cp)}
+    if ctrl.get("preset") is not None:
+        load_preset(ctrl["preset"])  # exists and parses
+        s["controller"]["preset"] = ctrl["preset"]
+    s["reference"] = _validate_reference(raw.get("reference"))
+
+    if plant_fmu is not None and controller_fmu is not None:
+        resolve(s, plant_fmu, controller_fmu)  # names, types, ranges
+    return s
+
+
+def output_every(s) -> int:
+    return max(1, round_half_away(s["output_interval"] / s["step"]))
+
+
+def n_steps(s) -> int:
+    return round_half_away(s["duration"] / s["step"])
+
+
+def resolve(s, plant_fmu, controller_fmu):
+    """The start values of both FMUs: (plant [(var, value)], controller [(var, value)], infos)."""
+    from .fmu import fmu_info
+    infos = []
+    for role, path in (("plant", plant_fmu), ("controller", controller_fmu)):
+        try:
+            infos.append(fmu_info(path))
+        except FileNotFoundError as e:
+            raise ScenarioError(str(e)) from None
+        except Exception as e:  # not a zip, no modelDescription.xml, not co-simulation ...
+            raise ScenarioError(f"cannot read the {role} FMU {path}: {e}") from None
+    pinfo, cinfo = infos
+    from .master import CONTROLLER_TO_PLANT, PLANT_TO_CONTROLLER
+    for info, role, names in ((pinfo, "plant", PLANT_TO_CONTROLLER + ["x", "y", "z"]),
+                              (cinfo, "controller", CONTROLLER_TO_PLANT + ["ref_x", "ref_y", "ref_z"]),
+                              (cinfo, "controller", PLANT_TO_CONTROLLER)):
+        missing = [n for n in names if n not in info.variables]
+        if missing:
+            raise ScenarioError(f"the {role} FMU {info.path.name} ({info.identifier}) has no "
+                                f"variable(s) {', '.join(missing)}: is it the {role}?")
+    plant_values = resolve_start_values("plant", pinfo, s["plant"]["parameters"], "plant.parameters")
+    ctrl_values = []
+    if "preset" in s["controller"]:
+        name = s["controller"]["preset"]
+        ctrl_values += resolve_start_values("controller", cinfo, load_preset(name),
+                                            f"preset {name}")
+    ctrl_values += resolve_start_values("controller", cinfo, s["controller"]["parameters"],
+                                        "controller.parameters")
+    ref_var = cinfo.variables.get("reference")
+    if ref_var is None:
+        raise ScenarioError(f"{cinfo.identifier} has no parameter \"reference\"")
+    ctrl_values.append((ref_var, REFERENCE_KINDS[s["reference"]["kind"]]))
+    return plant_values, ctrl_values, pinfo, cinfo
+
+
+# ---- external references ------------------------------------------------------------------
+def reference_function(ref):
+    """For an external reference, f(t: ndarray) -> array (len(t), 4) of x, y, z, psi; else None."""
+    kind = ref["kind"]
+    if kind == "figure_eight":
+        cx, cy, cz = ref["center"]
+        a, b, climb, psi = ref["a"], ref["b"], ref["climb"], ref["psi"]
+        w = 2.0 * math.pi / ref["period"]
+
+        def f(t):
+            t = np.asarray(t, dtype=float)
+            return np.column_stack([cx + a * np.sin(w * t), cy + b * np.sin(2.0 * w * t),
+                                    cz + climb * t, np.full_like(t, psi)])
+        return f
+    if kind == "table":
+        pts = np.array(ref["points"], dtype=float)
+
+        def f(t):
+            t = np.asarray(t, dtype=float)
+            return np.column_stack([np.interp(t, pts[:, 0], pts[:, j]) for j in range(1, 5)])
+        return f
+    return None
