@@ -60,6 +60,8 @@ SCENARIOS = {
         "kind": "table",
         "points": [[0.5, 0.0, 2.0, 0.8, 0.0], [1.5, 0.3, 2.2, 1.2, 0.05],
                    [2.2, 0.1, 1.9, 1.0, -0.05]]}),
+    "paper_jacobi_ns_clock": _variant("agree_paper_jacobi_ns", algorithm="jacobi",
+                                      clock="nanoseconds", start_time=0.25),
     "paper_every10_start1": _variant("agree_paper_every10", output_interval=0.01, start_time=1.0,
                                      duration=2.0),
 }

@@ -350,6 +350,24 @@ def test_quadsim_jacobi_agrees_if_available(own_runs_scenario_clock, libcosim_ru
     assert diff_lc < 2e-3
 
 
+@pytest.mark.parametrize("preset", ["default", "table2"])
+def test_our_master_in_libcosims_clock_agrees_with_libcosim(libcosim_runs, preset):
+    """Issue 4's criterion: libcosim and our master (scripts/quadsim) in the same algorithm
+    (Jacobi) and on the same communication points (clock "nanoseconds") agree to 1e-6 on the
+    final state of a 20 s run."""
+    from quadsim import run_scenario
+    scenario = {"name": f"ssp_clock_{preset}", "duration": DURATION, "step": STEP,
+                "algorithm": "jacobi", "clock": "nanoseconds",
+                "plant": {"parameters": {"x0": 0.0, "y0": 2.0, "z0": 0.0, "disturbances": True}},
+                "controller": {"preset": preset}}
+    res = run_scenario(scenario, out_dir=None, progress=False, figures=False, csv=False)
+    assert res.ok, res.error
+    final = {f"plant.{s}": res.column(f"plant.{s}")[-1] for s in STATE}
+    diff = max(abs(final[k] - libcosim_runs[preset].final[k]) for k in final)
+    print(f"{preset}: max |quadsim (jacobi, nanoseconds clock) - libcosim| = {diff:.3e}")
+    assert diff < TOL
+
+
 # --- fmpy's simulate_ssp ------------------------------------------------------------------
 
 @pytest.fixture(scope="module")

@@ -29,7 +29,7 @@ pub mod g17;
 pub mod scenario;
 
 pub use fmu::{Fmu, Kind, Typed, Var};
-pub use scenario::{Algorithm, Reference, Scenario};
+pub use scenario::{Algorithm, Clock, Reference, Scenario};
 
 /// Plant outputs wired to the controller inputs of the same names.
 pub const WIRED: [&str; 12] = [
@@ -469,6 +469,7 @@ static RUNS: AtomicUsize = AtomicUsize::new(0);
 /// Everything the loop needs, resolved once.
 struct Plan {
     algorithm: Algorithm,
+    clock: Clock,
     start: f64,
     /// stopTime of fmi2SetupExperiment: `start_time + duration`.
     stop: f64,
@@ -578,6 +579,7 @@ pub fn run(scenario: &Scenario, opts: &Options) -> Result<Run, Error> {
 
     let plan = Plan {
         algorithm: sc.algorithm,
+        clock: sc.clock,
         start: sc.start_time,
         stop: sc.start_time + sc.duration,
         h: sc.step,
@@ -826,8 +828,9 @@ fn simulate(
     record!(start);
 
     for k in 0..plan.n {
-        let t = start + k as f64 * h;
-        let t1 = start + (k + 1) as f64 * h;
+        let t = plan.clock.point(start, h, k);
+        let t1 = plan.clock.point(start, h, k + 1);
+        let h = plan.clock.step(start, h, k);
         match plan.algorithm {
             Algorithm::GaussSeidel => {
                 call!(P, t, p.do_step(t, h, true),

@@ -26,6 +26,59 @@ impl Algorithm {
     }
 }
 
+/// How the master computes the communication points (docs/scenario-format.md, "clock").
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Clock {
+    /// `t_k = start_time + k * step`, every step exactly `step`.
+    Exact,
+    /// libcosim's clock: integer nanoseconds, `t_k = (t0_ns + k h_ns) / 1e9`,
+    /// `h_k = t_{k+1} - t_k`.
+    Nanoseconds,
+}
+
+impl Clock {
+    /// The name used in scenario files.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Clock::Exact => "exact",
+            Clock::Nanoseconds => "nanoseconds",
+        }
+    }
+
+    /// The communication point `t_k`.
+    pub fn point(self, start: f64, step: f64, k: u64) -> f64 {
+        match self {
+            Clock::Exact => start + k as f64 * step,
+            Clock::Nanoseconds => {
+                let t0 = (start * 1e9).round() as i64;
+                let h = (step * 1e9).round() as i64;
+                (t0 + k as i64 * h) as f64 / 1e9
+            }
+        }
+    }
+
+    /// The step size from `t_k` to `t_k+1`.
+    pub fn step(self, start: f64, step: f64, k: u64) -> f64 {
+        match self {
+            Clock::Exact => step,
+            Clock::Nanoseconds => self.point(start, step, k + 1) - self.point(start, step, k),
+        }
+    }
+}
+
+impl std::str::FromStr for Clock {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self, Error> {
+        match s {
+            "exact" => Ok(Clock::Exact),
+            "nanoseconds" => Ok(Clock::Nanoseconds),
+            other => Err(Error::Scenario(format!(
+                "unknown clock {other:?}: expected \"exact\" or \"nanoseconds\""
+            ))),
+        }
+    }
+}
+
 impl std::str::FromStr for Algorithm {
     type Err = Error;
     fn from_str(s: &str) -> Result<Self, Error> {
@@ -133,6 +186,8 @@ pub struct Scenario {
     pub start_time: f64,
     pub step: f64,
     pub algorithm: Algorithm,
+    /// How communication points are computed.
+    pub clock: Clock,
     /// Row spacing in seconds; `None` = every step.
     pub output_interval: Option<f64>,
     /// Plant start values by name (JSON values, type-checked against modelDescription.xml).
@@ -152,6 +207,7 @@ impl Default for Scenario {
             start_time: 0.0,
             step: 0.001,
             algorithm: Algorithm::GaussSeidel,
+            clock: Clock::Exact,
             output_interval: None,
             plant_parameters: Vec::new(),
             controller_preset: None,
@@ -329,6 +385,7 @@ impl Scenario {
                 "start_time",
                 "step",
                 "algorithm",
+                "clock",
                 "output_interval",
                 "plant",
                 "controller",
@@ -362,6 +419,9 @@ impl Scenario {
         }
         if let Some(v) = obj.get("algorithm") {
             s.algorithm = as_str(v, "\"algorithm\"")?.parse()?;
+        }
+        if let Some(v) = obj.get("clock") {
+            s.clock = as_str(v, "\"clock\"")?.parse()?;
         }
         if let Some(v) = obj.get("output_interval") {
             s.output_interval = Some(as_f64(v, "\"output_interval\"")?);

@@ -185,13 +185,20 @@ def run_scenario(scenario, out_dir=None, progress=True, plant_fmu=sc.PLANT_FMU,
         p_get, p_set = plant.get_real_into, plant.set_real_from
         c_get, c_set = ctrl.get_real_into, ctrl.set_real_from
         ref_table = None
+        exact_clock = s.get("clock", "exact") == "exact"
+        tk = sc.communication_points
         for k in range(N):
-            t_now = t0 + k * h
-            t_next = t0 + (k + 1) * h
+            if exact_clock:
+                t_now = t0 + k * h
+                t_next = t0 + (k + 1) * h
+                hk = h
+            else:
+                t_now, t_next = tk(s, k), tk(s, k + 1)
+                hk = t_next - t_now
             if ref_f is not None and (ref_table is None or k % 10000 == 0):
                 # the reference at every time the controller's inputs describe, 10000 at a time
                 kk = np.arange(k, min(N, k + 10000)) + (0 if jacobi else 1)
-                ref_table = ref_f(t0 + kk * h)
+                ref_table = ref_f(t0 + kk * h if exact_clock else tk(s, kk))
                 ref_base = k
             if jacobi:
                 p_get(p_out_vr, meas)
@@ -205,10 +212,10 @@ def run_scenario(scenario, out_dir=None, progress=True, plant_fmu=sc.PLANT_FMU,
                     refbuf[0], refbuf[1], refbuf[2], refbuf[3] = r
                     _finite(refbuf, REFERENCE_INPUTS, "reference", t_now)
                     c_set(c_ref_vr, refbuf)
-                p_step(t_now, h)
-                c_step(t_now, h)
+                p_step(t_now, hk)
+                c_step(t_now, hk)
             else:
-                p_step(t_now, h)
+                p_step(t_now, hk)
                 p_get(p_out_vr, meas)
                 _finite(meas, PLANT_TO_CONTROLLER, "plant", t_next)
                 c_set(c_in_vr, meas)
@@ -217,7 +224,7 @@ def run_scenario(scenario, out_dir=None, progress=True, plant_fmu=sc.PLANT_FMU,
                     refbuf[0], refbuf[1], refbuf[2], refbuf[3] = r
                     _finite(refbuf, REFERENCE_INPUTS, "reference", t_next)
                     c_set(c_ref_vr, refbuf)
-                c_step(t_now, h)
+                c_step(t_now, hk)
                 c_get(c_out_vr, omega)
                 _finite(omega, CONTROLLER_TO_PLANT, "controller", t_next)
                 p_set(p_in_vr, omega)

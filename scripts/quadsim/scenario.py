@@ -20,9 +20,10 @@ CONTROLLER_FMU = DIST / "QuadrotorController.fmu"
 PRESETS = ROOT / "fmu-controller" / "presets"
 SCENARIOS = ROOT / "scenarios"
 
-TOP_KEYS = {"name", "description", "duration", "start_time", "step", "algorithm",
+TOP_KEYS = {"name", "description", "duration", "start_time", "step", "algorithm", "clock",
             "output_interval", "plant", "controller", "reference"}
 ALGORITHMS = ("gauss-seidel", "jacobi")
+CLOCKS = ("exact", "nanoseconds")
 REFERENCE_KINDS = {"paper_helix": 1, "hover": 3, "figure_eight": 2, "table": 2}
 FIGURE_EIGHT_DEFAULTS = {"a": 2.0, "b": 1.0, "period": 40.0, "climb": 0.0, "psi": 0.0}
 
@@ -233,6 +234,10 @@ def _normalize(raw, stem, plant_fmu, controller_fmu):
     if algo not in ALGORITHMS:
         raise ScenarioError(f"algorithm: {json.dumps(algo)} is not one of {', '.join(ALGORITHMS)}")
     s["algorithm"] = algo
+    clock = raw.get("clock", "exact")
+    if clock not in CLOCKS:
+        raise ScenarioError(f"clock: {json.dumps(clock)} is not one of {', '.join(CLOCKS)}")
+    s["clock"] = clock
     s["output_interval"] = _number("output_interval", raw.get("output_interval", s["step"]),
                                    positive=True)
 
@@ -324,3 +329,14 @@ def reference_function(ref):
             return np.column_stack([np.interp(t, pts[:, 0], pts[:, j]) for j in range(1, 5)])
         return f
     return None
+
+
+def communication_points(s, k):
+    """t_k for step index k (an int or a numpy int array), per the scenario's clock
+    (docs/scenario-format.md): ``exact`` t0 + k h; ``nanoseconds`` (libcosim's clock)
+    (t0_ns + k h_ns) / 1e9."""
+    t0, h = s["start_time"], s["step"]
+    if s.get("clock", "exact") == "nanoseconds":
+        t0_ns, h_ns = round_half_away(t0 * 1e9), round_half_away(h * 1e9)
+        return (t0_ns + k * h_ns) / 1e9
+    return t0 + k * h
