@@ -2,7 +2,7 @@
 
 Each distinct 120 s flight runs once per session (module-scoped fixture, in memory, no files):
 defaults at 1 ms Gauss-Seidel, Jacobi, 0.5 ms, and the disturbance observer switched off.
-The thresholds are the acceptance criteria of the closed loop (fmu-controller/NOTES.md).
+The thresholds are the acceptance criteria of the closed loop (docs/controller.md).
 """
 
 from __future__ import annotations
@@ -101,7 +101,7 @@ def test_tracking(paper):
 
 
 def test_reproduces_the_in_process_figures(paper):
-    """fmu-controller/NOTES.md, row "defaults" (in-process loop, same algorithm)."""
+    """docs/controller.md, row "defaults" (in-process loop, same algorithm)."""
     notes = {"x": 0.0069, "y": 0.0066, "z": 0.0072}
     for a, v in notes.items():
         assert paper.summary["rmse"][a] == pytest.approx(v, abs=6e-5), a
