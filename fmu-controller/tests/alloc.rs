@@ -1,0 +1,151 @@
+//! The controller's `do_step` (and `update_outputs`) allocate nothing after `initialize`:
+//! counted with a global allocator that counts the allocations of the current thread, in a
+//! closed loop with the plant (the model crates' `Model` methods, no FMI layer), for the
+//! default law and its variants (DO off, state feedback, PID baseline, `hgo_uses_d_hat`,
+//! several internal steps per communication step).
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+use fmi2_cs::{find_var, Log, Model, Values};
+use fmu_controller::Controller;
+use fmu_plant::Plant;
+
+struct Counting;
+
+thread_local! {
+    static ALLOCS: Cell<u64> = const { Cell::new(0) };
+}
+
+// SAFETY: every call is forwarded to the system allocator unchanged; the counter is a
+// const-initialized thread-local Cell, which does not allocate.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        let _ = ALLOCS.try_with(|c| c.set(c.get() + 1));
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
+        let _ = ALLOCS.try_with(|c| c.set(c.get() + 1));
+        unsafe { System.alloc_zeroed(layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        let _ = ALLOCS.try_with(|c| c.set(c.get() + 1));
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocs() -> u64 {
+    ALLOCS.with(|c| c.get())
+}
+
+const WIRED: [&str; 12] = [
+    "meas_x",
+    "meas_y",
+    "meas_z",
+    "meas_phi",
+    "meas_theta",
+    "meas_psi",
+    "vx",
+    "vy",
+    "vz",
+    "phi_dot",
+    "theta_dot",
+    "psi_dot",
+];
+const OMEGA: [&str; 4] = ["omega1", "omega2", "omega3", "omega4"];
+
+fn vr<M: Model>(n: &str) -> u32 {
+    find_var(M::VARIABLES, n)
+        .unwrap_or_else(|| panic!("no {n}"))
+        .vr
+}
+
+/// Fly `steps` communication steps of `h` with the controller parameters `params`; return
+/// the allocations counted inside the controller's `update_outputs` and `do_step` calls.
+fn controller_allocs(params: &[(&str, f64)], h: f64, steps: usize) -> u64 {
+    let mut pv = Values::from_start(Plant::VARIABLES);
+    let mut cv = Values::from_start(Controller::VARIABLES);
+    pv.set_raw(vr::<Plant>("y0"), 2.0);
+    for (k, x) in params {
+        cv.set_raw(vr::<Controller>(k), *x);
+    }
+    let mut plog = Log::silent(Plant::INFO.log_categories);
+    // a capturing logger: warnings are on, so a message would allocate (and be seen)
+    let mut clog = Log::capture(Controller::INFO.log_categories);
+    let p_meas: Vec<u32> = WIRED.iter().map(|n| vr::<Plant>(n)).collect();
+    let c_meas: Vec<u32> = WIRED.iter().map(|n| vr::<Controller>(n)).collect();
+    let p_omega: Vec<u32> = OMEGA.iter().map(|n| vr::<Plant>(n)).collect();
+    let c_omega: Vec<u32> = OMEGA.iter().map(|n| vr::<Controller>(n)).collect();
+    let mut plant = Plant::new();
+    let mut ctrl = Controller::new();
+    plant.initialize(&mut pv, 0.0, &mut plog).unwrap();
+    for i in 0..12 {
+        cv.set_raw(c_meas[i], pv.raw(p_meas[i]));
+    }
+    ctrl.initialize(&mut cv, 0.0, &mut clog).unwrap();
+    let mut counted = 0;
+    for k in 0..steps {
+        let t = k as f64 * h;
+        for i in 0..4 {
+            pv.set_raw(p_omega[i], cv.raw(c_omega[i]));
+        }
+        plant.update_outputs(&mut pv, t, &mut plog).unwrap();
+        plant.do_step(&mut pv, t, h, &mut plog).unwrap();
+        for i in 0..12 {
+            cv.set_raw(c_meas[i], pv.raw(p_meas[i]));
+        }
+        let before = allocs();
+        ctrl.update_outputs(&mut cv, t, &mut clog).unwrap();
+        ctrl.do_step(&mut cv, t, h, &mut clog).unwrap();
+        counted += allocs() - before;
+    }
+    assert!(
+        clog.captured().is_empty(),
+        "the flight logged: {:?}",
+        clog.captured()
+    );
+    assert!(
+        (pv.raw(vr::<Plant>("z")) - (1.0 + steps as f64 * h / 10.0)).abs() < 0.2,
+        "the flight should track the helix"
+    );
+    counted
+}
+
+#[test]
+fn do_step_does_not_allocate() {
+    // 20 s of the paper mission: take-off, the first d_psi samples, and the 15 s jumps
+    let variants: &[(&str, &[(&str, f64)])] = &[
+        ("defaults", &[]),
+        (
+            "no disturbance observer",
+            &[("use_disturbance_observer", 0.0)],
+        ),
+        ("state feedback", &[("use_state_observer", 0.0)]),
+        ("hgo uses d_hat", &[("hgo_uses_d_hat", 1.0)]),
+        ("4 internal steps", &[("max_internal_step", 2.5e-4)]),
+    ];
+    for (name, params) in variants {
+        let n = controller_allocs(params, 1e-3, 20_000);
+        assert_eq!(n, 0, "{name}: the controller allocated {n} times");
+    }
+    // a coarser communication step (10 internal steps each)
+    let n = controller_allocs(&[], 1e-2, 2_000);
+    assert_eq!(n, 0, "h = 10 ms: the controller allocated {n} times");
+    // the counter does see allocations
+    let before = allocs();
+    let probe = std::hint::black_box(vec![0u8; 16]);
+    assert!(allocs() > before);
+    drop(probe);
+}
+
+#[test]
+fn pid_baseline_does_not_allocate() {
+    let n = controller_allocs(&[("control_law", 2.0)], 1e-3, 20_000);
+    assert_eq!(n, 0, "pid: the controller allocated {n} times");
+}
