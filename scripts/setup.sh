@@ -14,15 +14,23 @@ cd "$ROOT"
 log() { printf '[setup] %s\n' "$*"; }
 
 # --- system packages -------------------------------------------------------------------
-if dpkg -s libclang-dev >/dev/null 2>&1; then
-    log "libclang-dev: installed"
-else
-    log "libclang-dev: installing (apt-get)"
+# libclang-dev: fmi-sys runs bindgen at build time; valgrind: scripts/memcheck.sh and the
+# short memcheck of tests/test_abi_suite.py; gcc builds its C driver.
+missing=()
+for pkg in libclang-dev valgrind gcc; do
+    if dpkg -s "$pkg" >/dev/null 2>&1; then
+        log "$pkg: installed"
+    else
+        missing+=("$pkg")
+    fi
+done
+if [ ${#missing[@]} -gt 0 ]; then
+    log "installing ${missing[*]} (apt-get)"
     SUDO=""
     if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
     export DEBIAN_FRONTEND=noninteractive
     $SUDO apt-get update -q
-    $SUDO apt-get install -y -q libclang-dev
+    $SUDO apt-get install -y -q "${missing[@]}"
 fi
 
 # --- Rust components used by scripts/test.sh --------------------------------------------

@@ -88,5 +88,14 @@ pub fn decode<M: Model>(bytes: &[u8]) -> Result<Snapshot<M>, String> {
             M::VARIABLES.len()
         ));
     }
+    // A checksum only proves the bytes arrived as written: the values must also be legal.
+    for (var, &x) in M::VARIABLES.iter().zip(&s.values) {
+        if let Err(e) = crate::values::check_value(var, x, crate::instance::enum_items::<M>(var)) {
+            return Err(format!("the state holds an illegal value: {e}"));
+        }
+    }
+    if !(s.time.is_finite() && s.start_time.is_finite() && s.last_successful_time.is_finite()) {
+        return Err("the state holds a non-finite time".into());
+    }
     Ok(s)
 }

@@ -1,0 +1,106 @@
+#!/usr/bin/env bash
+# valgrind memcheck of both packed FMUs (dist/*.fmu).
+#
+#   bash scripts/memcheck.sh [N] [--python] [--python-only]
+#
+#   N            instantiate/setup/initialize/step/get/set/FMU-state/serialize/deserialize/
+#                misuse/free cycles per FMU in the C driver tests/abi_suite/memcheck_driver.c
+#                (dlopen of binaries/linux64/<id>.so). Default 10000 (long: about 1 s of
+#                valgrind time per 8 cycles); CI uses a short N.
+#   --python     also run the core cases of the ctypes suite (cases.CORE_PREFIXES) in one
+#                Python process under valgrind; only errors and leaks with a frame in the
+#                FMU binaries are counted (the interpreter's own are not the FMUs').
+#   --python-only  only that.
+#   --only ID    the C driver for one FMU only (QuadrotorPlant or QuadrotorController).
+#
+# valgrind: --leak-check=full --errors-for-leak-kinds=definite,indirect. Installs the Debian
+# package valgrind with apt-get when it is missing (root). Prints one JSON line per run and
+# a total; exits 1 when there is any invalid access, any definitely/indirectly lost byte or a
+# driver failure.
+set -euo pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$ROOT"
+log() { printf '[memcheck] %s\n' "$*" >&2; }
+
+N=10000; PYTHON_CASES=0; C_DRIVER=1; IDS=(QuadrotorPlant QuadrotorController); next_only=0
+for a in "$@"; do
+    if [ "$next_only" = 1 ]; then IDS=("$a"); next_only=0; continue; fi
+    case "$a" in
+        --only) next_only=1 ;;
+        --python) PYTHON_CASES=1 ;;
+        --python-only) PYTHON_CASES=1; C_DRIVER=0 ;;
+        ''|*[!0-9]*) log "unknown argument $a"; exit 2 ;;
+        *) N="$a" ;;
+    esac
+done
+
+if ! command -v valgrind >/dev/null 2>&1; then
+    log "valgrind missing: installing the Debian package valgrind"
+    SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO="sudo"
+    export DEBIAN_FRONTEND=noninteractive
+    $SUDO apt-get update -q && $SUDO apt-get install -y -q valgrind
+fi
+PY="$ROOT/.venv/bin/python"; [ -x "$PY" ] || PY=python3
+
+WORK="$(mktemp -d "${TMPDIR:-/tmp}/memcheck.XXXXXX")"
+trap 'rm -rf "$WORK"' EXIT
+"$PY" -c "import sys; sys.path.insert(0, 'tests/abi_suite'); import fmi2; fmi2.extract('$WORK/fmus')"
+
+VG=(valgrind -q --leak-check=full --errors-for-leak-kinds=definite,indirect
+    --show-leak-kinds=definite,indirect --error-exitcode=99 --xml=yes)
+status=0
+results=()
+
+if [ "$C_DRIVER" = 1 ]; then
+    gcc -O1 -g -Wall -Wextra -o "$WORK/driver" tests/abi_suite/memcheck_driver.c -ldl -lm
+    for id in "${IDS[@]}"; do
+        kind=plant; [ "$id" = QuadrotorController ] && kind=controller
+        dir="$WORK/fmus/$id"
+        guid="$("$PY" -c "import xml.etree.ElementTree as E; print(E.parse('$dir/modelDescription.xml').getroot().get('guid'))")"
+        t0=$SECONDS
+        set +e
+        drv="$("${VG[@]}" --xml-file="$WORK/$id.xml" "$WORK/driver" "$dir/binaries/linux64/$id.so" \
+            "$guid" "file://$dir/resources" "$kind" "$N" 2>"$WORK/$id.err")"
+        rc=$?
+        set -e
+        vg="$("$PY" tests/abi_suite/vgparse.py "$WORK/$id.xml")"
+        line="{\"run\": \"C driver $id\", \"cycles\": $N, \"rc\": $rc, \"seconds\": $((SECONDS - t0)), \"driver\": ${drv:-null}, \"valgrind\": $vg}"
+        echo "$line"
+        results+=("$line")
+        if [ $rc -ne 0 ]; then status=1; tail -20 "$WORK/$id.err" >&2; fi
+    done
+fi
+
+if [ "$PYTHON_CASES" = 1 ]; then
+    t0=$SECONDS
+    set +e
+    PYTHONMALLOC=malloc ABI_SUITE_FMUS="$WORK/fmus" "${VG[@]}" --error-exitcode=0 \
+        --xml-file="$WORK/python.xml" "$PY" tests/abi_suite/runner.py --prefix-core \
+        >"$WORK/python.out" 2>"$WORK/python.err"
+    rc=$?
+    set -e
+    ncases=$(grep -c '^{' "$WORK/python.out" || true)
+    nfail=$(grep -c '"ok": false' "$WORK/python.out" || true)
+    vg="$("$PY" tests/abi_suite/vgparse.py "$WORK/python.xml" --only-obj Quadrotor)"
+    line="{\"run\": \"python core cases\", \"cases\": $ncases, \"case_failures\": $nfail, \"rc\": $rc, \"seconds\": $((SECONDS - t0)), \"valgrind\": $vg}"
+    echo "$line"
+    results+=("$line")
+    [ "$ncases" -gt 0 ] || status=1
+fi
+
+# the verdict: invalid accesses and lost bytes must all be 0
+"$PY" - "${results[@]}" <<'PY' || status=1
+import json, sys
+tot = {"invalid_accesses": 0, "definitely_lost_bytes": 0, "indirectly_lost_bytes": 0, "other_errors": 0}
+bad = False
+for r in map(json.loads, sys.argv[1:]):
+    for k in tot:
+        tot[k] += r["valgrind"][k]
+    if r.get("driver") and r["driver"]["failures"]:
+        bad = True
+    for ex in r["valgrind"]["examples"]:
+        print("  ", r["run"], ex["kind"], ex["what"], " <- ".join(ex["stack"][:5]), file=sys.stderr)
+print(json.dumps({"memcheck_total": tot}))
+sys.exit(1 if bad or any(tot.values()) else 0)
+PY
+exit $status

@@ -1,0 +1,56 @@
+"""Run ABI-suite cases in this process: ``python runner.py CASE_ID [CASE_ID ...]``.
+
+Prints one JSON line per case ({"id", "ok", "obs" | "error"}) and exits 0 when every case
+passed, 1 when one failed. A crash of the FMU kills this process: the driver (suite.py) runs
+one case per process and sees the signal. With several ids (scripts/memcheck.sh runs the core
+cases under valgrind in one process) a crash ends the whole group.
+"""
+
+import json
+import os
+import sys
+import traceback
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+
+import cases  # noqa: E402
+import fmi2  # noqa: E402
+
+
+def run(ids):
+    table = cases.cases()
+    ok_all = True
+    for cid in ids:
+        fmi2.Inst.error_log_violations.clear()
+        entry = table.get(cid)
+        if entry is None:
+            print(json.dumps({"id": cid, "ok": False, "error": "unknown case"}), flush=True)
+            ok_all = False
+            continue
+        fn, *args = entry
+        try:
+            obs = fn(*args)
+            if fmi2.Inst.error_log_violations:
+                raise AssertionError("; ".join(fmi2.Inst.error_log_violations))
+            fmi2.Inst.free_all()
+            rec = {"id": cid, "ok": True, "obs": obs}
+        except Exception as e:  # noqa: BLE001 - reported, not hidden
+            fmi2.Inst.free_all()
+            ok_all = False
+            rec = {"id": cid, "ok": False, "error": f"{type(e).__name__}: {e}",
+                   "trace": traceback.format_exc(limit=3)}
+        print(json.dumps(rec, default=repr), flush=True)
+    return 0 if ok_all else 1
+
+
+if __name__ == "__main__":
+    args = sys.argv[1:]
+    if args and args[0] == "--list":
+        print("\n".join(cases.cases()))
+        sys.exit(0)
+    if args and args[0] == "--prefix-core":
+        core = os.environ.get("ABI_CORE_PREFIXES")
+        args = ["--prefix", *(core.split(",") if core else cases.CORE_PREFIXES)]
+    if args and args[0] == "--prefix":
+        args = [c for c in cases.cases() if any(c.startswith(p) for p in args[1:])]
+    sys.exit(run(args))
