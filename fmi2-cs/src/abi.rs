@@ -26,13 +26,20 @@ pub struct Component<M: Model> {
 }
 
 /// A per-model tag stored in each component (FNV-1a of the model identifier).
-fn magic<M: Model>() -> u64 {
+const fn fnv1a(a: &[u8], b: &[u8]) -> u64 {
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for b in M::INFO.model_identifier.bytes().chain(*b"fmi2-cs") {
-        h ^= b as u64;
+    let mut i = 0;
+    while i < a.len() + b.len() {
+        let c = if i < a.len() { a[i] } else { b[i - a.len()] };
+        h ^= c as u64;
         h = h.wrapping_mul(0x0100_0000_01b3);
+        i += 1;
     }
     h
+}
+
+fn magic<M: Model>() -> u64 {
+    const { fnv1a(M::INFO.model_identifier.as_bytes(), b"fmi2-cs") }
 }
 
 fn status(s: Status) -> fmi2Status {
@@ -548,14 +555,21 @@ pub unsafe fn get_boolean<M: Model>(
     // SAFETY: forwarded contract.
     unsafe {
         get_array::<M, _>(c, "fmi2GetBoolean", vr, nvr, value, |i, v, out| {
-            let mut tmp = vec![false; v.len()];
-            let s = i.get_boolean(v, &mut tmp);
-            if s == Status::Ok {
-                for (o, b) in out.iter_mut().zip(&tmp) {
+            // through a stack buffer, in chunks: no allocation
+            let mut tmp = [false; 64];
+            for (cv, co) in v.chunks(64).zip(out.chunks_mut(64)) {
+                let s = i.get_boolean(cv, &mut tmp[..cv.len()]);
+                if s != Status::Ok {
+                    return s;
+                }
+                for (o, b) in co.iter_mut().zip(&tmp) {
                     *o = *b as fmi2Boolean;
                 }
             }
-            s
+            if v.is_empty() {
+                return i.get_boolean(&[], &mut []);
+            }
+            Status::Ok
         })
     }
 }

@@ -368,6 +368,16 @@ impl<M: Model> Instance<M> {
 
     /// The first variable whose stored value is not finite, if any.
     fn first_non_finite(&self) -> Option<&'static Var> {
+        // One contiguous pass over the slots (a non-short-circuit OR reduction, vectorized);
+        // the table is read only to name the culprit.
+        if !self
+            .values
+            .as_slice()
+            .iter()
+            .fold(false, |bad, x| bad | !x.is_finite())
+        {
+            return None;
+        }
         M::VARIABLES
             .iter()
             .find(|v| !self.values.raw(v.vr).is_finite())
@@ -827,12 +837,17 @@ impl<M: Model> Instance<M> {
                 ));
             }
         }
-        if let Err(s) = self.refresh("fmi2DoStep") {
-            return s;
-        }
+        // Inputs set since the last point: the direct-feedthrough outputs are brought up to
+        // date inside the same backed-up call as the step (one backup, one finiteness scan).
+        let refresh = self.dirty && self.phase == Phase::StepComplete;
         let r = self.run_model(
             || format!("the step to t = {t_end}"),
-            |m, v, log| m.do_step(v, t, h, log),
+            |m, v, log| {
+                if refresh {
+                    m.update_outputs(v, t, log)?;
+                }
+                m.do_step(v, t, h, log)
+            },
         );
         match r {
             Ok(()) => {

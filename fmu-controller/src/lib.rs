@@ -336,7 +336,7 @@ pub struct Channel {
 }
 
 /// The controller model.
-#[derive(Clone, Debug, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, Serialize, Deserialize)]
 pub struct Controller {
     par: Option<Params>,
     ch: [Channel; 6],
@@ -360,6 +360,10 @@ pub struct Controller {
     ref_now: [f64; 4],
     saturated: bool,
     warner: SaturationWarner,
+    /// `hgo::transition` of every channel for the internal step `hs` it was computed for
+    /// (a cache: recomputed when `hs` changes; not part of the FMU state).
+    #[serde(skip)]
+    phi_cache: Option<(f64, [nalgebra::Matrix2<f64>; 6])>,
 }
 
 impl Controller {
@@ -608,6 +612,7 @@ impl Model for Controller {
             ref_now: [0.0; 4],
             saturated: false,
             warner: SaturationWarner::default(),
+            phi_cache: None,
         }
     }
 
@@ -659,8 +664,15 @@ impl Model for Controller {
         let y_cur: [f64; 6] = std::array::from_fn(|i| v.real(MEAS[i]));
         let rate_cur: [f64; 6] = std::array::from_fn(|i| v.real(RATE[i]));
         let ext_cur: [f64; 4] = std::array::from_fn(|i| v.real(EXT[i]));
-        let phi_m: [nalgebra::Matrix2<f64>; 6] =
-            std::array::from_fn(|i| hgo::transition(p.beta1[i], p.beta2[i], p.eps[i], hs));
+        let phi_m = match self.phi_cache {
+            Some((c_hs, m)) if c_hs == hs => m,
+            _ => {
+                let m: [nalgebra::Matrix2<f64>; 6] =
+                    std::array::from_fn(|i| hgo::transition(p.beta1[i], p.beta2[i], p.eps[i], hs));
+                self.phi_cache = Some((hs, m));
+                m
+            }
+        };
         for j in 0..n {
             let (s0, s1) = (j as f64 / n as f64, (j + 1) as f64 / n as f64);
             let sm = 0.5 * (s0 + s1);

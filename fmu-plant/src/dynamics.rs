@@ -148,8 +148,14 @@ pub fn mix(b: f64, d: f64, w: &[f64; 4]) -> Mixing {
 /// disturbance): the right-hand side of `z_ddot`.
 #[inline]
 pub fn free_vertical_accel(p: &Params, x: &State, u_p: f64, d_z: f64) -> f64 {
+    vertical_accel(p, x[PHI].cos(), x[THETA].cos(), x[VZ], u_p, d_z)
+}
+
+/// [`free_vertical_accel`] from `cos phi`, `cos theta` already computed.
+#[inline]
+fn vertical_accel(p: &Params, cphi: f64, cth: f64, vz: f64, u_p: f64, d_z: f64) -> f64 {
     // model.md, Dynamics: z_ddot = (cos phi cos theta) U_p/m - g - (Az/m) vz + d_z
-    x[PHI].cos() * x[THETA].cos() * u_p / p.m - p.g - p.az / p.m * x[VZ] + d_z
+    cphi * cth * u_p / p.m - p.g - p.az / p.m * vz + d_z
 }
 
 /// Whether the ground holds the vehicle: contact on, at or below z = 0, not rising, and the
@@ -162,15 +168,15 @@ pub fn resting(p: &Params, x: &State, az_free: f64) -> bool {
 /// The state derivative for held rotor inputs `u` and disturbance accelerations
 /// `dist = [d_x, d_y, d_z, d_phi, d_theta, d_psi]`.
 pub fn derivatives(p: &Params, x: &State, u: &Mixing, dist: &[f64; 6]) -> State {
-    let z_ddot = free_vertical_accel(p, x, u.u_p, dist[2]);
+    let (phi, theta, psi) = (x[PHI], x[THETA], x[PSI]);
+    let (sphi, cphi) = phi.sin_cos();
+    let (sth, cth) = theta.sin_cos();
+    let z_ddot = vertical_accel(p, cphi, cth, x[VZ], u.u_p, dist[2]);
     if resting(p, x, z_ddot) {
         // Resting on the ground: the ground holds position and attitude, velocities are zero.
         return [0.0; 12];
     }
-    let (phi, theta, psi) = (x[PHI], x[THETA], x[PSI]);
     let (phi_dot, theta_dot, psi_dot) = (x[PHI_DOT], x[THETA_DOT], x[PSI_DOT]);
-    let (sphi, cphi) = phi.sin_cos();
-    let (sth, _cth) = theta.sin_cos();
     let (spsi, cpsi) = psi.sin_cos();
 
     // model.md, Dynamics: phi_ddot = theta_dot psi_dot (Iy - Iz)/Ix + theta_dot Omega_r Jr/Ix + (l/Ix) U_phi + d_phi

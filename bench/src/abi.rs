@@ -1,0 +1,198 @@
+//! One FMU instance driven through the FMI 2.0 C entry points of `fmi2_cs::abi`, in process.
+//!
+//! The exported `fmi2*` symbols of a packed FMU are one-line calls of these generic functions
+//! (`fmi2_cs::export_fmi2!`), so this measures the same code path as a master that `dlopen`s
+//! the `.so`, minus the indirect call through the symbol table.
+
+use std::any::TypeId;
+use std::collections::HashMap;
+use std::ffi::{c_char, c_void, CString};
+use std::marker::PhantomData;
+use std::sync::{Mutex, OnceLock};
+
+use fmi2_cs::sys::*;
+use fmi2_cs::{abi, Model, VarType};
+
+extern "C" fn quiet_logger_impl(
+    _env: *mut c_void,
+    _name: *const c_char,
+    _status: u32,
+    _cat: *const c_char,
+    _msg: *const c_char,
+) {
+}
+
+/// A logger that drops every message, as the variadic type of the standard (it reads no
+/// argument; the layer passes no variadic ones).
+pub fn quiet_logger() -> fmi2CallbackLogger {
+    type Plain = extern "C" fn(*mut c_void, *const c_char, u32, *const c_char, *const c_char);
+    let f: Plain = quiet_logger_impl;
+    // SAFETY: same fixed arguments; the callee is non-variadic and the layer passes none.
+    Some(unsafe {
+        std::mem::transmute::<
+            Plain,
+            unsafe extern "C" fn(
+                fmi2ComponentEnvironment,
+                fmi2String,
+                fmi2Status,
+                fmi2String,
+                fmi2String,
+                ...
+            ),
+        >(f)
+    })
+}
+
+/// The GUID of model `M` (computed once per process: `fmi2_cs::xml::guid` writes the whole
+/// modelDescription.xml and hashes it).
+pub fn guid<M: Model>() -> CString {
+    static GUIDS: OnceLock<Mutex<HashMap<TypeId, CString>>> = OnceLock::new();
+    let map = GUIDS.get_or_init(|| Mutex::new(HashMap::new()));
+    let mut map = map.lock().unwrap();
+    map.entry(TypeId::of::<M>())
+        .or_insert_with(|| CString::new(fmi2_cs::xml::guid::<M>()).unwrap())
+        .clone()
+}
+
+/// An instance of model `M` behind its C entry points. Freed on drop.
+pub struct Fmu<M: Model> {
+    c: fmi2Component,
+    _m: PhantomData<M>,
+}
+
+fn check(s: fmi2Status, what: &str) {
+    assert!(
+        s == fmi2Status_fmi2OK || s == fmi2Status_fmi2Warning,
+        "{what}: status {s}"
+    );
+}
+
+impl<M: Model> Fmu<M> {
+    /// `fmi2Instantiate` (co-simulation, the model's GUID, logging off, a quiet logger).
+    pub fn instantiate(name: &str) -> Self {
+        let name = CString::new(name).unwrap();
+        let guid = guid::<M>();
+        let cb = fmi2CallbackFunctions {
+            logger: quiet_logger(),
+            allocateMemory: None,
+            freeMemory: None,
+            stepFinished: None,
+            componentEnvironment: std::ptr::null_mut(),
+        };
+        // SAFETY: valid NUL-terminated strings and callback struct (copied by the layer).
+        let c = unsafe {
+            abi::instantiate::<M>(
+                name.as_ptr(),
+                fmi2Type_fmi2CoSimulation,
+                guid.as_ptr(),
+                std::ptr::null(),
+                &cb,
+                0,
+                0,
+            )
+        };
+        assert!(!c.is_null(), "fmi2Instantiate failed");
+        Fmu { c, _m: PhantomData }
+    }
+
+    /// The raw component (for benchmarks that call `fmi2_cs::abi` themselves).
+    pub fn component(&self) -> fmi2Component {
+        self.c
+    }
+
+    /// `fmi2SetupExperiment(tolerance undefined, t0, stop)`.
+    pub fn setup(&mut self, t0: f64, stop: Option<f64>) {
+        // SAFETY: live component.
+        let s = unsafe {
+            abi::setup_experiment::<M>(
+                self.c,
+                0,
+                0.0,
+                t0,
+                stop.is_some() as fmi2Boolean,
+                stop.unwrap_or(0.0),
+            )
+        };
+        check(s, "fmi2SetupExperiment");
+    }
+
+    pub fn enter_init(&mut self) {
+        // SAFETY: live component.
+        check(
+            unsafe { abi::enter_initialization_mode::<M>(self.c) },
+            "fmi2EnterInitializationMode",
+        );
+    }
+
+    pub fn exit_init(&mut self) {
+        // SAFETY: live component.
+        check(
+            unsafe { abi::exit_initialization_mode::<M>(self.c) },
+            "fmi2ExitInitializationMode",
+        );
+    }
+
+    /// Set a variable by name with the setter of its type.
+    pub fn set_by_name(&mut self, name: &str, x: f64) {
+        let v = fmi2_cs::find_var(M::VARIABLES, name).unwrap_or_else(|| panic!("no {name}"));
+        let vr = [v.vr];
+        // SAFETY: live component, one-element arrays.
+        let s = unsafe {
+            match v.ty {
+                VarType::Real => abi::set_real::<M>(self.c, vr.as_ptr(), 1, &x),
+                VarType::Integer | VarType::Enumeration(_) => {
+                    abi::set_integer::<M>(self.c, vr.as_ptr(), 1, &(x as fmi2Integer))
+                }
+                VarType::Boolean => {
+                    abi::set_boolean::<M>(self.c, vr.as_ptr(), 1, &((x != 0.0) as fmi2Boolean))
+                }
+            }
+        };
+        check(s, name);
+    }
+
+    /// `fmi2GetReal`; returns the status.
+    #[inline]
+    pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> fmi2Status {
+        debug_assert_eq!(vrs.len(), out.len());
+        // SAFETY: live component; arrays of vrs.len() elements.
+        unsafe { abi::get_real::<M>(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) }
+    }
+
+    /// `fmi2SetReal`; returns the status.
+    #[inline]
+    pub fn set_real(&mut self, vrs: &[u32], vals: &[f64]) -> fmi2Status {
+        debug_assert_eq!(vrs.len(), vals.len());
+        // SAFETY: live component; arrays of vrs.len() elements.
+        unsafe { abi::set_real::<M>(self.c, vrs.as_ptr(), vrs.len(), vals.as_ptr()) }
+    }
+
+    /// `fmi2DoStep(t, h, noSetFMUStatePriorToCurrentPoint = true)`; returns the status.
+    #[inline]
+    pub fn do_step(&mut self, t: f64, h: f64) -> fmi2Status {
+        // SAFETY: live component.
+        unsafe { abi::do_step::<M>(self.c, t, h, 1) }
+    }
+
+    /// Instantiate, set up `[0, stop]`, set `params`, enter and exit initialization mode.
+    pub fn initialized(name: &str, stop: f64, params: &[(&str, f64)]) -> Self {
+        let mut f = Self::instantiate(name);
+        f.setup(0.0, Some(stop));
+        f.enter_init();
+        for (k, x) in params {
+            f.set_by_name(k, *x);
+        }
+        f.exit_init();
+        f
+    }
+}
+
+impl<M: Model> Drop for Fmu<M> {
+    fn drop(&mut self) {
+        // SAFETY: the component came from fmi2Instantiate and is freed once.
+        unsafe { abi::free_instance::<M>(self.c) }
+    }
+}
+
+/// `fmi2_cs::sys::fmi2Status_fmi2OK`, re-exported for the benches.
+pub const OK: fmi2Status = fmi2Status_fmi2OK;

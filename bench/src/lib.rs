@@ -1,0 +1,48 @@
+//! Shared code of the benchmarks: an in-process driver of the FMI 2.0 C entry points
+//! ([`abi::Fmu`], calling the generic `fmi2_cs::abi` functions exactly as the exported
+//! `fmi2*` symbols do, without `dlopen`), and the paper mission's closed loop at three levels:
+//!
+//! - [`mission::run_models`]: the two model crates' `Model` methods on their `Values`, no
+//!   FMI layer at all (the floor of the floor);
+//! - [`mission::run_instance`]: through `fmi2_cs::Instance` (state machine, checks,
+//!   rollback), no FFI: the loop of `fmu-controller/tests/common/mod.rs` without its figures;
+//! - [`mission::run_abi`]: through the C entry points (pointer checks, `catch_unwind`), as a
+//!   native master calls the FMUs.
+//!
+//! Every loop is the Gauss-Seidel loop of `docs/scenario-format.md` ("The loop") with the
+//! paper mission's defaults (plant at rest on the ground at (0, 2, 0), default disturbances,
+//! controller defaults, paper helix).
+
+pub mod abi;
+pub mod mission;
+
+/// The plant outputs wired to the controller inputs of the same names (interface.md).
+pub const WIRED: [&str; 12] = [
+    "meas_x",
+    "meas_y",
+    "meas_z",
+    "meas_phi",
+    "meas_theta",
+    "meas_psi",
+    "vx",
+    "vy",
+    "vz",
+    "phi_dot",
+    "theta_dot",
+    "psi_dot",
+];
+
+/// The controller outputs wired to the plant inputs of the same names.
+pub const OMEGA: [&str; 4] = ["omega1", "omega2", "omega3", "omega4"];
+
+/// The plant parameters of the paper mission (start at rest on the ground at (0, 2, 0)).
+pub const PLANT_MISSION: [(&str, f64); 3] = [("x0", 0.0), ("y0", 2.0), ("z0", 0.0)];
+
+/// Value references of `names` in model `M`'s table (panics on an unknown name).
+pub fn vrs<M: fmi2_cs::Model, const N: usize>(names: &[&str; N]) -> [u32; N] {
+    std::array::from_fn(|i| {
+        fmi2_cs::find_var(M::VARIABLES, names[i])
+            .unwrap_or_else(|| panic!("no variable {}", names[i]))
+            .vr
+    })
+}

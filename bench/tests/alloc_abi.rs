@@ -1,0 +1,333 @@
+//! No heap allocation in `fmi2DoStep`, `fmi2SetReal` and `fmi2GetReal` of either FMU after
+//! initialization, through the C entry points (`fmi2_cs::abi`, the functions the exported
+//! `fmi2*` symbols call), in the paper mission's closed loop (Gauss-Seidel) with a C logger
+//! installed. Counted with a global allocator counting the current thread's allocations.
+//!
+//! Self-contained (it uses only `fmi2_cs`, `fmu_plant` and `fmu_controller`), so that it can
+//! move as is to `fmi2-cs/tests/alloc_abi.rs` once `fmi2-cs` has the two model crates as
+//! dev-dependencies.
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+use std::ffi::{c_char, c_void, CString};
+use std::marker::PhantomData;
+
+use fmi2_cs::sys::*;
+use fmi2_cs::{abi, find_var, Model, VarType};
+use fmu_controller::Controller;
+use fmu_plant::Plant;
+
+struct Counting;
+
+thread_local! {
+    static ALLOCS: Cell<u64> = const { Cell::new(0) };
+}
+
+// SAFETY: every call is forwarded to the system allocator unchanged; the counter is a
+// const-initialized thread-local Cell, which does not allocate.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        let _ = ALLOCS.try_with(|c| c.set(c.get() + 1));
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
+        let _ = ALLOCS.try_with(|c| c.set(c.get() + 1));
+        unsafe { System.alloc_zeroed(layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        let _ = ALLOCS.try_with(|c| c.set(c.get() + 1));
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocs() -> u64 {
+    ALLOCS.with(|c| c.get())
+}
+
+// ------------------------------------------------------------ a minimal C-side driver
+
+const OK: fmi2Status = fmi2Status_fmi2OK;
+
+extern "C" fn quiet_logger_impl(
+    _env: *mut c_void,
+    _name: *const c_char,
+    _status: u32,
+    _cat: *const c_char,
+    _msg: *const c_char,
+) {
+}
+
+/// A logger dropping every message, as the variadic type of the standard (it reads no
+/// argument; the layer passes no variadic ones).
+fn quiet_logger() -> fmi2CallbackLogger {
+    type Plain = extern "C" fn(*mut c_void, *const c_char, u32, *const c_char, *const c_char);
+    let f: Plain = quiet_logger_impl;
+    // SAFETY: same fixed arguments; the callee is non-variadic and the layer passes none.
+    Some(unsafe {
+        std::mem::transmute::<
+            Plain,
+            unsafe extern "C" fn(
+                fmi2ComponentEnvironment,
+                fmi2String,
+                fmi2Status,
+                fmi2String,
+                fmi2String,
+                ...
+            ),
+        >(f)
+    })
+}
+
+/// One instance of `M` behind the C entry points; freed on drop.
+struct Fmu<M: Model> {
+    c: fmi2Component,
+    _m: PhantomData<M>,
+}
+
+impl<M: Model> Fmu<M> {
+    fn instantiate(name: &str) -> Self {
+        let name = CString::new(name).unwrap();
+        let guid = CString::new(fmi2_cs::xml::guid::<M>()).unwrap();
+        let cb = fmi2CallbackFunctions {
+            logger: quiet_logger(),
+            allocateMemory: None,
+            freeMemory: None,
+            stepFinished: None,
+            componentEnvironment: std::ptr::null_mut(),
+        };
+        // SAFETY: valid strings and callbacks (copied by the layer).
+        let c = unsafe {
+            abi::instantiate::<M>(
+                name.as_ptr(),
+                fmi2Type_fmi2CoSimulation,
+                guid.as_ptr(),
+                std::ptr::null(),
+                &cb,
+                0,
+                0,
+            )
+        };
+        assert!(!c.is_null(), "fmi2Instantiate failed");
+        Fmu { c, _m: PhantomData }
+    }
+    fn component(&self) -> fmi2Component {
+        self.c
+    }
+    fn setup(&mut self, t0: f64, stop: Option<f64>) {
+        // SAFETY: live component.
+        let s = unsafe {
+            abi::setup_experiment::<M>(
+                self.c,
+                0,
+                0.0,
+                t0,
+                stop.is_some() as i32,
+                stop.unwrap_or(0.0),
+            )
+        };
+        assert_eq!(s, OK);
+    }
+    fn enter_init(&mut self) {
+        // SAFETY: live component.
+        assert_eq!(unsafe { abi::enter_initialization_mode::<M>(self.c) }, OK);
+    }
+    fn exit_init(&mut self) {
+        // SAFETY: live component.
+        assert_eq!(unsafe { abi::exit_initialization_mode::<M>(self.c) }, OK);
+    }
+    fn set_by_name(&mut self, name: &str, x: f64) {
+        let v = find_var(M::VARIABLES, name).unwrap_or_else(|| panic!("no {name}"));
+        let vr = [v.vr];
+        // SAFETY: live component, one-element arrays.
+        let s = unsafe {
+            match v.ty {
+                VarType::Real => abi::set_real::<M>(self.c, vr.as_ptr(), 1, &x),
+                VarType::Integer | VarType::Enumeration(_) => {
+                    abi::set_integer::<M>(self.c, vr.as_ptr(), 1, &(x as fmi2Integer))
+                }
+                VarType::Boolean => {
+                    abi::set_boolean::<M>(self.c, vr.as_ptr(), 1, &((x != 0.0) as fmi2Boolean))
+                }
+            }
+        };
+        assert_eq!(s, OK, "{name}");
+    }
+    fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> fmi2Status {
+        // SAFETY: live component; arrays of vrs.len() elements.
+        unsafe { abi::get_real::<M>(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) }
+    }
+    fn set_real(&mut self, vrs: &[u32], vals: &[f64]) -> fmi2Status {
+        // SAFETY: live component; arrays of vrs.len() elements.
+        unsafe { abi::set_real::<M>(self.c, vrs.as_ptr(), vrs.len(), vals.as_ptr()) }
+    }
+    fn do_step(&mut self, t: f64, h: f64) -> fmi2Status {
+        // SAFETY: live component.
+        unsafe { abi::do_step::<M>(self.c, t, h, 1) }
+    }
+}
+
+impl<M: Model> Drop for Fmu<M> {
+    fn drop(&mut self) {
+        // SAFETY: from fmi2Instantiate, freed once.
+        unsafe { abi::free_instance::<M>(self.c) }
+    }
+}
+
+fn vrs<M: Model, const N: usize>(names: &[&str; N]) -> [u32; N] {
+    std::array::from_fn(|i| find_var(M::VARIABLES, names[i]).unwrap().vr)
+}
+
+const WIRED: [&str; 12] = [
+    "meas_x",
+    "meas_y",
+    "meas_z",
+    "meas_phi",
+    "meas_theta",
+    "meas_psi",
+    "vx",
+    "vy",
+    "vz",
+    "phi_dot",
+    "theta_dot",
+    "psi_dot",
+];
+const OMEGA: [&str; 4] = ["omega1", "omega2", "omega3", "omega4"];
+const PLANT_MISSION: [(&str, f64); 3] = [("x0", 0.0), ("y0", 2.0), ("z0", 0.0)];
+
+// ------------------------------------------------------------------------------ tests
+
+/// Allocations counted in each call kind: `[plant DoStep, plant SetReal, plant GetReal,
+/// controller DoStep, controller SetReal, controller GetReal]`.
+type Counts = [u64; 6];
+
+fn count(c: &mut u64, f: impl FnOnce() -> u32) {
+    let before = allocs();
+    let s = f();
+    *c += allocs() - before;
+    assert_eq!(s, OK);
+}
+
+/// Fly `steps` steps of `h` through the C entry points; the plant and controller parameters
+/// are applied in initialization mode.
+fn fly(plant_params: &[(&str, f64)], ctrl_params: &[(&str, f64)], h: f64, steps: usize) -> Counts {
+    let t_end = h * steps as f64;
+    let mut plant = Fmu::<Plant>::instantiate("plant");
+    let mut ctrl = Fmu::<Controller>::instantiate("controller");
+    plant.setup(0.0, Some(t_end));
+    ctrl.setup(0.0, Some(t_end));
+    plant.enter_init();
+    ctrl.enter_init();
+    for (k, x) in PLANT_MISSION.iter().chain(plant_params) {
+        plant.set_by_name(k, *x);
+    }
+    for (k, x) in ctrl_params {
+        ctrl.set_by_name(k, *x);
+    }
+    let p_meas = vrs::<Plant, 12>(&WIRED);
+    let c_meas = vrs::<Controller, 12>(&WIRED);
+    let p_omega = vrs::<Plant, 4>(&OMEGA);
+    let c_omega = vrs::<Controller, 4>(&OMEGA);
+    // the truth and the observers, read as a logging master would (more GetReal)
+    let p_truth = vrs::<Plant, 6>(&["x", "y", "z", "phi", "theta", "psi"]);
+    let c_obs = vrs::<Controller, 6>(&["d_hat_x", "d_hat_y", "d_hat_z", "x_hat", "y_hat", "z_hat"]);
+    let (mut meas, mut w, mut six) = ([0.0; 12], [0.0; 4], [0.0; 6]);
+    assert_eq!(plant.get_real(&p_meas, &mut meas), OK);
+    assert_eq!(ctrl.set_real(&c_meas, &meas), OK);
+    plant.exit_init();
+    ctrl.exit_init();
+    assert_eq!(ctrl.get_real(&c_omega, &mut w), OK);
+    assert_eq!(plant.set_real(&p_omega, &w), OK);
+    let mut n: Counts = [0; 6];
+    for k in 0..steps {
+        let t = k as f64 * h;
+        let [pd, ps, pg, cd, cs, cg] = &mut n;
+        count(pd, || plant.do_step(t, h));
+        count(pg, || plant.get_real(&p_meas, &mut meas));
+        count(pg, || plant.get_real(&p_truth, &mut six));
+        count(cs, || ctrl.set_real(&c_meas, &meas));
+        count(cd, || ctrl.do_step(t, h));
+        count(cg, || ctrl.get_real(&c_omega, &mut w));
+        count(cg, || ctrl.get_real(&c_obs, &mut six));
+        count(ps, || plant.set_real(&p_omega, &w));
+        // a set followed by a get: the plant's direct-feedthrough outputs are refreshed
+        count(pg, || plant.get_real(&p_truth, &mut six));
+    }
+    let mut z = [0.0];
+    plant.get_real(&vrs::<Plant, 1>(&["z"]), &mut z);
+    // (tracking is tested elsewhere: here only that the flight took off and stayed up)
+    assert!(
+        z[0] > 0.9 && z[0] < 1.0 + t_end / 10.0 + 1.0,
+        "the flight should follow the helix (t = {t_end}, h = {h}: z = {})",
+        z[0]
+    );
+    n
+}
+
+fn assert_none(what: &str, n: Counts) {
+    let names = [
+        "plant fmi2DoStep",
+        "plant fmi2SetReal",
+        "plant fmi2GetReal",
+        "controller fmi2DoStep",
+        "controller fmi2SetReal",
+        "controller fmi2GetReal",
+    ];
+    for (c, name) in n.iter().zip(names) {
+        assert_eq!(*c, 0, "{what}: {name} allocated {c} times");
+    }
+}
+
+#[test]
+fn hot_path_does_not_allocate() {
+    // 20 s of the paper mission at 1 ms (take-off, d_psi jumps, the 15 s jumps)
+    assert_none("defaults", fly(&[], &[], 1e-3, 20_000));
+    // sensor noise on, several internal steps per communication step in both FMUs
+    assert_none(
+        "noise, 4 internal steps",
+        fly(
+            &[
+                ("noise_std_pos", 1e-3),
+                ("noise_std_att", 1e-4),
+                ("max_internal_step", 2.5e-4),
+            ],
+            &[("max_internal_step", 2.5e-4)],
+            1e-3,
+            20_000,
+        ),
+    );
+    // a 10 ms communication step: 10 internal steps, steps that straddle jump instants
+    assert_none("h = 10 ms", fly(&[], &[], 1e-2, 2_000));
+    // the counter does see allocations
+    let before = allocs();
+    let probe = std::hint::black_box(vec![0u8; 16]);
+    assert!(allocs() > before);
+    drop(probe);
+}
+
+/// `fmi2GetBoolean` (e.g. `rotor_saturated`, `on_ground` read every step) does not allocate
+/// either (it converts through a stack buffer). `fmi2SetBoolean`/`fmi2SetInteger` still
+/// collect into a `Vec` (parameters and switches, set before initialization: not a hot path).
+#[test]
+fn get_boolean_does_not_allocate() {
+    let mut ctrl = Fmu::<Controller>::instantiate("controller");
+    ctrl.setup(0.0, None);
+    ctrl.enter_init();
+    ctrl.exit_init();
+    let vr = vrs::<Controller, 1>(&["rotor_saturated"]);
+    let mut b: fmi2Boolean = 0;
+    let before = allocs();
+    for _ in 0..100 {
+        // SAFETY: live component, one-element arrays.
+        let s = unsafe {
+            fmi2_cs::abi::get_boolean::<Controller>(ctrl.component(), vr.as_ptr(), 1, &mut b)
+        };
+        assert_eq!(s, OK);
+    }
+    assert_eq!(allocs() - before, 0, "fmi2GetBoolean allocated");
+}
