@@ -1,0 +1,131 @@
+"""Command line of scripts/campaign.py."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import signal
+import sys
+from pathlib import Path
+
+from . import spec as sp
+from .engine import campaign_dir, run_campaign
+
+
+def parser():
+    p = argparse.ArgumentParser(
+        prog="scripts/campaign.py",
+        description="Run a Monte Carlo campaign of the quadrotor closed loop on Dask "
+                    "(docs/campaigns.md). Rerunning an interrupted campaign runs only its "
+                    "missing chunks.")
+    p.add_argument("campaign", type=Path, help="campaign file (JSON)")
+    p.add_argument("--scheduler", metavar="ADDRESS",
+                   help="address of a running dask scheduler (e.g. tcp://host:8786); default: "
+                        "a LocalCluster on this machine")
+    p.add_argument("--workers", type=int, metavar="N",
+                   help="LocalCluster: number of worker processes (default: every core); "
+                        "with --scheduler: wait until N workers are connected")
+    p.add_argument("--out", type=Path, metavar="DIR",
+                   help="parent folder of the campaign's folder (default: out/campaigns/)")
+    p.add_argument("--replay", type=int, metavar="K",
+                   help="fly flight K alone through the quadsim master and write its "
+                        "trajectory, summary and figures to <campaign folder>/replay/")
+    p.add_argument("--flights", type=int, metavar="N", help="override the number of flights")
+    p.add_argument("--duration", type=float, metavar="S",
+                   help="override the flight duration (the folder gets a -<S>s suffix)")
+    p.add_argument("--restart", action="store_true",
+                   help="discard the chunks of the folder when they belong to another campaign "
+                        "definition (otherwise that is an error)")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--plant", type=Path, default=sp.PLANT_FMU, help="plant FMU")
+    p.add_argument("--controller", type=Path, default=sp.CONTROLLER_FMU, help="controller FMU")
+    return p
+
+
+def _sigterm(signum, frame):
+    raise KeyboardInterrupt
+
+
+def main(argv=None) -> int:
+    args = parser().parse_args(argv)
+    try:
+        c = sp.load_campaign(args.campaign, flights=args.flights, duration=args.duration,
+                             plant_fmu=args.plant, controller_fmu=args.controller)
+    except sp.CampaignError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    d = campaign_dir(c, args.out, duration_override=args.duration is not None)
+    extra = []
+    if args.duration is not None:
+        extra.append(f"--duration {args.duration:g}")
+    if args.out is not None:
+        extra.append(f"--out {args.out}")
+    for opt, val, default in (("--plant", args.plant, sp.PLANT_FMU),
+                              ("--controller", args.controller, sp.CONTROLLER_FMU)):
+        if Path(val).resolve() != Path(default).resolve():
+            extra.append(f"{opt} {val}")
+    c.replay_args = " ".join(extra)
+    if args.replay is not None:
+        return replay(c, args.replay, d)
+    signal.signal(signal.SIGTERM, _sigterm)   # close the LocalCluster on the way out
+    signal.signal(signal.SIGHUP, _sigterm)
+    try:
+        s = run_campaign(c, d, scheduler=args.scheduler, workers=args.workers,
+                         progress=not args.no_progress, restart=args.restart,
+                         log=lambda m: print(m, file=sys.stderr))
+    except sp.CampaignError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"\ninterrupted: the chunks written so far are in {d / 'chunks'}; rerun the same "
+              "command to run only the missing ones", file=sys.stderr)
+        return 130
+    if (d / "summary.md").is_file():
+        print((d / "summary.md").read_text())
+    print(f"-> {d}", file=sys.stderr)
+    if s.get("errors"):
+        print(f"error: {len(s['errors'])} flight(s) did not return (worker errors); their chunks "
+              f"are missing: rerun to retry them. First: {next(iter(s['errors'].values()))}",
+              file=sys.stderr)
+        return 1
+    return 0
+
+
+def replay(c: sp.Campaign, k: int, d: Path) -> int:
+    """Flight k alone through the normal master (quadsim), with its figures."""
+    try:
+        row, s = sp.flight_inputs(c, k)
+    except sp.CampaignError as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    qs = sp._quadsim()
+    out = d / "replay"
+    out.mkdir(parents=True, exist_ok=True)
+    scen_file = out / f"{s['name']}.json"
+    scen_file.write_text(json.dumps(s, indent=1) + "\n")
+    print(f"flight {k}: " + ", ".join(f"{key} = {v}" for key, v in row.items() if key != "flight"),
+          file=sys.stderr)
+    print(f"scenario: {scen_file} (the quadsim master flies it as it is: "
+          f"cd scripts && ../.venv/bin/python -m quadsim {scen_file})", file=sys.stderr)
+    res = qs.run_scenario(s, out_dir=out, progress=True, plant_fmu=c.models.paths["plant"],
+                          controller_fmu=c.models.paths["controller"])
+    print(f"{'ok' if res.ok else 'FAILED: ' + str(res.error)} -> {res.out_dir}", file=sys.stderr)
+    rm, mx = res.summary.get("rmse", {}), res.summary.get("max_error", {})
+    print(f"replay (quadsim, window {res.summary.get('metric_window')}): RMSE x/y/z = "
+          + " / ".join(f"{rm.get(a, math.nan):.6g}" for a in "xyz") + " m, max error x/y/z = "
+          + " / ".join(f"{mx.get(a, math.nan):.6g}" for a in "xyz") + " m")
+    table = d / "flights.parquet"
+    if table.is_file():
+        import pyarrow.parquet as pq
+        t = [r for r in pq.read_table(table).to_pylist() if r["flight"] == k]
+        if t:
+            r = t[0]
+            print("campaign table:                         RMSE x/y/z = "
+                  + " / ".join(f"{r[f'rmse_{a}']:.6g}" for a in "xyz") + " m, max error x/y/z = "
+                  + " / ".join(f"{r[f'max_err_{a}']:.6g}" for a in "xyz") + " m"
+                  + ("" if c.settle_time == 10.0 else
+                     f" (window t >= {c.settle_time:g} s: differs from quadsim's 10 s)"))
+            if r["failed"]:
+                print(f"failure in the campaign: {r['failure_reason']}")
+    return 0 if res.ok else 1

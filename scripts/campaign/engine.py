@@ -1,0 +1,284 @@
+"""Running a campaign on Dask: chunks, resume, progress, the assembled table.
+
+Layout of a campaign's folder (``<out>/<name>/``)::
+
+    manifest.json            what the chunks belong to (the campaign's key, its identity)
+    chunks/chunk-00000.parquet   the rows of flights 0 .. chunk_size - 1 (+ timing columns)
+    flights.parquet, flights.csv the table: a row per flight, sorted by flight index
+    timing.csv               wall time, worker process and instance reuse of each flight
+    summary.json, summary.md percentiles, failure rate, worst flights (with replay commands)
+    rmse_hist.png, rmse_vs_mass.png
+    replay/                  flights run alone by --replay K
+
+A chunk file is written (atomically: a temporary file, then a rename) when all its flights are
+back. A rerun reads the chunk files that belong to the same campaign key and runs only the
+flights of the missing chunks, so an interrupted campaign resumes where it stopped and the
+table is the same as an uninterrupted run's.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import math
+import os
+import sys
+import time
+import uuid
+from pathlib import Path
+
+from . import spec as sp
+from .worker import FlightSetup, run_flight
+
+OUTPUT_COLUMNS = ["completed", "failed", "failure_kind", "failure_reason", "failure_time",
+                  "t_end", "rmse_x", "rmse_y", "rmse_z", "rmse_pos", "max_err_x", "max_err_y",
+                  "max_err_z", "max_err", "max_abs_roll", "max_abs_pitch", "saturation_time_s",
+                  "warnings"]
+TIMING_COLUMNS = ["_wall_s", "_reused", "_pid", "_worker"]
+PAUSE_ENV = "CAMPAIGN_TEST_PAUSE_AFTER_CHUNK"   # test aid: seconds to wait after each chunk
+
+
+class CampaignInterrupted(Exception):
+    pass
+
+
+def campaign_dir(c: sp.Campaign, out=None, duration_override=False) -> Path:
+    base = Path(out) if out is not None else sp.ROOT / "out" / "campaigns"
+    name = c.name if not duration_override else f"{c.name}-{c.base['duration']:g}s"
+    return base / name
+
+
+# ---- chunk files ---------------------------------------------------------------------------
+def chunk_path(d: Path, i: int) -> Path:
+    return d / "chunks" / f"chunk-{i:05d}.parquet"
+
+
+def _to_arrow(rows):
+    import pyarrow as pa
+    cols = list(rows[0].keys())
+    arrays = {}
+    for col in cols:
+        vals = [r[col] for r in rows]
+        if all(isinstance(v, bool) for v in vals):
+            arrays[col] = pa.array(vals, pa.bool_())
+        elif all(isinstance(v, int) and not isinstance(v, bool) for v in vals):
+            arrays[col] = pa.array(vals, pa.int64())
+        elif all(v is None or (isinstance(v, (int, float)) and not isinstance(v, bool))
+                 for v in vals):   # NaN (no value: e.g. failure_time of a flight that did not fail) -> null
+            arrays[col] = pa.array([None if v is None or math.isnan(v) else float(v) for v in vals],
+                                   pa.float64())
+        else:
+            arrays[col] = pa.array([str(v) for v in vals], pa.string())
+    return pa.table(arrays)
+
+
+def write_chunk(d: Path, i: int, key: str, rows: list):
+    import pyarrow.parquet as pq
+    t = _to_arrow(rows)
+    t = t.replace_schema_metadata({"campaign_key": key, "chunk": str(i)})
+    p = chunk_path(d, i)
+    p.parent.mkdir(parents=True, exist_ok=True)
+    tmp = p.with_suffix(f".tmp-{os.getpid()}")
+    pq.write_table(t, tmp)
+    os.replace(tmp, p)
+
+
+def read_chunk(d: Path, i: int, key: str, expected: range):
+    """The chunk's rows when its file is there, complete and of this campaign; else None."""
+    import pyarrow.parquet as pq
+    p = chunk_path(d, i)
+    if not p.is_file():
+        return None
+    try:
+        t = pq.read_table(p)
+    except Exception:
+        return None
+    meta = t.schema.metadata or {}
+    if meta.get(b"campaign_key", b"").decode() != key:
+        return None
+    rows = t.to_pylist()
+    if [r["flight"] for r in rows] != list(expected):
+        return None
+    return rows
+
+
+# ---- running -------------------------------------------------------------------------------
+def _export_path():
+    """Worker processes import this package: put scripts/ on their path."""
+    parts = [str(sp.SCRIPTS)] + [x for x in os.environ.get("PYTHONPATH", "").split(os.pathsep) if x]
+    os.environ["PYTHONPATH"] = os.pathsep.join(dict.fromkeys(parts))
+
+
+def _ship_package(client):
+    """An existing cluster whose workers cannot import this package gets it as a zip."""
+    def _can_import():   # defined here: pickled by value (the workers may not have the package)
+        import importlib.util
+        try:
+            return importlib.util.find_spec("campaign.worker") is not None and \
+                importlib.util.find_spec("fmpy") is not None
+        except ImportError:
+            return False
+
+    ok = client.run(_can_import)
+    if all(ok.values()):
+        return
+    import shutil
+    import tempfile
+    import zipfile
+    d = tempfile.mkdtemp(prefix="campaign-pkg-")
+    try:
+        z = Path(d) / "campaign.zip"
+        with zipfile.ZipFile(z, "w") as f:
+            for p in sorted((sp.SCRIPTS / "campaign").glob("*.py")):
+                f.write(p, f"campaign/{p.name}")
+        client.upload_file(str(z))
+    finally:
+        shutil.rmtree(d, ignore_errors=True)
+    ok = client.run(_can_import)
+    if not all(ok.values()):
+        bad = [w for w, v in ok.items() if not v]
+        raise RuntimeError(f"workers {', '.join(bad)} cannot import fmpy (install the project's "
+                           "requirements.txt in the workers' Python)")
+
+
+def start_client(scheduler=None, workers=None):
+    """(client, cluster): a LocalCluster of ``workers`` processes (default: every core), one
+    thread each, or a Client of the scheduler at ``scheduler``."""
+    from dask.distributed import Client, LocalCluster
+    if scheduler:
+        client = Client(scheduler, timeout="30s")
+        if workers:
+            client.wait_for_workers(workers, timeout=120)
+        _ship_package(client)
+        return client, None
+    _export_path()
+    n = workers or os.cpu_count() or 1
+    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                           dashboard_address=None, silence_logs=logging.ERROR,
+                           env={"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1",
+                                "MKL_NUM_THREADS": "1", "PYTHONPATH": os.environ["PYTHONPATH"]})
+    return Client(cluster), cluster
+
+
+def prepare_dir(c: sp.Campaign, d: Path, restart=False):
+    """Write/check manifest.json; a folder of another campaign key is refused (or cleared with
+    ``restart``)."""
+    key = c.key()
+    d.mkdir(parents=True, exist_ok=True)
+    man = d / "manifest.json"
+    if man.is_file():
+        old = json.loads(man.read_text()).get("key")
+        if old != key:
+            if not restart:
+                raise sp.CampaignError(
+                    f"{d} holds the chunks of another campaign (its inputs, base scenario or "
+                    f"FMUs differ): pass --restart to discard them, or --out elsewhere")
+    if restart:
+        for p in (d / "chunks").glob("chunk-*"):
+            p.unlink()
+    for p in (d / "chunks").glob("*.tmp-*"):   # left by a killed run
+        p.unlink()
+    man.write_text(json.dumps({"key": key, "name": c.name, "source": c.source,
+                               "flights": c.flights, "identity": c.identity()},
+                              indent=1, sort_keys=True) + "\n")
+    return key
+
+
+def run_campaign(c: sp.Campaign, d: Path, scheduler=None, workers=None, progress=True,
+                 restart=False, log=print):
+    """Run the missing chunks of campaign c into folder d; assemble the table, summary and
+    figures. Returns the summary dict."""
+    key = prepare_dir(c, d, restart=restart)
+    rows_by_chunk, missing = {}, []
+    for i in range(c.n_chunks):
+        r = read_chunk(d, i, key, c.chunk_range(i))
+        if r is None:
+            missing.append(i)
+        else:
+            rows_by_chunk[i] = r
+    done = sum(len(r) for r in rows_by_chunk.values())
+    todo = [k for i in missing for k in c.chunk_range(i)]
+    if done:
+        log(f"{c.name}: {len(rows_by_chunk)} of {c.n_chunks} chunks already in {d / 'chunks'}; "
+            f"{len(todo)} flights to run")
+    wall0 = time.perf_counter()
+    errors = {}
+    n_workers = None
+    timing = {}
+    if todo:
+        pause = float(os.environ.get(PAUSE_ENV, "0") or 0)
+        specs = {k: sp.worker_spec(c, k) for k in todo}
+        client, cluster = start_client(scheduler, workers)
+        timing["startup_s"] = time.perf_counter() - wall0
+        try:
+            n_workers = len(client.scheduler_info()["workers"])
+            log(f"{c.name}: {len(todo)} flights of {c.base['duration']:g} s on "
+                f"{n_workers} worker(s) ({'scheduler ' + scheduler if scheduler else 'LocalCluster'})")
+            rows_by_chunk.update(_run(client, c, d, key, specs, missing, done, progress, pause,
+                                      errors, timing))
+        finally:
+            try:
+                client.close()
+            finally:
+                if cluster is not None:
+                    cluster.close()
+    wall = time.perf_counter() - wall0
+    from .report import assemble
+    summary = assemble(c, d, rows_by_chunk, key, wall=wall if todo else None, ran=len(todo),
+                       workers=n_workers, errors=errors, timing=timing)
+    return summary
+
+
+def _run(client, c, d, key, specs, missing, done, progress, pause, errors, timing):
+    from dask.distributed import as_completed
+    from tqdm import tqdm
+    setup = FlightSetup.from_files(c.models.paths["plant"], c.models.paths["controller"])
+    setup_f = client.scatter(setup, broadcast=True, hash=False)
+    token = uuid.uuid4().hex[:8]
+    t_submit = time.perf_counter()
+    futs = {}
+    for k in sorted(specs):   # in flight order: chunks come back roughly in order
+        f = client.submit(run_flight, setup_f, {kk: v for kk, v in specs[k].items() if kk != "inputs"},
+                          key=f"flight-{token}-{k}", pure=False, retries=0)
+        futs[f] = k
+    chunk_of = {k: i for i in missing for k in c.chunk_range(i)}
+    pending = {i: set(c.chunk_range(i)) for i in missing}
+    results, out = {}, {}
+    failures = 0
+    bar = tqdm(total=c.flights, initial=done, unit="flight", desc=c.name, disable=not progress,
+               dynamic_ncols=True, smoothing=0.05, file=sys.stderr)
+    try:
+        for f in as_completed(futs):
+            k = futs.pop(f)
+            try:
+                r = f.result()
+            except Exception as e:   # a worker died or a bug: not a flight result
+                errors[k] = f"{type(e).__name__}: {e}"
+                bar.update(1)
+                continue
+            finally:
+                f.release()
+            r["_worker"] = f"pid {r['_pid']}"
+            row = dict(specs[k]["inputs"])
+            for col in OUTPUT_COLUMNS:
+                row[col] = r[col]
+            for col in TIMING_COLUMNS:
+                row[col] = r[col]
+            results[k] = row
+            failures += bool(row["failed"])
+            bar.update(1)
+            bar.set_postfix(failed=failures, refresh=False)
+            i = chunk_of[k]
+            pending[i].discard(k)
+            if not pending[i] and all(j in results for j in c.chunk_range(i)):
+                rows = [results.pop(j) for j in c.chunk_range(i)]
+                write_chunk(d, i, key, rows)
+                out[i] = rows
+                if pause:
+                    time.sleep(pause)
+    finally:
+        bar.close()
+        timing["flying_s"] = time.perf_counter() - t_submit
+        for f in futs:
+            f.cancel()
+    return out

@@ -1,0 +1,495 @@
+"""Campaign files (docs/campaigns.md): loading, validation, and each flight's inputs.
+
+A flight is a scenario (docs/scenario-format.md): the campaign's base scenario with the flight's
+sampled parameters written into ``plant.parameters`` and ``controller.parameters`` (and maybe
+another ``controller.preset``). :func:`flight_scenario` gives that scenario as a dict, which
+``quadsim.run_scenario`` flies as it is (``--replay``) and :func:`worker_spec` turns into the
+resolved start values the workers set.
+"""
+
+from __future__ import annotations
+
+import copy
+import hashlib
+import json
+import math
+import sys
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from . import rng
+
+ROOT = Path(__file__).resolve().parents[2]
+SCRIPTS = ROOT / "scripts"
+PLANT_FMU = ROOT / "dist" / "QuadrotorPlant.fmu"
+CONTROLLER_FMU = ROOT / "dist" / "QuadrotorController.fmu"
+PRESETS = ROOT / "fmu-controller" / "presets"
+FORMAT = 1   # of the chunk files; a change makes old chunks stale
+
+TOP_KEYS = {"name", "description", "scenario", "flights", "seed", "chunk_size", "duration",
+            "inputs", "failure", "settle_time"}
+CHANNELS = ("x", "y", "z", "phi", "theta", "psi")
+SCALAR_INPUTS = (["disturbance_seed", "noise_seed", "dist_gain"]
+                 + [f"dist_gain_{c}" for c in CHANNELS]
+                 + ["mass_scale", "inertia_scale", "Ix_scale", "Iy_scale", "Iz_scale",
+                    "noise_std_pos", "noise_std_att"])
+INTEGER_INPUTS = {"disturbance_seed", "noise_seed"}
+INPUT_KEYS = set(SCALAR_INPUTS) | {"gains", "gain_scales", "variant"}
+VARIANT_KEYS = {"name", "preset", "control_law", "use_disturbance_observer",
+                "use_state_observer", "parameters"}
+FAILURE_DEFAULTS = {"max_position_error": 0.5, "max_tilt": 1.0}
+DEFAULT_CHUNK = 20
+# the keys of a normalized scenario (docs/scenario-format.md) that campaign.worker flies
+RUNNER_SCENARIO_KEYS = {"name", "description", "duration", "start_time", "step", "algorithm",
+                        "clock", "output_interval", "plant", "controller", "reference"}
+CLOCKS = ("exact", "nanoseconds")
+INT32 = (-(2 ** 31), 2 ** 31 - 1)
+
+
+class CampaignError(ValueError):
+    """A campaign file that cannot be run as written (the message says why)."""
+
+
+def _quadsim():
+    if str(SCRIPTS) not in sys.path:
+        sys.path.insert(0, str(SCRIPTS))
+    import quadsim
+    return quadsim
+
+
+def _check_keys(where, d, allowed):
+    if not isinstance(d, dict):
+        raise CampaignError(f"{where} must be a JSON object, got {json.dumps(d)}")
+    bad = sorted(set(d) - set(allowed))
+    if bad:
+        raise CampaignError(f"{where}: unknown key(s) {', '.join(map(repr, bad))}; "
+                            f"allowed: {', '.join(sorted(allowed))}")
+
+
+def _int(where, x, lo=None, hi=None):
+    if isinstance(x, bool) or not isinstance(x, int):
+        raise CampaignError(f"{where} must be an integer, got {json.dumps(x)}")
+    if (lo is not None and x < lo) or (hi is not None and x > hi):
+        raise CampaignError(f"{where} = {x} is outside [{lo}, {hi}]")
+    return x
+
+
+def load_preset(name):
+    path = PRESETS / f"{name}.json"
+    if not isinstance(name, str) or "/" in name or not path.is_file():
+        have = ", ".join(sorted(p.stem for p in PRESETS.glob("*.json")))
+        raise CampaignError(f"controller preset {json.dumps(name)} not found in {PRESETS} "
+                            f"(available: {have})")
+    return dict(json.loads(path.read_text())["parameters"])
+
+
+# ---- the FMUs as the client sees them ------------------------------------------------------
+class Models:
+    """The two modelDescription.xml (for names, types, ranges and start values)."""
+
+    def __init__(self, plant_fmu=PLANT_FMU, controller_fmu=CONTROLLER_FMU):
+        from fmpy import read_model_description
+        self.paths = {"plant": Path(plant_fmu), "controller": Path(controller_fmu)}
+        for role, p in self.paths.items():
+            if not p.is_file():
+                raise CampaignError(f"{p} does not exist: build the FMUs with "
+                                    "`bash scripts/build_fmus.sh`")
+        self.vars = {}
+        for role, p in self.paths.items():
+            md = read_model_description(str(p), validate=False)
+            self.vars[role] = {v.name: v for v in md.modelVariables}
+        self.sha256 = {r: hashlib.sha256(p.read_bytes()).hexdigest() for r, p in self.paths.items()}
+
+    def start(self, role, name):
+        v = self.vars[role][name]
+        return convert(role, v, _start_value(v), f"{role} start value of {name}")
+
+
+def _start_value(v):
+    s = v.start
+    if v.type == "Boolean":
+        return s in (True, "true", "1", 1)
+    if v.type in ("Integer", "Enumeration"):
+        return int(s)
+    return float(s)
+
+
+def convert(role, v, value, where):
+    """A JSON value as (kind, value) start value of variable v; raises CampaignError."""
+    t = v.type
+    if t == "Boolean":
+        if not isinstance(value, bool):
+            raise CampaignError(f"{where} is a Boolean: true or false, got {json.dumps(value)}")
+        return value
+    if t == "Enumeration":
+        items = {it.name: int(it.value) for it in v.declaredType.items}
+        if isinstance(value, str) and value in items:
+            return items[value]
+        if isinstance(value, int) and not isinstance(value, bool) and value in items.values():
+            return value
+        raise CampaignError(f"{where}: {json.dumps(value)} is not an item of "
+                            f"{v.declaredType.name} ({', '.join(f'{k} = {i}' for k, i in items.items())})")
+    if t == "Integer":
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise CampaignError(f"{where} is an Integer, got {json.dumps(value)}")
+        return _int(where, value, *INT32)
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise CampaignError(f"{where} must be a finite number, got {json.dumps(value)}")
+    x = float(value)
+    lo, hi = getattr(v, "min", None), getattr(v, "max", None)
+    if lo is not None and x < float(lo):
+        raise CampaignError(f"{where} = {x!r} is below its minimum {lo} (modelDescription.xml)")
+    if hi is not None and x > float(hi):
+        raise CampaignError(f"{where} = {x!r} is above its maximum {hi} (modelDescription.xml)")
+    return x
+
+
+def enum_name(v, value):
+    for it in v.declaredType.items:
+        if int(it.value) == int(value):
+            return it.name
+    return str(value)
+
+
+# ---- the campaign --------------------------------------------------------------------------
+@dataclass
+class Campaign:
+    name: str
+    description: str
+    source: str
+    base: dict            # the base scenario, normalized by quadsim.load_scenario
+    flights: int
+    seed: int
+    chunk_size: int
+    inputs: dict
+    failure: dict
+    settle_time: float
+    models: Models
+    raw: dict = field(default_factory=dict)
+    replay_args: str = ""   # the command-line overrides a replay needs too (--duration, --out)
+
+    @property
+    def n_chunks(self) -> int:
+        return -(-self.flights // self.chunk_size)
+
+    def chunk_range(self, c: int) -> range:
+        return range(c * self.chunk_size, min(self.flights, (c + 1) * self.chunk_size))
+
+    def identity(self) -> dict:
+        """Everything a flight's result depends on (not the number of flights, the name or the
+        description: a campaign can be extended and its old chunks stay valid)."""
+        base = copy.deepcopy(self.base)
+        base.pop("name", None)
+        base.pop("description", None)
+        presets = {}
+        for p in {base["controller"].get("preset")} | {
+                v.get("preset") for v in _variants(self.inputs.get("variant"))}:
+            if p:
+                presets[p] = load_preset(p)
+        return {"format": FORMAT, "base": base, "presets": presets, "seed": self.seed,
+                "chunk_size": self.chunk_size, "inputs": self.inputs, "failure": self.failure,
+                "settle_time": self.settle_time, "fmu_sha256": self.models.sha256}
+
+    def key(self) -> str:
+        s = json.dumps(self.identity(), sort_keys=True, separators=(",", ":"))
+        return hashlib.sha256(s.encode()).hexdigest()
+
+
+def _variants(spec):
+    if spec is None:
+        return []
+    if isinstance(spec, dict) and "dist" in spec:
+        return list(spec.get("values", []))
+    return [spec]
+
+
+def load_campaign(path_or_dict, flights=None, duration=None, plant_fmu=PLANT_FMU,
+                  controller_fmu=CONTROLLER_FMU) -> Campaign:
+    """Read and check a campaign (a JSON file or a dict). ``flights``/``duration`` override the
+    file's (for a quick look at a big campaign)."""
+    if isinstance(path_or_dict, dict):
+        raw, src, here, stem = copy.deepcopy(path_or_dict), "campaign", Path.cwd(), "campaign"
+    else:
+        p = Path(path_or_dict)
+        if not p.is_file():
+            raise CampaignError(f"campaign file {p} does not exist")
+        try:
+            raw = json.loads(p.read_text())
+        except json.JSONDecodeError as e:
+            raise CampaignError(f"{p} is not valid JSON: {e}") from None
+        src, here, stem = str(p), p.resolve().parent, p.stem
+    try:
+        return _load(raw, src, here, stem, flights, duration, plant_fmu, controller_fmu)
+    except (CampaignError, rng.DistributionError) as e:
+        raise CampaignError(f"{src}: {e}") from None
+
+
+def _load(raw, src, here, stem, flights, duration, plant_fmu, controller_fmu):
+    _check_keys("campaign", raw, TOP_KEYS)
+    name = raw.get("name", stem)
+    if not isinstance(name, str) or not name or any(c in name for c in "/\\\0") or name in (".", ".."):
+        raise CampaignError(f"name must be a folder name, got {json.dumps(name)}")
+    if "scenario" not in raw:
+        raise CampaignError("\"scenario\" (a scenario file, relative to the campaign file, or "
+                            "an inline scenario object) is required")
+    qs = _quadsim()
+    scen = raw["scenario"]
+    if isinstance(scen, str):
+        sp = Path(scen)
+        cands = [sp] if sp.is_absolute() else [here / sp, ROOT / sp]
+        found = next((c for c in cands if c.is_file()), None)
+        if found is None:
+            raise CampaignError(f"scenario file {scen} not found (looked at "
+                                f"{', '.join(map(str, cands))})")
+        scen = found
+    elif not isinstance(scen, dict):
+        raise CampaignError("scenario must be a file name or a scenario object")
+    models = Models(plant_fmu, controller_fmu)
+    try:
+        base = qs.load_scenario(scen, plant_fmu, controller_fmu)
+        dur = duration if duration is not None else raw.get("duration")
+        if dur is not None:
+            base = qs.load_scenario({**base, "duration": dur}, plant_fmu, controller_fmu)
+    except qs.ScenarioError as e:
+        raise CampaignError(f"scenario: {e}") from None
+
+    if base.get("clock", "exact") not in CLOCKS:
+        raise CampaignError(f"scenario clock {base['clock']!r}: the flight runner knows "
+                            f"{', '.join(CLOCKS)}")
+    unknown = set(base) - RUNNER_SCENARIO_KEYS
+    if unknown:   # quadsim learnt a scenario feature the worker's loop does not fly (yet)
+        raise CampaignError(f"scenario key(s) {', '.join(sorted(unknown))} are not supported by "
+                            "the campaign's flight runner (scripts/campaign/worker.py)")
+    n = flights if flights is not None else raw.get("flights")
+    if n is None:
+        raise CampaignError("\"flights\" (the number of flights) is required")
+    n = _int("flights", n, 1, 10 ** 7)
+    seed = _int("seed", raw.get("seed", 0), 0, 2 ** 63 - 1)
+    chunk = _int("chunk_size", raw.get("chunk_size", DEFAULT_CHUNK), 1, 10 ** 6)
+    settle = raw.get("settle_time", 10.0)
+    if isinstance(settle, bool) or not isinstance(settle, (int, float)) or settle < 0:
+        raise CampaignError("settle_time must be a number >= 0 (s)")
+
+    fail = raw.get("failure", {})
+    _check_keys("failure", fail, set(FAILURE_DEFAULTS))
+    failure = {}
+    for k, d in FAILURE_DEFAULTS.items():
+        x = fail.get(k, d)
+        if x is not None and (isinstance(x, bool) or not isinstance(x, (int, float)) or x <= 0):
+            raise CampaignError(f"failure.{k} must be a number > 0 or null (no limit)")
+        failure[k] = None if x is None else float(x)
+
+    inputs = raw.get("inputs", {})
+    _check_keys("inputs", inputs, INPUT_KEYS)
+    for k in SCALAR_INPUTS:
+        if k in inputs:
+            rng.validate(f"inputs.{k}", inputs[k], integer=k in INTEGER_INPUTS)
+    cvars = models.vars["controller"]
+    for group in ("gains", "gain_scales"):
+        g = inputs.get(group, {})
+        if not isinstance(g, dict):
+            raise CampaignError(f"inputs.{group} must be an object of parameter name: distribution")
+        for pname, spec in g.items():
+            v = cvars.get(pname)
+            if v is None or v.causality != "parameter" or v.type != "Real":
+                raise CampaignError(f"inputs.{group}.{pname}: not a Real parameter of the controller")
+            rng.validate(f"inputs.{group}.{pname}", spec)
+    if "variant" in inputs:
+        vs = inputs["variant"]
+        if isinstance(vs, dict) and "dist" in vs:
+            if vs["dist"] != "choice":
+                raise CampaignError("inputs.variant: a distribution of variants must be a choice")
+            rng.validate("inputs.variant", vs)
+        for i, v in enumerate(_variants(vs)):
+            _check_variant(f"inputs.variant[{i}]", v, models)
+    c = Campaign(name=name, description=raw.get("description", ""), source=src, base=base,
+                 flights=n, seed=seed, chunk_size=chunk, inputs=inputs, failure=failure,
+                 settle_time=float(settle), models=models, raw=raw)
+    # every flight must resolve: check the first few (a bad range shows at once)
+    for k in range(min(n, 3)):
+        worker_spec(c, k)
+    return c
+
+
+def _check_variant(where, v, models):
+    _check_keys(where, v, VARIANT_KEYS)
+    if "preset" in v:
+        load_preset(v["preset"])
+    cv = models.vars["controller"]
+    for k in ("control_law", "use_disturbance_observer", "use_state_observer"):
+        if k in v:
+            convert("controller", cv[k], v[k], f"{where}.{k}")
+    params = v.get("parameters", {})
+    _check_keys(f"{where}.parameters", params, set(cv))
+    if "name" in v and not isinstance(v["name"], str):
+        raise CampaignError(f"{where}.name must be a string")
+
+
+def variant_label(v: dict) -> str:
+    if v.get("name"):
+        return v["name"]
+    parts = []
+    if "preset" in v:
+        parts.append(v["preset"])
+    if "control_law" in v:
+        parts.append(str(v["control_law"]))
+    for k, short in (("use_disturbance_observer", "DO"), ("use_state_observer", "HGO")):
+        if k in v:
+            parts.append(f"{short} {'on' if v[k] else 'off'}")
+    return ", ".join(parts) or "base"
+
+
+# ---- one flight ----------------------------------------------------------------------------
+def flight_inputs(c: Campaign, k: int):
+    """(row, scenario): the flight's inputs as table columns and the scenario that flies it."""
+    if not 0 <= k < c.flights:
+        raise CampaignError(f"flight {k} is not in 0 .. {c.flights - 1}")
+    s = copy.deepcopy(c.base)
+    s["name"] = f"{c.name}-flight{k:05d}"
+    s["description"] = (f"flight {k} of campaign {c.name} (seed {c.seed}); "
+                        f"base: {c.base.get('description', c.base['name'])}")
+    pp, cp = s["plant"]["parameters"], s["controller"]["parameters"]
+    inp = c.inputs
+    M = c.models
+
+    def draw(name, spec):
+        return rng.draw(spec, c.seed, k, name)
+
+    row = {"flight": k}
+    # controller variant first: the nominal values and gains below read the values it sets
+    if "variant" in inp:
+        v = draw("variant", inp["variant"])
+        if "preset" in v:
+            s["controller"]["preset"] = v["preset"]
+        for key in ("control_law", "use_disturbance_observer", "use_state_observer"):
+            if key in v:
+                cp[key] = v[key]
+        cp.update(v.get("parameters", {}))
+        row["variant"] = variant_label(v)
+    else:
+        row["variant"] = "base"
+    preset = s["controller"].get("preset")
+    preset_params = load_preset(preset) if preset else {}
+
+    def ctrl_value(name):
+        if name in cp:
+            return convert("controller", M.vars["controller"][name], cp[name], name)
+        if name in preset_params:
+            return convert("controller", M.vars["controller"][name], preset_params[name], name)
+        return M.start("controller", name)
+
+    def plant_value(name):
+        if name in pp:
+            return convert("plant", M.vars["plant"][name], pp[name], name)
+        return M.start("plant", name)
+
+    row["preset"] = preset or ""
+    row["control_law"] = enum_name(M.vars["controller"]["control_law"], ctrl_value("control_law"))
+    row["use_disturbance_observer"] = bool(ctrl_value("use_disturbance_observer"))
+    row["use_state_observer"] = bool(ctrl_value("use_state_observer"))
+
+    for key in ("disturbance_seed", "noise_seed"):
+        if key in inp:
+            pp[key] = int(draw(key, inp[key]))
+        row[key] = int(plant_value(key))
+
+    g = float(draw("dist_gain", inp["dist_gain"])) if "dist_gain" in inp else 1.0
+    row["dist_gain"] = g
+    for ch in CHANNELS:
+        key = f"dist_gain_{ch}"
+        if "dist_gain" in inp or key in inp:
+            gc = float(draw(key, inp[key])) if key in inp else 1.0
+            pp[key] = plant_value(key) * g * gc
+        row[key] = float(plant_value(key))
+
+    ms = float(draw("mass_scale", inp["mass_scale"])) if "mass_scale" in inp else 1.0
+    if "mass_scale" in inp:
+        pp["mass"] = plant_value("mass") * ms
+    row["mass_scale"] = ms
+    row["plant_mass"] = float(plant_value("mass"))
+    row["mass_mismatch"] = row["plant_mass"] / ctrl_value("mass") - 1.0
+    si = float(draw("inertia_scale", inp["inertia_scale"])) if "inertia_scale" in inp else 1.0
+    row["inertia_scale"] = si
+    for ax in ("Ix", "Iy", "Iz"):
+        key = f"{ax}_scale"
+        sa = float(draw(key, inp[key])) if key in inp else 1.0
+        if "inertia_scale" in inp or key in inp:
+            pp[ax] = plant_value(ax) * si * sa
+        row[key] = sa
+    for ax in ("Ix", "Iy", "Iz"):
+        row[f"plant_{ax}"] = float(plant_value(ax))
+        row[f"{ax}_mismatch"] = row[f"plant_{ax}"] / ctrl_value(ax) - 1.0
+
+    for key in ("noise_std_pos", "noise_std_att"):
+        if key in inp:
+            pp[key] = float(draw(key, inp[key]))
+        row[key] = float(plant_value(key))
+
+    for pname in sorted(inp.get("gains", {})):
+        cp[pname] = float(draw(f"gains.{pname}", inp["gains"][pname]))
+    for pname in sorted(inp.get("gain_scales", {})):
+        sc = float(draw(f"gain_scales.{pname}", inp["gain_scales"][pname]))
+        row[f"gain_scale.{pname}"] = sc
+        cp[pname] = ctrl_value(pname) * sc
+    for pname in sorted(set(inp.get("gains", {})) | set(inp.get("gain_scales", {}))):
+        row[f"gain.{pname}"] = float(ctrl_value(pname))
+    return row, s
+
+
+def flight_scenario(c: Campaign, k: int) -> dict:
+    return flight_inputs(c, k)[1]
+
+
+def resolve_values(c: Campaign, s: dict):
+    """[(vr, kind, value)] of each FMU for a scenario: preset, then parameters, then the
+    reference kind (as the contract orders them)."""
+    M = c.models
+    REF = {"paper_helix": 1, "hover": 3, "figure_eight": 2, "table": 2}
+
+    def one(role, params, where):
+        out = []
+        for name, value in params.items():
+            v = M.vars[role].get(name)
+            if v is None or v.causality not in ("parameter", "input"):
+                raise CampaignError(f"{where}.{name}: not a parameter of the {role}")
+            kind = "Integer" if v.type == "Enumeration" else v.type
+            out.append((v.valueReference, kind, convert(role, v, value, f"{where}.{name}")))
+        return out
+
+    plant = one("plant", s["plant"]["parameters"], "plant.parameters")
+    ctrl = []
+    if s["controller"].get("preset"):
+        ctrl += one("controller", load_preset(s["controller"]["preset"]),
+                    f"preset {s['controller']['preset']}")
+    ctrl += one("controller", s["controller"]["parameters"], "controller.parameters")
+    ctrl.append((M.vars["controller"]["reference"].valueReference, "Integer",
+                 REF[s["reference"]["kind"]]))
+    return plant, ctrl
+
+
+def _round_half_away(x):
+    return int(math.floor(abs(x) + 0.5)) * (1 if x >= 0 else -1)
+
+
+def worker_spec(c: Campaign, k: int) -> dict:
+    """What a worker needs to fly flight k (plus the row of its inputs under "inputs")."""
+    row, s = flight_inputs(c, k)
+    plant, ctrl = resolve_values(c, s)
+    return {
+        "index": k,
+        "inputs": row,
+        "start_time": s["start_time"],
+        "duration": s["duration"],
+        "step": s["step"],
+        "n_steps": _round_half_away(s["duration"] / s["step"]),
+        "output_every": max(1, _round_half_away(s["output_interval"] / s["step"])),
+        "algorithm": s["algorithm"],
+        "clock": s.get("clock", "exact"),
+        "t0_ns": _round_half_away(s["start_time"] * 1e9),
+        "h_ns": _round_half_away(s["step"] * 1e9),
+        "reference": s["reference"],
+        "plant": plant,
+        "controller": ctrl,
+        "settle_time": c.settle_time,
+        "failure": c.failure,
+    }
