@@ -14,6 +14,8 @@ pub mod instance;
 pub mod log;
 pub mod model;
 pub mod state;
+#[cfg(feature = "testing")]
+pub mod testing;
 pub mod values;
 pub mod xml;
 
