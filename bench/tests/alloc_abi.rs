@@ -7,11 +7,7 @@
 //! move as is to `fmi2-cs/tests/alloc_abi.rs` once `fmi2-cs` has the two model crates as
 //! dev-dependencies.
 
-use std::ffi::{c_char, c_void, CString};
-use std::marker::PhantomData;
-
 use fmi2_cs::sys::*;
-use fmi2_cs::{abi, find_var, Model, VarType};
 use fmu_controller::Controller;
 use fmu_plant::Plant;
 
@@ -20,138 +16,9 @@ static GLOBAL: fmi2_cs::testing::CountingAlloc = fmi2_cs::testing::CountingAlloc
 
 use fmi2_cs::testing::allocs;
 
-// ------------------------------------------------------------ a minimal C-side driver
-
-const OK: fmi2Status = fmi2Status_fmi2OK;
-
-extern "C" fn quiet_logger_impl(
-    _env: *mut c_void,
-    _name: *const c_char,
-    _status: u32,
-    _cat: *const c_char,
-    _msg: *const c_char,
-) {
-}
-
-/// A logger dropping every message, as the variadic type of the standard (it reads no
-/// argument; the layer passes no variadic ones).
-fn quiet_logger() -> fmi2CallbackLogger {
-    type Plain = extern "C" fn(*mut c_void, *const c_char, u32, *const c_char, *const c_char);
-    let f: Plain = quiet_logger_impl;
-    // SAFETY: same fixed arguments; the callee is non-variadic and the layer passes none.
-    Some(unsafe {
-        std::mem::transmute::<
-            Plain,
-            unsafe extern "C" fn(
-                fmi2ComponentEnvironment,
-                fmi2String,
-                fmi2Status,
-                fmi2String,
-                fmi2String,
-                ...
-            ),
-        >(f)
-    })
-}
-
-/// One instance of `M` behind the C entry points; freed on drop.
-struct Fmu<M: Model> {
-    c: fmi2Component,
-    _m: PhantomData<M>,
-}
-
-impl<M: Model> Fmu<M> {
-    fn instantiate(name: &str) -> Self {
-        let name = CString::new(name).unwrap();
-        let guid = CString::new(fmi2_cs::xml::guid::<M>()).unwrap();
-        let cb = fmi2CallbackFunctions {
-            logger: quiet_logger(),
-            allocateMemory: None,
-            freeMemory: None,
-            stepFinished: None,
-            componentEnvironment: std::ptr::null_mut(),
-        };
-        // SAFETY: valid strings and callbacks (copied by the layer).
-        let c = unsafe {
-            abi::instantiate::<M>(
-                name.as_ptr(),
-                fmi2Type_fmi2CoSimulation,
-                guid.as_ptr(),
-                std::ptr::null(),
-                &cb,
-                0,
-                0,
-            )
-        };
-        assert!(!c.is_null(), "fmi2Instantiate failed");
-        Fmu { c, _m: PhantomData }
-    }
-    fn component(&self) -> fmi2Component {
-        self.c
-    }
-    fn setup(&mut self, t0: f64, stop: Option<f64>) {
-        // SAFETY: live component.
-        let s = unsafe {
-            abi::setup_experiment::<M>(
-                self.c,
-                0,
-                0.0,
-                t0,
-                stop.is_some() as i32,
-                stop.unwrap_or(0.0),
-            )
-        };
-        assert_eq!(s, OK);
-    }
-    fn enter_init(&mut self) {
-        // SAFETY: live component.
-        assert_eq!(unsafe { abi::enter_initialization_mode::<M>(self.c) }, OK);
-    }
-    fn exit_init(&mut self) {
-        // SAFETY: live component.
-        assert_eq!(unsafe { abi::exit_initialization_mode::<M>(self.c) }, OK);
-    }
-    fn set_by_name(&mut self, name: &str, x: f64) {
-        let v = find_var(M::VARIABLES, name).unwrap_or_else(|| panic!("no {name}"));
-        let vr = [v.vr];
-        // SAFETY: live component, one-element arrays.
-        let s = unsafe {
-            match v.ty {
-                VarType::Real => abi::set_real::<M>(self.c, vr.as_ptr(), 1, &x),
-                VarType::Integer | VarType::Enumeration(_) => {
-                    abi::set_integer::<M>(self.c, vr.as_ptr(), 1, &(x as fmi2Integer))
-                }
-                VarType::Boolean => {
-                    abi::set_boolean::<M>(self.c, vr.as_ptr(), 1, &((x != 0.0) as fmi2Boolean))
-                }
-            }
-        };
-        assert_eq!(s, OK, "{name}");
-    }
-    fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> fmi2Status {
-        // SAFETY: live component; arrays of vrs.len() elements.
-        unsafe { abi::get_real::<M>(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) }
-    }
-    fn set_real(&mut self, vrs: &[u32], vals: &[f64]) -> fmi2Status {
-        // SAFETY: live component; arrays of vrs.len() elements.
-        unsafe { abi::set_real::<M>(self.c, vrs.as_ptr(), vrs.len(), vals.as_ptr()) }
-    }
-    fn do_step(&mut self, t: f64, h: f64) -> fmi2Status {
-        // SAFETY: live component.
-        unsafe { abi::do_step::<M>(self.c, t, h, 1) }
-    }
-}
-
-impl<M: Model> Drop for Fmu<M> {
-    fn drop(&mut self) {
-        // SAFETY: from fmi2Instantiate, freed once.
-        unsafe { abi::free_instance::<M>(self.c) }
-    }
-}
-
-fn vrs<M: Model, const N: usize>(names: &[&str; N]) -> [u32; N] {
-    std::array::from_fn(|i| find_var(M::VARIABLES, names[i]).unwrap().vr)
-}
+// The C-side driver is the benchmark crate's (bench::abi): the same entry points, a quiet logger.
+use bench::abi::{Fmu, OK};
+use bench::vrs;
 
 const WIRED: [&str; 12] = [
     "meas_x",
