@@ -4,11 +4,8 @@
 //! (`fmi2_cs::export_fmi2!`), so this measures the same code path as a master that `dlopen`s
 //! the `.so`, minus the indirect call through the symbol table.
 
-use std::any::TypeId;
-use std::collections::HashMap;
 use std::ffi::{c_char, c_void, CString};
 use std::marker::PhantomData;
-use std::sync::{Mutex, OnceLock};
 
 use fmi2_cs::sys::*;
 use fmi2_cs::{abi, Model, VarType};
@@ -43,15 +40,9 @@ pub fn quiet_logger() -> fmi2CallbackLogger {
     })
 }
 
-/// The GUID of model `M` (computed once per process: `fmi2_cs::xml::guid` writes the whole
-/// modelDescription.xml and hashes it).
+/// The GUID of model `M` as a C string (`fmi2_cs::xml::guid` computes it once per process).
 pub fn guid<M: Model>() -> CString {
-    static GUIDS: OnceLock<Mutex<HashMap<TypeId, CString>>> = OnceLock::new();
-    let map = GUIDS.get_or_init(|| Mutex::new(HashMap::new()));
-    let mut map = map.lock().unwrap();
-    map.entry(TypeId::of::<M>())
-        .or_insert_with(|| CString::new(fmi2_cs::xml::guid::<M>()).unwrap())
-        .clone()
+    CString::new(fmi2_cs::xml::guid::<M>()).expect("a GUID has no NUL byte")
 }
 
 /// An instance of model `M` behind its C entry points. Freed on drop.

@@ -148,8 +148,7 @@ fn hot_path_does_not_allocate() {
 }
 
 /// `fmi2GetBoolean` (e.g. `rotor_saturated`, `on_ground` read every step) does not allocate
-/// either (it converts through a stack buffer). `fmi2SetBoolean`/`fmi2SetInteger` still
-/// collect into a `Vec` (parameters and switches, set before initialization: not a hot path).
+/// either (it converts through a stack buffer).
 #[test]
 fn get_boolean_does_not_allocate() {
     let mut ctrl = Fmu::<Controller>::instantiate("controller");
@@ -167,4 +166,31 @@ fn get_boolean_does_not_allocate() {
         assert_eq!(s, OK);
     }
     assert_eq!(allocs() - before, 0, "fmi2GetBoolean allocated");
+}
+
+/// `fmi2SetBoolean` and `fmi2SetInteger` convert value by value inside the set: no allocation
+/// (a master may set a switch or a seed before every run of a campaign).
+#[test]
+fn set_boolean_and_set_integer_do_not_allocate() {
+    let plant = Fmu::<Plant>::instantiate("plant");
+    let vb = vrs::<Plant, 1>(&["disturbances"]);
+    let vi = vrs::<Plant, 1>(&["disturbance_seed"]);
+    let before = allocs();
+    for k in 0..100 {
+        let b: fmi2Boolean = k % 2;
+        let i: fmi2Integer = k;
+        // SAFETY: live component, one-element arrays.
+        let (sb, si) = unsafe {
+            (
+                fmi2_cs::abi::set_boolean::<Plant>(plant.component(), vb.as_ptr(), 1, &b),
+                fmi2_cs::abi::set_integer::<Plant>(plant.component(), vi.as_ptr(), 1, &i),
+            )
+        };
+        assert_eq!((sb, si), (OK, OK));
+    }
+    assert_eq!(
+        allocs() - before,
+        0,
+        "fmi2SetBoolean/fmi2SetInteger allocated"
+    );
 }

@@ -11,7 +11,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use fmi_sys::fmi2::*;
 
-use crate::instance::{Instance, Phase, Snapshot, Status};
+use crate::instance::{Access, Instance, Phase, Snapshot, Status};
 use crate::log::{c_string, Log, LogStatus};
 use crate::model::Model;
 
@@ -587,8 +587,15 @@ pub unsafe fn set_boolean<M: Model>(
     // SAFETY: forwarded contract.
     unsafe {
         set_array::<M, _>(c, "fmi2SetBoolean", vr, nvr, value, |i, v, x| {
-            let vals: Vec<bool> = x.iter().map(|&b| b != 0).collect();
-            i.set_boolean(v, &vals)
+            // converted value by value inside the set: no allocation
+            i.trace(format_args!("fmi2SetBoolean(vr={v:?}, value={x:?})"));
+            i.set_typed("fmi2SetBoolean", Access::Boolean, v, x, |b| {
+                if b != 0 {
+                    1.0
+                } else {
+                    0.0
+                }
+            })
         })
     }
 }

@@ -623,6 +623,18 @@ impl<M: Model> Instance<M> {
         vrs: &[u32],
         vals: &[f64],
     ) -> Status {
+        self.set_typed(function, access, vrs, vals, |x| x)
+    }
+
+    /// Validate every value first, then store them all, converting each (no allocation).
+    pub(crate) fn set_typed<T: Copy>(
+        &mut self,
+        function: &str,
+        access: Access,
+        vrs: &[u32],
+        vals: &[T],
+        conv: impl Fn(T) -> f64,
+    ) -> Status {
         if let Err(s) = self.allowed(function, allowed::SET) {
             return s;
         }
@@ -635,6 +647,7 @@ impl<M: Model> Instance<M> {
         }
         // validate everything first: a rejected call changes nothing
         for (&vr, &x) in vrs.iter().zip(vals) {
+            let x = conv(x);
             let var = match self.var_for(function, vr, access) {
                 Ok(v) => v,
                 Err(s) => return s,
@@ -647,7 +660,7 @@ impl<M: Model> Instance<M> {
             }
         }
         for (&vr, &x) in vrs.iter().zip(vals) {
-            self.values.set_raw(vr, x);
+            self.values.set_raw(vr, conv(x));
         }
         if !vrs.is_empty() {
             self.dirty = true;
@@ -709,15 +722,7 @@ impl<M: Model> Instance<M> {
     /// `fmi2SetInteger` (Integer and Enumeration variables).
     pub fn set_integer(&mut self, vrs: &[u32], vals: &[i32]) -> Status {
         self.trace(format_args!("fmi2SetInteger(vr={vrs:?}, value={vals:?})"));
-        if vrs.len() != vals.len() {
-            return self.fail(format_args!(
-                "fmi2SetInteger: {} value references but {} values",
-                vrs.len(),
-                vals.len()
-            ));
-        }
-        let v: Vec<f64> = vals.iter().map(|&x| x as f64).collect();
-        self.set_raw("fmi2SetInteger", Access::Integer, vrs, &v)
+        self.set_typed("fmi2SetInteger", Access::Integer, vrs, vals, f64::from)
     }
 
     /// `fmi2GetBoolean`.
@@ -728,15 +733,13 @@ impl<M: Model> Instance<M> {
     /// `fmi2SetBoolean`.
     pub fn set_boolean(&mut self, vrs: &[u32], vals: &[bool]) -> Status {
         self.trace(format_args!("fmi2SetBoolean(vr={vrs:?}, value={vals:?})"));
-        if vrs.len() != vals.len() {
-            return self.fail(format_args!(
-                "fmi2SetBoolean: {} value references but {} values",
-                vrs.len(),
-                vals.len()
-            ));
-        }
-        let v: Vec<f64> = vals.iter().map(|&x| if x { 1.0 } else { 0.0 }).collect();
-        self.set_raw("fmi2SetBoolean", Access::Boolean, vrs, &v)
+        self.set_typed("fmi2SetBoolean", Access::Boolean, vrs, vals, |b| {
+            if b {
+                1.0
+            } else {
+                0.0
+            }
+        })
     }
 
     /// `fmi2GetString`: this layer's models have no String variables, so any value

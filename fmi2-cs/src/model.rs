@@ -306,6 +306,12 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
     /// A model in its initial (not yet initialized) condition.
     fn new() -> Self;
 
+    /// Where this model's GUID is kept once computed: a write-once `static` owned by the
+    /// model type, so [`crate::xml::guid`] writes and hashes the modelDescription once per
+    /// process instead of at every `fmi2Instantiate` and FMU-state (de)serialization.
+    /// Implement it as [`crate::guid_cell!`]`()`.
+    fn guid_cell() -> &'static std::sync::OnceLock<String>;
+
     /// Validate the parameters, set the internal state from the parameters and start values,
     /// and compute every output at the start time `t0`. Called at
     /// `fmi2ExitInitializationMode`, and whenever a value is read in initialization mode after
@@ -327,4 +333,13 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
 /// The variable of a table with this name (the interface binds names, not value references).
 pub fn find_var<'a>(vars: &'a [Var], name: &str) -> Option<&'a Var> {
     vars.iter().find(|v| v.name == name)
+}
+
+/// The body of [`Model::guid_cell`]: `fn guid_cell() -> &'static OnceLock<String> { fmi2_cs::guid_cell!() }`.
+#[macro_export]
+macro_rules! guid_cell {
+    () => {{
+        static GUID: ::std::sync::OnceLock<::std::string::String> = ::std::sync::OnceLock::new();
+        &GUID
+    }};
 }

@@ -354,7 +354,15 @@ fn write_md<M: Model>(guid: &str) -> io::Result<Vec<u8>> {
 
 /// The model's GUID: derived from everything else in its modelDescription.xml, so it changes
 /// exactly when the interface changes.
-pub fn guid<M: Model>() -> String {
+///
+/// Computed once per process and kept in [`Model::guid_cell`]; [`compute_guid`] computes it.
+pub fn guid<M: Model>() -> &'static str {
+    M::guid_cell().get_or_init(compute_guid::<M>)
+}
+
+/// Compute the GUID: write the modelDescription without it and hash that (SHA-256, the first
+/// 16 bytes as a braced UUID-style string).
+pub fn compute_guid<M: Model>() -> String {
     let body = write_md::<M>("").expect("modelDescription generation failed");
     let h = Sha256::digest(&body);
     let hex: String = h.iter().take(16).map(|b| format!("{b:02x}")).collect();
@@ -370,6 +378,6 @@ pub fn guid<M: Model>() -> String {
 
 /// The complete `modelDescription.xml` of model `M`.
 pub fn model_description<M: Model>() -> String {
-    let bytes = write_md::<M>(&guid::<M>()).expect("modelDescription generation failed");
+    let bytes = write_md::<M>(guid::<M>()).expect("modelDescription generation failed");
     String::from_utf8(bytes).expect("modelDescription is UTF-8")
 }

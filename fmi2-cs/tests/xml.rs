@@ -137,6 +137,12 @@ fn guid_depends_on_the_interface() {
     let g = fmi2_cs::xml::guid::<Toy>();
     assert_eq!(g.len(), 38);
     assert!(g.starts_with('{') && g.ends_with('}'));
+    // the per-process cache holds what a fresh computation gives, per model type
+    assert_eq!(g, fmi2_cs::xml::compute_guid::<Toy>());
+    assert_eq!(
+        fmi2_cs::xml::guid::<Other>(),
+        fmi2_cs::xml::compute_guid::<Other>()
+    );
 }
 
 #[test]

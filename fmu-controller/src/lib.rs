@@ -597,6 +597,10 @@ impl Model for Controller {
     };
     const VARIABLES: &'static [Var] = VARIABLES;
 
+    fn guid_cell() -> &'static std::sync::OnceLock<String> {
+        fmi2_cs::guid_cell!()
+    }
+
     fn new() -> Self {
         Controller {
             par: None,

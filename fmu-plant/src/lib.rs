@@ -322,6 +322,10 @@ impl Model for Plant {
     };
     const VARIABLES: &'static [Var] = VARIABLES;
 
+    fn guid_cell() -> &'static std::sync::OnceLock<String> {
+        fmi2_cs::guid_cell!()
+    }
+
     fn new() -> Self {
         Plant {
             p: Params::TABLE1,

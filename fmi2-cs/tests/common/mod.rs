@@ -101,6 +101,10 @@ impl Model for Toy {
     const INFO: ModelInfo = INFO;
     const VARIABLES: &'static [Var] = VARS;
 
+    fn guid_cell() -> &'static std::sync::OnceLock<String> {
+        fmi2_cs::guid_cell!()
+    }
+
     fn new() -> Self {
         Toy { x: 0.0 }
     }
@@ -173,6 +177,10 @@ impl Model for Other {
         ..INFO
     };
     const VARIABLES: &'static [Var] = VARS;
+    fn guid_cell() -> &'static std::sync::OnceLock<String> {
+        fmi2_cs::guid_cell!()
+    }
+
     fn new() -> Self {
         Other(Toy::new())
     }
