@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="QuadrotorPlant" guid="{fba8018b-008b-a38e-01f5-8c5ce681827b}" description="6-DOF quadrotor (paper eq. 1, Table 1): plus-configuration rotor mixing, gyroscopic term, linear drag, built-in and external disturbances, seeded sensor noise, ground contact; fixed-step RK4" author="" version="0.1.0" generationTool="fmi2-cs (quadrotor FMUs, Rust)" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="QuadrotorPlant" guid="{808bce97-75ee-8a0a-6072-59f2b9cbdb0c}" description="6-DOF quadrotor (paper eq. 1, Table 1): plus-configuration rotor mixing, gyroscopic term, linear drag, built-in and external disturbances, seeded sensor noise, ground contact; fixed-step RK4" author="" version="0.1.0" generationTool="fmi2-cs (quadrotor FMUs, Rust)" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="QuadrotorPlant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad/s">
@@ -197,40 +197,40 @@
       <Real unit="N.m"/>
     </ScalarVariable>
     <ScalarVariable name="mass" valueReference="47" description="Mass m (&gt; 0)" causality="parameter" variability="fixed">
-      <Real unit="kg" start="0.65"/>
+      <Real unit="kg" start="0.65" min="0"/>
     </ScalarVariable>
     <ScalarVariable name="arm_length" valueReference="48" description="Arm length l, centre of mass to rotor (&gt; 0)" causality="parameter" variability="fixed">
-      <Real unit="m" start="0.235"/>
+      <Real unit="m" start="0.235" min="0"/>
     </ScalarVariable>
     <ScalarVariable name="thrust_coeff" valueReference="49" description="Thrust coefficient b (&gt; 0)" causality="parameter" variability="fixed">
-      <Real unit="N.s2" start="2.98e-6"/>
+      <Real unit="N.s2" start="2.98e-6" min="0"/>
     </ScalarVariable>
     <ScalarVariable name="torque_coeff" valueReference="50" description="Drag (reaction torque) coefficient d (&gt; 0)" causality="parameter" variability="fixed">
-      <Real unit="N.m.s2" start="7.5e-7"/>
+      <Real unit="N.m.s2" start="7.5e-7" min="0"/>
     </ScalarVariable>
     <ScalarVariable name="rotor_inertia" valueReference="51" description="Rotor inertia Jr (&gt;= 0)" causality="parameter" variability="fixed">
-      <Real unit="kg.m2" start="3.357e-5"/>
+      <Real unit="kg.m2" start="3.357e-5" min="0"/>
     </ScalarVariable>
     <ScalarVariable name="Ix" valueReference="52" description="Airframe inertia about x, roll (&gt; 0)" causality="parameter" variability="fixed">
-      <Real unit="kg.m2" start="0.0075"/>
+      <Real unit="kg.m2" start="0.0075" min="0"/>
     </ScalarVariable>
     <ScalarVariable name="Iy" valueReference="53" description="Airframe inertia about y, pitch (&gt; 0)" causality="parameter" variability="fixed">
-      <Real unit="kg.m2" start="0.0075"/>
+      <Real unit="kg.m2" start="0.0075" min="0"/>
     </ScalarVariable>
     <ScalarVariable name="Iz" valueReference="54" description="Airframe inertia about z, yaw (&gt; 0)" causality="parameter" variability="fixed">
-      <Real unit="kg.m2" start="0.0013"/>
+      <Real unit="kg.m2" start="0.0013" min="0"/>
     </ScalarVariable>
     <ScalarVariable name="Ax" valueReference="55" description="Linear drag coefficient along x (&gt;= 0)" causality="parameter" variability="fixed">
-      <Real unit="kg/s" start="0.25"/>
+      <Real unit="kg/s" start="0.25" min="0"/>
     </ScalarVariable>
     <ScalarVariable name="Ay" valueReference="56" description="Linear drag coefficient along y (&gt;= 0)" causality="parameter" variability="fixed">
-      <Real unit="kg/s" start="0.25"/>
+      <Real unit="kg/s" start="0.25" min="0"/>
     </ScalarVariable>
     <ScalarVariable name="Az" valueReference="57" description="Linear drag coefficient along z (&gt;= 0)" causality="parameter" variability="fixed">
-      <Real unit="kg/s" start="0.25"/>
+      <Real unit="kg/s" start="0.25" min="0"/>
     </ScalarVariable>
     <ScalarVariable name="g" valueReference="58" description="Gravitational acceleration, acting in -z (&gt;= 0)" causality="parameter" variability="fixed">
-      <Real unit="m/s2" start="9.81"/>
+      <Real unit="m/s2" start="9.81" min="0"/>
     </ScalarVariable>
     <ScalarVariable name="x0" valueReference="59" description="Initial x" causality="parameter" variability="fixed">
       <Real unit="m" start="0"/>
@@ -302,16 +302,19 @@
       <Integer start="2"/>
     </ScalarVariable>
     <ScalarVariable name="omega_max" valueReference="82" description="Largest rotor speed the plant applies (inputs are clamped to [0, omega_max]; &gt; 0)" causality="parameter" variability="fixed">
-      <Real unit="rad/s" start="1500"/>
+      <Real unit="rad/s" start="1500" min="0"/>
     </ScalarVariable>
     <ScalarVariable name="ground_contact" valueReference="83" description="Ground at z = 0: the vehicle rests on it and lands inelastically" causality="parameter" variability="fixed">
       <Boolean start="true"/>
     </ScalarVariable>
     <ScalarVariable name="max_internal_step" valueReference="84" description="Largest internal RK4 step (&gt; 0); steps also end at every disturbance jump" causality="parameter" variability="fixed">
-      <Real unit="s" start="0.001"/>
+      <Real unit="s" start="0.001" min="0"/>
     </ScalarVariable>
     <ScalarVariable name="on_ground" valueReference="85" description="True while the vehicle is in contact with the ground (ground_contact on, z &lt;= 0, vz &lt;= 0)" causality="output" variability="discrete">
       <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="max_pitch" valueReference="86" description="Validity limit on |theta| (&gt; 0): a step that reaches it is discarded (fmi2Discard); pi/2 is the gimbal lock of the Euler angles of eq. 1, a larger value lets the equations run past it" causality="parameter" variability="fixed">
+      <Real unit="rad" start="1.5707963267948966" min="0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -196,9 +196,10 @@ def test_other_loops_fly_as_quadsim(algorithm, clock, reference):
 
 def test_fmu_error_is_a_failed_flight_and_the_next_flight_is_clean(work):
     """A parameter the plant rejects: the flight fails with the FMU's own message (attributed
-    to the plant), and the next flight on the same worker gets fresh instances."""
+    to the plant), and the next flight on the same worker gets fresh instances. (mass = 0
+    passes the declared min="0" and fails at initialization, "must be > 0".)"""
     bad = spec.load_campaign({**SMALL, "scenario": str(ROOT / SMALL["scenario"]),
-                              "inputs": {"mass_scale": {"dist": "choice", "values": [-1.0]}}})
+                              "inputs": {"mass_scale": {"dist": "choice", "values": [0.0]}}})
     good = spec.load_campaign({**SMALL, "scenario": str(ROOT / SMALL["scenario"])})
     pair = worker.Pair(worker.FlightSetup.from_files(spec.PLANT_FMU, spec.CONTROLLER_FMU))
     try:
@@ -208,7 +209,7 @@ def test_fmu_error_is_a_failed_flight_and_the_next_flight_is_clean(work):
     finally:
         pair.close()
     assert r["failed"] and not r["completed"] and r["failure_kind"] == "fmu_error"
-    assert r["failure_reason"].startswith("plant: ") and "mass" in r["failure_reason"]
+    assert r["failure_reason"].startswith("plant: ") and "mass = 0 must be > 0" in r["failure_reason"]
     assert not after["_reused"]            # the failed instance was freed, not reset
     strip = lambda x: {k: v for k, v in x.items() if not k.startswith("_")}  # noqa: E731
     assert strip(after) == strip(ref)

@@ -120,14 +120,16 @@ def test_a_run_that_fails_midway_keeps_its_rows_and_reports(tmp_path):
     assert 10 < n < 2001
     assert np.isfinite(res.data).all()
     assert "plant (QuadrotorPlant): fmi2DoStep(currentCommunicationPoint=" in res.error
-    assert "fmi2Error" in res.error and "the flight diverged" in res.error
+    # the roll disturbance tumbles it: the plant discards the step where |theta| reaches pi/2
+    assert "fmi2Discard" in res.error and "state theta = " in res.error
+    assert "max_pitch" in res.error
     assert res.summary["steps_done"] == n - 1
     t_fail = res.summary["error"]["time"]
     assert res.column("time")[-1] == pytest.approx(t_fail, abs=1e-12)
     summary = json.loads((tmp_path / "diverging" / "summary.json").read_text())
     assert summary["ok"] is False
     assert summary["error"]["call"].startswith("fmi2DoStep")
-    assert any("diverged" in line for line in summary["error"]["log"]["plant"])
+    assert any("max_pitch" in line for line in summary["error"]["log"]["plant"])
     lines = (tmp_path / "diverging" / "trajectory.csv").read_text().splitlines()
     assert len(lines) == n + 1
 

@@ -374,14 +374,21 @@ def test_our_master_in_libcosims_clock_agrees_with_libcosim(libcosim_runs, prese
 def fmpy_runs(ssp, tmp_path_factory):
     from fmpy.ssp.ssd import read_ssv
     d = tmp_path_factory.mktemp("fmpy")
+    from fmpy.fmi1 import FMICallException
     t2 = run_ssp.ssp_variant(ssp, "table2", d / "table2.ssp")
+    try:
+        # table2 actually applied: the flight tumbles and the plant discards the step where
+        # |theta| reaches pi/2; simulate_ssp raises, keeping nothing (the exception is the result)
+        prefixed = run_ssp.run_fmpy(ssp, DURATION, STEP,
+                                    parameter_set=run_ssp.prefixed_parameter_set(ssp, "table2"))
+    except FMICallException as e:
+        prefixed = e
     return {
         "default": run_ssp.run_fmpy(ssp, DURATION, STEP),
         "table2_bound": run_ssp.run_fmpy(t2, DURATION, STEP),
         "table2_raw": run_ssp.run_fmpy(t2, DURATION, STEP,
                                        parameter_set=read_ssv(str(t2), resource="resources/table2.ssv")),
-        "table2_prefixed": run_ssp.run_fmpy(ssp, DURATION, STEP,
-                                            parameter_set=run_ssp.prefixed_parameter_set(ssp, "table2")),
+        "table2_prefixed": prefixed,
     }
 
 
@@ -392,7 +399,8 @@ def test_fmpy_ignores_parameter_bindings(fmpy_runs):
     for key in ("table2_bound", "table2_raw"):
         b = fmpy_runs[key]
         assert all(np.array_equal(a[c], b[c]) for c in a.dtype.names), key
-    assert not np.array_equal(a["plant.x"], fmpy_runs["table2_prefixed"]["plant.x"])
+    # with the prefixed names the set is applied: that flight is another one (it even fails)
+    assert not isinstance(fmpy_runs["table2_prefixed"], np.ndarray)
 
 
 def test_fmpy_table_layout(fmpy_runs):
@@ -427,16 +435,19 @@ def test_fmpy_starts_connections_at_zero(fmpy_runs, extracted, libcosim_runs):
 
 def test_fmpy_zero_start_with_table2_gains(fmpy_runs, extracted, libcosim_runs):
     """With table2's gains applied (prefixed parameter_set), fmpy's zero start is not harmless:
-    the flight differs from libcosim's by far more than the default set's does."""
+    the controller's first step sees meas_y = 0 with the plant at y = 2, saturates the rotors
+    and the quadrotor tumbles; the plant discards the step where |theta| reaches pi/2 (its
+    validity limit max_pitch) and simulate_ssp stops with fmi2Discard. Our emulation of
+    simulate_ssp's loop fails the same way, and libcosim flies table2 onto the helix."""
+    from fmpy.fmi1 import FMICallException
     r = fmpy_runs["table2_prefixed"]
-    times, traj, _ = fmpy_emulation(extracted, ssv(extracted, "mission"), ssv(extracted, "table2"))
-    xyz = np.column_stack([r["plant.x"], r["plant.y"], r["plant.z"]])
-    assert np.abs(xyz - traj).max() < 1e-12
+    assert isinstance(r, FMICallException), "simulate_ssp flew table2 with a zero start"
+    assert r.status == 2 and "fmi2DoStep" in str(r)
+    with pytest.raises(FMICallException) as e:
+        fmpy_emulation(extracted, ssv(extracted, "mission"), ssv(extracted, "table2"))
+    assert e.value.status == 2
     lc = libcosim_runs["table2"].final
-    d = max(abs(r[f"plant.{a}"][-1] - lc[f"plant.{a}"]) for a in "xyz")
-    print(f"fmpy simulate_ssp (table2 applied) vs libcosim table2 at 20 s: {d:.3e} m")
-    # libcosim (and our loop) fly table2 onto the helix; fmpy's zero start makes the
-    # controller's first step see meas_y = 0 with the plant at y = 2: it saturates the
-    # rotors, the quadrotor tumbles and lies on the ground (z = 0, tilted) from t ~ 2 s.
-    assert d > 1.0
-    assert r["plant.z"][-1] < 0.05 and abs(r["plant.phi"][-1]) > 0.5
+    ref = [lc[f"controller.ref_{a}"] for a in "xyz"]
+    d = max(abs(lc[f"plant.{a}"] - ref[k]) for k, a in enumerate("xyz"))
+    print(f"libcosim table2 at 20 s: {d:.3e} m from the reference")
+    assert d < 0.2

@@ -395,7 +395,8 @@ impl<M: Model> Instance<M> {
         let r = self
             .guarded(&what, f)
             .and_then(|_| match self.first_non_finite() {
-                Some(v) => Err(ModelError::error(format!(
+                // a numerical failure: rolled back below, so the instance stays usable
+                Some(v) => Err(ModelError::discard(format!(
                     "{} computed {} = {} (not finite)",
                     what(),
                     v.name,

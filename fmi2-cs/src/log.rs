@@ -116,7 +116,9 @@ impl Log {
     }
 
     pub(crate) fn emit_at(&mut self, i: usize, status: LogStatus, args: fmt::Arguments<'_>) {
-        if !self.enabled_at(i) {
+        // an error is always reported: fmi2SetDebugLogging switches debug output, and a
+        // master that switched it off still needs to know why a call returned fmi2Error
+        if !self.enabled_at(i) && status != LogStatus::Error {
             return;
         }
         let category = self.names[i];
@@ -139,7 +141,8 @@ impl Log {
         self.emit_at(CAT_WARNING, LogStatus::Warning, args);
     }
 
-    /// An error message (category `logStatusError`, status fmi2Error).
+    /// An error message (category `logStatusError`, status fmi2Error): delivered whatever
+    /// the categories enabled by `fmi2SetDebugLogging`.
     pub fn error(&mut self, args: fmt::Arguments<'_>) {
         self.emit_at(CAT_ERROR, LogStatus::Error, args);
     }

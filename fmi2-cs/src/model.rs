@@ -308,9 +308,10 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
 
     /// Where this model's GUID is kept once computed: a write-once `static` owned by the
     /// model type, so [`crate::xml::guid`] writes and hashes the modelDescription once per
-    /// process instead of at every `fmi2Instantiate` and FMU-state (de)serialization.
+    /// process instead of at every `fmi2Instantiate` and FMU-state (de)serialization. The
+    /// bytes are inline (no heap): nothing is left behind when the library is unloaded.
     /// Implement it as [`crate::guid_cell!`]`()`.
-    fn guid_cell() -> &'static std::sync::OnceLock<String>;
+    fn guid_cell() -> &'static std::sync::OnceLock<[u8; crate::xml::GUID_LEN]>;
 
     /// Validate the parameters, set the internal state from the parameters and start values,
     /// and compute every output at the start time `t0`. Called at
@@ -335,11 +336,13 @@ pub fn find_var<'a>(vars: &'a [Var], name: &str) -> Option<&'a Var> {
     vars.iter().find(|v| v.name == name)
 }
 
-/// The body of [`Model::guid_cell`]: `fn guid_cell() -> &'static OnceLock<String> { fmi2_cs::guid_cell!() }`.
+/// The body of [`Model::guid_cell`]:
+/// `fn guid_cell() -> &'static OnceLock<[u8; GUID_LEN]> { fmi2_cs::guid_cell!() }`.
 #[macro_export]
 macro_rules! guid_cell {
     () => {{
-        static GUID: ::std::sync::OnceLock<::std::string::String> = ::std::sync::OnceLock::new();
+        static GUID: ::std::sync::OnceLock<[u8; $crate::xml::GUID_LEN]> =
+            ::std::sync::OnceLock::new();
         &GUID
     }};
 }

@@ -357,8 +357,17 @@ fn write_md<M: Model>(guid: &str) -> io::Result<Vec<u8>> {
 ///
 /// Computed once per process and kept in [`Model::guid_cell`]; [`compute_guid`] computes it.
 pub fn guid<M: Model>() -> &'static str {
-    M::guid_cell().get_or_init(compute_guid::<M>)
+    let bytes = M::guid_cell().get_or_init(|| {
+        let g = compute_guid::<M>();
+        let mut b = [0u8; GUID_LEN];
+        b.copy_from_slice(g.as_bytes());
+        b
+    });
+    std::str::from_utf8(bytes).expect("a GUID is ASCII")
 }
+
+/// Length of a GUID string: `{8-4-4-4-12}` hex digits.
+pub const GUID_LEN: usize = 38;
 
 /// Compute the GUID: write the modelDescription without it and hash that (SHA-256, the first
 /// 16 bytes as a braced UUID-style string).

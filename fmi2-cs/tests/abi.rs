@@ -548,10 +548,12 @@ fn discard_keeps_last_good_values_and_reports_time() {
 
 #[test]
 fn errors_panics_and_nan_outputs_leave_the_last_good_values() {
-    for (param, needle) in [
-        (vr::ERROR_AT, "toy fails the step to 0.4"),
-        (vr::PANIC_AT, "toy panics at t = 0.4"),
-        (vr::NAN_AT, "computed y = NaN"),
+    // a model error and a panic end in Error; a non-finite value computed by the model is a
+    // numerical failure: fmi2Discard, StepFailed, and the status functions answer
+    for (param, needle, expected) in [
+        (vr::ERROR_AT, "toy fails the step to 0.4", ERROR),
+        (vr::PANIC_AT, "toy panics at t = 0.4", ERROR),
+        (vr::NAN_AT, "computed y = NaN", DISCARD),
     ] {
         let msgs = Messages::new();
         let c = instantiate(&msgs);
@@ -564,10 +566,26 @@ fn errors_panics_and_nan_outputs_leave_the_last_good_values() {
             assert_eq!(abi::do_step::<Toy>(c, 0.0, 0.2, 0), OK);
             assert_eq!(abi::get_fmu_state::<Toy>(c, &mut s), OK);
             let y = get(c, vr::Y);
-            assert_eq!(abi::do_step::<Toy>(c, 0.2, 0.2, 0), ERROR);
+            assert_eq!(abi::do_step::<Toy>(c, 0.2, 0.2, 0), expected);
             assert!(msgs.contains(needle), "{needle}: {:?}", msgs.all());
             assert_eq!(get(c, vr::Y), y, "outputs keep the last good values");
-            assert_eq!(abi::do_step::<Toy>(c, 0.2, 0.01, 0), ERROR, "error state");
+            if expected == DISCARD {
+                let (mut t, mut term) = (f64::NAN, 0);
+                let kind = fmi2StatusKind_fmi2LastSuccessfulTime;
+                assert_eq!(abi::get_real_status::<Toy>(c, kind, &mut t), OK);
+                assert_eq!(
+                    t, 0.2,
+                    "the last successful time is the failed step's start"
+                );
+                let kind = fmi2StatusKind_fmi2Terminated;
+                assert_eq!(abi::get_boolean_status::<Toy>(c, kind, &mut term), OK);
+                assert_eq!(term, 1);
+            }
+            assert_eq!(
+                abi::do_step::<Toy>(c, 0.2, 0.01, 0),
+                ERROR,
+                "no step after a failure"
+            );
             // the standard's way out: restore a state saved before the error
             assert_eq!(abi::set_fmu_state::<Toy>(c, s), OK);
             assert_eq!(abi::do_step::<Toy>(c, 0.2, 0.01, 0), OK);
@@ -815,19 +833,24 @@ fn debug_logging_categories() {
             abi::set_debug_logging::<Toy>(c, 1, 1, [null()].as_ptr()),
             ERROR
         );
-        // all off: even errors are silent, the status still says it
+        // all off: debug output stops, but an error is still reported with its reason
         assert_eq!(abi::set_debug_logging::<Toy>(c, 0, 0, null()), OK);
         msgs.clear();
+        assert_eq!(abi::do_step::<Toy>(c, 0.2, 0.1, 0), OK);
+        assert!(msgs.all().is_empty(), "{:?}", msgs.all());
         assert_eq!(abi::set_real::<Toy>(c, &vr::Y, 1, &1.0), ERROR);
-        assert!(msgs.all().is_empty());
+        let all = msgs.all();
+        assert_eq!(all.len(), 1, "{all:?}");
+        assert!(all[0].0 == ERROR && all[0].1 == "logStatusError", "{all:?}");
+        assert!(all[0].2.contains("fmi2SetReal"), "{all:?}");
         // logFmiCalls traces calls
         let calls = cstr("logFmiCalls");
         assert_eq!(
             abi::set_debug_logging::<Toy>(c, 1, 1, [calls.as_ptr()].as_ptr()),
             OK
         );
-        assert_eq!(abi::do_step::<Toy>(c, 0.2, 0.1, 0), OK);
-        assert!(msgs.contains("fmi2DoStep(currentCommunicationPoint=0.2"));
+        assert_eq!(abi::do_step::<Toy>(c, 0.3, 0.1, 0), OK);
+        assert!(msgs.contains("fmi2DoStep(currentCommunicationPoint=0.3"));
         abi::free_instance::<Toy>(c);
     }
 }

@@ -526,7 +526,7 @@ impl Controller {
         let w_sq = mixing::invert(&want, p.thrust_coeff, p.torque_coeff);
         let (omega, saturated) = mixing::rotor_speeds(&w_sq, p.omega_min, p.omega_max);
         if !omega.iter().all(|w| w.is_finite()) {
-            return Err(ModelError::error(format!(
+            return Err(ModelError::discard(format!(
                 "t = {t}: non-finite rotor command {omega:?}"
             )));
         }
@@ -597,7 +597,7 @@ impl Model for Controller {
     };
     const VARIABLES: &'static [Var] = VARIABLES;
 
-    fn guid_cell() -> &'static std::sync::OnceLock<String> {
+    fn guid_cell() -> &'static std::sync::OnceLock<[u8; fmi2_cs::xml::GUID_LEN]> {
         fmi2_cs::guid_cell!()
     }
 

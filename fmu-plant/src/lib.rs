@@ -85,6 +85,7 @@ const PARAM_RULES: &[(u32, Rule)] = &[
     (vr::NOISE_STD_ATT, Rule::NonNegative),
     (vr::OMEGA_MAX, Rule::Positive),
     (vr::MAX_INTERNAL_STEP, Rule::Positive),
+    (vr::MAX_PITCH, Rule::Positive),
 ];
 
 fn name_of(r: u32) -> &'static str {
@@ -147,6 +148,8 @@ pub struct Plant {
     p: Params,
     omega_max: f64,
     max_internal_step: f64,
+    /// Validity limit on |theta| [rad] (`max_pitch`).
+    max_pitch: f64,
     /// Paper order x1..x12.
     x: State,
     /// In contact with the ground (ground_contact on, z <= 0, vz <= 0).
@@ -214,7 +217,9 @@ impl Plant {
         mix(self.p.b, self.p.d, &applied_speeds(*w_cmd, self.omega_max))
     }
 
-    /// Divergence check after an internal step ending at `t`.
+    /// Validity check after an internal step ending at `t`: a non-finite state, a state
+    /// beyond its divergence bound, or |theta| at `max_pitch` discards the step (the layer
+    /// rolls back to the last communication point, so the instance stays consistent).
     fn check_state(&self, t: f64) -> Result<(), ModelError> {
         use dynamics as d;
         for (i, &xi) in self.x.iter().enumerate() {
@@ -225,17 +230,25 @@ impl Plant {
                 _ => (f64::INFINITY, "rad"),
             };
             if !xi.is_finite() {
-                return Err(ModelError::error(format!(
+                return Err(ModelError::discard(format!(
                     "state {} = {xi} at t = {t} s: the flight diverged",
                     STATE_NAMES[i]
                 )));
             }
             if xi.abs() > bound {
-                return Err(ModelError::error(format!(
+                return Err(ModelError::discard(format!(
                     "state {} = {xi} at t = {t} s exceeds the bound |{}| <= {bound} {unit}: the flight diverged",
                     STATE_NAMES[i], STATE_NAMES[i]
                 )));
             }
+        }
+        let theta = self.x[d::THETA];
+        if theta.abs() >= self.max_pitch {
+            return Err(ModelError::discard(format!(
+                "state theta = {theta} rad at t = {t} s reached |theta| >= max_pitch = {} rad: \
+                 beyond the validity of the Euler-angle model (gimbal lock at pi/2)",
+                self.max_pitch
+            )));
         }
         Ok(())
     }
@@ -322,7 +335,7 @@ impl Model for Plant {
     };
     const VARIABLES: &'static [Var] = VARIABLES;
 
-    fn guid_cell() -> &'static std::sync::OnceLock<String> {
+    fn guid_cell() -> &'static std::sync::OnceLock<[u8; fmi2_cs::xml::GUID_LEN]> {
         fmi2_cs::guid_cell!()
     }
 
@@ -331,6 +344,7 @@ impl Model for Plant {
             p: Params::TABLE1,
             omega_max: 1500.0,
             max_internal_step: 1e-3,
+            max_pitch: std::f64::consts::FRAC_PI_2,
             x: [0.0; 12],
             on_ground: false,
             profiles: Profiles::new(true, 1, 0.0),
@@ -366,6 +380,13 @@ impl Model for Plant {
         for (xi, &r) in x.iter_mut().zip(&vr::STATE0) {
             *xi = v.real(r);
         }
+        let max_pitch = v.real(vr::MAX_PITCH);
+        if x[dynamics::THETA].abs() >= max_pitch {
+            return Err(ModelError::error(format!(
+                "theta0 = {} rad must satisfy |theta0| < max_pitch = {max_pitch} rad",
+                x[dynamics::THETA]
+            )));
+        }
         if p.ground_contact && x[dynamics::Z] < 0.0 {
             return Err(ModelError::error(format!(
                 "z0 = {} must be >= 0 when ground_contact is true (the ground is at z = 0)",
@@ -376,6 +397,7 @@ impl Model for Plant {
             p,
             omega_max: v.real(vr::OMEGA_MAX),
             max_internal_step: v.real(vr::MAX_INTERNAL_STEP),
+            max_pitch,
             x,
             on_ground: p.ground_contact && x[dynamics::Z] <= 0.0 && x[dynamics::VZ] <= 0.0,
             // seeds the three random channels and draws their k = 0 samples

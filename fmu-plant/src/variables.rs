@@ -109,6 +109,7 @@ pub mod vr {
     pub const MAX_INTERNAL_STEP: u32 = 84;
     // Outputs added beyond interface.md
     pub const ON_GROUND: u32 = 85;
+    pub const MAX_PITCH: u32 = 86;
 
     /// The rotor-speed inputs.
     pub const OMEGAS: [u32; 4] = [OMEGA1, OMEGA2, OMEGA3, OMEGA4];
@@ -231,18 +232,18 @@ pub const VARIABLES: &[Var] = &[
     out(vr::TAU3, "tau3", "N.m", "Rotor 3 reaction torque d w3^2").depends(W),
     out(vr::TAU4, "tau4", "N.m", "Rotor 4 reaction torque d w4^2").depends(W),
     // ---- parameters: Table 1 ------------------------------------------------------------
-    par(vr::MASS, "mass", 0.650, "kg", "Mass m (> 0)"),
-    par(vr::ARM_LENGTH, "arm_length", 0.235, "m", "Arm length l, centre of mass to rotor (> 0)"),
-    par(vr::THRUST_COEFF, "thrust_coeff", 2.980e-6, "N.s2", "Thrust coefficient b (> 0)"),
-    par(vr::TORQUE_COEFF, "torque_coeff", 7.5e-7, "N.m.s2", "Drag (reaction torque) coefficient d (> 0)"),
-    par(vr::ROTOR_INERTIA, "rotor_inertia", 3.357e-5, "kg.m2", "Rotor inertia Jr (>= 0)"),
-    par(vr::IX, "Ix", 7.5e-3, "kg.m2", "Airframe inertia about x, roll (> 0)"),
-    par(vr::IY, "Iy", 7.5e-3, "kg.m2", "Airframe inertia about y, pitch (> 0)"),
-    par(vr::IZ, "Iz", 1.3e-3, "kg.m2", "Airframe inertia about z, yaw (> 0)"),
-    par(vr::AX, "Ax", 0.25, "kg/s", "Linear drag coefficient along x (>= 0)"),
-    par(vr::AY, "Ay", 0.25, "kg/s", "Linear drag coefficient along y (>= 0)"),
-    par(vr::AZ, "Az", 0.25, "kg/s", "Linear drag coefficient along z (>= 0)"),
-    par(vr::G, "g", 9.81, "m/s2", "Gravitational acceleration, acting in -z (>= 0)"),
+    par(vr::MASS, "mass", 0.650, "kg", "Mass m (> 0)").min(0.0),
+    par(vr::ARM_LENGTH, "arm_length", 0.235, "m", "Arm length l, centre of mass to rotor (> 0)").min(0.0),
+    par(vr::THRUST_COEFF, "thrust_coeff", 2.980e-6, "N.s2", "Thrust coefficient b (> 0)").min(0.0),
+    par(vr::TORQUE_COEFF, "torque_coeff", 7.5e-7, "N.m.s2", "Drag (reaction torque) coefficient d (> 0)").min(0.0),
+    par(vr::ROTOR_INERTIA, "rotor_inertia", 3.357e-5, "kg.m2", "Rotor inertia Jr (>= 0)").min(0.0),
+    par(vr::IX, "Ix", 7.5e-3, "kg.m2", "Airframe inertia about x, roll (> 0)").min(0.0),
+    par(vr::IY, "Iy", 7.5e-3, "kg.m2", "Airframe inertia about y, pitch (> 0)").min(0.0),
+    par(vr::IZ, "Iz", 1.3e-3, "kg.m2", "Airframe inertia about z, yaw (> 0)").min(0.0),
+    par(vr::AX, "Ax", 0.25, "kg/s", "Linear drag coefficient along x (>= 0)").min(0.0),
+    par(vr::AY, "Ay", 0.25, "kg/s", "Linear drag coefficient along y (>= 0)").min(0.0),
+    par(vr::AZ, "Az", 0.25, "kg/s", "Linear drag coefficient along z (>= 0)").min(0.0),
+    par(vr::G, "g", 9.81, "m/s2", "Gravitational acceleration, acting in -z (>= 0)").min(0.0),
     // ---- parameters: initial state ------------------------------------------------------
     par(vr::X0, "x0", 0.0, "m", "Initial x"),
     par(vr::Y0, "y0", 2.0, "m", "Initial y"),
@@ -270,9 +271,9 @@ pub const VARIABLES: &[Var] = &[
     par(vr::NOISE_STD_ATT, "noise_std_att", 0.0, "rad", "Standard deviation of the attitude measurement noise").min(0.0),
     Var::int_param(vr::NOISE_SEED, "noise_seed", 2, "Seed of the measurement noise (one ChaCha8 stream)"),
     // ---- parameters: limits and numerics ------------------------------------------------
-    par(vr::OMEGA_MAX, "omega_max", 1500.0, "rad/s", "Largest rotor speed the plant applies (inputs are clamped to [0, omega_max]; > 0)"),
+    par(vr::OMEGA_MAX, "omega_max", 1500.0, "rad/s", "Largest rotor speed the plant applies (inputs are clamped to [0, omega_max]; > 0)").min(0.0),
     Var::bool_param(vr::GROUND_CONTACT, "ground_contact", true, "Ground at z = 0: the vehicle rests on it and lands inelastically"),
-    par(vr::MAX_INTERNAL_STEP, "max_internal_step", 1e-3, "s", "Largest internal RK4 step (> 0); steps also end at every disturbance jump"),
+    par(vr::MAX_INTERNAL_STEP, "max_internal_step", 1e-3, "s", "Largest internal RK4 step (> 0); steps also end at every disturbance jump").min(0.0),
     // ---- outputs added beyond interface.md ----------------------------------------------
     Var {
         name: "on_ground",
@@ -283,4 +284,5 @@ pub const VARIABLES: &[Var] = &[
         description: "True while the vehicle is in contact with the ground (ground_contact on, z <= 0, vz <= 0)",
         ..Var::REAL
     },
+    par(vr::MAX_PITCH, "max_pitch", std::f64::consts::FRAC_PI_2, "rad", "Validity limit on |theta| (> 0): a step that reaches it is discarded (fmi2Discard); pi/2 is the gimbal lock of the Euler angles of eq. 1, a larger value lets the equations run past it").min(0.0),
 ];

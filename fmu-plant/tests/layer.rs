@@ -67,36 +67,119 @@ fn invalid_parameter_fails_exit_initialization_naming_it() {
     let mut i = instance();
     i.setup_experiment(None, 0.0, None);
     i.enter_initialization_mode();
-    assert_eq!(i.set_by_name("mass", -1.0), Status::Ok);
+    // the declared minimum (min="0") refuses a negative mass at set time, naming it
+    assert_eq!(i.set_by_name("mass", -1.0), Status::Error);
+    let e = errors(&i);
+    assert!(e.iter().any(|m| m.contains("mass")), "{e:?}");
+    // zero passes the declared minimum; initialization refuses it, naming it
+    assert_eq!(i.set_by_name("mass", 0.0), Status::Ok);
     assert_eq!(i.exit_initialization_mode(), Status::Error);
     let e = errors(&i);
     assert!(
-        e.iter().any(|m| m.contains("mass = -1 must be > 0")),
+        e.iter().any(|m| m.contains("mass = 0 must be > 0")),
         "{e:?}"
     );
     // the noise std has a declared minimum: refused at set time
     let mut i = instance();
     assert_eq!(i.set_by_name("noise_std_pos", -1.0), Status::Error);
+    // an initial pitch at or beyond the validity limit
+    let mut i = instance();
+    i.setup_experiment(None, 0.0, None);
+    i.enter_initialization_mode();
+    assert_eq!(i.set_by_name("theta0", 1.6), Status::Ok);
+    assert_eq!(i.exit_initialization_mode(), Status::Error);
+    let e = errors(&i);
+    assert!(
+        e.iter()
+            .any(|m| m.contains("theta0 = 1.6") && m.contains("max_pitch")),
+        "{e:?}"
+    );
 }
 
-#[test]
-fn diverging_step_is_an_error_and_rolled_back() {
+fn discards(i: &Instance<Plant>) -> Vec<String> {
+    i.log()
+        .captured()
+        .iter()
+        .filter(|m| m.0 == LogStatus::Discard)
+        .map(|m| m.2.clone())
+        .collect()
+}
+
+/// A hovering plant (ground contact off) at z0 = 1 with one input set.
+fn hovering(input: &str, value: f64, max_pitch: Option<f64>) -> Instance<Plant> {
     let mut i = instance();
     i.setup_experiment(None, 0.0, None);
     i.enter_initialization_mode();
     i.set_by_name("z0", 1.0);
+    i.set_by_name("disturbances", 0.0);
+    if let Some(m) = max_pitch {
+        assert_eq!(i.set_by_name("max_pitch", m), Status::Ok);
+    }
     assert_eq!(i.exit_initialization_mode(), Status::Ok);
+    assert_eq!(i.set_by_name(input, value), Status::Ok);
+    i
+}
+
+#[test]
+fn diverging_step_is_discarded_and_rolled_back() {
+    let mut i = hovering("d_ext_theta", 0.0, None);
     assert_eq!(i.do_step(0.0, 0.01), Status::Ok);
     let z = i.get_by_name("z").unwrap();
     assert_eq!(i.set_by_name("d_ext_theta", 1e9), Status::Ok);
-    assert_eq!(i.do_step(0.01, 0.01), Status::Error);
-    let e = errors(&i);
+    assert_eq!(i.do_step(0.01, 0.01), Status::Discard);
+    assert_eq!(i.phase(), Phase::StepFailed);
+    let e = discards(&i);
     assert!(
         e.iter()
             .any(|m| m.contains("state theta_dot") && m.contains("diverged")),
         "{e:?}"
     );
-    assert_eq!(i.get_by_name("z"), Ok(z));
+    assert_eq!(
+        i.get_by_name("z"),
+        Ok(z),
+        "outputs keep the last good values"
+    );
+    assert_eq!(i.last_successful_time(), Ok(0.01));
+    assert_eq!(i.terminated(), Ok(true));
+}
+
+#[test]
+fn pitch_reaching_pi_over_2_is_discarded() {
+    // open loop, a constant pitch disturbance: theta = 25 t^2 reaches pi/2 at t = 0.2507 s
+    let accel = 50.0;
+    let t_cross = (std::f64::consts::FRAC_PI_2 / (0.5 * accel)).sqrt();
+    let mut i = hovering("d_ext_theta", accel, None);
+    let h = 1e-3;
+    let mut k = 0u32;
+    let status = loop {
+        let s = i.do_step(f64::from(k) * h, h);
+        if s != Status::Ok {
+            break s;
+        }
+        k += 1;
+        assert!(k < 1000, "no discard within 1 s");
+    };
+    assert_eq!(status, Status::Discard);
+    let t_last = i.last_successful_time().unwrap();
+    assert_eq!(t_last, f64::from(k) * h);
+    assert!((t_last - t_cross).abs() < 2.0 * h, "{t_last} vs {t_cross}");
+    let theta = i.get_by_name("theta").unwrap();
+    assert!(
+        theta.abs() < std::f64::consts::FRAC_PI_2,
+        "last good theta {theta}"
+    );
+    let e = discards(&i);
+    assert!(
+        e.iter()
+            .any(|m| m.contains("state theta = ") && m.contains("max_pitch")),
+        "{e:?}"
+    );
+    // a larger limit lets eq. 1 run past the gimbal lock
+    let mut i = hovering("d_ext_theta", accel, Some(10.0));
+    for k in 0..400 {
+        assert_eq!(i.do_step(f64::from(k) * h, h), Status::Ok);
+    }
+    assert!(i.get_by_name("theta").unwrap() > 2.0);
 }
 
 #[test]

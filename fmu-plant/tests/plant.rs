@@ -827,6 +827,9 @@ fn same_seed_same_flight_bit_for_bit() {
             set(v, "noise_seed", noise_seed as f64);
             set(v, "noise_std_pos", 0.01);
             set(v, "noise_std_att", 0.001);
+            // open loop the paper's disturbances tumble the vehicle past pi/2 after ~2.4 s:
+            // let eq. 1 run on (this test is about the random streams)
+            set(v, "max_pitch", 1e3);
         });
         for _ in 0..2000 {
             s.step(0.01);
@@ -1040,7 +1043,7 @@ fn non_finite_state_is_named() {
     let mut s = Sim::new(airborne_quiet);
     s.set("d_ext_psi", f64::MAX);
     let err = s.try_step(1e-3).unwrap_err();
-    assert!(!err.discard);
+    assert!(err.discard, "a numerical failure discards the step");
     assert_eq!(
         err.message,
         "state psi_dot = inf at t = 0.001 s: the flight diverged"
@@ -1049,13 +1052,14 @@ fn non_finite_state_is_named() {
 
 #[test]
 fn state_out_of_bounds_is_named() {
-    let mut s = Sim::new(|v| set(v, "z0", 1.0));
+    let mut s = Sim::new(airborne_quiet);
     s.step(1.0);
-    // theta_dot passes 1e4 rad/s after 1e4 / 1.5e6 = 6.7 ms
-    s.set("d_ext_theta", 1.5e6);
+    // psi_dot passes 1e4 rad/s after 1e4 / 1.5e6 = 6.7 ms (yaw has no validity limit)
+    s.set("d_ext_psi", 1.5e6);
     let err = s.try_step(0.5).unwrap_err();
+    assert!(err.discard);
     assert!(
-        err.message.starts_with("state theta_dot = "),
+        err.message.starts_with("state psi_dot = "),
         "{}",
         err.message
     );

@@ -269,7 +269,7 @@ fn bad_input_is_a_clear_error() {
 
 #[test]
 fn a_non_ok_status_ends_the_run_and_is_reported() {
-    // the plant rejects mass = -1 (fmi2Error at its first fmi2GetReal in initialization mode)
+    // the plant rejects mass = -1 (below its declared min: fmi2Error at fmi2SetReal)
     let sc = scenario(
         r#"{"name": "test_failure", "duration": 0.5, "plant": {"parameters": {"mass": -1.0}}}"#,
     );

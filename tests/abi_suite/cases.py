@@ -65,23 +65,19 @@ def drive(key: str, state: str, **kw) -> Inst:
             # a step the model refuses (1e9 internal steps): fmi2Error, state Error
             eq_status(i.step(1e6), ERROR, "fmi2DoStep(h = 1e6)")
         elif state == spec.SF:
-            to_step_failed(i)
+            to_step_failed(i, key)
     got = i.phase()
     check(got == state, f"driving to {state}: the probe says {got}")
     return i
 
 
-def to_step_failed(i: Inst):
-    """No model of these FMUs discards a step, so StepFailed is reached through an FMU state
-    whose phase byte says StepFailed (a forged serialized state with a correct checksum)."""
-    st, s = i.get_state()
-    st, data = i.serialize(s)
-    _, payload, _ = fmi2.split_state(data)
-    check(payload[0] == fmi2.PHASE_INDEX["StepComplete"], "phase byte of the state")
-    forged = fmi2.forge_payload(data, bytes([fmi2.PHASE_INDEX["StepFailed"]]) + payload[1:])
-    st, s2 = i.deserialize(forged)
-    eq_status(st, OK, "fmi2DeSerializeFMUstate(forged StepFailed)")
-    eq_status(i.set_state(s2), OK, "fmi2SetFMUstate(StepFailed)")
+def to_step_failed(i: Inst, key: str):
+    """StepFailed the way a flight gets there: an input that makes the next step diverge, so
+    the model discards it (plant: d_ext_x = 1e12 m/s2, vx beyond its bound; controller:
+    meas_psi = 1e300, a non-finite rotor command)."""
+    name, x = ("d_ext_x", 1e12) if key == "plant" else ("meas_psi", 1e300)
+    eq_status(i.set_reals([name], [x]), OK, f"fmi2SetReal({name} = {x})")
+    eq_status(i.step(0.01), DISCARD, f"fmi2DoStep after {name} = {x}")
 
 
 # ------------------------------------------------------------------------- valid calls
@@ -722,12 +718,18 @@ def case_debug_logging(key, variant):
         i.step()
         check(any("fmi2DoStep" in m.message for m in i.messages[n0:]), "no call log")
     elif variant == "off_then_error":
-        # errors are logged even with logging off? The standard leaves it to loggingOn; the
-        # docs: warnings/discards/errors are delivered by default (until switched off)
+        # debug logging off: an error is still reported, with its reason (as the
+        # Reference-FMUs do); nothing else is
         st = i.call("fmi2SetDebugLogging", 0, 0, None)
         eq_status(st, OK, "fmi2SetDebugLogging(off)")
+        i.step()
+        check(len(i.messages) == n0, f"messages after logging off: {i.messages[n0:]}")
         i.call("fmi2DoStep", i.t, -1.0, 1, check_log=False)
-        return {"returned": S[st], "messages_after_off": len(i.messages) - n0}
+        errs = i.errors_since(n0)
+        check(len(errs) == 1 and "communicationStepSize" in errs[0],
+              f"expected one error naming communicationStepSize, got {i.messages[n0:]}")
+        return {"returned": S[st], "messages_after_off": len(i.messages) - n0,
+                "log": errs[0]}
     return {"returned": S[st], "log": (i.errors_since(n0) or [""])[0]}
 
 
@@ -739,11 +741,21 @@ def case_diverge(key, variant):
     t_before = i.t
     if key == "plant":
         name, x = {"d_ext_x": ("d_ext_x", 1e12), "d_ext_phi": ("d_ext_phi", 1e12),
-                   "d_ext_z": ("d_ext_z", -1e300), "omega": ("omega1", 1e300)}[variant]
+                   "d_ext_z": ("d_ext_z", -1e300), "omega": ("omega1", 1e300),
+                   "pitch": ("d_ext_theta", 50.0)}[variant]
+        if variant == "pitch":
+            # in the air (ground contact would hold the attitude): theta = 25 t^2 reaches
+            # pi/2 at t = 0.25 s, the model's validity limit max_pitch
+            i = Inst(fmu(key))
+            eq_status(i.init(z0=1.0, ground_contact=False, disturbances=False), OK, "init")
+            eq_status(i.step(0.01), OK, "fmi2DoStep(0, 0.01)")
+            st, s_good = i.get_state()
+            g, before = i.outputs()
+            t_before = i.t
         eq_status(i.set_reals([name], [x]), OK, f"fmi2SetReal({name} = {x})")
     else:
         name, x = {"meas_x": ("meas_x", 1e300), "x_ref": ("x_ref", 1e300),
-                   "meas_phi": ("meas_phi", 1e300)}[variant]
+                   "meas_phi": ("meas_phi", 1e300), "meas_psi": ("meas_psi", 1e300)}[variant]
         eq_status(i.set_reals([name], [x]), OK, f"fmi2SetReal({name} = {x})")
     g1, mid = i.outputs()  # direct-feedthrough outputs may be recomputed
     n0 = len(i.messages)
@@ -760,30 +772,42 @@ def case_diverge(key, variant):
         check(all(math.isfinite(y) for y in out), "non-finite outputs with fmi2OK")
         obs["outcome"] = "no divergence within 2 s (outputs finite)"
         return obs
-    check(st in (DISCARD, ERROR), f"the failing step returned {S[st]}")
+    # a numerical failure is fmi2Discard: the instance stays consistent at the last good point
+    check(st == DISCARD, f"the failing step returned {S[st]}, expected fmi2Discard")
     msgs = [m.message for m in i.messages[n0:] if m.status in (DISCARD, ERROR)]
     check(msgs, "no log message for the failed step")
     obs["log"] = msgs[0]
+    want = {"d_ext_x": "state vx", "d_ext_phi": "state phi_dot", "d_ext_z": "state z",
+            "pitch": "state theta", "meas_psi": "rotor command"}.get(variant)
+    if want:
+        check(want in msgs[0], f"the message does not name {want!r}: {msgs[0]}")
+    if variant == "pitch":
+        check("max_pitch" in msgs[0], f"the message does not name max_pitch: {msgs[0]}")
+        names = [v.name for v in i.fmu.md.of(causality="output", type="Real")]
+        theta = last_good[names.index("theta")]
+        check(abs(theta) < math.pi / 2, f"last good theta {theta}")
+        obs["last_good_theta"] = theta
     ph = i.phase()
     obs["after"] = ph
     g3, after = i.outputs()
-    eq_status(g3, OK, "fmi2GetReal after the failure (allowed for debugging)")
+    eq_status(g3, OK, "fmi2GetReal after the failure")
     check(after == last_good, "outputs after the failure differ from the last good values")
-    if st == DISCARD:
-        check(ph == spec.SF, f"state after fmi2Discard: {ph}")
-        s, t = i.real_status()
-        eq_status(s, OK, "fmi2GetRealStatus(fmi2LastSuccessfulTime)")
-        check(t == t_last, f"last successful time {t}, expected {t_last}")
-    else:
-        check(ph == spec.ERR, f"state after fmi2Error from the model: {ph}")
-        s, _ = i.real_status()
-        eq_status(s, ERROR, "fmi2GetRealStatus in Error (not allowed by the standard)")
-        # documented way on: fmi2SetFMUstate with a state saved before
-        eq_status(i.set_state(s_good), OK, "fmi2SetFMUstate(saved state) in Error")
-        check(i.phase() == spec.SC, "not back in StepComplete")
-        i.t = t_before
-        check(i.outputs()[1] == before, "outputs of the saved state")
-        eq_status(i.step(), OK, "stepping on from the saved state")
+    check(ph == spec.SF, f"state after fmi2Discard: {ph}")
+    s, t = i.real_status()
+    eq_status(s, OK, "fmi2GetRealStatus(fmi2LastSuccessfulTime)")
+    check(t == t_last, f"last successful time {t}, expected {t_last}")
+    obs["last_successful_time"] = t
+    s, term = i.bool_status()
+    eq_status(s, OK, "fmi2GetBooleanStatus(fmi2Terminated)")
+    check(term == 1, "fmi2Terminated is false after the discard")
+    eq_status(i.step(), ERROR, "fmi2DoStep in StepFailed (not allowed)")
+    # the way on: fmi2SetFMUstate with a state saved before
+    eq_status(i.set_state(s_good), OK, "fmi2SetFMUstate(saved state) in StepFailed")
+    check(i.phase() == spec.SC, "not back in StepComplete")
+    i.t = t_before
+    check(i.outputs()[1] == before, "outputs of the saved state")
+    eq_status(i.step(), OK, "stepping on from the saved state")
+    eq_status(i.terminate(), OK, "fmi2Terminate")
     return obs
 
 
@@ -886,8 +910,8 @@ def cases() -> dict[str, tuple]:
         out[f"logger/{key}/percent"] = (case_logger_percent, key)
         for variant in ("unknown_category", "all_calls", "off_then_error"):
             out[f"logging/{key}/{variant}"] = (case_debug_logging, key, variant)
-        for variant in (("d_ext_x", "d_ext_phi", "d_ext_z", "omega") if key == "plant"
-                        else ("meas_x", "x_ref", "meas_phi")):
+        for variant in (("d_ext_x", "d_ext_phi", "d_ext_z", "omega", "pitch") if key == "plant"
+                        else ("meas_x", "x_ref", "meas_phi", "meas_psi")):
             out[f"diverge/{key}/{variant}"] = (case_diverge, key, variant)
         out[f"misc/{key}/platform"] = (case_platform, key)
         out[f"misc/{key}/many_instances"] = (case_many_instances, key)

@@ -250,11 +250,11 @@ def make_machine(fid: str, max_steps: int):
 
         @rule(on=st.booleans(), all_=st.booleans())
         def debug_logging(self, on, all_):
-            # all categories on, or logFmiCalls on/off (switching logStatusError off would
-            # silence the error messages this suite checks; see logging/*/off_then_error)
+            # all categories on or off, or logFmiCalls on/off (errors are reported even with
+            # logging off: the checks on error messages hold throughout)
             import ctypes as C
-            if all_ and on:
-                r = self.inst.call("fmi2SetDebugLogging", 1, 0, None)
+            if all_:
+                r = self.inst.call("fmi2SetDebugLogging", int(on), 0, None)
             else:
                 cats = (C.c_char_p * 1)(b"logFmiCalls")
                 r = self.inst.call("fmi2SetDebugLogging", int(on), 1, cats)

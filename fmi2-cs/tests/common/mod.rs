@@ -101,7 +101,7 @@ impl Model for Toy {
     const INFO: ModelInfo = INFO;
     const VARIABLES: &'static [Var] = VARS;
 
-    fn guid_cell() -> &'static std::sync::OnceLock<String> {
+    fn guid_cell() -> &'static std::sync::OnceLock<[u8; fmi2_cs::xml::GUID_LEN]> {
         fmi2_cs::guid_cell!()
     }
 
@@ -177,7 +177,7 @@ impl Model for Other {
         ..INFO
     };
     const VARIABLES: &'static [Var] = VARS;
-    fn guid_cell() -> &'static std::sync::OnceLock<String> {
+    fn guid_cell() -> &'static std::sync::OnceLock<[u8; fmi2_cs::xml::GUID_LEN]> {
         fmi2_cs::guid_cell!()
     }
 
