@@ -275,7 +275,7 @@ pub fn cstr(s: &str) -> CString {
 }
 
 pub fn guid<M: Model>() -> CString {
-    cstr(&fmi2_cs::xml::guid::<M>())
+    cstr(fmi2_cs::xml::guid::<M>())
 }
 
 /// Instantiate a Toy through the C ABI.
