@@ -8,7 +8,7 @@ dead pytest:
   - random FMI call sequences against a model of the state machine (hypothesis;
     $ABI_HYPOTHESIS_EXAMPLES examples per FMU, 200 by default);
   - N instances in N threads give the same bits as one after another;
-  - a short valgrind memcheck of both FMUs (C driver, $ABI_MEMCHECK_CYCLES cycles, 30 by
+  - a short valgrind memcheck of both FMUs (C driver, $ABI_MEMCHECK_CYCLES cycles, 1000 by
     default) when valgrind is installed: invalid accesses 0, bytes lost 0.
 """
 
@@ -79,7 +79,7 @@ def test_threads_bit_identical():
 @pytest.mark.skipif(shutil.which("valgrind") is None or shutil.which("gcc") is None,
                     reason="valgrind/gcc not installed (Debian packages valgrind, gcc)")
 def test_memcheck_short():
-    n = os.environ.get("ABI_MEMCHECK_CYCLES", "30")
+    n = os.environ.get("ABI_MEMCHECK_CYCLES", "1000")
     p = _run(["bash", str(ROOT / "scripts" / "memcheck.sh"), n, "--python"], timeout=900)
     total = [ln for ln in p.stdout.splitlines() if ln.startswith('{"memcheck_total"')]
     assert p.returncode == 0 and total, p.stdout[-4000:] + p.stderr[-4000:]

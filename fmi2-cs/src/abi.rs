@@ -113,6 +113,15 @@ unsafe fn with<M: Model>(
     }
 }
 
+/// The standard's name of the length argument that goes with array argument `what`.
+fn count_name(what: &str) -> &'static str {
+    match what {
+        "categories" => "nCategories",
+        "serializedState" | "FMUstate" => "size",
+        _ => "nvr",
+    }
+}
+
 /// A slice from a C array; `None` (after logging) when the pointer is NULL and `n > 0`.
 ///
 /// # Safety
@@ -128,7 +137,8 @@ unsafe fn slice<'a, T, M: Model>(
         return Some(&[]);
     }
     if p.is_null() {
-        inst.fail(format_args!("{function}: {what} is NULL but nvr = {n}"));
+        let count = count_name(what);
+        inst.fail(format_args!("{function}: {what} is NULL but {count} = {n}"));
         return None;
     }
     // SAFETY: the caller guarantees n valid elements.
@@ -148,7 +158,8 @@ unsafe fn slice_mut<'a, T, M: Model>(
         return Some(&mut []);
     }
     if p.is_null() {
-        inst.fail(format_args!("{function}: {what} is NULL but nvr = {n}"));
+        let count = count_name(what);
+        inst.fail(format_args!("{function}: {what} is NULL but {count} = {n}"));
         return None;
     }
     // SAFETY: the caller guarantees n valid elements.

@@ -236,8 +236,14 @@ impl Plant {
                 )));
             }
             if xi.abs() > bound {
+                // huge values in exponent form (plain `{}` writes every digit of 1e300)
+                let shown = if xi.abs() < 1e15 {
+                    format!("{xi}")
+                } else {
+                    format!("{xi:e}")
+                };
                 return Err(ModelError::discard(format!(
-                    "state {} = {xi} at t = {t} s exceeds the bound |{}| <= {bound} {unit}: the flight diverged",
+                    "state {} = {shown} at t = {t} s exceeds the bound |{}| <= {bound} {unit}: the flight diverged",
                     STATE_NAMES[i], STATE_NAMES[i]
                 )));
             }

@@ -11,6 +11,8 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import timing  # noqa: E402
 
 MISSION, MEM = timing.MISSION, os.path.join(timing.ROOT, "target", "release", "mem")
+# rounds of the interleaved (a)/(b) measurement (best of them is reported)
+ROUNDS = 5
 
 
 def mission(*args):
@@ -82,15 +84,23 @@ def main():
     names = {"models": "(a0) model crates only, no FMI layer",
              "instance": "(a) through fmi2_cs::Instance, no FFI",
              "abi": "(a') through the C entry points fmi2_cs::abi, in process"}
-    levels = mission("--repeat", 10)
+    # (a) and (b) interleaved, round by round, so both see the same load; best of the rounds
+    best, q_off = {}, None
+    for _ in range(ROUNDS):
+        for d in mission("--repeat", 2):
+            if d["level"] not in best or d["us_per_step_best"] < best[d["level"]]["us_per_step_best"]:
+                best[d["level"]] = d
+        q = timing.quadsim_us_per_step(duration=120.0, short=1.0, repeat=1,
+                                       output_interval=120.0)
+        if q is not None:
+            q_off = q if q_off is None else min(q_off, q)
+    levels = list(best.values())
     for d in levels:
         print(f"| {d['level']} | {names[d['level']]} | {d['us_per_step_best']:.3f} |")
-    q_off = timing.quadsim_us_per_step(duration=120.0, short=1.0, repeat=3,
-                                       output_interval=120.0)
     q_csv = timing.quadsim_us_per_step(duration=30.0, short=1.0, repeat=2)
     f = timing.fmpy_master_us_per_step(duration=20.0, short=1.0, repeat=2)
     print(f"| quadsim | (b) native master, dlopen of dist/*.fmu, no CSV rows | {fmt(q_off)} |")
-    print(f"| quadsim+csv | (b) native master, a CSV row every step | {fmt(q_csv)} |")
+    print(f"| quadsim+rows | (b) native master, an output row kept every step (the CSV is written after the loop, not timed) | {fmt(q_csv)} |")
     print(f"| fmpy | (c) fmpy master run_scenario, in memory | {fmt(f)} |")
     a = next(d["us_per_step_best"] for d in levels if d["level"] == "instance")
     if q_off is not None:

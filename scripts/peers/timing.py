@@ -51,7 +51,12 @@ def _best(f, repeat):
 def quadsim_us_per_step(duration=120.0, short=1.0, repeat=3, output_interval=None,
                         max_internal_step=None, plant=None, controller=None):
     """Microseconds per communication step of `quadsim` (None if it is not built or fails).
-    `output_interval`: None = the scenario default (a CSV row every step); `plant`,
+
+    Each run's own clock is used: `wall_time_s` of its summary.json (instantiation,
+    initialization and the stepping loop; since the GUID is cached, instantiation costs
+    microseconds), so process start, unzipping and dlopen (`load_time_s`) do not enter.
+    `(best long - best short) / steps` cancels what is not per step. `output_interval`: None =
+    the scenario default (a CSV row every step, its writing included in the loop); `plant`,
     `controller`: other .fmu files than dist/*.fmu."""
     if not os.access(QUADSIM, os.X_OK):
         return None
@@ -70,12 +75,14 @@ def quadsim_us_per_step(duration=120.0, short=1.0, repeat=3, output_interval=Non
         r = subprocess.run(cmd + [path], capture_output=True, text=True)
         if r.returncode != 0:
             raise RuntimeError(f"quadsim failed ({r.returncode}): {r.stderr[-500:]}")
+        with open(os.path.join(out, "bench_paper_mission", "summary.json")) as f:
+            return json.load(f)["wall_time_s"]
 
     try:
         run(short)
-        t_long = _best(lambda: run(duration), repeat)
-        t_short = _best(lambda: run(short), repeat)
-    except RuntimeError as e:
+        t_long = min(run(duration) for _ in range(repeat))
+        t_short = min(run(short) for _ in range(repeat))
+    except (RuntimeError, KeyError, OSError, ValueError) as e:
         print(f"[timing] {e}", file=sys.stderr)
         return None
     return (t_long - t_short) / ((duration - short) / 1e-3) * 1e6

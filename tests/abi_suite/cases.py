@@ -474,7 +474,8 @@ PARAMS = {
               ("omega_max", 0.0), ("omega_max", -100.0),
               ("max_internal_step", 0.0), ("max_internal_step", -1e-3),
               ("noise_std_pos", -0.1), ("noise_std_att", -0.1), ("mass", math.nan),
-              ("mass", math.inf), ("z0", -1.0)],
+              ("mass", math.inf), ("z0", -1.0), ("max_pitch", 0.0), ("max_pitch", -1.0),
+              ("theta0", 1.6)],
     "controller": [("mass", 0.0), ("mass", -1.0), ("Ix", 0.0), ("Iy", 0.0), ("Iz", -1.0),
                    ("eps_phi", 0.0), ("eps_theta", -1e-5), ("eps_psi", 0.0), ("eps_x", 0.0),
                    ("eps_y", -1.0), ("eps_z", 0.0),
@@ -484,7 +485,9 @@ PARAMS = {
 }
 # pairs: (param, value, other param, other value) -> omega_max below omega_min
 PAIRS = {"controller": [("omega_max", 500.0, "omega_min", 1000.0),
-                        ("omega_max", 1000.0, "omega_min", 1000.0)]}
+                        ("omega_max", 1000.0, "omega_min", 1000.0)],
+         # an initial pitch beyond a lowered validity limit
+         "plant": [("theta0", 1.0, "max_pitch", 0.5)]}
 
 
 def case_param(key, name, value, other=None, other_value=None):
