@@ -269,9 +269,16 @@ fn bad_input_is_a_clear_error() {
 
 #[test]
 fn a_non_ok_status_ends_the_run_and_is_reported() {
-    // the plant rejects mass = -1 (below its declared min: fmi2Error at fmi2SetReal)
-    let sc = scenario(
+    // mass = 0 passes the declared min="0"; the plant rejects it in initialization mode
+    // (fmi2Error naming mass). A negative mass is refused by the master's own check against
+    // the modelDescription before any FMU call (below).
+    let bad = scenario(
         r#"{"name": "test_failure", "duration": 0.5, "plant": {"parameters": {"mass": -1.0}}}"#,
+    );
+    let e = master::run(&bad, &options(Algorithm::GaussSeidel)).unwrap_err();
+    assert!(e.to_string().contains("mass = -1 is below its minimum 0"), "{e}");
+    let sc = scenario(
+        r#"{"name": "test_failure", "duration": 0.5, "plant": {"parameters": {"mass": 0.0}}}"#,
     );
     let run = master::run(&sc, &options(Algorithm::GaussSeidel)).expect("setup is fine");
     let f = run.failure.as_ref().expect("the run must fail");
