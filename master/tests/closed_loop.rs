@@ -276,7 +276,10 @@ fn a_non_ok_status_ends_the_run_and_is_reported() {
         r#"{"name": "test_failure", "duration": 0.5, "plant": {"parameters": {"mass": -1.0}}}"#,
     );
     let e = master::run(&bad, &options(Algorithm::GaussSeidel)).unwrap_err();
-    assert!(e.to_string().contains("mass = -1 is below its minimum 0"), "{e}");
+    assert!(
+        e.to_string().contains("mass = -1 is below its minimum 0"),
+        "{e}"
+    );
     let sc = scenario(
         r#"{"name": "test_failure", "duration": 0.5, "plant": {"parameters": {"mass": 0.0}}}"#,
     );
