@@ -81,3 +81,29 @@ def test_roll_step(plant_fmu, plant_defaults):
     assert np.all(res["vy"][k_step + 1:] <= 0.0)
     # thrust almost unchanged: little vertical motion over 1 s
     assert abs(res["z"][-1] - 1.0) < 0.05
+
+
+def test_a_tumbling_flight_ends_at_the_last_good_time_under_simulate_fmu(plant_fmu, plant_defaults):
+    """Open loop in the air with the paper's built-in disturbances, no controller: the vehicle
+    tumbles; the plant discards the step where |theta| reaches max_pitch = pi/2 (fmi2Discard,
+    fmi2Terminated true), and fmpy's simulate_fmu ends the run there, without an exception,
+    with its last sample at fmi2LastSuccessfulTime and every value finite. With max_pitch
+    raised, the same flight runs to the stop time."""
+    from fmpy import simulate_fmu
+    w = hover_speed(plant_defaults)
+    start = dict(z0=50.0, ground_contact=False, omega1=w, omega2=w, omega3=w, omega4=w)
+    out = ["theta", "phi", "z"]
+    res = simulate_fmu(str(plant_fmu), stop_time=6.0, output_interval=H, start_values=start,
+                       output=out)
+    t_end = res["time"][-1]
+    assert 0.5 < t_end < 5.9, f"the flight should end early, ended at {t_end}"
+    assert all(np.isfinite(res[n]).all() for n in out)
+    assert np.abs(res["theta"]).max() < math.pi / 2
+    # the last good sample is within one step of the crossing
+    assert abs(res["theta"][-1]) > math.pi / 2 - 0.1
+    full = simulate_fmu(str(plant_fmu), stop_time=6.0, output_interval=H,
+                        start_values={**start, "max_pitch": 1e3}, output=out)
+    assert full["time"][-1] == pytest.approx(6.0)
+    assert np.abs(full["theta"]).max() > math.pi / 2
+    n = len(res)
+    assert np.array_equal(res["theta"][: n - 1], full["theta"][: n - 1])

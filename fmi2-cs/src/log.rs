@@ -116,9 +116,10 @@ impl Log {
     }
 
     pub(crate) fn emit_at(&mut self, i: usize, status: LogStatus, args: fmt::Arguments<'_>) {
-        // an error is always reported: fmi2SetDebugLogging switches debug output, and a
-        // master that switched it off still needs to know why a call returned fmi2Error
-        if !self.enabled_at(i) && status != LogStatus::Error {
+        // errors and discards are always reported: fmi2SetDebugLogging switches debug
+        // output, and a master that switched it off still needs to know why a call returned
+        // fmi2Error or why a step was discarded
+        if !self.enabled_at(i) && !matches!(status, LogStatus::Error | LogStatus::Discard) {
             return;
         }
         let category = self.names[i];
@@ -142,7 +143,7 @@ impl Log {
     }
 
     /// An error message (category `logStatusError`, status fmi2Error): delivered whatever
-    /// the categories enabled by `fmi2SetDebugLogging`.
+    /// the categories enabled by `fmi2SetDebugLogging` (so is a discard's).
     pub fn error(&mut self, args: fmt::Arguments<'_>) {
         self.emit_at(CAT_ERROR, LogStatus::Error, args);
     }

@@ -731,8 +731,17 @@ def case_debug_logging(key, variant):
         errs = i.errors_since(n0)
         check(len(errs) == 1 and "communicationStepSize" in errs[0],
               f"expected one error naming communicationStepSize, got {i.messages[n0:]}")
+        # ... and so is why a step was discarded
+        n1 = len(i.messages)
+        name, x, want = (("d_ext_x", 1e12, "state vx") if key == "plant"
+                         else ("meas_psi", 1e300, "rotor command"))
+        eq_status(i.set_reals([name], [x]), OK, f"fmi2SetReal({name})")
+        eq_status(i.step(), DISCARD, "the diverging step")
+        disc = [m.message for m in i.messages[n1:] if m.status == DISCARD]
+        check(len(disc) == 1 and want in disc[0],
+              f"expected one discard naming {want!r}, got {i.messages[n1:]}")
         return {"returned": S[st], "messages_after_off": len(i.messages) - n0,
-                "log": errs[0]}
+                "log": errs[0], "discard_log": disc[0]}
     return {"returned": S[st], "log": (i.errors_since(n0) or [""])[0]}
 
 
