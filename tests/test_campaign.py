@@ -8,6 +8,7 @@ ones (and as the quadsim master), inputs depend only on (seed, flight index).
 from __future__ import annotations
 
 import json
+import math
 import os
 import signal
 import subprocess
@@ -310,3 +311,22 @@ def test_replay_flies_one_flight_through_quadsim(two_workers, work, capsys):
     assert list(rd.glob("*.png"))
     scen = json.loads((d / "replay" / "small-flight00003.json").read_text())
     assert scen["plant"]["parameters"]["disturbance_seed"] == 4
+
+
+def test_a_tumbling_flight_is_diverged_with_the_plants_message(work):
+    """A pitch disturbance far beyond the rotors' authority: the plant discards the step where
+    |theta| reaches max_pitch; the flight is failed with kind "diverged" (not an FMU error),
+    its reason carries the plant's message naming theta, and the rows before it count."""
+    raw = {**SMALL, "scenario": str(ROOT / SMALL["scenario"]), "flights": 1,
+           "inputs": {"dist_gain_theta": {"dist": "choice", "values": [1e4]}}}
+    c = spec.load_campaign(raw)
+    pair = worker.Pair(worker.FlightSetup.from_files(spec.PLANT_FMU, spec.CONTROLLER_FMU))
+    try:
+        r = pair.fly(spec.worker_spec(c, 0))
+    finally:
+        pair.close()
+    assert r["failed"] and not r["completed"] and r["failure_kind"] == "diverged", r
+    assert "fmi2Discard" in r["failure_reason"] and "state theta" in r["failure_reason"]
+    assert "max_pitch" in r["failure_reason"]
+    assert 0.0 < r["failure_time"] < SMALL["duration"]
+    assert math.isfinite(r["max_abs_pitch"]) and r["max_abs_pitch"] < math.pi / 2

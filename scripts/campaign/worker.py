@@ -152,7 +152,10 @@ class _Unit:
             if status >= 3:
                 self.dirty = True
             tail = " | ".join(list(self.logger.lines)[-3:])
-            raise FlightFailed("fmu_error",
+            # fmi2Discard from a step: the flight left the model's validity (diverged, pitch
+            # at max_pitch, a non-finite value); the FMU rolled back and names the state
+            kind = "diverged" if status == 2 and call == "fmi2DoStep" else "fmu_error"
+            raise FlightFailed(kind,
                                f"{self.role}: {call} returned {status_name(status)} at t = {t!r} s"
                                + (f" ({tail})" if tail else ""), t)
 
