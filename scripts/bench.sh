@@ -41,13 +41,12 @@ noise() {
 
 log "building target/release/{mission,mem} (cargo build --release -p bench)"
 cargo build --release -q -p bench --bins
-if [ ! -x target/release/quadsim ]; then
-    log "building target/release/quadsim (cargo build --release -p master)"
-    cargo build --release -q -p master --bin quadsim || log "quadsim does not build: row (b) is skipped"
-fi
-for f in dist/QuadrotorPlant.fmu dist/QuadrotorController.fmu; do
-    [ -f "$f" ] || { log "$f is missing: building the FMUs"; bash scripts/build_fmus.sh >&2; break; }
-done
+# always (incremental): a stale quadsim from an older tree would time old code
+log "building target/release/quadsim (cargo build --release -p master)"
+cargo build --release -q -p master --bin quadsim || log "quadsim does not build: row (b) is skipped"
+# the FMUs from this tree (about 10 s when they are up to date): never time stale binaries
+log "packing dist/*.fmu from this tree (scripts/build_fmus.sh)"
+bash scripts/build_fmus.sh >&2
 PY="$ROOT/.venv/bin/python"; [ -x "$PY" ] || PY=python3
 
 echo "## machine"
