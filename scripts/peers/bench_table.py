@@ -12,7 +12,7 @@ import timing  # noqa: E402
 
 MISSION, MEM = timing.MISSION, os.path.join(timing.ROOT, "target", "release", "mem")
 # rounds of the interleaved (a)/(b) measurement (best of them is reported)
-ROUNDS = 5
+ROUNDS = 10
 
 
 def mission(*args):
