@@ -721,8 +721,8 @@ def case_debug_logging(key, variant):
         i.step()
         check(any("fmi2DoStep" in m.message for m in i.messages[n0:]), "no call log")
     elif variant == "off_then_error":
-        # debug logging off: an error is still reported, with its reason (as the
-        # Reference-FMUs do); nothing else is
+        # debug logging off: an error (and a discard) is still reported, with its reason;
+        # nothing else is (docs/fmi2-layer.md "Logging")
         st = i.call("fmi2SetDebugLogging", 0, 0, None)
         eq_status(st, OK, "fmi2SetDebugLogging(off)")
         i.step()
