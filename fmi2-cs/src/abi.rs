@@ -566,21 +566,10 @@ pub unsafe fn get_boolean<M: Model>(
     // SAFETY: forwarded contract.
     unsafe {
         get_array::<M, _>(c, "fmi2GetBoolean", vr, nvr, value, |i, v, out| {
-            // through a stack buffer, in chunks: no allocation
-            let mut tmp = [false; 64];
-            for (cv, co) in v.chunks(64).zip(out.chunks_mut(64)) {
-                let s = i.get_boolean(cv, &mut tmp[..cv.len()]);
-                if s != Status::Ok {
-                    return s;
-                }
-                for (o, b) in co.iter_mut().zip(&tmp) {
-                    *o = *b as fmi2Boolean;
-                }
-            }
-            if v.is_empty() {
-                return i.get_boolean(&[], &mut []);
-            }
-            Status::Ok
+            // converted value by value inside the get: no allocation
+            i.get_typed("fmi2GetBoolean", Access::Boolean, v, out, |x| {
+                fmi2Boolean::from(x != 0.0)
+            })
         })
     }
 }

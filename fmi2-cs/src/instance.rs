@@ -553,6 +553,24 @@ impl<M: Model> Instance<M> {
         Ok(var)
     }
 
+    /// The checks every get and set makes first: the state allows `function`, and there are
+    /// as many values as value references.
+    fn check_call(
+        &mut self,
+        function: &str,
+        states: &[Phase],
+        n_vr: usize,
+        n_values: usize,
+    ) -> Result<(), Status> {
+        self.allowed(function, states)?;
+        if n_vr != n_values {
+            return Err(self.fail(format_args!(
+                "{function}: {n_vr} value references but {n_values} values"
+            )));
+        }
+        Ok(())
+    }
+
     pub(crate) fn get_raw(
         &mut self,
         function: &str,
@@ -560,15 +578,21 @@ impl<M: Model> Instance<M> {
         vrs: &[u32],
         out: &mut [f64],
     ) -> Status {
-        if let Err(s) = self.allowed(function, allowed::GET) {
+        self.get_typed(function, access, vrs, out, |x| x)
+    }
+
+    /// Check every value reference first, bring the outputs up to date, then read them all,
+    /// converting each (no allocation).
+    pub(crate) fn get_typed<T>(
+        &mut self,
+        function: &str,
+        access: Access,
+        vrs: &[u32],
+        out: &mut [T],
+        conv: impl Fn(f64) -> T,
+    ) -> Status {
+        if let Err(s) = self.check_call(function, allowed::GET, vrs.len(), out.len()) {
             return s;
-        }
-        if vrs.len() != out.len() {
-            return self.fail(format_args!(
-                "{function}: {} value references but {} values",
-                vrs.len(),
-                out.len()
-            ));
         }
         for &vr in vrs {
             if let Err(s) = self.var_for(function, vr, access) {
@@ -579,7 +603,7 @@ impl<M: Model> Instance<M> {
             return s;
         }
         for (o, &vr) in out.iter_mut().zip(vrs) {
-            *o = self.values.raw(vr);
+            *o = conv(self.values.raw(vr));
         }
         Status::Ok
     }
@@ -636,15 +660,8 @@ impl<M: Model> Instance<M> {
         vals: &[T],
         conv: impl Fn(T) -> f64,
     ) -> Status {
-        if let Err(s) = self.allowed(function, allowed::SET) {
+        if let Err(s) = self.check_call(function, allowed::SET, vrs.len(), vals.len()) {
             return s;
-        }
-        if vrs.len() != vals.len() {
-            return self.fail(format_args!(
-                "{function}: {} value references but {} values",
-                vrs.len(),
-                vals.len()
-            ));
         }
         // validate everything first: a rejected call changes nothing
         for (&vr, &x) in vrs.iter().zip(vals) {
@@ -685,39 +702,6 @@ impl<M: Model> Instance<M> {
     /// `fmi2GetInteger` (Integer and Enumeration variables).
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Status {
         self.get_typed("fmi2GetInteger", Access::Integer, vrs, out, |x| x as i32)
-    }
-
-    /// Get in chunks through a stack buffer (no allocation), converting each value.
-    fn get_typed<T>(
-        &mut self,
-        function: &str,
-        access: Access,
-        vrs: &[u32],
-        out: &mut [T],
-        conv: impl Fn(f64) -> T,
-    ) -> Status {
-        if let Err(s) = self.allowed(function, allowed::GET) {
-            return s;
-        }
-        if vrs.len() != out.len() {
-            return self.fail(format_args!(
-                "{function}: {} value references but {} values",
-                vrs.len(),
-                out.len()
-            ));
-        }
-        let mut tmp = [0.0f64; 64];
-        for (chunk_vr, chunk_out) in vrs.chunks(64).zip(out.chunks_mut(64)) {
-            let n = chunk_vr.len();
-            let s = self.get_raw(function, access, chunk_vr, &mut tmp[..n]);
-            if s != Status::Ok {
-                return s;
-            }
-            for (o, x) in chunk_out.iter_mut().zip(&tmp[..n]) {
-                *o = conv(*x);
-            }
-        }
-        Status::Ok
     }
 
     /// `fmi2SetInteger` (Integer and Enumeration variables).
