@@ -17,23 +17,10 @@ pub mod abi;
 pub mod mission;
 
 /// The plant outputs wired to the controller inputs of the same names (interface.md).
-pub const WIRED: [&str; 12] = [
-    "meas_x",
-    "meas_y",
-    "meas_z",
-    "meas_phi",
-    "meas_theta",
-    "meas_psi",
-    "vx",
-    "vy",
-    "vz",
-    "phi_dot",
-    "theta_dot",
-    "psi_dot",
-];
+pub const WIRED: [&str; 12] = fmu_controller::FROM_PLANT;
 
 /// The controller outputs wired to the plant inputs of the same names.
-pub const OMEGA: [&str; 4] = ["omega1", "omega2", "omega3", "omega4"];
+pub const OMEGA: [&str; 4] = fmu_controller::TO_PLANT;
 
 /// The plant parameters of the paper mission (start at rest on the ground at (0, 2, 0)).
 pub const PLANT_MISSION: [(&str, f64); 3] = [("x0", 0.0), ("y0", 2.0), ("z0", 0.0)];

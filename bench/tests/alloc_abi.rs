@@ -18,23 +18,8 @@ use fmi2_cs::testing::allocs;
 
 // The C-side driver is the benchmark crate's (bench::abi): the same entry points, a quiet logger.
 use bench::abi::{Fmu, OK};
-use bench::vrs;
+use bench::{vrs, OMEGA, WIRED};
 
-const WIRED: [&str; 12] = [
-    "meas_x",
-    "meas_y",
-    "meas_z",
-    "meas_phi",
-    "meas_theta",
-    "meas_psi",
-    "vx",
-    "vy",
-    "vz",
-    "phi_dot",
-    "theta_dot",
-    "psi_dot",
-];
-const OMEGA: [&str; 4] = ["omega1", "omega2", "omega3", "omega4"];
 const PLANT_MISSION: [(&str, f64); 3] = [("x0", 0.0), ("y0", 2.0), ("z0", 0.0)];
 
 // ------------------------------------------------------------------------------ tests

@@ -13,21 +13,7 @@ static GLOBAL: fmi2_cs::testing::CountingAlloc = fmi2_cs::testing::CountingAlloc
 
 use fmi2_cs::testing::allocs;
 
-const WIRED: [&str; 12] = [
-    "meas_x",
-    "meas_y",
-    "meas_z",
-    "meas_phi",
-    "meas_theta",
-    "meas_psi",
-    "vx",
-    "vy",
-    "vz",
-    "phi_dot",
-    "theta_dot",
-    "psi_dot",
-];
-const OMEGA: [&str; 4] = ["omega1", "omega2", "omega3", "omega4"];
+use fmu_controller::{FROM_PLANT as WIRED, TO_PLANT as OMEGA};
 
 fn vr<M: Model>(n: &str) -> u32 {
     find_var(M::VARIABLES, n)

@@ -205,3 +205,26 @@ fn presets_fly_and_measure_as_documented() {
     println!("{}", report("authors_code + attitude m1=5 m2=10", &fixed));
     assert!(fixed.rmse.iter().all(|&e| e < 0.05), "{:?}", fixed.rmse);
 }
+
+/// The wiring constants name controller inputs fed by plant outputs, and controller outputs
+/// feeding plant inputs, of the same names and units.
+#[test]
+fn the_wiring_names_match_both_tables() {
+    use fmi2_cs::{find_var, Causality, Model};
+    use fmu_controller::{Controller, FROM_PLANT, TO_PLANT};
+    use fmu_plant::Plant;
+    let from = FROM_PLANT
+        .iter()
+        .map(|n| (n, Causality::Output, Causality::Input));
+    let to = TO_PLANT
+        .iter()
+        .map(|n| (n, Causality::Input, Causality::Output));
+    for (name, plant_causality, controller_causality) in from.chain(to) {
+        let p = find_var(Plant::VARIABLES, name).unwrap_or_else(|| panic!("plant: no {name}"));
+        let c = find_var(Controller::VARIABLES, name)
+            .unwrap_or_else(|| panic!("controller: no {name}"));
+        assert_eq!(p.causality, plant_causality, "plant {name}");
+        assert_eq!(c.causality, controller_causality, "controller {name}");
+        assert_eq!(p.unit, c.unit, "{name}");
+    }
+}

@@ -7,7 +7,7 @@
 #![allow(dead_code)]
 
 use fmi2_cs::{Instance, Log, Model, Status};
-use fmu_controller::Controller;
+use fmu_controller::{Controller, FROM_PLANT, TO_PLANT};
 use fmu_plant::Plant;
 
 /// How the master orders the two FMUs in a communication step.
@@ -153,41 +153,14 @@ pub fn fly(cfg: &Config) -> Figures {
     }
     ok(plant.exit_initialization_mode(), "plant exit init");
 
-    let p_meas = vrs::<Plant>(&[
-        "meas_x",
-        "meas_y",
-        "meas_z",
-        "meas_phi",
-        "meas_theta",
-        "meas_psi",
-        "vx",
-        "vy",
-        "vz",
-        "phi_dot",
-        "theta_dot",
-        "psi_dot",
-    ]);
-    let c_meas = vrs::<Controller>(&[
-        "meas_x",
-        "meas_y",
-        "meas_z",
-        "meas_phi",
-        "meas_theta",
-        "meas_psi",
-        "vx",
-        "vy",
-        "vz",
-        "phi_dot",
-        "theta_dot",
-        "psi_dot",
-    ]);
+    let p_meas = vrs::<Plant>(&FROM_PLANT);
+    let c_meas = vrs::<Controller>(&FROM_PLANT);
     let p_truth = vrs::<Plant>(&[
         "x", "y", "z", "phi", "theta", "d_x", "d_y", "d_z", "d_phi", "d_theta", "d_psi",
     ]);
     let c_ext = vrs::<Controller>(&["x_ref", "y_ref", "z_ref", "psi_ref"]);
-    let omega = ["omega1", "omega2", "omega3", "omega4"];
-    let c_omega = vrs::<Controller>(&omega);
-    let p_omega = vrs::<Plant>(&omega);
+    let c_omega = vrs::<Controller>(&TO_PLANT);
+    let p_omega = vrs::<Plant>(&TO_PLANT);
     let c_obs = vrs::<Controller>(&[
         "d_hat_x",
         "d_hat_y",
