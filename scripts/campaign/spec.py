@@ -468,7 +468,7 @@ def resolve_values(c: Campaign, s: dict):
 
 
 def _round_half_away(x):
-    return int(math.floor(abs(x) + 0.5)) * (1 if x >= 0 else -1)
+    return _quadsim().scenario.round_half_away(x)
 
 
 def worker_spec(c: Campaign, k: int) -> dict:

@@ -34,20 +34,22 @@ import time
 from collections import deque
 from dataclasses import dataclass
 
+import sys
+
 import numpy as np
 
-STATUS = ["fmi2OK", "fmi2Warning", "fmi2Discard", "fmi2Error", "fmi2Fatal", "fmi2Pending"]
-PLANT_TO_CONTROLLER = ["meas_x", "meas_y", "meas_z", "meas_phi", "meas_theta", "meas_psi",
-                       "vx", "vy", "vz", "phi_dot", "theta_dot", "psi_dot"]
-CONTROLLER_TO_PLANT = ["omega1", "omega2", "omega3", "omega4"]
-REFERENCE_INPUTS = ["x_ref", "y_ref", "z_ref", "psi_ref"]
+# the contract's pieces come from the quadsim master (scripts/quadsim), which sits next to
+# this package: the wiring, the status names, the external references and the clock
+_SCRIPTS = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+if _SCRIPTS not in sys.path:
+    sys.path.insert(0, _SCRIPTS)
+from quadsim.fmu import status_name  # noqa: E402
+from quadsim.master import (CONTROLLER_TO_PLANT, PLANT_TO_CONTROLLER,  # noqa: E402
+                            REFERENCE_INPUTS)
+from quadsim.scenario import communication_points, reference_function  # noqa: E402
+
 REC_PLANT = ["x", "y", "z", "phi", "theta"]
 REC_CONTROLLER = ["ref_x", "ref_y", "ref_z"]
-FIGURE_EIGHT_DEFAULTS = {"a": 2.0, "b": 1.0, "period": 40.0, "climb": 0.0, "psi": 0.0}
-
-
-def status_name(s: int) -> str:
-    return STATUS[s] if 0 <= s < len(STATUS) else f"status {s}"
 
 
 @dataclass
@@ -322,7 +324,7 @@ class Pair:
                     t_next = t0 + (k + 1) * h
                 if ref_f is not None and (ref_table is None or k % 10000 == 0):
                     kk = np.arange(k, min(N, k + 10000)) + (0 if jacobi else 1)
-                    ref_table = ref_f((t0_ns + kk * h_ns) / 1e9 if ns_clock else t0 + kk * h)
+                    ref_table = ref_f(communication_points(spec, kk))
                     ref_base = k
                 if jacobi:
                     chk_p(p_get(pc, p_out, 12, meas), "fmi2GetReal", t_now)
@@ -435,30 +437,6 @@ def metrics(rec: np.ndarray, spec: dict, failure: FlightFailed | None) -> dict:
     out["failure_reason"] = reason
     out["failure_time"] = t_fail
     return out
-
-
-# ---- external references (as quadsim.scenario.reference_function) --------------------------
-def reference_function(ref):
-    kind = ref["kind"]
-    if kind == "figure_eight":
-        cx, cy, cz = ref["center"]
-        p = {**FIGURE_EIGHT_DEFAULTS, **ref}
-        a, b, climb, psi = p["a"], p["b"], p["climb"], p["psi"]
-        w = 2.0 * math.pi / p["period"]
-
-        def f(t):
-            t = np.asarray(t, dtype=float)
-            return np.column_stack([cx + a * np.sin(w * t), cy + b * np.sin(2.0 * w * t),
-                                    cz + climb * t, np.full_like(t, psi)])
-        return f
-    if kind == "table":
-        pts = np.array(ref["points"], dtype=float)
-
-        def f(t):
-            t = np.asarray(t, dtype=float)
-            return np.column_stack([np.interp(t, pts[:, 0], pts[:, j]) for j in range(1, 5)])
-        return f
-    return None
 
 
 # ---- the worker's cache --------------------------------------------------------------------
