@@ -590,11 +590,7 @@ pub unsafe fn set_boolean<M: Model>(
             // converted value by value inside the set: no allocation
             i.trace(format_args!("fmi2SetBoolean(vr={v:?}, value={x:?})"));
             i.set_typed("fmi2SetBoolean", Access::Boolean, v, x, |b| {
-                if b != 0 {
-                    1.0
-                } else {
-                    0.0
-                }
+                f64::from(u8::from(b != 0))
             })
         })
     }

@@ -719,11 +719,7 @@ impl<M: Model> Instance<M> {
     pub fn set_boolean(&mut self, vrs: &[u32], vals: &[bool]) -> Status {
         self.trace(format_args!("fmi2SetBoolean(vr={vrs:?}, value={vals:?})"));
         self.set_typed("fmi2SetBoolean", Access::Boolean, vrs, vals, |b| {
-            if b {
-                1.0
-            } else {
-                0.0
-            }
+            f64::from(u8::from(b))
         })
     }
 
