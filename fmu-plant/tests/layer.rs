@@ -9,13 +9,18 @@ fn instance() -> Instance<Plant> {
     Instance::new("plant", Log::capture(Plant::INFO.log_categories), false)
 }
 
-fn errors(i: &Instance<Plant>) -> Vec<String> {
+/// The messages logged with `status`.
+fn logged(i: &Instance<Plant>, status: LogStatus) -> Vec<String> {
     i.log()
         .captured()
         .iter()
-        .filter(|m| m.0 == LogStatus::Error)
+        .filter(|m| m.0 == status)
         .map(|m| m.2.clone())
         .collect()
+}
+
+fn errors(i: &Instance<Plant>) -> Vec<String> {
+    logged(i, LogStatus::Error)
 }
 
 #[test]
@@ -97,12 +102,7 @@ fn invalid_parameter_fails_exit_initialization_naming_it() {
 }
 
 fn discards(i: &Instance<Plant>) -> Vec<String> {
-    i.log()
-        .captured()
-        .iter()
-        .filter(|m| m.0 == LogStatus::Discard)
-        .map(|m| m.2.clone())
-        .collect()
+    logged(i, LogStatus::Discard)
 }
 
 /// A hovering plant (ground contact off) at z0 = 1 with one input set.

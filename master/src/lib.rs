@@ -31,7 +31,9 @@ pub mod scenario;
 pub use fmu::{Fmu, Kind, Typed, Var};
 pub use scenario::{Algorithm, Clock, Reference, Scenario};
 
-/// Plant outputs wired to the controller inputs of the same names.
+/// Plant outputs wired to the controller inputs of the same names. (The same list as
+/// `fmu_controller::FROM_PLANT`, written here on purpose: this master binds to the FMUs by
+/// their names, as any other master does, and links no model crate.)
 pub const WIRED: [&str; 12] = [
     "meas_x",
     "meas_y",
