@@ -1,7 +1,8 @@
 """The two FMUs seen through fmpy's low-level ``FMU2Slave``.
 
 * :func:`fmu_info` reads a modelDescription.xml once and extracts the FMU once per process
-  (cached by path and modification time; the folders are removed at exit).
+  (cached by path and modification time; the folders are removed at exit), or into a folder the
+  caller owns.
 * :class:`Slave` is one instance: a logger callback that keeps the FMU's log lines, status-aware
   wrappers of the FMI calls (any status other than fmi2OK is reported, not hidden), and
   preallocated ctypes buffers so the stepping loop never looks a name up.
@@ -67,24 +68,30 @@ def _cleanup():
         shutil.rmtree(d, ignore_errors=True)
 
 
-def fmu_info(path) -> FMUInfo:
-    """The FMU's model description and its extracted folder (each done once per process)."""
+def fmu_info(path, unzipdir=None) -> FMUInfo:
+    """The FMU's model description and its extracted folder (each done once per process).
+
+    ``unzipdir``: extract into this folder instead (the caller owns and removes it; no cache)."""
     path = Path(path).resolve()
     if not path.is_file():
         raise FileNotFoundError(f"{path} does not exist: build it with `bash scripts/build_fmus.sh`")
     key = (str(path), os.stat(path).st_mtime_ns)
-    info = _CACHE.get(key)
+    info = _CACHE.get(key) if unzipdir is None else None
     if info is None:
         md = read_model_description(str(path), validate=False)
         if md.coSimulation is None:
             raise ValueError(f"{path} is not a co-simulation FMU")
-        d = tempfile.mkdtemp(prefix=f"quadsim-{path.stem}-")
-        _TMPDIRS.append(d)
+        if unzipdir is None:
+            d = tempfile.mkdtemp(prefix=f"quadsim-{path.stem}-")
+            _TMPDIRS.append(d)
+        else:
+            d = str(unzipdir)
         extract(str(path), unzipdir=d)
         info = FMUInfo(path=path, model_description=md, unzipdir=d,
                        variables={v.name: v for v in md.modelVariables},
                        outputs=[v for v in md.modelVariables if v.causality == "output"])
-        _CACHE[key] = info
+        if unzipdir is None:
+            _CACHE[key] = info
     return info
 
 
@@ -95,6 +102,12 @@ class Logger:
         self.lines: deque = deque(maxlen=keep)
         self.counts = {"warning": 0, "error": 0}
         self.first_warnings: list = []
+
+    def clear(self):
+        """Forget everything (a new flight on the same instance)."""
+        self.lines.clear()
+        self.counts = {"warning": 0, "error": 0}
+        self.first_warnings = []
 
     def add(self, status, category, message):
         line = f"[{status_name(status)}] {category}: {message}"
@@ -140,8 +153,12 @@ def vr_array(vrs):
 
 
 class Slave:
-    """One instance of a co-simulation FMU. Every ``call_*`` raises :class:`FMUCallError` on a
-    status other than fmi2OK (fmpy's own wrappers let fmi2Warning pass silently)."""
+    """One instance of a co-simulation FMU. Every call raises :class:`FMUCallError` on a
+    status other than fmi2OK (fmpy's own wrappers let fmi2Warning pass silently).
+
+    The instance can fly several times: :meth:`reset` (fmi2Reset) when it is healthy, else
+    :meth:`free_instance` and :meth:`instantiate` again; :meth:`terminate_and_free` at the end.
+    The stepping loop calls the raw functions ``f_*`` (status as int) itself."""
 
     def __init__(self, info: FMUInfo, role: str, instance_name: str | None = None):
         self.info, self.role = info, role
@@ -154,11 +171,13 @@ class Slave:
                              instanceName=self.instance_name)
         self.instantiated = False
         self.initialized = False
-        self.failed = False
+        self.failed = False     # a call returned fmi2Discard or worse: no fmi2Terminate at the end
+        self.errored = False    # ... fmi2Error or fmi2Fatal: freed and made anew, not reset
         self.c = None
-        self._get_real = self.fmu.fmi2GetReal
-        self._set_real = self.fmu.fmi2SetReal
-        self._do_step = self.fmu.fmi2DoStep
+        d = self.fmu.dll        # the raw functions (fmpy set their argtypes): status as int
+        self.f_get_real, self.f_set_real, self.f_do_step = d.fmi2GetReal, d.fmi2SetReal, d.fmi2DoStep
+        self._get_real, self._set_real, self._do_step = self.f_get_real, self.f_set_real, self.f_do_step
+        self._reset = d.fmi2Reset
 
     # ---- status handling --------------------------------------------------------------------
     def _check(self, call, detail, fn, *args):
@@ -167,9 +186,15 @@ class Slave:
         except FMICallException as e:
             status = e.status
         if status != 0:
-            if status >= 2:
-                self.failed = True
-            raise FMUCallError(self.role, call, status, detail)
+            self.fail(call, status, detail)
+
+    def fail(self, call, status, detail=""):
+        """Raise :class:`FMUCallError` for a status other than fmi2OK (and mark the instance)."""
+        if status >= 2:
+            self.failed = True
+        if status >= 3:
+            self.errored = True
+        raise FMUCallError(self.role, call, status, detail)
 
     # ---- life cycle -------------------------------------------------------------------------
     def instantiate(self):
@@ -181,7 +206,19 @@ class Slave:
             self.failed = True
             raise FMUCallError(self.role, "fmi2Instantiate", 3, f" ({e})") from None
         self.instantiated = True
+        self.failed = self.errored = False
         self.c = self.fmu.component
+
+    def reset(self) -> bool:
+        """fmi2Reset for another flight; False (nothing done) when the instance must be made
+        anew instead: there is none, a call returned fmi2Error or fmi2Fatal, or the reset fails."""
+        if not self.instantiated or self.errored:
+            return False
+        if self._reset(self.c) != 0:
+            self.failed = self.errored = True
+            return False
+        self.initialized = self.failed = False
+        return True
 
     def setup_experiment(self, start_time: float, stop_time: float):
         self._check("fmi2SetupExperiment", f"(start={start_time!r}, stop={stop_time!r})",
@@ -215,7 +252,7 @@ class Slave:
                 arr, fn = (ctypes.c_int * n)(*[1 if x else 0 for x in xs]), self.fmu.fmi2SetBoolean
             self._check(f"fmi2Set{t}", f"({names})", fn, self.c, vr_array(vrs), n, arr)
 
-    def terminate_and_free(self):
+    def free_instance(self):
         """Best effort: fmi2Terminate when the instance is healthy, then fmi2FreeInstance."""
         if self.instantiated:
             if self.initialized and not self.failed:
@@ -227,7 +264,12 @@ class Slave:
                 self.fmu.fmi2FreeInstance(self.c)
             except Exception:
                 pass
-            self.instantiated = False
+            self.instantiated = self.initialized = False
+            self.c = None
+
+    def terminate_and_free(self):
+        """:meth:`free_instance`, then unload the FMU's library (the Slave is done)."""
+        self.free_instance()
         _SINKS.pop(self.instance_name, None)
         try:
             self.fmu.freeLibrary()

@@ -1,5 +1,7 @@
-"""The closed loop of docs/scenario-format.md on fmpy's FMU2Slave: initialization, Gauss-Seidel
-(plant first) or Jacobi stepping, recording, and the outputs of a run (CSV, summary, figures)."""
+"""The closed loop of docs/scenario-format.md on fmpy's FMU2Slave, written once: a
+:class:`Session` holds the two FMU instances and flies any number of scenarios (initialization,
+Gauss-Seidel (plant first) or Jacobi stepping, recording); :func:`run_scenario` flies one in a
+session of its own and writes the outputs of a run (CSV, summary, figures)."""
 
 from __future__ import annotations
 
@@ -14,13 +16,13 @@ from pathlib import Path
 import numpy as np
 
 from . import scenario as sc
-from .fmu import FMUCallError, Slave, status_name, vr_array
+from .fmu import FMUCallError, Slave, fmu_info, status_name, vr_array
+from .wiring import WIRING
 
-# Wiring (interface.md): plant output -> controller input of the same name.
-PLANT_TO_CONTROLLER = ["meas_x", "meas_y", "meas_z", "meas_phi", "meas_theta", "meas_psi",
-                       "vx", "vy", "vz", "phi_dot", "theta_dot", "psi_dot"]
-CONTROLLER_TO_PLANT = ["omega1", "omega2", "omega3", "omega4"]
-REFERENCE_INPUTS = ["x_ref", "y_ref", "z_ref", "psi_ref"]
+# The wiring as name lists (wiring.json; each output feeds the input of the same name)
+PLANT_TO_CONTROLLER = WIRING.plant_outputs
+CONTROLLER_TO_PLANT = WIRING.controller_outputs
+REFERENCE_INPUTS = list(WIRING.reference_inputs)
 
 
 @dataclass
@@ -32,7 +34,8 @@ class Result:
     ok: bool = True
     error: str | None = None
     out_dir: Path | None = None
-    log: dict = field(default_factory=dict)   # role -> last log lines of the FMU
+    log: dict = field(default_factory=dict)   # role -> last log lines of the FMU (this flight)
+    reused: bool = False                      # both instances were reset, not made, for it
 
     def column(self, name: str) -> np.ndarray:
         """One column by its CSV name (``time``, ``plant.x``, ``controller.ref_x`` ...)."""
@@ -43,14 +46,13 @@ class Result:
 
 
 class _Recorder:
-    """Reads every output of one FMU into a slice of a row, with buffers made once."""
+    """Reads outputs of one FMU into a slice of a row, with buffers made once."""
 
-    def __init__(self, slave: Slave, first_col: int):
-        outs = slave.info.outputs
+    def __init__(self, slave: Slave, variables: list, first_col: int):
         self.slave = slave
-        self.names = [v.name for v in outs]
+        self.names = [v.name for v in variables]
         groups = {"Real": [], "Integer": [], "Boolean": []}
-        for i, v in enumerate(outs):
+        for i, v in enumerate(variables):
             t = "Integer" if v.type == "Enumeration" else v.type
             if t in groups:
                 groups[t].append((first_col + i, v.valueReference))
@@ -85,9 +87,314 @@ class _NonFinite(Exception):
     pass
 
 
+def _step_detail(t, h):
+    return f"(currentCommunicationPoint={t!r}, communicationStepSize={h!r})"
+
+
+class Session:
+    """The plant and the controller loaded once, instantiated once, flying any number of
+    scenarios (the loop of docs/scenario-format.md, wired as wiring.json declares)::
+
+        with Session() as s:                       # dist/QuadrotorPlant.fmu, ...Controller.fmu
+            a = s.fly("scenarios/paper_mission.json")
+            b = s.fly({"duration": 3.0, "algorithm": "jacobi"})
+
+    The first flight instantiates both FMUs; each later one resets them (fmi2Reset), or frees
+    and instantiates anew an instance whose last call returned fmi2Error or fmi2Fatal (or whose
+    reset failed). ``workdir``: extract the FMUs into ``<workdir>/plant`` and
+    ``<workdir>/controller`` (a folder the caller owns) instead of quadsim's per-process cache.
+    A file that is not an FMU, or not the plant and the controller, raises :class:`ScenarioError`."""
+
+    def __init__(self, plant_fmu=sc.PLANT_FMU, controller_fmu=sc.CONTROLLER_FMU, workdir=None):
+        self.pinfo, self.cinfo = sc.fmu_infos(plant_fmu, controller_fmu, workdir)
+        p, c = self.pinfo.variables, self.cinfo.variables
+        w = WIRING
+        self._p_out = vr_array([p[n].valueReference for n in w.plant_outputs])
+        self._c_in = vr_array([c[n].valueReference for n in w.controller_inputs])
+        self._c_out = vr_array([c[n].valueReference for n in w.controller_outputs])
+        self._p_in = vr_array([p[n].valueReference for n in w.plant_inputs])
+        self._c_ref = vr_array([c[n].valueReference for n in w.reference_inputs])
+        self.plant = Slave(self.pinfo, "plant")
+        self.ctrl = Slave(self.cinfo, "controller")
+        self.flights = 0
+        self.closed = False
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def close(self):
+        """Terminate (when healthy) and free both instances; unload the FMUs."""
+        if not self.closed:
+            self.closed = True
+            self.plant.terminate_and_free()
+            self.ctrl.terminate_and_free()
+
+    def _prepare(self) -> bool:
+        """Both instances ready for a flight (reset or made anew); True when both were reset."""
+        reused = True
+        for slave in (self.plant, self.ctrl):
+            slave.logger.clear()
+            if slave.reset():
+                slave.logger.clear()   # (nothing the reset logged belongs to the next flight)
+            else:
+                reused = False
+                slave.free_instance()
+                slave.instantiate()
+        return reused
+
+    def columns(self, outputs=None) -> list:
+        """The columns of a flight: ``time``, then the recorded outputs (default: every output,
+        plant then controller, in modelDescription order)."""
+        p, c = self._recorded(outputs)
+        return ["time"] + [f"plant.{v.name}" for v in p] + [f"controller.{v.name}" for v in c]
+
+    def _recorded(self, outputs):
+        if outputs is None:
+            return self.pinfo.outputs, self.cinfo.outputs
+        out = {"plant": [], "controller": []}
+        for col in outputs:
+            role, _, name = col.partition(".")
+            info = self.pinfo if role == "plant" else self.cinfo if role == "controller" else None
+            v = info.variables.get(name) if info is not None else None
+            if v is None or v.causality != "output":
+                raise sc.ScenarioError(f"cannot record {col!r}: not an output "
+                                       "\"plant.<name>\" or \"controller.<name>\"")
+            out[role].append(v)
+        return out["plant"], out["controller"]
+
+    def fly(self, scenario, progress=False, outputs=None) -> Result:
+        """Fly a scenario (path, dict or the result of :func:`load_scenario`); nothing written.
+
+        ``outputs``: the columns to record (``["plant.x", ...]``; default every output, and then
+        the summary has every figure of merit of quadsim.metrics; with a subset it has only the
+        run's facts: ok, error, steps, rows, warnings). Raises :class:`ScenarioError` for a bad
+        scenario; an FMU failure during the run does not raise: it ends the run, ``ok`` is False
+        and ``error`` says which call failed, when, and what the FMU logged."""
+        if self.closed:
+            raise RuntimeError("the session is closed")
+        s = sc.load_scenario(scenario, plant_fmu=None, controller_fmu=None)
+        plant_values, ctrl_values, pinfo, cinfo = sc.resolve(s, infos=(self.pinfo, self.cinfo))
+        rec_pv, rec_cv = self._recorded(outputs)
+
+        h, t0, N = s["step"], s["start_time"], sc.n_steps(s)
+        every = sc.output_every(s)
+        t_stop = t0 + s["duration"]
+        jacobi = s["algorithm"] == "jacobi"
+        ref_f = sc.reference_function(s["reference"])
+        w = WIRING
+        p_names, c_names, r_names = w.plant_outputs, w.controller_outputs, list(w.reference_inputs)
+
+        columns = (["time"] + [f"plant.{v.name}" for v in rec_pv]
+                   + [f"controller.{v.name}" for v in rec_cv])
+        n_rows = N // every + 1
+        data = np.full((n_rows, len(columns)), np.nan)
+        rows = 0
+        error = None
+        err_detail = {}
+        wall0 = time.perf_counter()
+
+        plant, ctrl = self.plant, self.ctrl
+        pbar = None
+        phase = "instantiation"
+        t_now = t0
+        k = -1  # the step under way (steps 0 .. k-1 are complete)
+        reused = False
+        self.flights += 1
+        try:
+            p_out_vr, c_in_vr, c_out_vr = self._p_out, self._c_in, self._c_out
+            p_in_vr, c_ref_vr = self._p_in, self._c_ref
+            n_meas, n_omega, n_ref = len(p_out_vr), len(c_out_vr), len(c_ref_vr)
+            meas = (ctypes.c_double * n_meas)()
+            omega = (ctypes.c_double * n_omega)()
+            refbuf = (ctypes.c_double * n_ref)()
+            rec_p = _Recorder(plant, rec_pv, 1)
+            rec_c = _Recorder(ctrl, rec_cv, 1 + len(rec_pv))
+
+            def record(t):
+                nonlocal rows
+                row = data[rows]
+                row[0] = t
+                rec_p.read(row)
+                rec_c.read(row)
+                rows += 1
+
+            def set_reference(t):
+                r = ref_f(np.array([t]))[0]
+                for i in range(n_ref):
+                    refbuf[i] = r[i]
+                _finite(refbuf, r_names, "reference", t)
+                ctrl.set_real_from(c_ref_vr, refbuf)
+
+            # 1. instantiate (or reset), setup experiment
+            reused = self._prepare()
+            phase = "initialization"
+            plant.setup_experiment(t0, t_stop)
+            ctrl.setup_experiment(t0, t_stop)
+            # 2. parameters (preset first, then the scenario's, then the reference kind)
+            plant.set_start_values(plant_values)
+            ctrl.set_start_values(ctrl_values)
+            # 3.
+            plant.enter_initialization_mode()
+            ctrl.enter_initialization_mode()
+            # 4. plant outputs -> controller (and the external reference at start_time)
+            plant.get_real_into(p_out_vr, meas)
+            _finite(meas, p_names, "plant", t0)
+            ctrl.set_real_from(c_in_vr, meas)
+            if ref_f is not None:
+                set_reference(t0)
+            # 5.
+            plant.exit_initialization_mode()
+            ctrl.exit_initialization_mode()
+            # 6. controller commands -> plant
+            ctrl.get_real_into(c_out_vr, omega)
+            _finite(omega, c_names, "controller", t0)
+            plant.set_real_from(p_in_vr, omega)
+            # 7.
+            record(t0)
+
+            phase = "stepping"
+            from tqdm import tqdm
+            show = progress and sys.stderr.isatty()
+            pbar = tqdm(total=N, unit="step", unit_scale=True, desc=s["name"], delay=2.0,
+                        disable=not show, leave=False, mininterval=0.5)
+            chunk = 2000
+
+            # the raw FMI functions (status as int): one Python call per FMI call
+            pc, cc = plant.c, ctrl.c
+            p_step, c_step = plant.f_do_step, ctrl.f_do_step
+            p_get, p_set = plant.f_get_real, plant.f_set_real
+            c_get, c_set = ctrl.f_get_real, ctrl.f_set_real
+            p_fail, c_fail = plant.fail, ctrl.fail
+            isfinite = math.isfinite
+            ref_table = None
+            exact_clock = s.get("clock", "exact") == "exact"
+            tk = sc.communication_points
+            hk = h
+            for k in range(N):
+                if exact_clock:
+                    t_now = t0 + k * h
+                    t_next = t0 + (k + 1) * h
+                else:
+                    t_now, t_next = tk(s, k), tk(s, k + 1)
+                    hk = t_next - t_now
+                if ref_f is not None and (ref_table is None or k % 10000 == 0):
+                    # the reference at every time the controller's inputs describe, 10000 at a time
+                    kk = np.arange(k, min(N, k + 10000)) + (0 if jacobi else 1)
+                    ref_table = ref_f(t0 + kk * h if exact_clock else tk(s, kk))
+                    ref_base = k
+                if jacobi:
+                    st = p_get(pc, p_out_vr, n_meas, meas)
+                    if st:
+                        p_fail("fmi2GetReal", st)
+                    st = c_get(cc, c_out_vr, n_omega, omega)
+                    if st:
+                        c_fail("fmi2GetReal", st)
+                    if not isfinite(sum(meas)):
+                        _finite(meas, p_names, "plant", t_now)
+                    if not isfinite(sum(omega)):
+                        _finite(omega, c_names, "controller", t_now)
+                    st = c_set(cc, c_in_vr, n_meas, meas)
+                    if st:
+                        c_fail("fmi2SetReal", st)
+                    st = p_set(pc, p_in_vr, n_omega, omega)
+                    if st:
+                        p_fail("fmi2SetReal", st)
+                    if ref_f is not None:
+                        refbuf[:] = ref_table[k - ref_base]
+                        _finite(refbuf, r_names, "reference", t_now)
+                        ctrl.set_real_from(c_ref_vr, refbuf)
+                    st = p_step(pc, t_now, hk, 1)
+                    if st:
+                        p_fail("fmi2DoStep", st, _step_detail(t_now, hk))
+                    st = c_step(cc, t_now, hk, 1)
+                    if st:
+                        c_fail("fmi2DoStep", st, _step_detail(t_now, hk))
+                else:
+                    st = p_step(pc, t_now, hk, 1)
+                    if st:
+                        p_fail("fmi2DoStep", st, _step_detail(t_now, hk))
+                    st = p_get(pc, p_out_vr, n_meas, meas)
+                    if st:
+                        p_fail("fmi2GetReal", st)
+                    if not isfinite(sum(meas)):
+                        _finite(meas, p_names, "plant", t_next)
+                    st = c_set(cc, c_in_vr, n_meas, meas)
+                    if st:
+                        c_fail("fmi2SetReal", st)
+                    if ref_f is not None:
+                        refbuf[:] = ref_table[k - ref_base]
+                        _finite(refbuf, r_names, "reference", t_next)
+                        ctrl.set_real_from(c_ref_vr, refbuf)
+                    st = c_step(cc, t_now, hk, 1)
+                    if st:
+                        c_fail("fmi2DoStep", st, _step_detail(t_now, hk))
+                    st = c_get(cc, c_out_vr, n_omega, omega)
+                    if st:
+                        c_fail("fmi2GetReal", st)
+                    if not isfinite(sum(omega)):
+                        _finite(omega, c_names, "controller", t_next)
+                    st = p_set(pc, p_in_vr, n_omega, omega)
+                    if st:
+                        p_fail("fmi2SetReal", st)
+                if (k + 1) % every == 0:
+                    record(t_next)
+                    if not np.isfinite(data[rows - 1]).all():
+                        bad = [c for c, x in zip(columns, data[rows - 1]) if not np.isfinite(x)]
+                        raise _NonFinite(f"recorded output(s) {', '.join(bad[:8])} at t = {t_next!r} s "
+                                         "are not finite")
+                if (k + 1) % chunk == 0:
+                    pbar.update(chunk)
+        except FMUCallError as e:
+            who = plant if e.fmu == "plant" else ctrl
+            error = (f"{e.fmu} ({who.info.identifier}): {e.call}{e.detail} returned "
+                     f"{status_name(e.status)} during {phase} at t = {t_now!r} s")
+            err_detail = {"fmu": e.fmu, "call": e.call + e.detail, "status": status_name(e.status),
+                          "phase": phase, "time": t_now}
+        except _NonFinite as e:
+            error = f"non-finite value during {phase}: {e}"
+            err_detail = {"fmu": None, "call": None, "status": "non-finite value", "phase": phase,
+                          "time": t_now}
+        finally:
+            if pbar is not None:
+                pbar.close()
+        wall = time.perf_counter() - wall0
+
+        logs = {"plant": list(plant.logger.lines), "controller": list(ctrl.logger.lines)}
+        if error is not None:
+            tail = []
+            for role in ("plant", "controller"):
+                for line in logs[role][-10:]:
+                    tail.append(f"  {role}: {line}")
+            error += "\nFMU log:\n" + ("\n".join(tail) if tail else "  (no messages)")
+            err_detail["log"] = {r: logs[r][-20:] for r in logs}
+            err_detail["message"] = error.split("\nFMU log:")[0]
+
+        data = data[:rows]
+        res = Result(scenario=s, columns=columns, data=data, ok=error is None, error=error, log=logs,
+                     reused=reused)
+        if outputs is None:
+            from .metrics import summarize
+            res.summary = summarize(res, ctrl_values=ctrl_values)
+        res.summary.update({
+            "ok": res.ok,
+            "error": err_detail or None,
+            "steps_planned": N,
+            "steps_done": N if error is None else max(k, 0),
+            "rows": rows,
+            "wall_time_s": wall,
+            "warnings": {"plant": plant.logger.counts["warning"],
+                         "controller": ctrl.logger.counts["warning"]},
+            "first_warnings": plant.logger.first_warnings[:5] + ctrl.logger.first_warnings[:5],
+        })
+        return res
+
+
 def run_scenario(scenario, out_dir=None, progress=True, plant_fmu=sc.PLANT_FMU,
                  controller_fmu=sc.CONTROLLER_FMU, figures=True, csv=True) -> Result:
-    """Fly a scenario (path, dict or the result of :func:`load_scenario`).
+    """Fly a scenario (path, dict or the result of :func:`load_scenario`) in a session of its own.
 
     ``out_dir``: None keeps the run in memory; otherwise the files go to
     ``<out_dir>/<scenario name>/`` (trajectory.csv, summary.json, PNG figures).
@@ -95,189 +402,9 @@ def run_scenario(scenario, out_dir=None, progress=True, plant_fmu=sc.PLANT_FMU,
     raise: it ends the run, ``ok`` is False and ``error`` says which call failed, when, and what
     the FMU logged."""
     s = sc.load_scenario(scenario, plant_fmu=None, controller_fmu=None)
-    plant_values, ctrl_values, pinfo, cinfo = sc.resolve(s, plant_fmu, controller_fmu)
-
-    h, t0, N = s["step"], s["start_time"], sc.n_steps(s)
-    every = sc.output_every(s)
-    t_stop = t0 + s["duration"]
-    jacobi = s["algorithm"] == "jacobi"
-    ref_f = sc.reference_function(s["reference"])
-
-    columns = (["time"] + [f"plant.{v.name}" for v in pinfo.outputs]
-               + [f"controller.{v.name}" for v in cinfo.outputs])
-    n_rows = N // every + 1
-    data = np.full((n_rows, len(columns)), np.nan)
-    rows = 0
-    error = None
-    err_detail = {}
-    wall0 = time.perf_counter()
-
-    plant = Slave(pinfo, "plant")
-    ctrl = Slave(cinfo, "controller")
-    pbar = None
-    phase = "instantiation"
-    t_now = t0
-    k = -1  # the step under way (steps 0 .. k-1 are complete)
-    try:
-        # value-reference arrays and buffers, made once
-        p_out_vr = vr_array([pinfo.variables[n].valueReference for n in PLANT_TO_CONTROLLER])
-        c_in_vr = vr_array([cinfo.variables[n].valueReference for n in PLANT_TO_CONTROLLER])
-        c_out_vr = vr_array([cinfo.variables[n].valueReference for n in CONTROLLER_TO_PLANT])
-        p_in_vr = vr_array([pinfo.variables[n].valueReference for n in CONTROLLER_TO_PLANT])
-        c_ref_vr = vr_array([cinfo.variables[n].valueReference for n in REFERENCE_INPUTS])
-        meas = (ctypes.c_double * len(PLANT_TO_CONTROLLER))()
-        omega = (ctypes.c_double * len(CONTROLLER_TO_PLANT))()
-        refbuf = (ctypes.c_double * 4)()
-        rec_p = _Recorder(plant, 1)
-        rec_c = _Recorder(ctrl, 1 + len(pinfo.outputs))
-
-        def record(t):
-            nonlocal rows
-            row = data[rows]
-            row[0] = t
-            rec_p.read(row)
-            rec_c.read(row)
-            rows += 1
-
-        def set_reference(t):
-            r = ref_f(np.array([t]))[0]
-            for i in range(4):
-                refbuf[i] = r[i]
-            _finite(refbuf, REFERENCE_INPUTS, "reference", t)
-            ctrl.set_real_from(c_ref_vr, refbuf)
-
-        # 1. instantiate, setup experiment
-        plant.instantiate()
-        ctrl.instantiate()
-        phase = "initialization"
-        plant.setup_experiment(t0, t_stop)
-        ctrl.setup_experiment(t0, t_stop)
-        # 2. parameters (preset first, then the scenario's, then the reference kind)
-        plant.set_start_values(plant_values)
-        ctrl.set_start_values(ctrl_values)
-        # 3.
-        plant.enter_initialization_mode()
-        ctrl.enter_initialization_mode()
-        # 4. plant outputs -> controller (and the external reference at start_time)
-        plant.get_real_into(p_out_vr, meas)
-        _finite(meas, PLANT_TO_CONTROLLER, "plant", t0)
-        ctrl.set_real_from(c_in_vr, meas)
-        if ref_f is not None:
-            set_reference(t0)
-        # 5.
-        plant.exit_initialization_mode()
-        ctrl.exit_initialization_mode()
-        # 6. controller commands -> plant
-        ctrl.get_real_into(c_out_vr, omega)
-        _finite(omega, CONTROLLER_TO_PLANT, "controller", t0)
-        plant.set_real_from(p_in_vr, omega)
-        # 7.
-        record(t0)
-
-        phase = "stepping"
-        from tqdm import tqdm
-        show = progress and sys.stderr.isatty()
-        pbar = tqdm(total=N, unit="step", unit_scale=True, desc=s["name"], delay=2.0,
-                    disable=not show, leave=False, mininterval=0.5)
-        chunk = 2000
-
-        p_step, c_step = plant.do_step, ctrl.do_step
-        p_get, p_set = plant.get_real_into, plant.set_real_from
-        c_get, c_set = ctrl.get_real_into, ctrl.set_real_from
-        ref_table = None
-        exact_clock = s.get("clock", "exact") == "exact"
-        tk = sc.communication_points
-        for k in range(N):
-            if exact_clock:
-                t_now = t0 + k * h
-                t_next = t0 + (k + 1) * h
-                hk = h
-            else:
-                t_now, t_next = tk(s, k), tk(s, k + 1)
-                hk = t_next - t_now
-            if ref_f is not None and (ref_table is None or k % 10000 == 0):
-                # the reference at every time the controller's inputs describe, 10000 at a time
-                kk = np.arange(k, min(N, k + 10000)) + (0 if jacobi else 1)
-                ref_table = ref_f(t0 + kk * h if exact_clock else tk(s, kk))
-                ref_base = k
-            if jacobi:
-                p_get(p_out_vr, meas)
-                c_get(c_out_vr, omega)
-                _finite(meas, PLANT_TO_CONTROLLER, "plant", t_now)
-                _finite(omega, CONTROLLER_TO_PLANT, "controller", t_now)
-                c_set(c_in_vr, meas)
-                p_set(p_in_vr, omega)
-                if ref_f is not None:
-                    r = ref_table[k - ref_base]
-                    refbuf[0], refbuf[1], refbuf[2], refbuf[3] = r
-                    _finite(refbuf, REFERENCE_INPUTS, "reference", t_now)
-                    c_set(c_ref_vr, refbuf)
-                p_step(t_now, hk)
-                c_step(t_now, hk)
-            else:
-                p_step(t_now, hk)
-                p_get(p_out_vr, meas)
-                _finite(meas, PLANT_TO_CONTROLLER, "plant", t_next)
-                c_set(c_in_vr, meas)
-                if ref_f is not None:
-                    r = ref_table[k - ref_base]
-                    refbuf[0], refbuf[1], refbuf[2], refbuf[3] = r
-                    _finite(refbuf, REFERENCE_INPUTS, "reference", t_next)
-                    c_set(c_ref_vr, refbuf)
-                c_step(t_now, hk)
-                c_get(c_out_vr, omega)
-                _finite(omega, CONTROLLER_TO_PLANT, "controller", t_next)
-                p_set(p_in_vr, omega)
-            if (k + 1) % every == 0:
-                record(t_next)
-                if not np.isfinite(data[rows - 1]).all():
-                    bad = [c for c, x in zip(columns, data[rows - 1]) if not np.isfinite(x)]
-                    raise _NonFinite(f"recorded output(s) {', '.join(bad[:8])} at t = {t_next!r} s "
-                                     "are not finite")
-            if (k + 1) % chunk == 0:
-                pbar.update(chunk)
-    except FMUCallError as e:
-        who = plant if e.fmu == "plant" else ctrl
-        error = (f"{e.fmu} ({who.info.identifier}): {e.call}{e.detail} returned "
-                 f"{status_name(e.status)} during {phase} at t = {t_now!r} s")
-        err_detail = {"fmu": e.fmu, "call": e.call + e.detail, "status": status_name(e.status),
-                      "phase": phase, "time": t_now}
-    except _NonFinite as e:
-        error = f"non-finite value during {phase}: {e}"
-        err_detail = {"fmu": None, "call": None, "status": "non-finite value", "phase": phase,
-                      "time": t_now}
-    finally:
-        if pbar is not None:
-            pbar.close()
-        plant.terminate_and_free()
-        ctrl.terminate_and_free()
-    wall = time.perf_counter() - wall0
-
-    logs = {"plant": list(plant.logger.lines), "controller": list(ctrl.logger.lines)}
-    if error is not None:
-        tail = []
-        for role in ("plant", "controller"):
-            for line in logs[role][-10:]:
-                tail.append(f"  {role}: {line}")
-        error += "\nFMU log:\n" + ("\n".join(tail) if tail else "  (no messages)")
-        err_detail["log"] = {r: logs[r][-20:] for r in logs}
-        err_detail["message"] = error.split("\nFMU log:")[0]
-
-    data = data[:rows]
-    res = Result(scenario=s, columns=columns, data=data, ok=error is None, error=error, log=logs)
-    from .metrics import summarize
-    res.summary = summarize(res, ctrl_values=ctrl_values)
-    res.summary.update({
-        "ok": res.ok,
-        "error": err_detail or None,
-        "steps_planned": N,
-        "steps_done": N if error is None else max(k, 0),
-        "rows": rows,
-        "wall_time_s": wall,
-        "warnings": {"plant": plant.logger.counts["warning"],
-                     "controller": ctrl.logger.counts["warning"]},
-        "first_warnings": plant.logger.first_warnings[:5] + ctrl.logger.first_warnings[:5],
-    })
+    sc.resolve(s, plant_fmu, controller_fmu)   # a bad scenario raises before anything is loaded
+    with Session(plant_fmu, controller_fmu) as session:
+        res = session.fly(s, progress=progress)
     if out_dir is not None:
         write_outputs(res, Path(out_dir) / s["name"], figures=figures, csv=csv)
     return res

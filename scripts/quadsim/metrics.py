@@ -1,10 +1,18 @@
-"""Figures of merit of one run (summary.json). Windows: tracking and DO figures over
-t >= start + 10 s (the whole flight when it is shorter than 10 s); the DO figures also leave out
-the 2 s after each disturbance jump at 50 s and 100 s."""
+"""Figures of merit of one run, in one place: quadsim's summary.json (:func:`summarize`) and the
+campaign's per-flight table row (:func:`flight_row`).
+
+Windows: tracking and DO figures over t >= start + settle (settle = 10 s, or the campaign's
+``settle_time``; the whole flight when it is not longer than settle); the DO figures also leave
+out the 2 s after each disturbance jump at 50 s and 100 s. Roll, pitch and tilt over the whole
+flight."""
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
+
+from .scenario import output_every
 
 SETTLE = 10.0
 JUMPS = (50.0, 100.0)
@@ -16,6 +24,10 @@ ESTIMATES = {"x_hat": "x", "vx_hat": "vx", "y_hat": "y", "vy_hat": "vy", "z_hat"
              "vz_hat": "vz", "phi_hat": "phi", "phi_dot_hat": "phi_dot", "theta_hat": "theta",
              "theta_dot_hat": "theta_dot", "psi_hat": "psi", "psi_dot_hat": "psi_dot"}
 DISTURBANCES = ("x", "y", "z", "phi", "theta", "psi")
+# the columns the campaign's row needs (what a campaign flight records)
+FLIGHT_COLUMNS = (["plant.x", "plant.y", "plant.z", "plant.phi", "plant.theta",
+                   "controller.ref_x", "controller.ref_y", "controller.ref_z",
+                   "controller.rotor_saturated"])
 
 
 def _rms(e):
@@ -26,9 +38,51 @@ def _max_abs(e):
     return float(np.max(np.abs(e))) if len(e) else None
 
 
-def summarize(res, ctrl_values=()) -> dict:
-    s = res.scenario
+def settle_time(s, settle=SETTLE) -> float:
+    """The take-off left out of the metrics: ``settle``, or 0 for a flight not longer than it."""
+    return settle if s["duration"] > settle else 0.0
+
+
+def _columns(res):
     cols = {c: i for i, c in enumerate(res.columns)}
+
+    def c(name):
+        i = cols.get(name)
+        return None if i is None else res.data[:, i]
+    return c
+
+
+def tracking(res, settle=SETTLE) -> dict:
+    """The true position against the reference the controller used, over t >= start + settle:
+    per-axis RMSE and max |error|, and the 3-D RMSE and max of the error's norm."""
+    s, c = res.scenario, _columns(res)
+    t = res.data[:, 0]
+    win = t >= s["start_time"] + settle_time(s, settle)
+    e = [c(f"plant.{a}") - c(f"controller.ref_{a}") for a in AXES]
+    ew = np.column_stack(e)[win]                  # (rows in the window, 3)
+    norm = np.sqrt(np.sum(ew ** 2, axis=1))
+    return {"window": win,
+            "rmse": {a: _rms(e[i][win]) for i, a in enumerate(AXES)},
+            "max_error": {a: _max_abs(e[i][win]) for i, a in enumerate(AXES)},
+            "rmse_pos": float(np.sqrt(np.mean(np.sum(ew ** 2, axis=1)))) if len(ew) else None,
+            "norm": norm,
+            "max_error_pos": float(norm.max()) if len(norm) else None}
+
+
+def _saturated_rows(res, c, ctrl_values=()):
+    sat = c("controller.rotor_saturated")
+    if sat is not None:
+        return sat > 0.5, "controller.rotor_saturated"
+    params = {v.name: x for v, x in ctrl_values}
+    wmin, wmax = params.get("omega_min", 0.0), params.get("omega_max", 1500.0)
+    w = np.column_stack([c(f"controller.omega{i}") for i in range(1, 5)])
+    return (((w <= wmin + 1e-9) | (w >= wmax - 1e-9)).any(axis=1),
+            f"omega at {wmin:g} or {wmax:g} rad/s")
+
+
+def summarize(res, ctrl_values=(), settle=SETTLE) -> dict:
+    """The figures of merit of a run that recorded every output (quadsim's summary.json)."""
+    s = res.scenario
     D = res.data
     out = {"name": s["name"], "algorithm": s["algorithm"], "step": s["step"],
            "duration_planned": s["duration"]}
@@ -38,25 +92,19 @@ def summarize(res, ctrl_values=()) -> dict:
     t = D[:, 0]
     t0 = s["start_time"]
     out["duration"] = float(t[-1] - t0)
-    settle = SETTLE if s["duration"] > SETTLE else 0.0
-    out["metric_window"] = f"t >= {t0 + settle:g} s"
+    out["metric_window"] = f"t >= {t0 + settle_time(s, settle):g} s"
+    c = _columns(res)
 
-    def c(name):
-        i = cols.get(name)
-        return None if i is None else D[:, i]
-
-    win = t >= t0 + settle
+    tr = tracking(res, settle)
+    win = tr["window"]
     do_win = win.copy()
     for tj in JUMPS:
         do_win &= ~((t >= tj) & (t < tj + JUMP_EXCLUDE))
 
     # tracking: true position against the reference the controller used
-    rmse, maxe, rmse_est = {}, {}, {}
-    for a in AXES:
-        e = c(f"plant.{a}") - c(f"controller.ref_{a}")
-        rmse[a], maxe[a] = _rms(e[win]), _max_abs(e[win])
-        rmse_est[a] = _rms((c(f"controller.{a}_hat") - c(f"controller.ref_{a}"))[win])
-    out["rmse"], out["max_error"], out["rmse_estimated_position"] = rmse, maxe, rmse_est
+    out["rmse"], out["max_error"] = tr["rmse"], tr["max_error"]
+    out["rmse_estimated_position"] = {
+        a: _rms((c(f"controller.{a}_hat") - c(f"controller.ref_{a}"))[win]) for a in AXES}
     early = t < t0 + SETTLE
     ez = (c("plant.z") - c("controller.ref_z"))[early]
     out["takeoff_overshoot_z"] = max(0.0, float(ez.max())) if len(ez) else None
@@ -83,18 +131,70 @@ def summarize(res, ctrl_values=()) -> dict:
         **{f"rms_{u}": _rms(c(f"controller.{u}")) for u in ("U_p", "U_phi", "U_theta", "U_psi")}}
 
     # rotor saturation, sampled at the recorded rows
-    dt_row = s["step"] * max(1, round(s["output_interval"] / s["step"]))
-    sat = c("controller.rotor_saturated")
-    if sat is not None:
-        sat_rows = sat > 0.5
-        out["saturation_source"] = "controller.rotor_saturated"
-    else:
-        params = {v.name: x for v, x in ctrl_values}
-        wmin, wmax = params.get("omega_min", 0.0), params.get("omega_max", 1500.0)
-        w = np.column_stack([c(f"controller.omega{i}") for i in range(1, 5)])
-        sat_rows = ((w <= wmin + 1e-9) | (w >= wmax - 1e-9)).any(axis=1)
-        out["saturation_source"] = f"omega at {wmin:g} or {wmax:g} rad/s"
+    sat_rows, out["saturation_source"] = _saturated_rows(res, c, ctrl_values)
     out["saturated_rows"] = int(sat_rows[1:].sum())
-    out["saturation_time_s"] = float(sat_rows[1:].sum() * dt_row)
+    out["saturation_time_s"] = float(sat_rows[1:].sum() * s["step"] * output_every(s))
     out["non_finite_values"] = int((~np.isfinite(D)).sum())
     return out
+
+
+def _nan(x):
+    return math.nan if x is None else x
+
+
+def flight_row(res, settle=SETTLE, max_position_error=None, max_tilt=None) -> dict:
+    """A campaign flight's table row (docs/campaigns.md) from a run that recorded at least
+    :data:`FLIGHT_COLUMNS`: the tracking errors over the metric window (no value: NaN), roll,
+    pitch and saturation over the whole flight, and whether the flight failed: the run itself
+    failed (``failure_kind`` from quadsim's error: ``diverged`` for a step the FMU discarded,
+    ``non_finite``, else ``fmu_error``), or the 3-D position error passed
+    ``max_position_error`` in the window, or the tilt (max of |roll|, |pitch|) passed
+    ``max_tilt`` (None: no limit)."""
+    s, c = res.scenario, _columns(res)
+    t = res.data[:, 0]
+    t0 = s["start_time"]
+    tr = tracking(res, settle)
+    out = {f"rmse_{a}": _nan(tr["rmse"][a]) for a in AXES}
+    out["rmse_pos"] = _nan(tr["rmse_pos"])
+    out.update({f"max_err_{a}": _nan(tr["max_error"][a]) for a in AXES})
+    out["max_err"] = _nan(tr["max_error_pos"])
+    phi, theta = c("plant.phi"), c("plant.theta")
+    out["max_abs_roll"] = _nan(_max_abs(phi))
+    out["max_abs_pitch"] = _nan(_max_abs(theta))
+    sat_rows, _ = _saturated_rows(res, c)
+    out["saturation_time_s"] = (float(np.sum(sat_rows[1:]) * (s["step"] * output_every(s)))
+                                if len(t) > 1 else 0.0)
+    out["t_end"] = float(t[-1] - t0) if len(t) else 0.0
+    out["completed"] = res.ok
+
+    reason, kind, t_fail = "", "", math.nan
+    if not res.ok:
+        kind, reason, t_fail = failure_of(res)
+    elif max_position_error is not None and len(tr["norm"]) and out["max_err"] > max_position_error:
+        i = int(np.argmax(tr["norm"] > max_position_error))
+        kind, t_fail = "max_error", float(t[tr["window"]][i])
+        reason = (f"position error {out['max_err']:.4g} m > {max_position_error:g} m "
+                  f"(first at t = {t_fail:.3f} s)")
+    elif max_tilt is not None and len(t):
+        tilt = np.maximum(np.abs(phi), np.abs(theta))
+        if tilt.max() > max_tilt:
+            i = int(np.argmax(tilt > max_tilt))
+            kind, t_fail = "max_tilt", float(t[i])
+            reason = f"tilt {tilt.max():.4g} rad > {max_tilt:g} rad (first at t = {t_fail:.3f} s)"
+    out["failed"] = bool(kind)
+    out["failure_kind"] = kind
+    out["failure_reason"] = reason
+    out["failure_time"] = t_fail
+    return out
+
+
+def failure_of(res):
+    """(kind, one-line reason, time) of a failed run, from quadsim's structured error."""
+    e = res.summary.get("error") or {}
+    status, call, fmu = e.get("status"), (e.get("call") or "").split("(")[0], e.get("fmu")
+    t = e.get("time", math.nan)
+    if fmu is None:   # a non-finite value exchanged or recorded
+        return "non_finite", e.get("message", "non-finite value"), t
+    kind = "diverged" if status == "fmi2Discard" and call == "fmi2DoStep" else "fmu_error"
+    tail = " | ".join(e.get("log", {}).get(fmu, [])[-3:])
+    return kind, f"{fmu}: {call} returned {status} at t = {t!r} s" + (f" ({tail})" if tail else ""), t

@@ -13,6 +13,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .wiring import WIRING
+
 ROOT = Path(__file__).resolve().parents[2]
 DIST = ROOT / "dist"
 PLANT_FMU = DIST / "QuadrotorPlant.fmu"
@@ -27,13 +29,8 @@ CLOCKS = ("exact", "nanoseconds")
 REFERENCE_KINDS = {"paper_helix": 1, "hover": 3, "figure_eight": 2, "table": 2}
 FIGURE_EIGHT_DEFAULTS = {"a": 2.0, "b": 1.0, "period": 40.0, "climb": 0.0, "psi": 0.0}
 
-# inputs the master drives itself: a start value for them would be overwritten at once
-WIRED_INPUTS = {
-    "plant": {"omega1", "omega2", "omega3", "omega4"},
-    "controller": {"meas_x", "meas_y", "meas_z", "meas_phi", "meas_theta", "meas_psi",
-                   "vx", "vy", "vz", "phi_dot", "theta_dot", "psi_dot",
-                   "x_ref", "y_ref", "z_ref", "psi_ref"},
-}
+# inputs the master drives itself (wiring.json): a start value for them would be overwritten
+WIRED_INPUTS = {role: WIRING.wired_inputs(role) for role in ("plant", "controller")}
 
 
 class ScenarioError(ValueError):
@@ -272,26 +269,35 @@ def n_steps(s) -> int:
     return round_half_away(s["duration"] / s["step"])
 
 
-def resolve(s, plant_fmu, controller_fmu):
-    """The start values of both FMUs: (plant [(var, value)], controller [(var, value)], infos)."""
+def fmu_infos(plant_fmu, controller_fmu, workdir=None):
+    """(plant, controller) FMUInfo of two FMU files, checked to be the plant and the controller
+    (the variables the wiring and the metrics need); ``workdir``: extract into
+    ``<workdir>/plant`` and ``<workdir>/controller`` (see :func:`quadsim.fmu.fmu_info`)."""
     from .fmu import fmu_info
     infos = []
     for role, path in (("plant", plant_fmu), ("controller", controller_fmu)):
         try:
-            infos.append(fmu_info(path))
+            infos.append(fmu_info(path, None if workdir is None else Path(workdir) / role))
         except FileNotFoundError as e:
             raise ScenarioError(str(e)) from None
         except Exception as e:  # not a zip, no modelDescription.xml, not co-simulation ...
             raise ScenarioError(f"cannot read the {role} FMU {path}: {e}") from None
     pinfo, cinfo = infos
-    from .master import CONTROLLER_TO_PLANT, PLANT_TO_CONTROLLER
-    for info, role, names in ((pinfo, "plant", PLANT_TO_CONTROLLER + ["x", "y", "z"]),
-                              (cinfo, "controller", CONTROLLER_TO_PLANT + ["ref_x", "ref_y", "ref_z"]),
-                              (cinfo, "controller", PLANT_TO_CONTROLLER)):
+    w = WIRING
+    for info, role, names in ((pinfo, "plant", w.plant_outputs + w.plant_inputs + ["x", "y", "z"]),
+                              (cinfo, "controller", w.controller_outputs + ["ref_x", "ref_y", "ref_z"]),
+                              (cinfo, "controller", w.controller_inputs + list(w.reference_inputs))):
         missing = [n for n in names if n not in info.variables]
         if missing:
             raise ScenarioError(f"the {role} FMU {info.path.name} ({info.identifier}) has no "
                                 f"variable(s) {', '.join(missing)}: is it the {role}?")
+    return pinfo, cinfo
+
+
+def resolve(s, plant_fmu=None, controller_fmu=None, infos=None):
+    """The start values of both FMUs: (plant [(var, value)], controller [(var, value)], infos),
+    of the FMU files or of ``infos`` = (plant, controller) from :func:`fmu_infos`."""
+    pinfo, cinfo = infos if infos is not None else fmu_infos(plant_fmu, controller_fmu)
     plant_values = resolve_start_values("plant", pinfo, s["plant"]["parameters"], "plant.parameters")
     ctrl_values = []
     if "preset" in s["controller"]:
