@@ -3,8 +3,8 @@
 A flight is a scenario (docs/scenario-format.md): the campaign's base scenario with the flight's
 sampled parameters written into ``plant.parameters`` and ``controller.parameters`` (and maybe
 another ``controller.preset``). :func:`flight_scenario` gives that scenario as a dict, which
-``quadsim.run_scenario`` flies as it is (``--replay``) and :func:`worker_spec` turns into the
-resolved start values the workers set.
+``quadsim.run_scenario`` flies as it is (``--replay``); :func:`worker_spec` checks its values
+and gives it (its preset written out) to a worker, whose quadsim session flies it the same way.
 """
 
 from __future__ import annotations
@@ -39,10 +39,6 @@ VARIANT_KEYS = {"name", "preset", "control_law", "use_disturbance_observer",
                 "use_state_observer", "parameters"}
 FAILURE_DEFAULTS = {"max_position_error": 0.5, "max_tilt": 1.0}
 DEFAULT_CHUNK = 20
-# the keys of a normalized scenario (docs/scenario-format.md) that campaign.worker flies
-RUNNER_SCENARIO_KEYS = {"name", "description", "duration", "start_time", "step", "algorithm",
-                        "clock", "output_interval", "plant", "controller", "reference"}
-CLOCKS = ("exact", "nanoseconds")
 INT32 = (-(2 ** 31), 2 ** 31 - 1)
 
 
@@ -253,13 +249,6 @@ def _load(raw, src, here, stem, flights, duration, plant_fmu, controller_fmu):
     except qs.ScenarioError as e:
         raise CampaignError(f"scenario: {e}") from None
 
-    if base.get("clock", "exact") not in CLOCKS:
-        raise CampaignError(f"scenario clock {base['clock']!r}: the flight runner knows "
-                            f"{', '.join(CLOCKS)}")
-    unknown = set(base) - RUNNER_SCENARIO_KEYS
-    if unknown:   # quadsim learnt a scenario feature the worker's loop does not fly (yet)
-        raise CampaignError(f"scenario key(s) {', '.join(sorted(unknown))} are not supported by "
-                            "the campaign's flight runner (scripts/campaign/worker.py)")
     n = flights if flights is not None else raw.get("flights")
     if n is None:
         raise CampaignError("\"flights\" (the number of flights) is required")
@@ -467,29 +456,20 @@ def resolve_values(c: Campaign, s: dict):
     return plant, ctrl
 
 
-def _round_half_away(x):
-    return _quadsim().scenario.round_half_away(x)
-
-
 def worker_spec(c: Campaign, k: int) -> dict:
-    """What a worker needs to fly flight k (plus the row of its inputs under "inputs")."""
+    """What a worker needs to fly flight k (plus the row of its inputs under "inputs"): the
+    flight's scenario, its values checked against the FMUs, with the preset's parameters
+    written out (a worker needs no presets folder; the values in effect are the same: the
+    scenario's parameters override the preset's), and the metric settings."""
     row, s = flight_inputs(c, k)
-    plant, ctrl = resolve_values(c, s)
+    resolve_values(c, s)   # every value checked here, before anything flies
+    preset = s["controller"].pop("preset", None)
+    if preset:
+        s["controller"]["parameters"] = {**load_preset(preset), **s["controller"]["parameters"]}
     return {
         "index": k,
         "inputs": row,
-        "start_time": s["start_time"],
-        "duration": s["duration"],
-        "step": s["step"],
-        "n_steps": _round_half_away(s["duration"] / s["step"]),
-        "output_every": max(1, _round_half_away(s["output_interval"] / s["step"])),
-        "algorithm": s["algorithm"],
-        "clock": s.get("clock", "exact"),
-        "t0_ns": _round_half_away(s["start_time"] * 1e9),
-        "h_ns": _round_half_away(s["step"] * 1e9),
-        "reference": s["reference"],
-        "plant": plant,
-        "controller": ctrl,
+        "scenario": s,
         "settle_time": c.settle_time,
         "failure": c.failure,
     }
