@@ -6,9 +6,10 @@
 Reads the two FMUs (dist/QuadrotorPlant.fmu, dist/QuadrotorController.fmu) and the controller
 presets (fmu-controller/presets/*.json) and writes a zip with
 
-    SystemStructure.ssd              the system: components `plant` and `controller`, the 16
-                                     connections of docs (interface.md), units, default experiment
-                                     0..120 s with libcosim's fixed-step annotation (h = 1 ms)
+    SystemStructure.ssd              the system: components `plant` and `controller`, the
+                                     connections declared in wiring.json, units, default
+                                     experiment 0..120 s with libcosim's fixed-step annotation
+                                     (h = 1 ms)
     resources/QuadrotorPlant.fmu
     resources/QuadrotorController.fmu
     resources/mission.ssv            the plant's start values of the paper's mission (bound)
@@ -35,6 +36,8 @@ from pathlib import Path
 
 from lxml import etree
 
+from quadsim.wiring import WIRING  # scripts/quadsim, next to this script
+
 ROOT = Path(__file__).resolve().parent.parent
 SCHEMA_DIR = ROOT / "ssp" / "schema"
 PRESET_DIR = ROOT / "fmu-controller" / "presets"
@@ -51,23 +54,24 @@ PLANT, CONTROLLER = "plant", "controller"
 PLANT_FMU, CONTROLLER_FMU = "QuadrotorPlant.fmu", "QuadrotorController.fmu"
 START_TIME, STOP_TIME, STEP = 0.0, 120.0, 0.001
 
-POS_ATT = ["x", "y", "z", "phi", "theta", "psi"]
-RATES = ["vx", "vy", "vz", "phi_dot", "theta_dot", "psi_dot"]
-MEAS = ["meas_" + n for n in POS_ATT]
-OMEGAS = ["omega1", "omega2", "omega3", "omega4"]
+# What a user wants in a result table besides the wired variables (fmpy's simulate_ssp records
+# every connector and nothing else): the plant's true state and thrust, the controller's reference.
+STATE = ["x", "y", "z", "vx", "vy", "vz", "phi", "theta", "psi", "phi_dot", "theta_dot", "psi_dot"]
 
-# Connectors exposed per component (kind, names). Only the wired variables and what a user
-# wants in a result table: fmpy's simulate_ssp records every connector and nothing else.
-PLANT_CONNECTORS = [("input", OMEGAS),
-                    ("output", ["x", "y", "z", "vx", "vy", "vz", "phi", "theta", "psi",
-                                "phi_dot", "theta_dot", "psi_dot"] + MEAS + ["U_p"])]
-CONTROLLER_CONNECTORS = [("input", MEAS + RATES),
-                         ("output", OMEGAS + ["ref_x", "ref_y", "ref_z"])]
 
-# (start element, start connector, end element, end connector): interface.md's wiring.
-CONNECTIONS = ([(PLANT, m, CONTROLLER, m) for m in MEAS]
-               + [(PLANT, r, CONTROLLER, r) for r in RATES]
-               + [(CONTROLLER, w, PLANT, w) for w in OMEGAS])
+def _union(*lists):
+    return list(dict.fromkeys(n for names in lists for n in names))
+
+
+# Connectors exposed per component (kind, names): the wired variables (wiring.json) and the above.
+PLANT_CONNECTORS = [("input", WIRING.plant_inputs),
+                    ("output", _union(STATE, WIRING.plant_outputs, ["U_p"]))]
+CONTROLLER_CONNECTORS = [("input", WIRING.controller_inputs),
+                         ("output", _union(WIRING.controller_outputs, ["ref_x", "ref_y", "ref_z"]))]
+
+# (start element, start connector, end element, end connector): wiring.json's connections.
+CONNECTIONS = ([(PLANT, a, CONTROLLER, b) for a, b in WIRING.plant_to_controller]
+               + [(CONTROLLER, a, PLANT, b) for a, b in WIRING.controller_to_plant])
 
 # The paper's mission (section 5.1): the plant at rest on the ground at (0, 2, 0), level,
 # with the built-in disturbances on.

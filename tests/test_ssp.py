@@ -1,12 +1,14 @@
 """dist/QuadrotorClosedLoop.ssp (scripts/build_ssp.py): schema validity, its contents, and the
 closed loop it describes run in libcosim and in fmpy's simulate_ssp (docs/ssp.md).
 
-The reference for libcosim is a Jacobi loop written here on fmpy's FMU2Slave that follows
-docs/scenario-format.md step by step (`jacobi_loop`) at libcosim's communication points; the
-final states agree to 1e-6 (in fact bit for bit). With the docs' clock (t_k = k h) instead they
-differ by ~1e-4: the controller amplifies one-ulp changes of h (docs/ssp.md). `fmpy_emulation` is the same loop as fmpy's simulate_ssp runs it
-(no parameters unless given, every input connector starting at 0, time accumulated), which
-reproduces simulate_ssp's table to 1e-12 and shows what its zero start does.
+The reference for libcosim is the contract's Jacobi loop (docs/scenario-format.md) flown by a
+quadsim session on the SSP's own FMUs with its .ssv values (`jacobi_loop`) at libcosim's
+communication points; the final states agree to 1e-6 (in fact bit for bit). With the docs' clock
+(t_k = k h) instead they differ by ~1e-4: the controller amplifies one-ulp changes of h
+(docs/ssp.md). `fmpy_emulation` is not the contract's loop but the one fmpy's simulate_ssp runs
+(no parameters unless given, every input connector starting at 0, time accumulated), written
+here on fmpy's FMU2Slave: it reproduces simulate_ssp's table to 1e-12 and shows what its zero
+start does.
 """
 
 from __future__ import annotations
@@ -28,14 +30,13 @@ sys.path.insert(0, str(ROOT / "scripts"))
 
 import build_ssp  # noqa: E402
 import run_ssp  # noqa: E402
+from quadsim.master import Session  # noqa: E402
+from quadsim.wiring import WIRING  # noqa: E402
 
 SSP = ROOT / "dist" / "QuadrotorClosedLoop.ssp"
 DURATION, STEP = 20.0, 0.001
 N = int(round(DURATION / STEP))
 STATE = ["x", "y", "z", "vx", "vy", "vz", "phi", "theta", "psi", "phi_dot", "theta_dot", "psi_dot"]
-PLANT_TO_CONTROLLER = ([f"meas_{n}" for n in ["x", "y", "z", "phi", "theta", "psi"]]
-                       + ["vx", "vy", "vz", "phi_dot", "theta_dot", "psi_dot"])
-OMEGAS = ["omega1", "omega2", "omega3", "omega4"]
 TOL = 1e-6
 
 
@@ -67,13 +68,21 @@ def libcosim_runs(ssp):
 
 
 @pytest.fixture(scope="module")
-def own_runs(extracted):
-    return {p: jacobi_loop(extracted, p) for p in ("default", "table2")}
+def ssp_session(extracted):
+    """One quadsim session on the SSP's FMUs for all the runs below (fmi2Reset between them)."""
+    with Session(extracted / "resources" / "QuadrotorPlant.fmu",
+                 extracted / "resources" / "QuadrotorController.fmu") as s:
+        yield s
 
 
 @pytest.fixture(scope="module")
-def own_runs_scenario_clock(extracted):
-    return {p: jacobi_loop(extracted, p, clock="scenario") for p in ("default", "table2")}
+def own_runs(ssp_session, extracted):
+    return {p: jacobi_loop(ssp_session, extracted, p) for p in ("default", "table2")}
+
+
+@pytest.fixture(scope="module")
+def own_runs_scenario_clock(ssp_session, extracted):
+    return {p: jacobi_loop(ssp_session, extracted, p, clock="scenario") for p in ("default", "table2")}
 
 
 # --- our Jacobi loop (docs/scenario-format.md) ----------------------------------------------
@@ -114,60 +123,25 @@ def ssv(folder: Path, name: str) -> dict:
     return run_ssp.read_ssv_values(folder / "resources" / f"{name}.ssv")
 
 
-def communication_points(n: int, step: float, t0: float, clock: str):
-    """(t_k, h_k) for k = 0..n-1.
-
-    clock 'scenario': docs/scenario-format.md, t_k = t0 + k*step, h_k = step.
-    clock 'libcosim': libcosim keeps time in integer nanoseconds and converts at each call
-    (cosim/time.hpp): t_k = (t0_ns + k*h_ns) / 1e9, h_k = t_{k+1} - t_k (to_double_duration),
-    so h_k is 0.001 give or take one ulp of t_k."""
-    if clock == "scenario":
-        return [(t0 + k * step, step) for k in range(n)]
-    t0_ns, h_ns = int(round(t0 * 1e9)), int(round(step * 1e9))
-    pts = [(t0_ns + k * h_ns) / 1e9 for k in range(n + 1)]
-    return [(pts[k], pts[k + 1] - pts[k]) for k in range(n)]
-
-
-def jacobi_loop(folder: Path, preset: str, duration=DURATION, step=STEP, t0=0.0, clock="libcosim"):
+def jacobi_loop(session, folder: Path, preset: str, duration=DURATION, step=STEP, t0=0.0,
+                clock="libcosim"):
     """docs/scenario-format.md, algorithm jacobi, with the SSP's own .ssv values, at the
-    communication points of `clock` (see communication_points).
+    communication points of `clock`: 'scenario' is the docs' t_k = t0 + k*step, h_k = step;
+    'libcosim' is libcosim's clock, integer nanoseconds converted at each call (cosim/time.hpp),
+    the scenario clock "nanoseconds": t_k = (t0_ns + k*h_ns) / 1e9, h_k = t_{k+1} - t_k, so h_k
+    is 0.001 give or take one ulp of t_k.
 
     Returns {'plant.<state>': final value, ...} and the trajectory of x, y, z."""
-    plant = Fmu(folder, "QuadrotorPlant.fmu", "plant")
-    ctrl = Fmu(folder, "QuadrotorController.fmu", "controller")
-    try:
-        n = int(round(duration / step))
-        # 1.-3.
-        for f in (plant, ctrl):
-            f.slave.setupExperiment(tolerance=None, startTime=t0, stopTime=t0 + duration)
-        plant.set_values(ssv(folder, "mission"))
-        ctrl.set_values(ssv(folder, preset))
-        plant.slave.enterInitializationMode()
-        ctrl.slave.enterInitializationMode()
-        p_out, c_in = plant.vr(PLANT_TO_CONTROLLER), ctrl.vr(PLANT_TO_CONTROLLER)
-        c_out, p_in = ctrl.vr(OMEGAS), plant.vr(OMEGAS)
-        # 4.-6.
-        ctrl.slave.setReal(c_in, plant.slave.getReal(p_out))
-        plant.slave.exitInitializationMode()
-        ctrl.slave.exitInitializationMode()
-        plant.slave.setReal(p_in, ctrl.slave.getReal(c_out))
-        xyz_vr = plant.vr(["x", "y", "z"])
-        traj = [plant.slave.getReal(xyz_vr)]
-        for t, h in communication_points(n, step, t0, clock):
-            meas = plant.slave.getReal(p_out)
-            omega = ctrl.slave.getReal(c_out)
-            ctrl.slave.setReal(c_in, meas)
-            plant.slave.setReal(p_in, omega)
-            plant.slave.doStep(t, h)
-            ctrl.slave.doStep(t, h)
-            traj.append(plant.slave.getReal(xyz_vr))
-        final = dict(zip([f"plant.{s}" for s in STATE], plant.slave.getReal(plant.vr(STATE))))
-        final.update(zip([f"controller.{r}" for r in ("ref_x", "ref_y", "ref_z")],
-                         ctrl.slave.getReal(ctrl.vr(["ref_x", "ref_y", "ref_z"]))))
-        return final, np.array(traj)
-    finally:
-        plant.free()
-        ctrl.free()
+    res = session.fly({"name": f"ssp_{preset}_{clock}", "duration": duration, "step": step,
+                       "start_time": t0, "algorithm": "jacobi",
+                       "clock": "nanoseconds" if clock == "libcosim" else "exact",
+                       "plant": {"parameters": ssv(folder, "mission")},
+                       "controller": {"parameters": ssv(folder, preset)}},
+                      outputs=[f"plant.{s}" for s in STATE]
+                      + [f"controller.ref_{a}" for a in "xyz"])
+    assert res.ok, res.error
+    final = {c: res.column(c)[-1] for c in res.columns[1:]}
+    return final, res.data[:, 1:4]
 
 
 def fmpy_emulation(folder: Path, plant_values=None, ctrl_values=None, duration=DURATION, step=STEP):
@@ -184,8 +158,8 @@ def fmpy_emulation(folder: Path, plant_values=None, ctrl_values=None, duration=D
                 f.set_values(vals)
             f.slave.enterInitializationMode()
             f.slave.exitInitializationMode()
-        p_out, c_in = plant.vr(PLANT_TO_CONTROLLER), ctrl.vr(PLANT_TO_CONTROLLER)
-        c_out, p_in = ctrl.vr(OMEGAS), plant.vr(OMEGAS)
+        p_out, c_in = plant.vr(WIRING.plant_outputs), ctrl.vr(WIRING.controller_inputs)
+        c_out, p_in = ctrl.vr(WIRING.controller_outputs), plant.vr(WIRING.plant_inputs)
         to_ctrl, to_plant = [0.0] * len(c_in), [0.0] * len(p_in)
         xyz_vr = plant.vr(["x", "y", "z"])
         t, times, traj, thrust0 = 0.0, [], [], None
@@ -256,8 +230,8 @@ def test_contents(ssp):
     assert binding == {"plant": ["resources/mission.ssv"], "controller": ["resources/default.ssv"]}
     conns = {(c.get("startElement"), c.get("startConnector"), c.get("endElement"), c.get("endConnector"))
              for c in ssd.iterfind(".//ssd:Connection", ns)}
-    want = ({("plant", n, "controller", n) for n in PLANT_TO_CONTROLLER}
-            | {("controller", w, "plant", w) for w in OMEGAS})
+    want = ({("plant", a, "controller", b) for a, b in WIRING.plant_to_controller}
+            | {("controller", a, "plant", b) for a, b in WIRING.controller_to_plant})
     assert conns == want
     de = ssd.find("ssd:DefaultExperiment", ns)
     assert (float(de.get("startTime")), float(de.get("stopTime"))) == (0.0, 120.0)
