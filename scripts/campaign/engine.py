@@ -110,12 +110,13 @@ def _export_path():
 
 
 def _ship_package(client):
-    """An existing cluster whose workers cannot import this package gets it as a zip."""
+    """An existing cluster whose workers cannot import this package and quadsim (whose loop
+    the workers fly) gets both as a zip, with the repository's wiring.json inside quadsim."""
     def _can_import():   # defined here: pickled by value (the workers may not have the package)
         import importlib.util
         try:
-            return importlib.util.find_spec("campaign.worker") is not None and \
-                importlib.util.find_spec("fmpy") is not None
+            return all(importlib.util.find_spec(m) is not None
+                       for m in ("campaign.worker", "quadsim.master", "fmpy"))
         except ImportError:
             return False
 
@@ -124,13 +125,10 @@ def _ship_package(client):
         return
     import shutil
     import tempfile
-    import zipfile
     d = tempfile.mkdtemp(prefix="campaign-pkg-")
     try:
         z = Path(d) / "campaign.zip"
-        with zipfile.ZipFile(z, "w") as f:
-            for p in sorted((sp.SCRIPTS / "campaign").glob("*.py")):
-                f.write(p, f"campaign/{p.name}")
+        write_package_zip(z)
         client.upload_file(str(z))
     finally:
         shutil.rmtree(d, ignore_errors=True)
@@ -139,6 +137,16 @@ def _ship_package(client):
         bad = [w for w, v in ok.items() if not v]
         raise RuntimeError(f"workers {', '.join(bad)} cannot import fmpy (install the project's "
                            "requirements.txt in the workers' Python)")
+
+
+def write_package_zip(path):
+    """campaign/ and quadsim/ as an importable zip (what :func:`_ship_package` uploads)."""
+    import zipfile
+    with zipfile.ZipFile(path, "w") as f:
+        for pkg in ("campaign", "quadsim"):
+            for p in sorted((sp.SCRIPTS / pkg).glob("*.py")):
+                f.write(p, f"{pkg}/{p.name}")
+        f.write(sp.ROOT / "wiring.json", "quadsim/wiring.json")
 
 
 def start_client(scheduler=None, workers=None):

@@ -9,6 +9,7 @@ inputs (set by the master for an external reference, not connected to the plant)
 from __future__ import annotations
 
 import json
+import pkgutil
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -59,13 +60,27 @@ def _pairs(d, key, path):
     return tuple((a, b) for a, b in v)
 
 
+def _read(path: Path) -> str:
+    try:
+        return path.read_text()
+    except FileNotFoundError:
+        pass
+    if path == WIRING_FILE:   # quadsim shipped without the repository (a campaign's remote
+        data = None           # workers): the client packed the file into the package
+        try:
+            data = pkgutil.get_data(__package__, "wiring.json")
+        except OSError:
+            pass
+        if data is not None:
+            return data.decode("utf-8")
+    raise WiringError(f"{path} does not exist (the closed loop's wiring is declared there)")
+
+
 def load(path=WIRING_FILE) -> Wiring:
     """The wiring declared in ``path`` (default: the repository's wiring.json)."""
     path = Path(path)
     try:
-        d = json.loads(path.read_text())
-    except FileNotFoundError:
-        raise WiringError(f"{path} does not exist (the closed loop's wiring is declared there)") from None
+        d = json.loads(_read(path))
     except json.JSONDecodeError as e:
         raise WiringError(f"{path} is not valid JSON: {e}") from None
     if not isinstance(d, dict):
