@@ -234,3 +234,34 @@ def test_figure_eight_reference():
     np.testing.assert_allclose(res.column("controller.ref_x"), np.sin(w * t), atol=1e-12)
     np.testing.assert_allclose(res.column("controller.ref_y"), 2.0 + 0.5 * np.sin(2 * w * t), atol=1e-12)
     np.testing.assert_allclose(res.column("controller.ref_z"), 1.0 + 0.01 * t, atol=1e-12)
+
+
+# ---- one session, many flights ----------------------------------------------------------------
+def test_a_session_flies_many_scenarios_as_fresh_runs(hover_run):
+    """One Session, five flights: fmi2Reset between them, a fresh instance after an fmi2Error
+    (not after an fmi2Discard); a flight on reset instances is the fresh run, bit for bit, and
+    a subset of recorded columns holds the same numbers."""
+    from fmu_helpers import bits
+    from quadsim.master import Session
+    fresh, _ = hover_run
+    with Session(PLANT, CONTROLLER) as s:
+        a = s.fly(SCENARIOS / "short_hover.json")
+        b = s.fly(DIVERGING)                                               # fmi2Discard
+        c = s.fly(hover(name="bad_eps", controller={"parameters": {"eps_z": 0.0}}))  # fmi2Error
+        d = s.fly(hover(name="part"), outputs=["plant.z", "controller.ref_z"])
+        e = s.fly(SCENARIOS / "short_hover.json")
+        with pytest.raises(ScenarioError, match="cannot record 'plant.nope'"):
+            s.fly(hover(), outputs=["plant.nope"])
+    assert a.ok and not a.reused
+    assert not b.ok and b.reused and "fmi2Discard" in b.summary["error"]["status"]
+    assert not c.ok and c.reused and c.summary["error"]["status"] == "fmi2Error"
+    assert d.ok and not d.reused           # the controller was made anew after its fmi2Error
+    assert e.ok and e.reused
+    for r in (a, e):
+        assert r.columns == fresh.columns
+        assert np.array_equal(bits(r.data), bits(fresh.data))
+        assert r.summary["rmse"] == fresh.summary["rmse"]
+    assert d.columns == ["time", "plant.z", "controller.ref_z"]
+    for col in d.columns:
+        assert np.array_equal(bits(d.column(col)), bits(fresh.column(col)))
+    assert "rmse" not in d.summary and d.summary["rows"] == len(fresh.data)

@@ -4,10 +4,14 @@
     res = run_scenario("scenarios/paper_mission.json", out_dir="out")
     res.ok, res.error, res.summary["rmse"], res.columns, res.data
 
-The scenario format and the loop are docs/scenario-format.md.
+    from quadsim import Session            # many flights on the same two instances
+    with Session() as s:
+        results = [s.fly(sc) for sc in scenarios]
+
+The scenario format and the loop are docs/scenario-format.md; the wiring is wiring.json.
 """
 
-from .master import Result, run_scenario, write_outputs
+from .master import Result, Session, run_scenario, write_outputs
 from .scenario import ScenarioError, load_scenario
 
-__all__ = ["load_scenario", "run_scenario", "Result", "ScenarioError", "write_outputs"]
+__all__ = ["load_scenario", "run_scenario", "Result", "ScenarioError", "Session", "write_outputs"]

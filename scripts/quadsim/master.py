@@ -16,10 +16,10 @@ from pathlib import Path
 import numpy as np
 
 from . import scenario as sc
-from .fmu import FMUCallError, Slave, fmu_info, status_name, vr_array
+from .fmu import FMUCallError, Slave, status_name, vr_array
 from .wiring import WIRING
 
-# The wiring as name lists (wiring.json; each output feeds the input of the same name)
+# The wiring as name lists, as they were before wiring.json (the outputs' side)
 PLANT_TO_CONTROLLER = WIRING.plant_outputs
 CONTROLLER_TO_PLANT = WIRING.controller_outputs
 REFERENCE_INPUTS = list(WIRING.reference_inputs)
@@ -107,6 +107,9 @@ class Session:
 
     def __init__(self, plant_fmu=sc.PLANT_FMU, controller_fmu=sc.CONTROLLER_FMU, workdir=None):
         self.pinfo, self.cinfo = sc.fmu_infos(plant_fmu, controller_fmu, workdir)
+        if len(WIRING.reference_inputs) != 4:
+            raise sc.ScenarioError("wiring.json: reference_inputs must be the 4 inputs of "
+                                   "x, y, z, psi (in that order)")
         p, c = self.pinfo.variables, self.cinfo.variables
         w = WIRING
         self._p_out = vr_array([p[n].valueReference for n in w.plant_outputs])
