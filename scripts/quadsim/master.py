@@ -46,7 +46,8 @@ class Result:
 
 
 class _Recorder:
-    """Reads outputs of one FMU into a slice of a row, with buffers made once."""
+    """Reads outputs of one FMU into a slice of a row, with buffers made once (one raw Get call
+    per type)."""
 
     def __init__(self, slave: Slave, variables: list, first_col: int):
         self.slave = slave
@@ -56,22 +57,27 @@ class _Recorder:
             t = "Integer" if v.type == "Enumeration" else v.type
             if t in groups:
                 groups[t].append((first_col + i, v.valueReference))
+        d = slave.fmu.dll
         self.parts = []
         for t, items in groups.items():
             if not items:
                 continue
-            cols = np.array([c for c, _ in items])
+            cols = [c for c, _ in items]
+            if cols == list(range(cols[0], cols[0] + len(cols))):
+                cols = slice(cols[0], cols[0] + len(cols))
+            else:
+                cols = np.array(cols)
             vrs = vr_array([r for _, r in items])
-            buf = (ctypes.c_double if t == "Real" else ctypes.c_int) * len(items)
-            buf = buf()
-            self.parts.append((t, cols, vrs, buf, np.ctypeslib.as_array(buf)))
+            buf = ((ctypes.c_double if t == "Real" else ctypes.c_int) * len(items))()
+            self.parts.append((f"fmi2Get{t}", getattr(d, f"fmi2Get{t}"), cols, vrs, len(items), buf,
+                               np.ctypeslib.as_array(buf)))
 
     def read(self, row: np.ndarray):
-        for t, cols, vrs, buf, view in self.parts:
-            if t == "Real":
-                self.slave.get_real_into(vrs, buf)
-            else:
-                self.slave.get_int_into(vrs, buf, boolean=(t == "Boolean"))
+        c = self.slave.c
+        for call, fn, cols, vrs, n, buf, view in self.parts:
+            st = fn(c, vrs, n, buf)
+            if st:
+                self.slave.fail(call, st)
             row[cols] = view
 
 
