@@ -8,7 +8,9 @@ The held random disturbances draw from numpy's generator instead of ChaCha8: the
 distributions and sample times, not the same numbers (the cost is what is compared).
 """
 
+import json
 import math
+import os
 
 import numpy as np
 
@@ -146,9 +148,15 @@ def integrate(t_end=10.0, h=1e-3, max_internal_step=1e-3, w=None):
     return x
 
 
-OUTPUTS = ["meas_x", "meas_y", "meas_z", "meas_phi", "meas_theta", "meas_psi",
-           "vx", "vy", "vz", "phi_dot", "theta_dot", "psi_dot"]
-_OUT_INDEX = [X, Y, Z, PHI, THETA, PSI, VX, VY, VZ, PHI_DOT, THETA_DOT, PSI_DOT]
+# The outputs the closed loop reads (wiring.json, its one declaration), each the state
+# component of the same name (the sensor of this peer is noise-free).
+_STATE_OF = {"meas_x": X, "meas_y": Y, "meas_z": Z, "meas_phi": PHI, "meas_theta": THETA,
+             "meas_psi": PSI, "vx": VX, "vy": VY, "vz": VZ, "phi_dot": PHI_DOT,
+             "theta_dot": THETA_DOT, "psi_dot": PSI_DOT}
+with open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "wiring.json"),
+          encoding="utf-8") as _f:
+    OUTPUTS = [out for out, _ in json.load(_f)["plant_to_controller"]]
+_OUT_INDEX = [_STATE_OF[n] for n in OUTPUTS]
 
 
 class QuadrotorPlantPy(Fmi2Slave):

@@ -19,8 +19,9 @@ DIST = os.path.join(ROOT, "dist")
 QUADSIM = os.path.join(ROOT, "target", "release", "quadsim")
 MISSION = os.path.join(ROOT, "target", "release", "mission")
 
-WIRED = ["meas_x", "meas_y", "meas_z", "meas_phi", "meas_theta", "meas_psi",
-         "vx", "vy", "vz", "phi_dot", "theta_dot", "psi_dot"]
+# The plant outputs the controller reads: from the closed loop's one declaration.
+with open(os.path.join(ROOT, "wiring.json"), encoding="utf-8") as _f:
+    WIRED = [out for out, _ in json.load(_f)["plant_to_controller"]]
 
 
 def scenario(duration, step=1e-3, output_interval=None, max_internal_step=None):
