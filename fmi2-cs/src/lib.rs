@@ -9,6 +9,7 @@
 //! -> the model's trait methods. Models never call back except to log.
 
 pub mod abi;
+mod export;
 pub mod html;
 pub mod instance;
 pub mod log;

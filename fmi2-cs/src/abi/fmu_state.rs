@@ -1,0 +1,230 @@
+//! FMU state: `fmi2GetFMUstate`, `fmi2SetFMUstate`, `fmi2FreeFMUstate`,
+//! `fmi2SerializedFMUstateSize`, `fmi2SerializeFMUstate`, `fmi2DeSerializeFMUstate`.
+
+use fmi_sys::fmi2::*;
+
+use super::component::Component;
+use super::{slice, slice_mut, status, with, ERROR};
+use crate::instance::{Snapshot, Status};
+use crate::model::Model;
+
+impl<M: Model> Component<M> {
+    fn owns(&self, s: *mut Snapshot<M>) -> bool {
+        !s.is_null() && self.snapshots.contains(&s)
+    }
+
+    fn register(&mut self, s: Snapshot<M>) -> *mut Snapshot<M> {
+        let p = Box::into_raw(Box::new(s));
+        self.snapshots.push(p);
+        p
+    }
+}
+
+/// `fmi2GetFMUstate`.
+///
+/// # Safety
+/// As [`component`]; `state` is NULL or points to an `fmi2FMUstate`.
+pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
+    const F: &str = "fmi2GetFMUstate";
+    // SAFETY: forwarded contract.
+    unsafe {
+        with::<M>(c, F, |comp| {
+            if state.is_null() {
+                return status(comp.inst.fail(format_args!("{F}: FMUstate is NULL")));
+            }
+            let existing = *state as *mut Snapshot<M>;
+            if existing.is_null() {
+                match comp.inst.snapshot() {
+                    Ok(s) => {
+                        *state = comp.register(s) as fmi2FMUstate;
+                        status(Status::Ok)
+                    }
+                    Err(s) => status(s),
+                }
+            } else if comp.owns(existing) {
+                status(comp.inst.snapshot_into(&mut *existing))
+            } else {
+                status(comp.inst.fail(format_args!(
+                    "{F}: *FMUstate is not an FMU state of this instance"
+                )))
+            }
+        })
+    }
+}
+
+/// `fmi2SetFMUstate`.
+///
+/// # Safety
+/// As [`component`].
+pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
+    const F: &str = "fmi2SetFMUstate";
+    // SAFETY: forwarded contract.
+    unsafe {
+        with::<M>(c, F, |comp| {
+            let s = state as *mut Snapshot<M>;
+            if !comp.owns(s) {
+                return status(comp.inst.fail(format_args!(
+                    "{F}: FMUstate is NULL or not an FMU state of this instance"
+                )));
+            }
+            status(comp.inst.restore(&*s))
+        })
+    }
+}
+
+/// `fmi2FreeFMUstate`.
+///
+/// # Safety
+/// As [`component`]; `state` is NULL or points to an `fmi2FMUstate`.
+pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
+    const F: &str = "fmi2FreeFMUstate";
+    // SAFETY: forwarded contract.
+    unsafe {
+        with::<M>(c, F, |comp| {
+            if let Err(s) = comp.inst.allowed(F, crate::instance::allowed::ANY) {
+                return status(s);
+            }
+            if state.is_null() || (*state).is_null() {
+                return status(Status::Ok); // nothing to free
+            }
+            let s = *state as *mut Snapshot<M>;
+            if !comp.owns(s) {
+                return status(comp.inst.fail(format_args!(
+                    "{F}: *FMUstate is not an FMU state of this instance"
+                )));
+            }
+            comp.snapshots.retain(|p| *p != s);
+            drop(Box::from_raw(s));
+            *state = std::ptr::null_mut();
+            status(Status::Ok)
+        })
+    }
+}
+
+/// `fmi2SerializedFMUstateSize`.
+///
+/// # Safety
+/// As [`component`]; `size` is NULL or writable.
+pub unsafe fn serialized_fmu_state_size<M: Model>(
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    size: *mut usize,
+) -> fmi2Status {
+    const F: &str = "fmi2SerializedFMUstateSize";
+    // SAFETY: forwarded contract.
+    unsafe {
+        with::<M>(c, F, |comp| {
+            if let Err(s) = comp.inst.allowed(F, crate::instance::allowed::ANY) {
+                return status(s);
+            }
+            let s = state as *mut Snapshot<M>;
+            if size.is_null() {
+                return status(comp.inst.fail(format_args!("{F}: size is NULL")));
+            }
+            if !comp.owns(s) {
+                return status(comp.inst.fail(format_args!(
+                    "{F}: FMUstate is NULL or not an FMU state of this instance"
+                )));
+            }
+            match comp.inst.serialize(&*s) {
+                Ok(b) => {
+                    *size = b.len();
+                    status(Status::Ok)
+                }
+                Err(st) => status(st),
+            }
+        })
+    }
+}
+
+/// `fmi2SerializeFMUstate`.
+///
+/// # Safety
+/// As [`component`]; `bytes` is NULL or holds `size` writable bytes.
+pub unsafe fn serialize_fmu_state<M: Model>(
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    bytes: *mut fmi2Byte,
+    size: usize,
+) -> fmi2Status {
+    const F: &str = "fmi2SerializeFMUstate";
+    // SAFETY: forwarded contract.
+    unsafe {
+        with::<M>(c, F, |comp| {
+            if let Err(s) = comp.inst.allowed(F, crate::instance::allowed::ANY) {
+                return status(s);
+            }
+            let s = state as *mut Snapshot<M>;
+            if !comp.owns(s) {
+                return status(comp.inst.fail(format_args!(
+                    "{F}: FMUstate is NULL or not an FMU state of this instance"
+                )));
+            }
+            let b = match comp.inst.serialize(&*s) {
+                Ok(b) => b,
+                Err(st) => return status(st),
+            };
+            if size != b.len() {
+                return status(comp.inst.fail(format_args!(
+                    "{F}: size = {size} but the state needs exactly {} bytes (see fmi2SerializedFMUstateSize)",
+                    b.len()
+                )));
+            }
+            let Some(out) = slice_mut(&mut comp.inst, F, "serializedState", bytes as *mut u8, size)
+            else {
+                return ERROR;
+            };
+            out.copy_from_slice(&b);
+            status(Status::Ok)
+        })
+    }
+}
+
+/// `fmi2DeSerializeFMUstate`.
+///
+/// # Safety
+/// As [`component`]; `bytes` is NULL or holds `size` bytes; `state` is NULL or points to an
+/// `fmi2FMUstate`.
+pub unsafe fn deserialize_fmu_state<M: Model>(
+    c: fmi2Component,
+    bytes: *const fmi2Byte,
+    size: usize,
+    state: *mut fmi2FMUstate,
+) -> fmi2Status {
+    const F: &str = "fmi2DeSerializeFMUstate";
+    // SAFETY: forwarded contract.
+    unsafe {
+        with::<M>(c, F, |comp| {
+            if state.is_null() {
+                return status(comp.inst.fail(format_args!("{F}: FMUstate is NULL")));
+            }
+            if bytes.is_null() {
+                return status(comp.inst.fail(format_args!("{F}: serializedState is NULL")));
+            }
+            let Some(b) = slice(
+                &mut comp.inst,
+                F,
+                "serializedState",
+                bytes as *const u8,
+                size,
+            ) else {
+                return ERROR;
+            };
+            let snap = match comp.inst.deserialize(b) {
+                Ok(s) => s,
+                Err(st) => return status(st),
+            };
+            let existing = *state as *mut Snapshot<M>;
+            if existing.is_null() {
+                *state = comp.register(snap) as fmi2FMUstate;
+            } else if comp.owns(existing) {
+                *existing = snap;
+            } else {
+                return status(comp.inst.fail(format_args!(
+                    "{F}: *FMUstate is not an FMU state of this instance"
+                )));
+            }
+            status(Status::Ok)
+        })
+    }
+}

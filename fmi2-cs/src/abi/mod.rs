@@ -1,0 +1,179 @@
+//! The FMI 2.0 C entry points, generic over the model. [`crate::export_fmi2!`] emits the
+//! `#[no_mangle]` symbols in a model crate, each calling one function here.
+//!
+//! Every function: checks the component pointer ([`component`]), checks array and string
+//! arguments (NULL arrays with `nvr > 0` are errors), catches panics (a panic never crosses
+//! the C boundary: it becomes `fmi2Error` and the instance enters the error state), and hands
+//! the call to [`Instance`], which holds every FMI rule.
+//!
+//! One file per group of functions: [`lifecycle`] (instantiate, free, setup, initialization,
+//! terminate, reset, debug logging), [`values`] (get/set), [`step`] (doStep, cancelStep,
+//! status queries), [`fmu_state`] (get/set/free/serialize/deserialize FMU state),
+//! [`unsupported`] (derivatives); [`component`] is the component handle. This file holds
+//! what they share: status conversion, panic catching, array and string checks.
+
+use std::ffi::{c_char, CStr};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+use fmi_sys::fmi2::*;
+
+use crate::instance::{Instance, Phase, Status};
+use crate::model::Model;
+
+/// An entry point that takes only the component and calls one [`Instance`] method.
+macro_rules! simple {
+    ($(#[$doc:meta])* $name:ident, $fname:literal, $method:ident) => {
+        $(#[$doc])*
+        ///
+        /// # Safety
+        /// As [`crate::abi::component`].
+        pub unsafe fn $name<M: Model>(c: fmi2Component) -> fmi2Status {
+            // SAFETY: forwarded contract.
+            unsafe { super::with::<M>(c, $fname, |comp| super::status(comp.inst.$method())) }
+        }
+    };
+}
+
+pub mod component;
+pub mod fmu_state;
+pub mod lifecycle;
+pub mod step;
+pub mod unsupported;
+pub mod values;
+
+pub use component::Component;
+pub use fmu_state::{
+    deserialize_fmu_state, free_fmu_state, get_fmu_state, serialize_fmu_state,
+    serialized_fmu_state_size, set_fmu_state,
+};
+pub use lifecycle::{
+    enter_initialization_mode, exit_initialization_mode, free_instance, get_types_platform,
+    get_version, instantiate, reset, set_debug_logging, setup_experiment, terminate,
+};
+pub use step::{
+    cancel_step, do_step, get_boolean_status, get_integer_status, get_real_status, get_status,
+    get_string_status,
+};
+pub use unsupported::{
+    get_directional_derivative, get_real_output_derivatives, set_real_input_derivatives,
+};
+pub use values::{
+    get_boolean, get_integer, get_real, get_string, set_boolean, set_integer, set_real, set_string,
+};
+
+pub(crate) fn status(s: Status) -> fmi2Status {
+    s as fmi2Status
+}
+
+pub(crate) const ERROR: fmi2Status = fmi2Status_fmi2Error;
+
+/// Messages that cannot reach a logger (no component, no callbacks) go to stderr.
+pub(crate) fn orphan(function: &str, msg: &str) {
+    eprintln!("[fmi2-cs] {function}: {msg}");
+}
+
+/// The text of a caught panic.
+pub(crate) fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
+    p.downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| p.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "unknown panic".into())
+}
+
+/// Run `f` on the component, catching panics.
+///
+/// # Safety
+/// As [`component`].
+pub(crate) unsafe fn with<M: Model>(
+    c: fmi2Component,
+    function: &str,
+    f: impl FnOnce(&mut Component<M>) -> fmi2Status,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    let Some(comp) = (unsafe { component::component::<M>(c, function) }) else {
+        return ERROR;
+    };
+    let comp_ptr: *mut Component<M> = comp;
+    match catch_unwind(AssertUnwindSafe(|| f(comp))) {
+        Ok(s) => s,
+        Err(p) => {
+            // SAFETY: the closure has ended; the component is still alive.
+            let comp = unsafe { &mut *comp_ptr };
+            comp.inst.phase = Phase::Error;
+            let msg = panic_message(&*p);
+            let _ = catch_unwind(AssertUnwindSafe(|| {
+                comp.inst
+                    .log
+                    .error(format_args!("{function}: internal error: {msg}"))
+            }));
+            ERROR
+        }
+    }
+}
+
+/// The standard's name of the length argument that goes with array argument `what`.
+fn count_name(what: &str) -> &'static str {
+    match what {
+        "categories" => "nCategories",
+        "serializedState" | "FMUstate" => "size",
+        _ => "nvr",
+    }
+}
+
+/// A slice from a C array; `None` (after logging) when the pointer is NULL and `n > 0`.
+///
+/// # Safety
+/// `p` is NULL or points to `n` valid elements.
+pub(crate) unsafe fn slice<'a, T, M: Model>(
+    inst: &mut Instance<M>,
+    function: &str,
+    what: &str,
+    p: *const T,
+    n: usize,
+) -> Option<&'a [T]> {
+    if n == 0 {
+        return Some(&[]);
+    }
+    if p.is_null() {
+        let count = count_name(what);
+        inst.fail(format_args!("{function}: {what} is NULL but {count} = {n}"));
+        return None;
+    }
+    // SAFETY: the caller guarantees n valid elements.
+    Some(unsafe { std::slice::from_raw_parts(p, n) })
+}
+
+/// # Safety
+/// `p` is NULL or points to `n` valid writable elements.
+pub(crate) unsafe fn slice_mut<'a, T, M: Model>(
+    inst: &mut Instance<M>,
+    function: &str,
+    what: &str,
+    p: *mut T,
+    n: usize,
+) -> Option<&'a mut [T]> {
+    if n == 0 {
+        return Some(&mut []);
+    }
+    if p.is_null() {
+        let count = count_name(what);
+        inst.fail(format_args!("{function}: {what} is NULL but {count} = {n}"));
+        return None;
+    }
+    // SAFETY: the caller guarantees n valid elements.
+    Some(unsafe { std::slice::from_raw_parts_mut(p, n) })
+}
+
+/// A Rust string from a C string; `Err` says why not.
+///
+/// # Safety
+/// `p` is NULL or a NUL-terminated string.
+pub(crate) unsafe fn c_str<'a>(p: *const c_char) -> Result<&'a str, &'static str> {
+    if p.is_null() {
+        return Err("is NULL");
+    }
+    // SAFETY: NUL-terminated per contract.
+    unsafe { CStr::from_ptr(p) }
+        .to_str()
+        .map_err(|_| "is not valid UTF-8")
+}
