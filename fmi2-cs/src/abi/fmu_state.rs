@@ -23,7 +23,7 @@ impl<M: Model> Component<M> {
 /// `fmi2GetFMUstate`.
 ///
 /// # Safety
-/// As [`component`]; `state` is NULL or points to an `fmi2FMUstate`.
+/// `c` may be any value (checked, see [`crate::abi::component`]); `state` is NULL or points to an `fmi2FMUstate`.
 pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
     const F: &str = "fmi2GetFMUstate";
     // SAFETY: forwarded contract.
@@ -55,7 +55,7 @@ pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate
 /// `fmi2SetFMUstate`.
 ///
 /// # Safety
-/// As [`component`].
+/// `c` may be any value (checked, see [`crate::abi::component`]).
 pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
     const F: &str = "fmi2SetFMUstate";
     // SAFETY: forwarded contract.
@@ -75,7 +75,7 @@ pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> 
 /// `fmi2FreeFMUstate`.
 ///
 /// # Safety
-/// As [`component`]; `state` is NULL or points to an `fmi2FMUstate`.
+/// `c` may be any value (checked, see [`crate::abi::component`]); `state` is NULL or points to an `fmi2FMUstate`.
 pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
     const F: &str = "fmi2FreeFMUstate";
     // SAFETY: forwarded contract.
@@ -104,7 +104,7 @@ pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstat
 /// `fmi2SerializedFMUstateSize`.
 ///
 /// # Safety
-/// As [`component`]; `size` is NULL or writable.
+/// `c` may be any value (checked, see [`crate::abi::component`]); `size` is NULL or writable.
 pub unsafe fn serialized_fmu_state_size<M: Model>(
     c: fmi2Component,
     state: fmi2FMUstate,
@@ -140,7 +140,7 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
 /// `fmi2SerializeFMUstate`.
 ///
 /// # Safety
-/// As [`component`]; `bytes` is NULL or holds `size` writable bytes.
+/// `c` may be any value (checked, see [`crate::abi::component`]); `bytes` is NULL or holds `size` writable bytes.
 pub unsafe fn serialize_fmu_state<M: Model>(
     c: fmi2Component,
     state: fmi2FMUstate,
@@ -183,7 +183,7 @@ pub unsafe fn serialize_fmu_state<M: Model>(
 /// `fmi2DeSerializeFMUstate`.
 ///
 /// # Safety
-/// As [`component`]; `bytes` is NULL or holds `size` bytes; `state` is NULL or points to an
+/// `c` may be any value (checked, see [`crate::abi::component`]); `bytes` is NULL or holds `size` bytes; `state` is NULL or points to an
 /// `fmi2FMUstate`.
 pub unsafe fn deserialize_fmu_state<M: Model>(
     c: fmi2Component,

@@ -7,7 +7,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use fmi_sys::fmi2::*;
 
-use super::component::{component, magic, Component};
+use super::component::{Component, CAPACITY, REGISTRY};
 use super::{c_str, orphan, panic_message, slice, status, with, ERROR};
 use crate::instance::Instance;
 use crate::log::{c_string, Log, LogStatus};
@@ -130,12 +130,16 @@ pub unsafe fn instantiate<M: Model>(
             return reject(format!("the model's variable table is inconsistent: {e}"));
         }
         let inst = Instance::<M>::new(name, log, logging_on != 0);
-        let comp = Box::new(Component {
-            magic: magic::<M>(),
-            inst,
-            snapshots: Vec::new(),
-        });
-        Box::into_raw(comp) as fmi2Component
+        match REGISTRY.insert(Box::new(Component::new(inst))) {
+            Ok(c) => c,
+            Err(mut comp) => {
+                comp.inst.log.error(format_args!(
+                    "{F}: {CAPACITY} instances are alive, the most this FMU holds at once \
+                     (free one with fmi2FreeInstance); no instance created"
+                ));
+                std::ptr::null_mut()
+            }
+        }
     }));
     r.unwrap_or_else(|p| {
         orphan(F, &format!("internal error: {}", panic_message(&*p)));
@@ -143,32 +147,34 @@ pub unsafe fn instantiate<M: Model>(
     })
 }
 
-/// `fmi2FreeInstance`: frees the instance and every FMU state it still owns.
+/// `fmi2FreeInstance`: unregisters the instance, then frees it and every FMU state it still
+/// owns. A NULL, freed or foreign component is reported on stderr and left alone.
 ///
 /// # Safety
-/// As [`component`].
+/// None for `c` (any value is checked against the registry, see [`super::component`]); the
+/// master does not use the instance from another thread during the call.
 pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
+    const F: &str = "fmi2FreeInstance";
     // SAFETY: forwarded contract.
-    let Some(comp) = (unsafe { component::<M>(c, "fmi2FreeInstance") }) else {
-        return;
+    let mut comp = match unsafe { REGISTRY.remove::<M>(c) } {
+        Ok(comp) => comp,
+        Err(why) => return orphan(F, why.reason()),
     };
     let _ = catch_unwind(AssertUnwindSafe(|| {
-        comp.inst.trace(format_args!("fmi2FreeInstance()"));
-        comp.magic = 0;
+        comp.inst.trace(format_args!("{F}()"));
         for s in comp.snapshots.drain(..) {
             // SAFETY: registered pointers come from Box::into_raw and are freed only here or in
             // fmi2FreeFMUstate (which unregisters them).
             drop(unsafe { Box::from_raw(s) });
         }
-        // SAFETY: `c` came from Box::into_raw in instantiate and is freed once (magic cleared).
-        drop(unsafe { Box::from_raw(c as *mut Component<M>) });
+        drop(comp);
     }));
 }
 
 /// `fmi2SetDebugLogging`.
 ///
 /// # Safety
-/// As [`component`]; `categories` is NULL or holds `n` C strings.
+/// `c` may be any value (checked, see [`crate::abi::component`]); `categories` is NULL or holds `n` C strings.
 pub unsafe fn set_debug_logging<M: Model>(
     c: fmi2Component,
     on: fmi2Boolean,
@@ -216,7 +222,7 @@ simple!(
 /// `fmi2SetupExperiment`.
 ///
 /// # Safety
-/// As [`component`].
+/// `c` may be any value (checked, see [`crate::abi::component`]).
 pub unsafe fn setup_experiment<M: Model>(
     c: fmi2Component,
     tolerance_defined: fmi2Boolean,

@@ -1,7 +1,8 @@
 //! The FMI 2.0 C entry points, generic over the model. [`crate::export_fmi2!`] emits the
 //! `#[no_mangle]` symbols in a model crate, each calling one function here.
 //!
-//! Every function: checks the component pointer ([`component`]), checks array and string
+//! Every function: checks the component against the registry of live instances
+//! ([`component`]: never dereferenced unless live), checks array and string
 //! arguments (NULL arrays with `nvr > 0` are errors), catches panics (a panic never crosses
 //! the C boundary: it becomes `fmi2Error` and the instance enters the error state), and hands
 //! the call to [`Instance`], which holds every FMI rule.
@@ -26,7 +27,7 @@ macro_rules! simple {
         $(#[$doc])*
         ///
         /// # Safety
-        /// As [`crate::abi::component`].
+        /// `c` may be any value (checked, see [`crate::abi::component`]).
         pub unsafe fn $name<M: Model>(c: fmi2Component) -> fmi2Status {
             // SAFETY: forwarded contract.
             unsafe { super::with::<M>(c, $fname, |comp| super::status(comp.inst.$method())) }
@@ -83,7 +84,8 @@ pub(crate) fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
 /// Run `f` on the component, catching panics.
 ///
 /// # Safety
-/// As [`component`].
+/// `c` may be any value (checked, see [`crate::abi::component`]); the master does not call
+/// into the same instance from another thread meanwhile (FMI 2.0).
 pub(crate) unsafe fn with<M: Model>(
     c: fmi2Component,
     function: &str,

@@ -10,7 +10,7 @@ use crate::model::Model;
 /// `fmi2DoStep`.
 ///
 /// # Safety
-/// As [`component`].
+/// `c` may be any value (checked, see [`crate::abi::component`]).
 pub unsafe fn do_step<M: Model>(
     c: fmi2Component,
     t: fmi2Real,
@@ -63,7 +63,7 @@ fn status_unavailable<M: Model>(
 /// A status query of a kind this slave never has: `value` checked, then [`status_unavailable`].
 ///
 /// # Safety
-/// As [`component`].
+/// `c` may be any value (checked, see [`crate::abi::component`]).
 unsafe fn never_available<M: Model, T>(
     c: fmi2Component,
     function: &'static str,
@@ -84,7 +84,7 @@ unsafe fn never_available<M: Model, T>(
 /// `fmi2GetStatus` (steps are synchronous: no status of this kind exists).
 ///
 /// # Safety
-/// As [`component`].
+/// `c` may be any value (checked, see [`crate::abi::component`]).
 pub unsafe fn get_status<M: Model>(
     c: fmi2Component,
     kind: fmi2StatusKind,
@@ -97,7 +97,7 @@ pub unsafe fn get_status<M: Model>(
 /// `fmi2GetRealStatus` (`fmi2LastSuccessfulTime`).
 ///
 /// # Safety
-/// As [`component`]; `value` is NULL or writable.
+/// `c` may be any value (checked, see [`crate::abi::component`]); `value` is NULL or writable.
 pub unsafe fn get_real_status<M: Model>(
     c: fmi2Component,
     kind: fmi2StatusKind,
@@ -127,7 +127,7 @@ pub unsafe fn get_real_status<M: Model>(
 /// `fmi2GetIntegerStatus` (no integer status kinds in FMI 2.0).
 ///
 /// # Safety
-/// As [`component`].
+/// `c` may be any value (checked, see [`crate::abi::component`]).
 pub unsafe fn get_integer_status<M: Model>(
     c: fmi2Component,
     kind: fmi2StatusKind,
@@ -140,7 +140,7 @@ pub unsafe fn get_integer_status<M: Model>(
 /// `fmi2GetBooleanStatus` (`fmi2Terminated`).
 ///
 /// # Safety
-/// As [`component`]; `value` is NULL or writable.
+/// `c` may be any value (checked, see [`crate::abi::component`]); `value` is NULL or writable.
 pub unsafe fn get_boolean_status<M: Model>(
     c: fmi2Component,
     kind: fmi2StatusKind,
@@ -170,7 +170,7 @@ pub unsafe fn get_boolean_status<M: Model>(
 /// `fmi2GetStringStatus` (no string status is available).
 ///
 /// # Safety
-/// As [`component`].
+/// `c` may be any value (checked, see [`crate::abi::component`]).
 pub unsafe fn get_string_status<M: Model>(
     c: fmi2Component,
     kind: fmi2StatusKind,

@@ -18,7 +18,7 @@ fn unsupported<M: Model>(comp: &mut Component<M>, function: &str, why: &str) -> 
 /// `fmi2GetDirectionalDerivative` (not provided).
 ///
 /// # Safety
-/// As [`component`].
+/// `c` may be any value (checked, see [`crate::abi::component`]).
 pub unsafe fn get_directional_derivative<M: Model>(c: fmi2Component) -> fmi2Status {
     const F: &str = "fmi2GetDirectionalDerivative";
     // SAFETY: forwarded contract.
@@ -32,7 +32,7 @@ pub unsafe fn get_directional_derivative<M: Model>(c: fmi2Component) -> fmi2Stat
 /// `fmi2SetRealInputDerivatives` (not supported).
 ///
 /// # Safety
-/// As [`component`].
+/// `c` may be any value (checked, see [`crate::abi::component`]).
 pub unsafe fn set_real_input_derivatives<M: Model>(c: fmi2Component) -> fmi2Status {
     const F: &str = "fmi2SetRealInputDerivatives";
     // SAFETY: forwarded contract.
@@ -46,7 +46,7 @@ pub unsafe fn set_real_input_derivatives<M: Model>(c: fmi2Component) -> fmi2Stat
 /// `fmi2GetRealOutputDerivatives` (not supported).
 ///
 /// # Safety
-/// As [`component`].
+/// `c` may be any value (checked, see [`crate::abi::component`]).
 pub unsafe fn get_real_output_derivatives<M: Model>(c: fmi2Component) -> fmi2Status {
     const F: &str = "fmi2GetRealOutputDerivatives";
     // SAFETY: forwarded contract.

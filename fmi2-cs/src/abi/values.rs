@@ -9,7 +9,7 @@ use crate::model::Model;
 /// Check the arrays of a getter and hand them to `get`.
 ///
 /// # Safety
-/// As [`component`]; `vr` and `value` are NULL or hold `nvr` elements.
+/// `c` may be any value (checked, see [`crate::abi::component`]); `vr` and `value` are NULL or hold `nvr` elements.
 unsafe fn get_array<M: Model, T>(
     c: fmi2Component,
     function: &'static str,
