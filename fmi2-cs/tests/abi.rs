@@ -907,3 +907,138 @@ fn types_platform_and_version() {
     assert_eq!(tp.to_str().unwrap(), "default");
     assert_eq!(v.to_str().unwrap(), "2.0");
 }
+
+/// Every entry point that takes a component, with otherwise valid arguments: [`calls`] and
+/// the FMU-state and status functions it leaves out.
+fn every_component_call() -> Vec<(&'static str, Call)> {
+    let mut all: Vec<(&'static str, Call)> = calls().into_iter().map(|(n, c, _)| (n, c)).collect();
+    let more: [(&'static str, Call); 8] = unsafe {
+        [
+            ("fmi2SetFMUstate", |c| {
+                abi::set_fmu_state::<Toy>(c, null_mut())
+            }),
+            ("fmi2FreeFMUstate", |c| {
+                let mut s: fmi2FMUstate = null_mut();
+                abi::free_fmu_state::<Toy>(c, &mut s)
+            }),
+            ("fmi2SerializedFMUstateSize", |c| {
+                let mut n = 0;
+                abi::serialized_fmu_state_size::<Toy>(c, null_mut(), &mut n)
+            }),
+            ("fmi2SerializeFMUstate", |c| {
+                let mut b = [0 as fmi2Byte; 8];
+                abi::serialize_fmu_state::<Toy>(c, null_mut(), b.as_mut_ptr(), 8)
+            }),
+            ("fmi2DeSerializeFMUstate", |c| {
+                let b = [0 as fmi2Byte; 8];
+                let mut s: fmi2FMUstate = null_mut();
+                abi::deserialize_fmu_state::<Toy>(c, b.as_ptr(), 8, &mut s)
+            }),
+            ("fmi2GetStatus", |c| {
+                let mut st = 0;
+                abi::get_status::<Toy>(c, fmi2StatusKind_fmi2DoStepStatus, &mut st)
+            }),
+            ("fmi2GetIntegerStatus", |c| {
+                let mut i = 0;
+                abi::get_integer_status::<Toy>(c, fmi2StatusKind_fmi2PendingStatus, &mut i)
+            }),
+            ("fmi2GetStringStatus", |c| {
+                let mut s: fmi2String = null();
+                abi::get_string_status::<Toy>(c, fmi2StatusKind_fmi2PendingStatus, &mut s)
+            }),
+        ]
+    };
+    all.extend(more);
+    all
+}
+
+/// Every entry point on component `c` returns fmi2Error (and fmi2FreeInstance does nothing).
+fn refused_everywhere(c: fmi2Component, what: &str) {
+    for (name, call) in every_component_call() {
+        assert_eq!(call(c), ERROR, "{name} with {what}");
+    }
+    unsafe { abi::free_instance::<Toy>(c) }; // must not crash, nor free anything
+}
+
+#[test]
+fn freed_component_is_an_error_everywhere() {
+    let msgs = Messages::new();
+    let c = in_state(StepComplete, &msgs);
+    let mut s: fmi2FMUstate = null_mut();
+    assert_eq!(unsafe { abi::get_fmu_state::<Toy>(c, &mut s) }, OK);
+    unsafe { abi::free_instance::<Toy>(c) };
+    refused_everywhere(c, "a freed component");
+    // freed twice above: the next instance is a normal one
+    let d = in_state(StepComplete, &msgs);
+    assert_eq!(unsafe { abi::do_step::<Toy>(d, 0.0, 0.1, 0) }, OK);
+    unsafe { abi::free_instance::<Toy>(d) };
+}
+
+#[test]
+fn component_of_another_model_is_an_error_everywhere() {
+    let msgs = Messages::new();
+    let o = instantiate_model::<Other>(&msgs);
+    assert!(!o.is_null());
+    for (name, call) in every_component_call() {
+        assert_eq!(call(o), ERROR, "{name} with an instance of another model");
+    }
+    unsafe { abi::free_instance::<Toy>(o) }; // refused: not a Toy
+                                             // the Other instance is untouched and still alive
+    assert_eq!(unsafe { abi::enter_initialization_mode::<Other>(o) }, OK);
+    unsafe { abi::free_instance::<Other>(o) };
+    assert_eq!(unsafe { abi::enter_initialization_mode::<Other>(o) }, ERROR);
+}
+
+#[test]
+fn pointer_into_the_middle_of_a_slot_is_an_error_everywhere() {
+    let msgs = Messages::new();
+    let c = in_state(StepComplete, &msgs);
+    for off in [1usize, 4, 7] {
+        refused_everywhere(
+            c.wrapping_byte_add(off),
+            "a pointer into the middle of a slot",
+        );
+    }
+    // the instance behind the slot is untouched
+    assert_eq!(unsafe { abi::do_step::<Toy>(c, 0.0, 0.1, 0) }, OK);
+    unsafe { abi::free_instance::<Toy>(c) };
+}
+
+#[test]
+fn garbage_pointers_are_an_error_everywhere() {
+    // zeroed and patterned heap memory the layer never handed out, an unmapped address, the
+    // end of the address space, a misaligned stack address
+    let zeros = vec![0u64; 1 << 13];
+    let pattern = vec![0xa5a5_a5a5_a5a5_a5a5u64; 1 << 13];
+    let local = 0u64;
+    let mut x: u64 = 0x9e37_79b9_7f4a_7c15;
+    let mut random = Vec::new();
+    for _ in 0..20 {
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        random.push(x as usize as fmi2Component);
+    }
+    let fixed = [
+        zeros.as_ptr() as fmi2Component,
+        pattern.as_ptr() as fmi2Component,
+        0x10 as fmi2Component,
+        0xdead_beef as fmi2Component,
+        usize::MAX as fmi2Component,
+        (&local as *const u64 as usize + 3) as fmi2Component,
+    ];
+    for c in fixed.into_iter().chain(random) {
+        refused_everywhere(c, &format!("the garbage pointer {c:p}"));
+    }
+}
+
+#[test]
+fn free_then_instantiate_again() {
+    let msgs = Messages::new();
+    for _ in 0..100 {
+        let c = in_state(StepComplete, &msgs);
+        assert_eq!(unsafe { abi::do_step::<Toy>(c, 0.0, 0.1, 0) }, OK);
+        unsafe { abi::free_instance::<Toy>(c) };
+        assert_eq!(unsafe { abi::do_step::<Toy>(c, 0.1, 0.1, 0) }, ERROR);
+    }
+}

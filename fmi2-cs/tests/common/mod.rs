@@ -280,13 +280,18 @@ pub fn guid<M: Model>() -> CString {
 
 /// Instantiate a Toy through the C ABI.
 pub fn instantiate(msgs: &Messages) -> fmi2Component {
+    instantiate_model::<Toy>(msgs)
+}
+
+/// Instantiate model `M` through the C ABI.
+pub fn instantiate_model<M: Model>(msgs: &Messages) -> fmi2Component {
     let cb = callbacks(msgs);
     let name = cstr("toy");
-    let g = guid::<Toy>();
+    let g = guid::<M>();
     let res = cstr("file:///tmp/resources");
     // SAFETY: valid arguments.
     unsafe {
-        fmi2_cs::abi::instantiate::<Toy>(
+        fmi2_cs::abi::instantiate::<M>(
             name.as_ptr(),
             fmi2Type_fmi2CoSimulation,
             g.as_ptr(),
