@@ -238,10 +238,24 @@ def case_bad_component(key, how, fn):
     elif how == "freed":
         i = drive(key, spec.SC)
         c = i.c
-        i.free()  # dangling: a use after free by the master (undefined in C; docs: fmi2Error)
+        i.free()  # a use after free by the master: the registry answers fmi2Error (docs)
+    elif how == "mid_slot":
+        keep = drive(key, spec.SC)
+        c = keep.c + 4  # inside the registry slot of a live instance, not on its boundary
+    elif how == "random":
+        rng = random.Random(f"{key}/{fn}")
+        cs = [rng.getrandbits(64) or 1 for _ in range(8)] + [0x10, 0xdeadbeef, 2**64 - 8]
+        for c in cs:
+            r = comp_call(f, fn, c)
+            if fn != "fmi2FreeInstance":
+                eq_status(r, ERROR, f"{fn}(random component {c:#x})")
+        return {"pointers": len(cs), "returned": "fmi2Error" if fn != "fmi2FreeInstance"
+                else "(void)"}
     else:
         raise KeyError(how)
     r = comp_call(f, fn, c)
+    if how == "mid_slot":  # the live instance behind the slot is untouched
+        eq_status(keep.step(), OK, f"a step of the instance after {fn}(its handle + 4)")
     if fn != "fmi2FreeInstance":
         eq_status(r, ERROR, f"{fn}({how} component)")
         return {"returned": S[r], "expected": "fmi2Error"}
@@ -845,6 +859,33 @@ def case_many_instances(key):
     return {"instances": 50}
 
 
+def case_capacity(key):
+    """Instantiate until fmi2Instantiate returns NULL: it must say it is full and how many
+    instances it holds, and that is how many it gave; freeing one makes room again."""
+    f = fmu(key)
+    insts = []
+    while len(insts) < 100_000:
+        i = Inst(f)
+        if not i.c:
+            break
+        insts.append(i)
+    check(not i.c, "no limit within 100000 instances")
+    full = next((m.message for m in i.messages if m.status == ERROR and
+                 "instances are alive" in m.message), None)
+    check(full is not None, f"NULL without a reason: {[m.message for m in i.messages]}")
+    cap = int(full.split("fmi2Instantiate: ")[1].split()[0])
+    check(cap == len(insts), f"{len(insts)} instances given, the message says {cap}: {full}")
+    handles = {j.c for j in insts}
+    check(len(handles) == cap, "two live instances share a handle")
+    insts[cap // 2].free()
+    again = drive(key, spec.SC)
+    check(again.c == insts[cap // 2].c, "the freed slot is not the one reused")
+    eq_status(again.step(), OK, "a step of the instance in the reused slot")
+    check(not Inst(f).c, "full again")
+    eq_status(insts[0].call("fmi2EnterInitializationMode"), OK, "the first instance still works")
+    return {"capacity": cap, "message": full}
+
+
 def case_setup_bad(key, variant):
     i = Inst(fmu(key))
     n0 = len(i.messages)
@@ -876,7 +917,7 @@ def cases() -> dict[str, tuple]:
                 for kind in kinds:
                     cid = f"state/{key}/{state}/{fn}" + (f"/{kind}" if kind else "")
                     out[cid] = (case_state, key, state, fn, kind)
-        for how in ("null", "zeros", "other_fmu", "freed"):
+        for how in ("null", "zeros", "other_fmu", "freed", "mid_slot", "random"):
             for fn in MATRIX_FUNCTIONS:
                 out[f"component/{key}/{how}/{fn}"] = (case_bad_component, key, how, fn)
         for variant in ("valid", "null_resource", "empty_name", "null_name", "wrong_guid",
@@ -927,6 +968,7 @@ def cases() -> dict[str, tuple]:
             out[f"diverge/{key}/{variant}"] = (case_diverge, key, variant)
         out[f"misc/{key}/platform"] = (case_platform, key)
         out[f"misc/{key}/many_instances"] = (case_many_instances, key)
+        out[f"misc/{key}/capacity"] = (case_capacity, key)
         for variant in ("stop_before_start", "nan_start", "inf_stop", "neg_tol"):
             out[f"setup/{key}/{variant}"] = (case_setup_bad, key, variant)
     return out
@@ -942,4 +984,5 @@ def fmu_md(key):
 CORE_PREFIXES = ("state/plant/StepComplete/", "state/controller/StepComplete/",
                  "state/plant/Error/", "fmustate/", "null_array/", "null_pointer/", "vr/",
                  "step/", "instantiate/", "diverge/plant/d_ext_x", "param/controller/eps_phi",
-                 "logger/")
+                 "logger/", "component/plant/freed/", "component/controller/freed/",
+                 "component/plant/mid_slot/", "component/controller/random/")
