@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
 # valgrind memcheck of both packed FMUs (dist/*.fmu).
 #
-#   bash scripts/memcheck.sh [N] [--python] [--python-only]
+#   bash scripts/memcheck.sh [N | --cycles N] [--python] [--python-only] [--only ID] [--help]
 #
-#   N            instantiate/setup/initialize/step/get/set/FMU-state/serialize/deserialize/
+#   N, --cycles N  instantiate/setup/initialize/step/get/set/FMU-state/serialize/deserialize/
 #                misuse/free cycles per FMU in the C driver tests/abi_suite/memcheck_driver.c
-#                (dlopen of binaries/linux64/<id>.so). Default 10000 (long: about 1 s of
-#                valgrind time per 8 cycles); CI uses a short N.
+#                (dlopen of binaries/linux64/<id>.so), each ending with every entry point
+#                called on the freed component (and, every 16th cycle, on a pointer into a
+#                live handle and on random pointers): all must be fmi2Error with no read of
+#                freed memory. Default 10000; CI uses a short N.
 #   --python     also run the core cases of the ctypes suite (cases.CORE_PREFIXES) in one
 #                Python process under valgrind; only errors and leaks with a frame in the
 #                FMU binaries are counted (the interpreter's own are not the FMUs').
@@ -23,9 +25,14 @@ cd "$ROOT"
 log() { printf '[memcheck] %s\n' "$*" >&2; }
 
 N=10000; PYTHON_CASES=0; C_DRIVER=1; IDS=(QuadrotorPlant QuadrotorController); next_only=0
+next_cycles=0
 for a in "$@"; do
     if [ "$next_only" = 1 ]; then IDS=("$a"); next_only=0; continue; fi
+    if [ "$next_cycles" = 1 ]; then a="${a#--cycles=}"; next_cycles=0; fi
     case "$a" in
+        -h|--help) sed -n '2,/^set -euo/{/^set -euo/d;s/^# \{0,1\}//;p}' "${BASH_SOURCE[0]}"; exit 0 ;;
+        --cycles) next_cycles=1 ;;
+        --cycles=*) N="${a#--cycles=}" ;;
         --only) next_only=1 ;;
         --python) PYTHON_CASES=1 ;;
         --python-only) PYTHON_CASES=1; C_DRIVER=0 ;;

@@ -6,7 +6,10 @@
  *   instantiate, setup, enter, set parameters, exit, 3 x (set inputs, step, get outputs),
  *   get/set/serialize/deserialize/free FMU states, misuse calls (wrong state, unknown value
  *   reference, NaN input, corrupted serialized state, step size 0), an FMU state left for
- *   fmi2FreeInstance to free, terminate, reset + re-initialize, free.
+ *   fmi2FreeInstance to free, terminate, reset + re-initialize, free; then every entry point
+ *   that takes a component called with the freed component (each must return fmi2Error
+ *   without reading the freed memory: valgrind counts any such read), and every 16th cycle
+ *   also with a pointer into the middle of a live instance's handle and with random pointers.
  * The logger is a formatting (vsnprintf) logger, as a C master's would be.
  * Exit code 0 when every status was the expected one.
  */
@@ -70,6 +73,18 @@ FN(fmi2Status, fmi2SerializeFMUstate, (fmi2Component, fmi2FMUstate, fmi2Byte *, 
 FN(fmi2Status, fmi2DeSerializeFMUstate, (fmi2Component, const fmi2Byte *, size_t, fmi2FMUstate *))
 FN(fmi2Status, fmi2SetDebugLogging, (fmi2Component, fmi2Boolean, size_t, const fmi2String *))
 FN(fmi2Status, fmi2GetRealStatus, (fmi2Component, int, fmi2Real *))
+FN(fmi2Status, fmi2SetInteger, (fmi2Component, const fmi2ValueReference *, size_t, const fmi2Integer *))
+FN(fmi2Status, fmi2SetBoolean, (fmi2Component, const fmi2ValueReference *, size_t, const fmi2Boolean *))
+FN(fmi2Status, fmi2GetString, (fmi2Component, const fmi2ValueReference *, size_t, fmi2String *))
+FN(fmi2Status, fmi2SetString, (fmi2Component, const fmi2ValueReference *, size_t, const fmi2String *))
+FN(fmi2Status, fmi2GetDirectionalDerivative, (fmi2Component, const fmi2ValueReference *, size_t, const fmi2ValueReference *, size_t, const fmi2Real *, fmi2Real *))
+FN(fmi2Status, fmi2SetRealInputDerivatives, (fmi2Component, const fmi2ValueReference *, size_t, const fmi2Integer *, const fmi2Real *))
+FN(fmi2Status, fmi2GetRealOutputDerivatives, (fmi2Component, const fmi2ValueReference *, size_t, const fmi2Integer *, fmi2Real *))
+FN(fmi2Status, fmi2CancelStep, (fmi2Component))
+FN(fmi2Status, fmi2GetStatus, (fmi2Component, int, fmi2Status *))
+FN(fmi2Status, fmi2GetIntegerStatus, (fmi2Component, int, fmi2Integer *))
+FN(fmi2Status, fmi2GetBooleanStatus, (fmi2Component, int, fmi2Boolean *))
+FN(fmi2Status, fmi2GetStringStatus, (fmi2Component, int, fmi2String *))
 
 static void *lib;
 static void *sym(const char *n) {
@@ -80,8 +95,57 @@ static void *sym(const char *n) {
 #define LOAD(name) name = (name##_t)sym(#name)
 
 static unsigned long failures;
+static unsigned long dead_calls;
+
 #define EXPECT(call, want) do { fmi2Status s_ = (call); if (s_ != (want)) { failures++; \
     fprintf(stderr, "cycle %ld: %s returned %d, expected %d (%s)\n", cycle, #call, s_, want, last_msg); } } while (0)
+
+/* Every entry point that takes a component, with a component that is not a live instance
+ * (freed, inside a handle, random): each must return fmi2Error, fmi2FreeInstance nothing. */
+static void dead(fmi2Component c, long cycle) {
+    fmi2ValueReference vr = 0;
+    fmi2Real r = 0;
+    fmi2Integer i = 0;
+    fmi2Boolean b = 0;
+    fmi2String str = "x";
+    fmi2Status st;
+    fmi2FMUstate s = NULL;
+    size_t size = 0;
+    fmi2Byte buf[8] = {0};
+    const fmi2String cats[] = {"logAll"};
+    EXPECT(fmi2SetDebugLogging(c, 1, 1, cats), fmi2Error);
+    EXPECT(fmi2SetupExperiment(c, 0, 0, 0.0, 0, 0), fmi2Error);
+    EXPECT(fmi2EnterInitializationMode(c), fmi2Error);
+    EXPECT(fmi2ExitInitializationMode(c), fmi2Error);
+    EXPECT(fmi2Terminate(c), fmi2Error);
+    EXPECT(fmi2Reset(c), fmi2Error);
+    EXPECT(fmi2GetReal(c, &vr, 1, &r), fmi2Error);
+    EXPECT(fmi2GetInteger(c, &vr, 1, &i), fmi2Error);
+    EXPECT(fmi2GetBoolean(c, &vr, 1, &b), fmi2Error);
+    EXPECT(fmi2GetString(c, &vr, 1, &str), fmi2Error);
+    EXPECT(fmi2SetReal(c, &vr, 1, &r), fmi2Error);
+    EXPECT(fmi2SetInteger(c, &vr, 1, &i), fmi2Error);
+    EXPECT(fmi2SetBoolean(c, &vr, 1, &b), fmi2Error);
+    EXPECT(fmi2SetString(c, &vr, 1, &str), fmi2Error);
+    EXPECT(fmi2GetFMUstate(c, &s), fmi2Error);
+    EXPECT(fmi2SetFMUstate(c, s), fmi2Error);
+    EXPECT(fmi2FreeFMUstate(c, &s), fmi2Error);
+    EXPECT(fmi2SerializedFMUstateSize(c, s, &size), fmi2Error);
+    EXPECT(fmi2SerializeFMUstate(c, s, buf, sizeof buf), fmi2Error);
+    EXPECT(fmi2DeSerializeFMUstate(c, buf, sizeof buf, &s), fmi2Error);
+    EXPECT(fmi2GetDirectionalDerivative(c, &vr, 1, &vr, 1, &r, &r), fmi2Error);
+    EXPECT(fmi2SetRealInputDerivatives(c, &vr, 1, &i, &r), fmi2Error);
+    EXPECT(fmi2GetRealOutputDerivatives(c, &vr, 1, &i, &r), fmi2Error);
+    EXPECT(fmi2DoStep(c, 0.0, 0.01, 1), fmi2Error);
+    EXPECT(fmi2CancelStep(c), fmi2Error);
+    EXPECT(fmi2GetStatus(c, 0, &st), fmi2Error);
+    EXPECT(fmi2GetRealStatus(c, 2, &r), fmi2Error);
+    EXPECT(fmi2GetIntegerStatus(c, 0, &i), fmi2Error);
+    EXPECT(fmi2GetBooleanStatus(c, 3, &b), fmi2Error);
+    EXPECT(fmi2GetStringStatus(c, 1, &str), fmi2Error);
+    fmi2FreeInstance(c);
+    dead_calls += 31;
+}
 
 int main(int argc, char **argv) {
     if (argc < 6) { fprintf(stderr, "usage: %s SO GUID RESOURCE_URI plant|controller N\n", argv[0]); return 2; }
@@ -95,7 +159,11 @@ int main(int argc, char **argv) {
     LOAD(fmi2Reset); LOAD(fmi2GetReal); LOAD(fmi2SetReal); LOAD(fmi2GetInteger); LOAD(fmi2GetBoolean);
     LOAD(fmi2DoStep); LOAD(fmi2GetFMUstate); LOAD(fmi2SetFMUstate); LOAD(fmi2FreeFMUstate);
     LOAD(fmi2SerializedFMUstateSize); LOAD(fmi2SerializeFMUstate); LOAD(fmi2DeSerializeFMUstate);
-    LOAD(fmi2SetDebugLogging); LOAD(fmi2GetRealStatus);
+    LOAD(fmi2SetDebugLogging); LOAD(fmi2GetRealStatus); LOAD(fmi2SetInteger); LOAD(fmi2SetBoolean);
+    LOAD(fmi2GetString); LOAD(fmi2SetString); LOAD(fmi2GetDirectionalDerivative);
+    LOAD(fmi2SetRealInputDerivatives); LOAD(fmi2GetRealOutputDerivatives); LOAD(fmi2CancelStep);
+    LOAD(fmi2GetStatus); LOAD(fmi2GetIntegerStatus); LOAD(fmi2GetBooleanStatus);
+    LOAD(fmi2GetStringStatus);
 
     fmi2CallbackFunctions cb = {logger, NULL, NULL, NULL, NULL};
     /* value references (modelDescription/<id>.xml) */
@@ -172,12 +240,20 @@ int main(int argc, char **argv) {
         EXPECT(fmi2ExitInitializationMode(c), fmi2OK);
         EXPECT(fmi2DoStep(c, 0.0, 0.01, 1), fmi2OK);
         if (cycle % 2) EXPECT(fmi2FreeFMUstate(c, &s1), fmi2OK);
+        if (cycle % 16 == 0) {
+            dead((char *)c + 4, cycle);                               /* inside the handle */
+            unsigned long long x = 0x9e3779b97f4a7c15ULL * (unsigned long long)(cycle + 1);
+            dead((fmi2Component)(unsigned long)(x | 1), cycle);      /* random, odd */
+            dead((fmi2Component)(unsigned long)(x & ~7ULL), cycle);  /* random, aligned */
+            EXPECT(fmi2DoStep(c, 0.01, 0.01, 1), fmi2OK);             /* untouched */
+        }
         fmi2FreeInstance(c);
+        dead(c, cycle);                                               /* freed */
         if (n >= 10 && cycle % (n / 10) == 0) fprintf(stderr, "cycle %ld/%ld\n", cycle, n);
     }
     printf("{\"fmu\": \"%s\", \"cycles\": %ld, \"failures\": %lu, \"log_lines\": %lu, "
-           "\"error_log_lines\": %lu, \"checksum\": %.17g}\n",
-           argv[4], n, failures, n_log, n_err_log, checksum);
+           "\"error_log_lines\": %lu, \"dead_component_calls\": %lu, \"checksum\": %.17g}\n",
+           argv[4], n, failures, n_log, n_err_log, dead_calls, checksum);
     dlclose(lib);
     return failures ? 1 : 0;
 }
