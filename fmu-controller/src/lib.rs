@@ -19,6 +19,11 @@
 //!
 //! Channels are indexed `PHI THETA PSI X Y Z` (the paper's pairs `x1..x12`).
 
+// No unsafe code in the model, in any module. The FMI entry points that `export_fmi2!` emits
+// (`#[no_mangle]`, raw pointers) are the layer's code: rustc does not report lints inside the
+// expansion of another crate's macro, so they compile under this `forbid` (docs/fmi2-layer.md).
+#![forbid(unsafe_code)]
+
 pub mod backstepping;
 pub mod coupling;
 pub mod disturbance_observer;

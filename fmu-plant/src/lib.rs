@@ -11,6 +11,11 @@
 //! - [`disturbance`]: built-in profiles, random held samples, jump instants.
 //! - [`sensor`]: seeded measurement noise.
 
+// No unsafe code in the model, in any module. The FMI entry points that `export_fmi2!` emits
+// (`#[no_mangle]`, raw pointers) are the layer's code: rustc does not report lints inside the
+// expansion of another crate's macro, so they compile under this `forbid` (docs/fmi2-layer.md).
+#![forbid(unsafe_code)]
+
 pub mod disturbance;
 pub mod dynamics;
 pub mod sensor;
