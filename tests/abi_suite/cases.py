@@ -984,5 +984,4 @@ def fmu_md(key):
 CORE_PREFIXES = ("state/plant/StepComplete/", "state/controller/StepComplete/",
                  "state/plant/Error/", "fmustate/", "null_array/", "null_pointer/", "vr/",
                  "step/", "instantiate/", "diverge/plant/d_ext_x", "param/controller/eps_phi",
-                 "logger/", "component/plant/freed/", "component/controller/freed/",
-                 "component/plant/mid_slot/", "component/controller/random/")
+                 "logger/", "component/plant/freed/", "component/controller/freed/")
