@@ -1,5 +1,11 @@
 //! FMU state: `fmi2GetFMUstate`, `fmi2SetFMUstate`, `fmi2FreeFMUstate`,
 //! `fmi2SerializedFMUstateSize`, `fmi2SerializeFMUstate`, `fmi2DeSerializeFMUstate`.
+//!
+//! An `fmi2FMUstate` is a `Box<Snapshot<M>>` turned into a raw pointer and listed in its
+//! instance (`Component::snapshots`). A state pointer from the master is compared by address
+//! with that list before anything is read or written through it, so another instance's, a
+//! freed or a garbage state is `fmi2Error` without being dereferenced (the component itself is
+//! checked first, against the registry).
 
 use fmi_sys::fmi2::*;
 
