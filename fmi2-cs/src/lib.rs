@@ -7,8 +7,12 @@
 //!
 //! Data flows one way: master -> C entry point ([`abi`]) -> [`Instance`] (every FMI rule)
 //! -> the model's trait methods. Models never call back except to log.
+//!
+//! Models declare each variable once, with [`variables!`] and [`parameters!`]: how to add one
+//! is in [`declare`].
 
 pub mod abi;
+pub mod declare;
 pub mod html;
 pub mod instance;
 pub mod log;
@@ -19,6 +23,7 @@ pub mod testing;
 pub mod values;
 pub mod xml;
 
+pub use declare::{FromSlot, Parameters, Wording};
 pub use instance::{Instance, Phase, Snapshot, Status};
 pub use log::{Log, LogStatus};
 pub use model::{

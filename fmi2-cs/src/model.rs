@@ -1,7 +1,8 @@
 //! What a model provides: its variable table, its description and the [`Model`] trait.
 //!
 //! The table ([`Var`]) is the single source of truth for every variable: the XML, the
-//! get/set checks and the documentation are all derived from it.
+//! get/set checks, the parameter checks at initialization and the documentation are all
+//! derived from it. Models write it with [`crate::variables!`] (see [`crate::declare`]).
 
 use serde::{de::DeserializeOwned, Serialize};
 
@@ -73,6 +74,12 @@ pub struct Var {
     pub unit: Option<&'static str>,
     pub min: Option<f64>,
     pub max: Option<f64>,
+    /// `min` is a strict bound (`> min`): enforced when the parameters are read at
+    /// initialization ([`crate::declare::check_parameters`]); a set checks `>= min`, and the
+    /// XML has no attribute for strictness.
+    pub min_exclusive: bool,
+    /// `max` is a strict bound (`< max`), like [`Var::min_exclusive`].
+    pub max_exclusive: bool,
     pub description: &'static str,
     /// For outputs: the value references of the inputs it depends on directly (its
     /// `ModelStructure/Outputs` dependencies). Empty: depends on the state only.
@@ -92,6 +99,8 @@ impl Var {
         unit: None,
         min: None,
         max: None,
+        min_exclusive: false,
+        max_exclusive: false,
         description: "",
         depends_on: &[],
     };
@@ -222,6 +231,32 @@ impl Var {
     /// Builder: lower bound only.
     pub const fn min(mut self, min: f64) -> Var {
         self.min = Some(min);
+        self
+    }
+
+    /// Builder: inclusive lower bound `>= min` (the XML's `min`, checked on every set).
+    pub const fn ge(self, min: f64) -> Var {
+        self.min(min)
+    }
+
+    /// Builder: strict lower bound `> min`: the XML's `min` (checked on every set) and, at
+    /// initialization, `x > min` ([`crate::declare::check_parameters`]).
+    pub const fn gt(mut self, min: f64) -> Var {
+        self.min = Some(min);
+        self.min_exclusive = true;
+        self
+    }
+
+    /// Builder: inclusive upper bound `<= max` (the XML's `max`, checked on every set).
+    pub const fn le(mut self, max: f64) -> Var {
+        self.max = Some(max);
+        self
+    }
+
+    /// Builder: strict upper bound `< max`: the XML's `max` and, at initialization, `x < max`.
+    pub const fn lt(mut self, max: f64) -> Var {
+        self.max = Some(max);
+        self.max_exclusive = true;
         self
     }
 

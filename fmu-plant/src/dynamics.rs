@@ -1,10 +1,12 @@
 //! Rotor mixing, the equations of motion and the RK4 step.
 //!
-//! Every equation is the one of `/work/shared/design/model.md` (section "Plant"), which is
+//! Every equation is the one of `docs/model.md` (section "Plant"), which is
 //! paper eq. 1 with the roll/pitch mixing read as differences, the linear drag of Table 1 and
 //! the disturbances added as accelerations.
 
 use serde::{Deserialize, Serialize};
+
+use crate::variables::{vr, VARIABLES};
 
 /// The state in the paper's order x1..x12.
 pub type State = [f64; 12];
@@ -53,50 +55,36 @@ pub const STATE_NAMES: [&str; 12] = [
 /// The rate components (velocities and Euler-angle rates), zeroed by an inelastic landing.
 pub const RATES: [usize; 6] = [PHI_DOT, THETA_DOT, PSI_DOT, VX, VY, VZ];
 
-/// Physical parameters (Table 1 names of model.md).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Params {
-    /// Mass `m` [kg].
-    pub m: f64,
-    /// Arm length `l` [m].
-    pub l: f64,
-    /// Thrust coefficient `b` [N s^2].
-    pub b: f64,
-    /// Reaction-torque coefficient `d` [N m s^2].
-    pub d: f64,
-    /// Rotor inertia `Jr` [kg m^2].
-    pub jr: f64,
-    /// Airframe inertias [kg m^2].
-    pub ix: f64,
-    pub iy: f64,
-    pub iz: f64,
-    /// Linear drag coefficients [kg/s].
-    pub ax: f64,
-    pub ay: f64,
-    pub az: f64,
-    /// Gravity [m/s^2], acting in -z.
-    pub g: f64,
-    /// Ground at z = 0 on or off.
-    pub ground_contact: bool,
-}
+fmi2_cs::parameters! {
+    table: VARIABLES, vr: vr, wording: Relations;
 
-impl Params {
-    /// Table 1 of the paper (model.md, Plant).
-    pub const TABLE1: Params = Params {
-        m: 0.650,
-        l: 0.235,
-        b: 2.980e-6,
-        d: 7.5e-7,
-        jr: 3.357e-5,
-        ix: 7.5e-3,
-        iy: 7.5e-3,
-        iz: 1.3e-3,
-        ax: 0.25,
-        ay: 0.25,
-        az: 0.25,
-        g: 9.81,
-        ground_contact: true,
-    };
+    /// Physical parameters (Table 1 names of docs/model.md), each read from the variable it
+    /// names; the defaults (Table 1) are the declared start values, `Params::start()`.
+    #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+    pub struct Params {
+        /// Mass `m` [kg].
+        pub m: f64 = MASS,
+        /// Arm length `l` [m].
+        pub l: f64 = ARM_LENGTH,
+        /// Thrust coefficient `b` [N s^2].
+        pub b: f64 = THRUST_COEFF,
+        /// Reaction-torque coefficient `d` [N m s^2].
+        pub d: f64 = TORQUE_COEFF,
+        /// Rotor inertia `Jr` [kg m^2].
+        pub jr: f64 = ROTOR_INERTIA,
+        /// Airframe inertias [kg m^2].
+        pub ix: f64 = IX,
+        pub iy: f64 = IY,
+        pub iz: f64 = IZ,
+        /// Linear drag coefficients [kg/s].
+        pub ax: f64 = AX,
+        pub ay: f64 = AY,
+        pub az: f64 = AZ,
+        /// Gravity [m/s^2], acting in -z.
+        pub g: f64 = G,
+        /// Ground at z = 0 on or off.
+        pub ground_contact: bool = GROUND_CONTACT,
+    }
 }
 
 /// The control inputs and per-rotor forces produced by four applied rotor speeds.
@@ -251,7 +239,11 @@ pub fn substeps(len: f64, max_step: f64) -> u64 {
 mod tests {
     use super::*;
 
-    const P: Params = Params::TABLE1;
+    use fmi2_cs::Parameters;
+    use std::sync::LazyLock;
+
+    /// Table 1: the declared start values.
+    static P: LazyLock<Params> = LazyLock::new(Params::start);
 
     fn hover() -> f64 {
         (P.m * P.g / (4.0 * P.b)).sqrt()
@@ -376,7 +368,7 @@ mod tests {
         // contact off: free fall through z = 0
         let p = Params {
             ground_contact: false,
-            ..P
+            ..*P
         };
         let dx = derivatives(&p, &x, &mix(P.b, P.d, &[0.0; 4]), &[0.0; 6]);
         assert_eq!(dx[VZ], -P.g);
@@ -384,7 +376,7 @@ mod tests {
 
     #[test]
     fn rk4_exact_for_quadratic() {
-        let p = Params { az: 0.0, ..P };
+        let p = Params { az: 0.0, ..*P };
         let mut x = [0.0; 12];
         x[Z] = 10.0;
         x[VZ] = 1.0;

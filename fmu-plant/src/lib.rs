@@ -2,11 +2,12 @@
 //! co-simulation model, with rotor mixing, linear drag, built-in and external disturbances,
 //! a seeded sensor and ground contact.
 //!
-//! The equations are those of `/work/shared/design/model.md` (section "Plant"); the variable
-//! names are the contract of `/work/shared/design/interface.md`. This file plugs the model
+//! The equations are those of `docs/model.md` (section "Plant"); the variable names are the
+//! contract of `docs/interface.md`. This file plugs the model
 //! into `fmi2-cs`: [`Plant`] implements [`fmi2_cs::Model`].
 //!
-//! - [`variables`]: the variable table and the value-reference constants [`vr`].
+//! - [`variables`]: every variable declared once: the table, the value-reference constants
+//!   [`vr`] and the parameter reader [`PlantParameters`].
 //! - [`dynamics`]: mixing, the derivative function, RK4.
 //! - [`disturbance`]: built-in profiles, random held samples, jump instants.
 //! - [`sensor`]: seeded measurement noise.
@@ -16,7 +17,8 @@ pub mod dynamics;
 pub mod sensor;
 pub mod variables;
 
-use fmi2_cs::{Log, LogCategory, Model, ModelError, ModelInfo, Values, Var};
+use fmi2_cs::declare::check_parameter;
+use fmi2_cs::{Log, LogCategory, Model, ModelError, ModelInfo, Parameters, Values, Var, Wording};
 use serde::{Deserialize, Serialize};
 
 use disturbance::{time_tol, Profiles, Segment};
@@ -24,7 +26,7 @@ use dynamics::{
     applied_speeds, mix, rk4_step, substeps, Mixing, Params, State, RATES, STATE_NAMES,
 };
 use sensor::Sensor;
-pub use variables::{vr, HOVER_OMEGA, VARIABLES};
+pub use variables::{vr, PlantParameters, HOVER_OMEGA, VARIABLES};
 
 /// A communication step needing more internal steps than this is refused.
 pub const MAX_INTERNAL_STEPS: u64 = 10_000_000;
@@ -41,70 +43,8 @@ pub const LOG_CATEGORIES: &[LogCategory] = &[LogCategory {
     description: "Ground-contact events: touchdown (inelastic landing) and lift-off",
 }];
 
-/// How a parameter is checked at initialization.
-#[derive(Clone, Copy)]
-enum Rule {
-    Positive,
-    NonNegative,
-    Finite,
-}
-
-/// Every real parameter and its rule (all must also be finite).
-const PARAM_RULES: &[(u32, Rule)] = &[
-    (vr::MASS, Rule::Positive),
-    (vr::ARM_LENGTH, Rule::Positive),
-    (vr::THRUST_COEFF, Rule::Positive),
-    (vr::TORQUE_COEFF, Rule::Positive),
-    (vr::ROTOR_INERTIA, Rule::NonNegative),
-    (vr::IX, Rule::Positive),
-    (vr::IY, Rule::Positive),
-    (vr::IZ, Rule::Positive),
-    (vr::AX, Rule::NonNegative),
-    (vr::AY, Rule::NonNegative),
-    (vr::AZ, Rule::NonNegative),
-    (vr::G, Rule::NonNegative),
-    (vr::X0, Rule::Finite),
-    (vr::Y0, Rule::Finite),
-    (vr::Z0, Rule::Finite),
-    (vr::PHI0, Rule::Finite),
-    (vr::THETA0, Rule::Finite),
-    (vr::PSI0, Rule::Finite),
-    (vr::VX0, Rule::Finite),
-    (vr::VY0, Rule::Finite),
-    (vr::VZ0, Rule::Finite),
-    (vr::PHI_DOT0, Rule::Finite),
-    (vr::THETA_DOT0, Rule::Finite),
-    (vr::PSI_DOT0, Rule::Finite),
-    (vr::DIST_GAIN_X, Rule::Finite),
-    (vr::DIST_GAIN_Y, Rule::Finite),
-    (vr::DIST_GAIN_Z, Rule::Finite),
-    (vr::DIST_GAIN_PHI, Rule::Finite),
-    (vr::DIST_GAIN_THETA, Rule::Finite),
-    (vr::DIST_GAIN_PSI, Rule::Finite),
-    (vr::NOISE_STD_POS, Rule::NonNegative),
-    (vr::NOISE_STD_ATT, Rule::NonNegative),
-    (vr::OMEGA_MAX, Rule::Positive),
-    (vr::MAX_INTERNAL_STEP, Rule::Positive),
-    (vr::MAX_PITCH, Rule::Positive),
-];
-
 fn name_of(r: u32) -> &'static str {
     VARIABLES[r as usize].name
-}
-
-fn check_param(v: &Values, r: u32, rule: Rule) -> Result<f64, ModelError> {
-    let x = v.real(r);
-    let name = name_of(r);
-    if !x.is_finite() {
-        return Err(ModelError::error(format!("{name} = {x} must be finite")));
-    }
-    match rule {
-        Rule::Positive if x <= 0.0 => Err(ModelError::error(format!("{name} = {x} must be > 0"))),
-        Rule::NonNegative if x < 0.0 => {
-            Err(ModelError::error(format!("{name} = {x} must be >= 0")))
-        }
-        _ => Ok(x),
-    }
 }
 
 /// The held inputs of a step: commanded rotor speeds and external disturbances.
@@ -132,11 +72,11 @@ fn finite_input(v: &Values, r: u32) -> Result<f64, ModelError> {
     }
 }
 
-/// The (tunable) scales of the built-in profiles.
+/// The (tunable) scales of the built-in profiles, checked like at initialization.
 fn read_gains(v: &Values) -> Result<[f64; 6], ModelError> {
     let mut g = [0.0; 6];
     for (gi, &r) in g.iter_mut().zip(&vr::DIST_GAINS) {
-        *gi = check_param(v, r, Rule::Finite)?;
+        *gi = check_parameter(&VARIABLES[r as usize], v.real(r), Wording::Relations)?;
     }
     Ok(g)
 }
@@ -159,6 +99,22 @@ pub struct Plant {
 }
 
 impl Plant {
+    /// The plant with parameters `s`, in state `x` at time `t0`.
+    fn with_parameters(s: &PlantParameters, x: State, on_ground: bool, t0: f64) -> Plant {
+        Plant {
+            p: s.p,
+            omega_max: s.omega_max,
+            max_internal_step: s.max_internal_step,
+            max_pitch: s.max_pitch,
+            x,
+            on_ground,
+            // seeds the three random channels and draws their k = 0 samples
+            profiles: Profiles::new(s.disturbances, s.disturbance_seed, t0),
+            // seeds the sensor and draws the noise of the first communication point
+            sensor: Sensor::new(s.noise_seed, s.noise_std_pos, s.noise_std_att),
+        }
+    }
+
     /// The state in the paper's order `phi, phi_dot, theta, theta_dot, psi, psi_dot, x, vx,
     /// y, vy, z, vz`.
     pub fn state(&self) -> &State {
@@ -346,16 +302,8 @@ impl Model for Plant {
     }
 
     fn new() -> Self {
-        Plant {
-            p: Params::TABLE1,
-            omega_max: 1500.0,
-            max_internal_step: 1e-3,
-            max_pitch: std::f64::consts::FRAC_PI_2,
-            x: [0.0; 12],
-            on_ground: false,
-            profiles: Profiles::new(true, 1, 0.0),
-            sensor: Sensor::new(2, 0.0, 0.0),
-        }
+        // the declared defaults, at rest at the origin until initialized
+        Plant::with_parameters(&PlantParameters::start(), [0.0; 12], false, 0.0)
     }
 
     fn initialize(&mut self, v: &mut Values, t0: f64, _log: &mut Log) -> Result<(), ModelError> {
@@ -364,57 +312,23 @@ impl Model for Plant {
                 "start time t0 = {t0} must be finite"
             )));
         }
-        for &(r, rule) in PARAM_RULES {
-            check_param(v, r, rule)?;
-        }
-        let p = Params {
-            m: v.real(vr::MASS),
-            l: v.real(vr::ARM_LENGTH),
-            b: v.real(vr::THRUST_COEFF),
-            d: v.real(vr::TORQUE_COEFF),
-            jr: v.real(vr::ROTOR_INERTIA),
-            ix: v.real(vr::IX),
-            iy: v.real(vr::IY),
-            iz: v.real(vr::IZ),
-            ax: v.real(vr::AX),
-            ay: v.real(vr::AY),
-            az: v.real(vr::AZ),
-            g: v.real(vr::G),
-            ground_contact: v.bool(vr::GROUND_CONTACT),
-        };
-        let mut x = [0.0; 12];
-        for (xi, &r) in x.iter_mut().zip(&vr::STATE0) {
-            *xi = v.real(r);
-        }
-        let max_pitch = v.real(vr::MAX_PITCH);
+        let s = PlantParameters::read(v)?;
+        let x = s.x0;
+        let max_pitch = s.max_pitch;
         if x[dynamics::THETA].abs() >= max_pitch {
             return Err(ModelError::error(format!(
                 "theta0 = {} rad must satisfy |theta0| < max_pitch = {max_pitch} rad",
                 x[dynamics::THETA]
             )));
         }
-        if p.ground_contact && x[dynamics::Z] < 0.0 {
+        if s.p.ground_contact && x[dynamics::Z] < 0.0 {
             return Err(ModelError::error(format!(
                 "z0 = {} must be >= 0 when ground_contact is true (the ground is at z = 0)",
                 x[dynamics::Z]
             )));
         }
-        *self = Plant {
-            p,
-            omega_max: v.real(vr::OMEGA_MAX),
-            max_internal_step: v.real(vr::MAX_INTERNAL_STEP),
-            max_pitch,
-            x,
-            on_ground: p.ground_contact && x[dynamics::Z] <= 0.0 && x[dynamics::VZ] <= 0.0,
-            // seeds the three random channels and draws their k = 0 samples
-            profiles: Profiles::new(v.bool(vr::DISTURBANCES), v.int(vr::DISTURBANCE_SEED), t0),
-            // seeds the sensor and draws the noise of the first communication point
-            sensor: Sensor::new(
-                v.int(vr::NOISE_SEED),
-                v.real(vr::NOISE_STD_POS),
-                v.real(vr::NOISE_STD_ATT),
-            ),
-        };
+        let on_ground = s.p.ground_contact && x[dynamics::Z] <= 0.0 && x[dynamics::VZ] <= 0.0;
+        *self = Plant::with_parameters(&s, x, on_ground, t0);
         self.write_state_outputs(v);
         self.write_input_outputs(v, t0)
     }

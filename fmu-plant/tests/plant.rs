@@ -340,6 +340,44 @@ fn start_values() {
 }
 
 #[test]
+fn parameter_reader_reads_the_declared_defaults() {
+    use fmi2_cs::Parameters;
+    use fmu_plant::PlantParameters;
+    let s = PlantParameters::start();
+    assert_eq!(
+        PlantParameters::read(&Values::from_start(Plant::VARIABLES)),
+        Ok(s)
+    );
+    let p = s.p;
+    assert_eq!(
+        [p.m, p.l, p.b, p.d, p.jr, p.ix, p.iy, p.iz, p.ax, p.ay, p.az, p.g],
+        [M, L, B, D, JR, IX, IY, IZ, A_DRAG, A_DRAG, A_DRAG, G]
+    );
+    assert!(p.ground_contact && s.disturbances);
+    assert_eq!((s.disturbance_seed, s.noise_seed), (1, 2));
+    assert_eq!(s.x0[8], 2.0, "y0 in the paper's state order");
+    // strict bounds (> 0) where the model divides by the parameter or needs it positive,
+    // inclusive ones (>= 0) elsewhere; both with min = 0 in the XML
+    for n in Plant::VARIABLES.iter().filter(|v| v.min.is_some()) {
+        let strict = [
+            "mass",
+            "arm_length",
+            "thrust_coeff",
+            "torque_coeff",
+            "Ix",
+            "Iy",
+            "Iz",
+            "omega_max",
+            "max_internal_step",
+            "max_pitch",
+        ]
+        .contains(&n.name);
+        assert_eq!(n.min, Some(0.0), "{}", n.name);
+        assert_eq!(n.min_exclusive, strict, "{}", n.name);
+    }
+}
+
+#[test]
 fn hover_speed_literal_matches_formula() {
     let formula = (M * G / (4.0 * B)).sqrt();
     assert!(
