@@ -1,0 +1,460 @@
+//! The sampled-data loop: what `do_step` does (sample the inputs, run the blocks over
+//! internal steps, compute the command, write the outputs).
+//!
+//! # Timing
+//!
+//! Outputs change only in `do_step` (no direct feedthrough). The inputs set before
+//! `do_step(t, h)` are taken as the sample at the end of the step, `t + h` (in a
+//! Gauss-Seidel master that runs the plant first this is exact; a Jacobi master hands the
+//! sample at `t`, a one-step delay). Over the step the observers and filters take internal
+//! steps of at most `max_internal_step`, with the measurement interpolated linearly between
+//! the previous and the current sample and the rotor command held. After the step every
+//! output describes `t + h`: the command for `[t + h, t + 2h)` computed from the state at
+//! `t + h`.
+
+use fmi2_cs::{Log, ModelError, Values};
+use serde::{Deserialize, Serialize};
+
+use crate::backstepping::{self, LawInputs};
+use crate::channel::{Channel, PHI, PSI, THETA, X, Y, Z};
+use crate::coupling::{self, AttitudeCommand};
+use crate::disturbance_observer::Do;
+use crate::dsc::Dsc;
+use crate::hgo::{self, Hgo};
+use crate::levant::Levant;
+use crate::mixing::{self, Inputs, SaturationWarner};
+use crate::params::{ControlLaw, Params};
+use crate::pid;
+use crate::reference::{self, ReferenceKind};
+use crate::variables::vr;
+
+/// A communication step needing more internal steps than this is refused.
+pub const MAX_INTERNAL_STEPS: f64 = 1e7;
+
+const MEAS: [u32; 6] = [
+    vr::meas_phi,
+    vr::meas_theta,
+    vr::meas_psi,
+    vr::meas_x,
+    vr::meas_y,
+    vr::meas_z,
+];
+const RATE: [u32; 6] = [
+    vr::phi_dot,
+    vr::theta_dot,
+    vr::psi_dot,
+    vr::vx,
+    vr::vy,
+    vr::vz,
+];
+const HAT_A: [u32; 6] = [
+    vr::phi_hat,
+    vr::theta_hat,
+    vr::psi_hat,
+    vr::x_hat,
+    vr::y_hat,
+    vr::z_hat,
+];
+const HAT_R: [u32; 6] = [
+    vr::phi_dot_hat,
+    vr::theta_dot_hat,
+    vr::psi_dot_hat,
+    vr::vx_hat,
+    vr::vy_hat,
+    vr::vz_hat,
+];
+const EXT: [u32; 4] = [vr::x_ref, vr::y_ref, vr::z_ref, vr::psi_ref];
+
+/// The controller model.
+#[derive(Clone, Copy, Debug, Serialize, Deserialize)]
+pub struct Controller {
+    par: Option<Params>,
+    ch: [Channel; 6],
+    /// Measurement sample of the last communication point (channel order).
+    y_prev: [f64; 6],
+    /// Rate inputs of the last communication point (channel order).
+    rate_prev: [f64; 6],
+    /// External reference inputs of the last communication point.
+    ext_prev: [f64; 4],
+    /// Rotor speeds commanded (applied by the plant over the coming step).
+    omega: [f64; 4],
+    /// The inputs those rotor speeds produce (what the observers use).
+    applied: Inputs,
+    /// `Omega_r = w1 - w2 + w3 - w4` of the command.
+    omega_r: f64,
+    /// References of the roll, pitch, yaw command filters (`phi_des, theta_des, psi_des`).
+    att_ref: [f64; 3],
+    /// The coupling's last output.
+    cmd: AttitudeCommand,
+    /// Raw reference at the output's time `[x, y, z, psi]`.
+    ref_now: [f64; 4],
+    saturated: bool,
+    warner: SaturationWarner,
+    /// `hgo::transition` of every channel for the internal step `hs` it was computed for
+    /// (a cache: recomputed when `hs` changes; not part of the FMU state).
+    #[serde(skip)]
+    phi_cache: Option<(f64, [nalgebra::Matrix2<f64>; 6])>,
+}
+
+impl Controller {
+    /// The controller before initialization (no parameters yet).
+    pub(crate) fn uninitialized() -> Self {
+        Controller {
+            par: None,
+            ch: [Channel::default(); 6],
+            y_prev: [0.0; 6],
+            rate_prev: [0.0; 6],
+            ext_prev: [0.0; 4],
+            omega: [0.0; 4],
+            applied: Inputs::default(),
+            omega_r: 0.0,
+            att_ref: [0.0; 3],
+            cmd: AttitudeCommand::default(),
+            ref_now: [0.0; 4],
+            saturated: false,
+            warner: SaturationWarner::default(),
+            phi_cache: None,
+        }
+    }
+
+    /// Start at `t0` with parameters `p` (read and checked): the observers on the sampled
+    /// measurement, the filters on the reference, and the first command and outputs.
+    pub(crate) fn start(
+        &mut self,
+        p: Params,
+        v: &mut Values,
+        t0: f64,
+        log: &mut Log,
+    ) -> Result<(), ModelError> {
+        self.par = Some(p);
+        for i in 0..6 {
+            let y = v.real(MEAS[i]);
+            let rate = v.real(RATE[i]);
+            // The HGO starts on the measurement at rest; state feedback reads the rate input.
+            let r = if p.use_state_observer { 0.0 } else { rate };
+            let c = &mut self.ch[i];
+            c.a = y;
+            c.r = r;
+            c.hgo = Hgo::start(y, r);
+            // d_hat(0) = 0
+            c.dob = Do::start(0.0, p.lambda[i], r);
+            self.y_prev[i] = y;
+            self.rate_prev[i] = rate;
+        }
+        self.ext_prev = std::array::from_fn(|i| v.real(EXT[i]));
+        // hover command as the "last applied" input before the first computation
+        let hover_sq = p.mass * p.g / (4.0 * p.thrust_coeff);
+        let w0 = hover_sq.sqrt().clamp(p.omega_min, p.omega_max);
+        let (applied, omega_r) = mixing::forward(&[w0; 4], p.thrust_coeff, p.torque_coeff);
+        self.applied = applied;
+        self.omega_r = omega_r;
+        self.compute(v, t0, 0.0, true, log)
+    }
+
+    /// One communication step from `t` to `t + h`: take the inputs as the sample at `t + h`,
+    /// run the observers and filters over internal steps with the sample interpolated, then
+    /// compute the command and write every output for `t + h`.
+    pub(crate) fn step(
+        &mut self,
+        v: &mut Values,
+        t: f64,
+        h: f64,
+        log: &mut Log,
+    ) -> Result<(), ModelError> {
+        let p = *self.par();
+        if h <= 0.0 || h.is_nan() {
+            return Err(ModelError::error(format!(
+                "communication step {h} must be positive"
+            )));
+        }
+        let n = ((h / p.max_internal_step) * (1.0 - 1e-12)).ceil().max(1.0);
+        if n > MAX_INTERNAL_STEPS {
+            return Err(ModelError::error(format!(
+                "communication step {h} s needs {n:.0} internal steps of max_internal_step = {} s \
+                 (limit {MAX_INTERNAL_STEPS:.0}): take smaller communication steps or raise max_internal_step",
+                p.max_internal_step
+            )));
+        }
+        let hs = h / n;
+        let n = n as usize;
+        let y_cur: [f64; 6] = std::array::from_fn(|i| v.real(MEAS[i]));
+        let rate_cur: [f64; 6] = std::array::from_fn(|i| v.real(RATE[i]));
+        let ext_cur: [f64; 4] = std::array::from_fn(|i| v.real(EXT[i]));
+        let phi_m = match self.phi_cache {
+            Some((c_hs, m)) if c_hs == hs => m,
+            _ => {
+                let m: [nalgebra::Matrix2<f64>; 6] =
+                    std::array::from_fn(|i| hgo::transition(p.beta1[i], p.beta2[i], p.eps[i], hs));
+                self.phi_cache = Some((hs, m));
+                m
+            }
+        };
+        for j in 0..n {
+            let (s0, s1) = (j as f64 / n as f64, (j + 1) as f64 / n as f64);
+            let sm = 0.5 * (s0 + s1);
+            let t1 = t + (j + 1) as f64 * hs;
+            // model terms at the start of the internal step, measured angles at its middle
+            let ang = [
+                lerp(self.y_prev[PHI], y_cur[PHI], sm),
+                lerp(self.y_prev[THETA], y_cur[THETA], sm),
+                lerp(self.y_prev[PSI], y_cur[PSI], sm),
+            ];
+            let forcing = self.forcing(&ang);
+            let nu: [f64; 6] = std::array::from_fn(|i| {
+                let c = &self.ch[i];
+                backstepping::nu(p.p[i], backstepping::xi1(c.a, c.cf.z1), c.cf.z2)
+            });
+            for (i, c) in self.ch.iter_mut().enumerate() {
+                let r_old = c.r;
+                let (y0, y1) = (
+                    lerp(self.y_prev[i], y_cur[i], s0),
+                    lerp(self.y_prev[i], y_cur[i], s1),
+                );
+                if p.use_state_observer {
+                    // HGO, exact step with first-order hold of y (model.md step 7, hgo.rs)
+                    let w = forcing[i]
+                        + if p.hgo_uses_d_hat {
+                            c.dob.d_hat(p.lambda[i], r_old)
+                        } else {
+                            0.0
+                        };
+                    c.hgo
+                        .step(&phi_m[i], p.beta1[i], p.beta2[i], p.eps[i], hs, y0, y1, w);
+                    c.a = c.hgo.a_hat;
+                    c.r = c.hgo.r_hat;
+                } else {
+                    // state feedback: measured position/angle and the rate input
+                    c.a = y1;
+                    c.r = lerp(self.rate_prev[i], rate_cur[i], s1);
+                }
+                // DO, exact step (model.md step 6, disturbance_observer.rs)
+                c.dob.step(p.lambda[i], hs, r_old, c.r, forcing[i]);
+                // DSC filter, exact ZOH step (model.md step 3)
+                c.dsc.step(nu[i], hs, p.tau);
+            }
+            // command filters (model.md step 1): positions and yaw on the raw reference at
+            // t1, roll and pitch on the coupling's last phi_des, theta_des (held)
+            let ext: [f64; 4] = std::array::from_fn(|i| lerp(self.ext_prev[i], ext_cur[i], s1));
+            let rf = Self::reference_at(&p, t1, &ext);
+            let refs = [self.att_ref[0], self.att_ref[1], rf[3], rf[0], rf[1], rf[2]];
+            for (i, c) in self.ch.iter_mut().enumerate() {
+                c.cf.step(refs[i], hs, p.m1[i], p.m2[i]);
+            }
+        }
+        self.y_prev = y_cur;
+        self.rate_prev = rate_cur;
+        self.ext_prev = ext_cur;
+        self.compute(v, t + h, h, false, log)
+    }
+
+    fn par(&self) -> &Params {
+        self.par.as_ref().expect("initialized")
+    }
+
+    /// The channel states (for tests and diagnostics).
+    pub fn channels(&self) -> &[Channel; 6] {
+        &self.ch
+    }
+
+    /// Raw reference `[x, y, z, psi]` at time `t`, with `ext` the external inputs there.
+    fn reference_at(par: &Params, t: f64, ext: &[f64; 4]) -> [f64; 4] {
+        match par.reference {
+            ReferenceKind::PaperHelix => reference::paper_helix(t, par.psi_helix),
+            ReferenceKind::External => *ext,
+            ReferenceKind::Hover => [par.hover[0], par.hover[1], par.hover[2], par.psi_helix],
+        }
+    }
+
+    /// The observers' model term `F = f(x_hat) + g u` of every channel, with the measured
+    /// angles `ang` (for the thrust direction) and the applied command.
+    fn forcing(&self, ang: &[f64; 3]) -> [f64; 6] {
+        let p = self.par();
+        let f = self.drift();
+        let ga = p.g_att();
+        // position: f_4(x_hat, U_p) = thrust acceleration at the measured attitude (model.md,
+        // the paper's sin x1 sin x5 reading) plus the nominal drag -A/m v_hat
+        let acc =
+            coupling::thrust_acceleration(ang[0], ang[1], ang[2], self.applied.u_p, p.mass, p.g);
+        [
+            f[PHI] + ga[0] * self.applied.u_phi,
+            f[THETA] + ga[1] * self.applied.u_theta,
+            f[PSI] + ga[2] * self.applied.u_psi,
+            f[X] + acc[0],
+            f[Y] + acc[1],
+            f[Z] + acc[2],
+        ]
+    }
+
+    /// The nominal drift `f(x_hat)` of every channel (model.md "Controller"): the attitude
+    /// drifts, and for x, y, z the nominal drag `-A/m v_hat` (with `model_drag`; the position
+    /// laws' input is the virtual acceleration, the observers add the thrust's, see
+    /// [`Self::forcing`]).
+    fn drift(&self) -> [f64; 6] {
+        let p = self.par();
+        let c = &self.ch;
+        let (pd, td, sd) = (c[PHI].r, c[THETA].r, c[PSI].r);
+        let jr_or = p.rotor_inertia * self.omega_r;
+        let drag = |i: usize| {
+            if p.model_drag {
+                -p.drag[i] / p.mass * c[X + i].r
+            } else {
+                0.0
+            }
+        };
+        [
+            // roll:  f = ((Iy - Iz) theta_dot psi_dot + Jr Omega_r theta_dot) / Ix   (model.md)
+            ((p.iy - p.iz) * td * sd + jr_or * td) / p.ix,
+            // pitch: f = ((Iz - Ix) phi_dot psi_dot - Jr Omega_r phi_dot) / Iy      (model.md)
+            ((p.iz - p.ix) * pd * sd - jr_or * pd) / p.iy,
+            // yaw:   f = (Ix - Iy) phi_dot theta_dot / Iz                            (model.md)
+            (p.ix - p.iy) * pd * td / p.iz,
+            drag(0),
+            drag(1),
+            drag(2),
+        ]
+    }
+
+    /// The control of channel `i` (input gain `g`), for the law in use; `h` the communication
+    /// step (PID integral), `first` at initialization (filters start on the reference).
+    fn channel_law(
+        &mut self,
+        i: usize,
+        reference: f64,
+        f: f64,
+        g: f64,
+        h: f64,
+        first: bool,
+    ) -> f64 {
+        let p = *self.par();
+        let c = &mut self.ch[i];
+        if first {
+            // model.md "Reference": z1(0) = r(0), z2(0) = 0
+            c.cf = Levant::on_reference(reference);
+        }
+        // xi1 = a_hat - z1, nu = -p xi1 + z2            (model.md step 2)
+        let xi1 = backstepping::xi1(c.a, c.cf.z1);
+        let nu = backstepping::nu(p.p[i], xi1, c.cf.z2);
+        if first {
+            // s(0) = nu(0)                                 (model.md step 3)
+            c.dsc = Dsc::start(nu);
+        }
+        match p.control_law {
+            ControlLaw::Backstepping => {
+                let d_hat = if p.use_disturbance_observer {
+                    c.dob.d_hat(p.lambda[i], c.r)
+                } else {
+                    0.0
+                };
+                // u = (1/g)(-f - d_hat + (nu - s)/tau - k xi2 - xi1)   (model.md step 5)
+                backstepping::control(&LawInputs {
+                    xi1,
+                    // xi2 = r_hat - s                       (model.md step 4)
+                    xi2: backstepping::xi2(c.r, c.dsc.s),
+                    s_dot: c.dsc.rate(nu, p.tau),
+                    f,
+                    g,
+                    d_hat,
+                    k: p.k[i],
+                })
+            }
+            ControlLaw::Pid => {
+                let e = c.cf.z1 - c.a;
+                let limit = if i >= X {
+                    pid::I_LIMIT_POSITION
+                } else {
+                    pid::I_LIMIT_ATTITUDE
+                };
+                if !first {
+                    c.pid.integrate(p.ki[i], e, h, limit);
+                }
+                c.pid.output(p.kp[i], p.ki[i], p.kd[i], e, c.cf.z2 - c.r) / g
+            }
+        }
+    }
+
+    /// The control at time `t` from the current state, and the outputs.
+    fn compute(
+        &mut self,
+        v: &mut Values,
+        t: f64,
+        h: f64,
+        first: bool,
+        log: &mut Log,
+    ) -> Result<(), ModelError> {
+        let p = *self.par();
+        let ext: [f64; 4] = std::array::from_fn(|i| v.real(EXT[i]));
+        let rf = Self::reference_at(&p, t, &ext);
+        let f = self.drift();
+        // position channels: virtual accelerations U_x, U_y, U_z (g = 1)
+        let u_x = self.channel_law(X, rf[0], f[X], 1.0, h, first);
+        let u_y = self.channel_law(Y, rf[1], f[Y], 1.0, h, first);
+        let u_z = self.channel_law(Z, rf[2], f[Z], 1.0, h, first);
+        // coupling (paper eq:Pos_U1) with the yaw reference as psi_des
+        let cmd = coupling::couple(u_x, u_y, u_z, rf[3], p.mass, p.g, &p.coupling_limits());
+        self.att_ref = [cmd.phi_des, cmd.theta_des, rf[3]];
+        let ga = p.g_att();
+        let u_phi = self.channel_law(PHI, self.att_ref[0], f[PHI], ga[0], h, first);
+        let u_theta = self.channel_law(THETA, self.att_ref[1], f[THETA], ga[1], h, first);
+        let u_psi = self.channel_law(PSI, self.att_ref[2], f[PSI], ga[2], h, first);
+        // mixing inversion and rotor limits (mixing.rs)
+        let want = Inputs {
+            u_p: cmd.u_p,
+            u_phi,
+            u_theta,
+            u_psi,
+        };
+        let w_sq = mixing::invert(&want, p.thrust_coeff, p.torque_coeff);
+        let (omega, saturated) = mixing::rotor_speeds(&w_sq, p.omega_min, p.omega_max);
+        if !omega.iter().all(|w| w.is_finite()) {
+            return Err(ModelError::discard(format!(
+                "t = {t}: non-finite rotor command {omega:?}"
+            )));
+        }
+        self.warner
+            .record(t, saturated, &w_sq, p.omega_min, p.omega_max, log);
+        // what the plant will apply: the observers use it (model.md "Numerics")
+        let (applied, omega_r) = mixing::forward(&omega, p.thrust_coeff, p.torque_coeff);
+        self.omega = omega;
+        self.applied = applied;
+        self.omega_r = omega_r;
+        self.saturated = saturated;
+        self.cmd = cmd;
+        self.ref_now = rf;
+        self.write_outputs(v);
+        Ok(())
+    }
+
+    fn write_outputs(&self, v: &mut Values) {
+        let p = self.par();
+        for (i, w) in self.omega.iter().enumerate() {
+            v.set_real(vr::omega1 + i as u32, *w);
+        }
+        v.set_real(vr::U_p, self.applied.u_p);
+        v.set_real(vr::U_phi, self.applied.u_phi);
+        v.set_real(vr::U_theta, self.applied.u_theta);
+        v.set_real(vr::U_psi, self.applied.u_psi);
+        v.set_real(vr::U_x, self.cmd.u_x);
+        v.set_real(vr::U_y, self.cmd.u_y);
+        v.set_real(vr::U_z, self.cmd.u_z);
+        v.set_real(vr::phi_des, self.att_ref[0]);
+        v.set_real(vr::theta_des, self.att_ref[1]);
+        v.set_real(vr::psi_des, self.att_ref[2]);
+        v.set_real(vr::ref_x, self.ref_now[0]);
+        v.set_real(vr::ref_y, self.ref_now[1]);
+        v.set_real(vr::ref_z, self.ref_now[2]);
+        for (i, c) in self.ch.iter().enumerate() {
+            v.set_real(HAT_A[i], c.a);
+            v.set_real(HAT_R[i], c.r);
+            v.set_real(vr::d_hat_phi + i as u32, c.dob.d_hat(p.lambda[i], c.r));
+            v.set_real(vr::z1_phi + i as u32, c.cf.z1);
+            v.set_real(vr::z2_phi + i as u32, c.cf.z2);
+        }
+        v.set_bool(vr::rotor_saturated, self.saturated);
+    }
+}
+
+/// Linear interpolation between the previous and the current sample.
+#[inline]
+fn lerp(a: f64, b: f64, s: f64) -> f64 {
+    a + (b - a) * s
+}
