@@ -14,6 +14,8 @@
 //! Presets set controller gains only; the reference (yaw, start height) and the switches keep
 //! their values.
 
+use crate::variables::{vr, VARIABLES};
+
 /// The names of the presets.
 pub const NAMES: &[&str] = &["default", "table2", "authors_code"];
 
@@ -47,19 +49,23 @@ const fn concat_sets<const N: usize>(
     out
 }
 
-static DEFAULT: [(&str, f64); 49] = concat_sets(
-    [
-        channels!("p": 20.0, 20.0, 20.0, 2.0, 2.0, 2.0),
-        channels!("k": 5.0, 5.0, 5.0, 2.0, 2.0, 2.0),
-        channels!("beta1": 1.0, 1.0, 1.0, 1.0, 1.0, 1.0),
-        channels!("beta2": 2.0, 2.0, 2.0, 2.0, 2.0, 2.0),
-        channels!("eps": 1e-5, 1e-5, 1e-5, 1e-5, 1e-5, 1e-5),
-        channels!("m1": 5.0, 5.0, 5.0, 1.5, 1.5, 1.5),
-        channels!("m2": 10.0, 10.0, 10.0, 1.0, 1.0, 1.0),
-        channels!("lambda": 10.0, 10.0, 10.0, 2.0, 2.0, 2.0),
-    ],
-    0.1,
-);
+/// The shipped start values of the gains `p_phi ..= lambda_z` and `tau` (contiguous in the
+/// table, in this order), from the declarations: the defaults are stated there only.
+static DEFAULT: [(&str, f64); 49] = start_values();
+
+const fn start_values<const N: usize>() -> [(&'static str, f64); N] {
+    let mut out = [("", 0.0); N];
+    let mut i = 0;
+    while i < N {
+        let var = &VARIABLES[vr::p_phi as usize + i];
+        out[i] = match var.start {
+            Some(x) => (var.name, x),
+            None => panic!("a gain without a start value"),
+        };
+        i += 1;
+    }
+    out
+}
 
 static TABLE2: [(&str, f64); 49] = concat_sets(
     [
@@ -118,7 +124,6 @@ pub fn to_json(name: &str) -> Option<String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::variables::VARIABLES;
     use fmi2_cs::find_var;
 
     #[test]
