@@ -1,0 +1,52 @@
+//! The plant as an FMI model: [`Plant`] implements [`fmi2_cs::Model`] (its description and
+//! log categories; initialization and step are in [`crate::plant`]).
+
+use fmi2_cs::{Log, LogCategory, Model, ModelError, ModelInfo, Values, Var};
+
+use crate::plant::Plant;
+use crate::variables::VARIABLES;
+
+/// The model's own log categories.
+pub const LOG_CATEGORIES: &[LogCategory] = &[LogCategory {
+    name: "logEvents",
+    description: "Ground-contact events: touchdown (inelastic landing) and lift-off",
+}];
+
+impl Model for Plant {
+    const INFO: ModelInfo = ModelInfo {
+        model_name: "QuadrotorPlant",
+        model_identifier: "QuadrotorPlant",
+        description: "6-DOF quadrotor (paper eq. 1, Table 1): plus-configuration rotor mixing, \
+                      gyroscopic term, linear drag, built-in and external disturbances, seeded \
+                      sensor noise, ground contact; fixed-step RK4",
+        author: "",
+        version: env!("CARGO_PKG_VERSION"),
+        enum_types: &[],
+        log_categories: LOG_CATEGORIES,
+        default_start_time: 0.0,
+        default_stop_time: 120.0,
+        default_step_size: 0.001,
+        documentation_html: include_str!("doc.html"),
+    };
+    const VARIABLES: &'static [Var] = VARIABLES;
+
+    fn guid_cell() -> &'static std::sync::OnceLock<[u8; fmi2_cs::xml::GUID_LEN]> {
+        fmi2_cs::guid_cell!()
+    }
+
+    fn new() -> Self {
+        Plant::uninitialized()
+    }
+
+    fn initialize(&mut self, v: &mut Values, t0: f64, _log: &mut Log) -> Result<(), ModelError> {
+        self.start(v, t0)
+    }
+
+    fn update_outputs(&mut self, v: &mut Values, t: f64, _log: &mut Log) -> Result<(), ModelError> {
+        self.write_input_outputs(v, t)
+    }
+
+    fn do_step(&mut self, v: &mut Values, t: f64, h: f64, log: &mut Log) -> Result<(), ModelError> {
+        self.step(v, t, h, log)
+    }
+}

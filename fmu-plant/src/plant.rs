@@ -1,0 +1,338 @@
+//! The plant's state and step: [`Plant`] (inputs, outputs, RK4 over segments between the
+//! disturbance jumps, validity checks, ground contact).
+
+use fmi2_cs::declare::check_parameter;
+use fmi2_cs::{Log, ModelError, Parameters, Values, Wording};
+use serde::{Deserialize, Serialize};
+
+use crate::disturbance::{time_tol, Profiles, Segment};
+use crate::dynamics::{
+    self, applied_speeds, mix, rk4_step, substeps, Mixing, Params, State, RATES, STATE_NAMES,
+};
+use crate::sensor::Sensor;
+use crate::variables::{vr, PlantParameters, VARIABLES};
+
+/// A communication step needing more internal steps than this is refused.
+pub const MAX_INTERNAL_STEPS: u64 = 10_000_000;
+/// Divergence bound on |x|, |y|, |z| [m].
+pub const POSITION_BOUND: f64 = 1e6;
+/// Divergence bound on |vx|, |vy|, |vz| [m/s].
+pub const VELOCITY_BOUND: f64 = 1e4;
+/// Divergence bound on the Euler-angle rates [rad/s].
+pub const RATE_BOUND: f64 = 1e4;
+
+fn name_of(r: u32) -> &'static str {
+    VARIABLES[r as usize].name
+}
+
+/// The held inputs of a step: commanded rotor speeds and external disturbances.
+fn read_inputs(v: &Values) -> Result<([f64; 4], [f64; 6]), ModelError> {
+    let mut w = [0.0; 4];
+    for (wi, &r) in w.iter_mut().zip(&vr::OMEGAS) {
+        *wi = finite_input(v, r)?;
+    }
+    let mut ext = [0.0; 6];
+    for (e, &r) in ext.iter_mut().zip(&vr::D_EXTS) {
+        *e = finite_input(v, r)?;
+    }
+    Ok((w, ext))
+}
+
+fn finite_input(v: &Values, r: u32) -> Result<f64, ModelError> {
+    let x = v.real(r);
+    if x.is_finite() {
+        Ok(x)
+    } else {
+        Err(ModelError::error(format!(
+            "input {} = {x} is not finite",
+            name_of(r)
+        )))
+    }
+}
+
+/// The (tunable) scales of the built-in profiles, checked like at initialization.
+fn read_gains(v: &Values) -> Result<[f64; 6], ModelError> {
+    let mut g = [0.0; 6];
+    for (gi, &r) in g.iter_mut().zip(&vr::DIST_GAINS) {
+        *gi = check_parameter(&VARIABLES[r as usize], v.real(r), Wording::Relations)?;
+    }
+    Ok(g)
+}
+
+/// The plant's internal state (the FMU state together with the layer's value store).
+/// Fixed-size fields only: cloned before every step and serialized with serde.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Plant {
+    p: Params,
+    omega_max: f64,
+    max_internal_step: f64,
+    /// Validity limit on |theta| [rad] (`max_pitch`).
+    max_pitch: f64,
+    /// Paper order x1..x12.
+    x: State,
+    /// In contact with the ground (ground_contact on, z <= 0, vz <= 0).
+    on_ground: bool,
+    profiles: Profiles,
+    sensor: Sensor,
+}
+
+impl Plant {
+    /// The plant before initialization: the declared defaults, at rest at the origin.
+    pub(crate) fn uninitialized() -> Plant {
+        Plant::with_parameters(&PlantParameters::start(), [0.0; 12], false, 0.0)
+    }
+
+    /// The plant with parameters `s`, in state `x` at time `t0`.
+    fn with_parameters(s: &PlantParameters, x: State, on_ground: bool, t0: f64) -> Plant {
+        Plant {
+            p: s.p,
+            omega_max: s.omega_max,
+            max_internal_step: s.max_internal_step,
+            max_pitch: s.max_pitch,
+            x,
+            on_ground,
+            // seeds the three random channels and draws their k = 0 samples
+            profiles: Profiles::new(s.disturbances, s.disturbance_seed, t0),
+            // seeds the sensor and draws the noise of the first communication point
+            sensor: Sensor::new(s.noise_seed, s.noise_std_pos, s.noise_std_att),
+        }
+    }
+
+    /// The state in the paper's order `phi, phi_dot, theta, theta_dot, psi, psi_dot, x, vx,
+    /// y, vy, z, vz`.
+    pub fn state(&self) -> &State {
+        &self.x
+    }
+
+    /// Whether the vehicle is in contact with the ground.
+    pub fn on_ground(&self) -> bool {
+        self.on_ground
+    }
+
+    /// The built-in disturbance profiles (random channels included).
+    pub fn profiles(&self) -> &Profiles {
+        &self.profiles
+    }
+
+    fn write_state_outputs(&self, v: &mut Values) {
+        for (&r, &xi) in vr::STATE.iter().zip(&self.x) {
+            v.set_real(r, xi);
+        }
+        let x = &self.x;
+        use dynamics as d;
+        let meas =
+            self.sensor
+                .measure(&[x[d::X], x[d::Y], x[d::Z], x[d::PHI], x[d::THETA], x[d::PSI]]);
+        for (&r, m) in vr::MEAS.iter().zip(meas) {
+            v.set_real(r, m);
+        }
+        v.set_bool(vr::ON_GROUND, self.on_ground);
+    }
+
+    /// The outputs that depend directly on inputs: mixing of the applied speeds and the
+    /// total disturbance acting on `[t, t + h)`.
+    pub(crate) fn write_input_outputs(&mut self, v: &mut Values, t: f64) -> Result<(), ModelError> {
+        let (w_cmd, ext) = read_inputs(v)?;
+        let gains = read_gains(v)?;
+        let u = self.mixing(&w_cmd);
+        v.set_real(vr::U_P, u.u_p);
+        v.set_real(vr::U_PHI, u.u_phi);
+        v.set_real(vr::U_THETA, u.u_theta);
+        v.set_real(vr::U_PSI, u.u_psi);
+        v.set_real(vr::OMEGA_R, u.omega_r);
+        for i in 0..4 {
+            v.set_real(vr::FS[i], u.f[i]);
+            v.set_real(vr::TAUS[i], u.tau[i]);
+        }
+        let d = self.profiles.segment(t, &gains, &ext).at(t);
+        for (&r, di) in vr::DS.iter().zip(d) {
+            v.set_real(r, di);
+        }
+        Ok(())
+    }
+
+    fn mixing(&self, w_cmd: &[f64; 4]) -> Mixing {
+        // model.md, Plant: rotor speeds applied = inputs clamped to [0, omega_max]
+        mix(self.p.b, self.p.d, &applied_speeds(*w_cmd, self.omega_max))
+    }
+
+    /// Validity check after an internal step ending at `t`: a non-finite state, a state
+    /// beyond its divergence bound, or |theta| at `max_pitch` discards the step (the layer
+    /// rolls back to the last communication point, so the instance stays consistent).
+    fn check_state(&self, t: f64) -> Result<(), ModelError> {
+        use dynamics as d;
+        for (i, &xi) in self.x.iter().enumerate() {
+            let (bound, unit) = match i {
+                d::X | d::Y | d::Z => (POSITION_BOUND, "m"),
+                d::VX | d::VY | d::VZ => (VELOCITY_BOUND, "m/s"),
+                d::PHI_DOT | d::THETA_DOT | d::PSI_DOT => (RATE_BOUND, "rad/s"),
+                _ => (f64::INFINITY, "rad"),
+            };
+            if !xi.is_finite() {
+                return Err(ModelError::discard(format!(
+                    "state {} = {xi} at t = {t} s: the flight diverged",
+                    STATE_NAMES[i]
+                )));
+            }
+            if xi.abs() > bound {
+                // huge values in exponent form (plain `{}` writes every digit of 1e300)
+                let shown = if xi.abs() < 1e15 {
+                    format!("{xi}")
+                } else {
+                    format!("{xi:e}")
+                };
+                return Err(ModelError::discard(format!(
+                    "state {} = {shown} at t = {t} s exceeds the bound |{}| <= {bound} {unit}: the flight diverged",
+                    STATE_NAMES[i], STATE_NAMES[i]
+                )));
+            }
+        }
+        let theta = self.x[d::THETA];
+        if theta.abs() >= self.max_pitch {
+            return Err(ModelError::discard(format!(
+                "state theta = {theta} rad at t = {t} s reached |theta| >= max_pitch = {} rad: \
+                 beyond the validity of the Euler-angle model (gimbal lock at pi/2)",
+                self.max_pitch
+            )));
+        }
+        Ok(())
+    }
+
+    /// Ground contact after an internal step ending at `t`: an inelastic landing when the
+    /// vehicle is at or below the ground and not rising; lift-off when it leaves it.
+    fn ground_contact(&mut self, t: f64, log: &mut Log) {
+        use dynamics as d;
+        if !self.p.ground_contact {
+            return;
+        }
+        let x = &mut self.x;
+        if x[d::Z] < 0.0 || (x[d::Z] <= 0.0 && x[d::VZ] <= 0.0) {
+            let (z, vz) = (x[d::Z], x[d::VZ]);
+            // Inelastic landing (or resting): z = 0, every velocity and angular rate 0.
+            x[d::Z] = 0.0;
+            for i in RATES {
+                x[i] = 0.0;
+            }
+            if !self.on_ground {
+                self.on_ground = true;
+                log.event(
+                    "logEvents",
+                    format_args!(
+                        "touchdown at t = {t} s (z = {z} m, vz = {vz} m/s): z set to 0, velocities and rates to 0"
+                    ),
+                );
+            }
+        } else if self.on_ground {
+            self.on_ground = false;
+            log.event(
+                "logEvents",
+                format_args!(
+                    "lift-off at t = {t} s (z = {} m, vz = {} m/s)",
+                    x[d::Z],
+                    x[d::VZ]
+                ),
+            );
+        }
+    }
+
+    /// Integrate one segment `[a, b]` (no profile jump inside) with RK4 substeps.
+    fn integrate_segment(
+        &mut self,
+        a: f64,
+        b: f64,
+        u: &Mixing,
+        seg: &Segment,
+        log: &mut Log,
+    ) -> Result<(), ModelError> {
+        let n = substeps(b - a, self.max_internal_step);
+        let dt = (b - a) / n as f64;
+        for i in 0..n {
+            let ti = a + i as f64 * dt;
+            // Continuous profiles at each RK4 stage time, held ones constant on the segment.
+            self.x = rk4_step(&self.p, u, &self.x, ti, dt, |s| seg.at(s));
+            let t_after = if i + 1 == n {
+                b
+            } else {
+                a + (i + 1) as f64 * dt
+            };
+            self.check_state(t_after)?;
+            self.ground_contact(t_after, log);
+        }
+        Ok(())
+    }
+
+    /// Check the parameters and start values, set the state at `t0` and write every output.
+    pub(crate) fn start(&mut self, v: &mut Values, t0: f64) -> Result<(), ModelError> {
+        if !t0.is_finite() {
+            return Err(ModelError::error(format!(
+                "start time t0 = {t0} must be finite"
+            )));
+        }
+        let s = PlantParameters::read(v)?;
+        let x = s.x0;
+        let max_pitch = s.max_pitch;
+        if x[dynamics::THETA].abs() >= max_pitch {
+            return Err(ModelError::error(format!(
+                "theta0 = {} rad must satisfy |theta0| < max_pitch = {max_pitch} rad",
+                x[dynamics::THETA]
+            )));
+        }
+        if s.p.ground_contact && x[dynamics::Z] < 0.0 {
+            return Err(ModelError::error(format!(
+                "z0 = {} must be >= 0 when ground_contact is true (the ground is at z = 0)",
+                x[dynamics::Z]
+            )));
+        }
+        let on_ground = s.p.ground_contact && x[dynamics::Z] <= 0.0 && x[dynamics::VZ] <= 0.0;
+        *self = Plant::with_parameters(&s, x, on_ground, t0);
+        self.write_state_outputs(v);
+        self.write_input_outputs(v, t0)
+    }
+
+    /// One communication step from `t` to `t + h` with the inputs held, leaving every output
+    /// at `t + h`.
+    pub(crate) fn step(
+        &mut self,
+        v: &mut Values,
+        t: f64,
+        h: f64,
+        log: &mut Log,
+    ) -> Result<(), ModelError> {
+        if !(t.is_finite() && h.is_finite() && h >= 0.0) {
+            return Err(ModelError::error(format!(
+                "step from t = {t} s of size h = {h} s: t must be finite and h finite and >= 0"
+            )));
+        }
+        let (w_cmd, ext) = read_inputs(v)?;
+        let gains = read_gains(v)?;
+        let needed = h / self.max_internal_step;
+        if needed > MAX_INTERNAL_STEPS as f64 {
+            return Err(ModelError::error(format!(
+                "communication step h = {h} s needs {needed:.0} internal steps of \
+                 max_internal_step = {} s, more than the limit of {MAX_INTERNAL_STEPS}: \
+                 increase max_internal_step or take smaller communication steps",
+                self.max_internal_step
+            )));
+        }
+        // Inputs held over the step (zero-order hold).
+        let u = self.mixing(&w_cmd);
+        let t_end = t + h;
+        let mut a = t;
+        // Split the step at every profile jump inside it.
+        while a < t_end {
+            let nj = self.profiles.next_jump(a);
+            let b = if nj >= t_end - time_tol(t_end) || nj <= a {
+                t_end
+            } else {
+                nj
+            };
+            let seg = self.profiles.segment(a, &gains, &ext);
+            self.integrate_segment(a, b, &u, &seg, log)?;
+            a = b;
+        }
+        // A new communication point: new sensor noise, outputs at t + h.
+        self.sensor.draw();
+        self.write_state_outputs(v);
+        self.write_input_outputs(v, t_end)
+    }
+}
