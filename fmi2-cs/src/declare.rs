@@ -115,6 +115,8 @@ pub enum Wording {
 
 /// Check one parameter value against its declaration: finite, and within its bounds (strict
 /// ones strictly). `Ok(x)` when it passes; the error names the parameter and the value.
+/// (Inline: a model may call it at every step for a tunable parameter.)
+#[inline]
 pub fn check_parameter(var: &Var, x: f64, wording: Wording) -> Result<f64, ModelError> {
     let fail = |what: String| {
         Err(ModelError::error(format!(
