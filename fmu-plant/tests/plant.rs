@@ -356,6 +356,11 @@ fn parameter_reader_reads_the_declared_defaults() {
     assert!(p.ground_contact && s.disturbances);
     assert_eq!((s.disturbance_seed, s.noise_seed), (1, 2));
     assert_eq!(s.x0[8], 2.0, "y0 in the paper's state order");
+    // the step checks the tunable gains for finiteness only: they have no bounds
+    for &r in &vr::DIST_GAINS {
+        let g = &Plant::VARIABLES[r as usize];
+        assert!(g.min.is_none() && g.max.is_none(), "{}", g.name);
+    }
     // strict bounds (> 0) where the model divides by the parameter or needs it positive,
     // inclusive ones (>= 0) elsewhere; both with min = 0 in the XML
     for n in Plant::VARIABLES.iter().filter(|v| v.min.is_some()) {
