@@ -1,0 +1,59 @@
+//! [`Slave`] for the `fmi` crate's co-simulation instance (the native master's import).
+
+use fmi::fmi2::instance::{CoSimulation, Common, InstanceCS};
+use fmi::fmi2::{Fmi2Error, Fmi2Res};
+
+use crate::{Slave, Status, Typed};
+
+#[inline]
+fn status(r: Result<Fmi2Res, Fmi2Error>) -> Status {
+    match r {
+        Ok(Fmi2Res::OK) => Status::Ok,
+        Ok(Fmi2Res::Warning) => Status::Warning,
+        Ok(Fmi2Res::Pending) => Status::Pending,
+        Err(Fmi2Error::Discard) => Status::Discard,
+        Err(Fmi2Error::Error) | Err(Fmi2Error::TypesPlatformMismatch(_)) => Status::Error,
+        Err(Fmi2Error::Fatal) => Status::Fatal,
+    }
+}
+
+impl Slave for InstanceCS {
+    fn setup_experiment(&mut self, start: f64, stop: f64) -> Status {
+        status(Common::setup_experiment(self, None, start, Some(stop)))
+    }
+
+    fn set_start(&mut self, vr: u32, value: Typed) -> Status {
+        status(match value {
+            Typed::Real(x) => Common::set_real(self, &[vr], &[x]),
+            Typed::Integer(i) => Common::set_integer(self, &[vr], &[i]),
+            Typed::Boolean(b) => Common::set_boolean(self, &[vr], &[b as i32]),
+        })
+    }
+
+    fn enter_initialization_mode(&mut self) -> Status {
+        status(Common::enter_initialization_mode(self))
+    }
+
+    fn exit_initialization_mode(&mut self) -> Status {
+        status(Common::exit_initialization_mode(self))
+    }
+
+    #[inline]
+    fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Status {
+        status(Common::get_real(self, vrs, out))
+    }
+
+    #[inline]
+    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
+        status(Common::set_real(self, vrs, values))
+    }
+
+    #[inline]
+    fn do_step(&mut self, t: f64, h: f64) -> Status {
+        status(CoSimulation::do_step(self, t, h, true))
+    }
+
+    fn terminate(&mut self) -> Status {
+        status(Common::terminate(self))
+    }
+}

@@ -1,0 +1,114 @@
+//! [`Slave`] for the in-process `fmi2_cs::Instance<M>`, and value references from a model's
+//! variable table.
+
+use fmi2_cs::{find_var, Causality, Instance, Model, VarType};
+
+use crate::wiring::Ports;
+use crate::{Slave, Status, Typed};
+
+#[inline]
+fn status(s: fmi2_cs::Status) -> Status {
+    match s {
+        fmi2_cs::Status::Ok => Status::Ok,
+        fmi2_cs::Status::Warning => Status::Warning,
+        fmi2_cs::Status::Discard => Status::Discard,
+        fmi2_cs::Status::Error => Status::Error,
+        fmi2_cs::Status::Fatal => Status::Fatal,
+        fmi2_cs::Status::Pending => Status::Pending,
+    }
+}
+
+impl<M: Model> Slave for Instance<M> {
+    fn setup_experiment(&mut self, start: f64, stop: f64) -> Status {
+        status(Instance::setup_experiment(self, None, start, Some(stop)))
+    }
+
+    fn set_start(&mut self, vr: u32, value: Typed) -> Status {
+        status(match value {
+            Typed::Real(x) => Instance::set_real(self, &[vr], &[x]),
+            Typed::Integer(i) => self.set_integer(&[vr], &[i]),
+            Typed::Boolean(b) => self.set_boolean(&[vr], &[b]),
+        })
+    }
+
+    fn enter_initialization_mode(&mut self) -> Status {
+        status(Instance::enter_initialization_mode(self))
+    }
+
+    fn exit_initialization_mode(&mut self) -> Status {
+        status(Instance::exit_initialization_mode(self))
+    }
+
+    #[inline]
+    fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Status {
+        status(Instance::get_real(self, vrs, out))
+    }
+
+    #[inline]
+    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
+        status(Instance::set_real(self, vrs, values))
+    }
+
+    #[inline]
+    fn do_step(&mut self, t: f64, h: f64) -> Status {
+        status(Instance::do_step(self, t, h))
+    }
+
+    fn terminate(&mut self) -> Status {
+        status(Instance::terminate(self))
+    }
+}
+
+/// `(value reference, typed value)` of the variable `name` of model `M`, `x` converted to its
+/// type as `Instance::set_by_name` does (Integer and Enumeration truncated, Boolean `x != 0`).
+/// `None` for an unknown name.
+pub fn typed_by_name<M: Model>(name: &str, x: f64) -> Option<(u32, Typed)> {
+    let v = find_var(M::VARIABLES, name)?;
+    let t = match v.ty {
+        VarType::Real => Typed::Real(x),
+        VarType::Integer | VarType::Enumeration(_) => Typed::Integer(x as i32),
+        VarType::Boolean => Typed::Boolean(x != 0.0),
+    };
+    Some((v.vr, t))
+}
+
+/// The wiring's value references in the tables of plant model `P` and controller model `C`;
+/// an error names a missing variable or a wrong causality or type.
+pub fn ports_of<P: Model, C: Model>() -> Result<Ports, String> {
+    fn real<M: Model>(role: &str, name: &str, causality: Causality) -> Result<u32, String> {
+        let v = find_var(M::VARIABLES, name)
+            .ok_or_else(|| format!("the {role} has no variable {name:?} that the loop wires"))?;
+        if v.ty != VarType::Real || v.causality != causality {
+            return Err(format!(
+                "{role}.{name} is a {:?} {:?}, the loop needs a Real {causality:?}",
+                v.ty, v.causality
+            ));
+        }
+        Ok(v.vr)
+    }
+    Ports::resolve(
+        |name, out| {
+            real::<P>(
+                "plant",
+                name,
+                if out {
+                    Causality::Output
+                } else {
+                    Causality::Input
+                },
+            )
+        },
+        |name, out| {
+            real::<C>(
+                "controller",
+                name,
+                if out {
+                    Causality::Output
+                } else {
+                    Causality::Input
+                },
+            )
+        },
+        true,
+    )
+}
