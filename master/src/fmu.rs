@@ -5,13 +5,11 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 use fmi::fmi2::import::Fmi2Import;
-use fmi::fmi2::instance::{Common, InstanceCS};
 use fmi::fmi2::schema::{Causality, ScalarVariableElement, Variability};
-use fmi::fmi2::{Fmi2Error, Fmi2Res};
 use fmi::traits::FmiImport;
 use serde_json::Value;
 
-use crate::Error;
+use crate::{Error, Typed};
 
 /// The type of a scalar variable.
 #[derive(Clone, Debug, PartialEq)]
@@ -46,14 +44,6 @@ pub struct Var {
     pub variability: Option<Variability>,
     /// `(min, max)` of a Real or Integer.
     pub range: (Option<f64>, Option<f64>),
-}
-
-/// A value to set, already type-checked.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Typed {
-    Real(f64),
-    Integer(i32),
-    Boolean(bool),
 }
 
 /// A loaded (unzipped, parsed) FMU.
@@ -349,14 +339,5 @@ impl Fmu {
             }
         }
         Ok((v.vr, typed))
-    }
-}
-
-/// Set one typed value on an instance.
-pub fn set_typed(inst: &mut InstanceCS, vr: u32, value: Typed) -> Result<Fmi2Res, Fmi2Error> {
-    match value {
-        Typed::Real(x) => inst.set_real(&[vr], &[x]),
-        Typed::Integer(i) => inst.set_integer(&[vr], &[i]),
-        Typed::Boolean(b) => inst.set_boolean(&[vr], &[b as i32]),
     }
 }

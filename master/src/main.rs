@@ -48,7 +48,7 @@ fn parse_args() -> Result<Option<Cli>, String> {
             "--out" => out = value("--out")?.into(),
             "--algorithm" => {
                 let v = value("--algorithm")?;
-                opts.algorithm = Some(v.parse::<Algorithm>().map_err(|e| e.message())?);
+                opts.algorithm = Some(v.parse::<Algorithm>()?);
             }
             "--step" => {
                 let v = value("--step")?;

@@ -7,90 +7,7 @@ use serde_json::{Map, Value};
 
 use crate::Error;
 
-/// The coupling algorithm of the loop.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Algorithm {
-    /// Plant first, then the controller with the plant's new outputs.
-    GaussSeidel,
-    /// Both FMUs step from the outputs at the start of the step.
-    Jacobi,
-}
-
-impl Algorithm {
-    /// The name used in scenario files and on the command line.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Algorithm::GaussSeidel => "gauss-seidel",
-            Algorithm::Jacobi => "jacobi",
-        }
-    }
-}
-
-/// How the master computes the communication points (docs/scenario-format.md, "clock").
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Clock {
-    /// `t_k = start_time + k * step`, every step exactly `step`.
-    Exact,
-    /// libcosim's clock: integer nanoseconds, `t_k = (t0_ns + k h_ns) / 1e9`,
-    /// `h_k = t_{k+1} - t_k`.
-    Nanoseconds,
-}
-
-impl Clock {
-    /// The name used in scenario files.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Clock::Exact => "exact",
-            Clock::Nanoseconds => "nanoseconds",
-        }
-    }
-
-    /// The communication point `t_k`.
-    pub fn point(self, start: f64, step: f64, k: u64) -> f64 {
-        match self {
-            Clock::Exact => start + k as f64 * step,
-            Clock::Nanoseconds => {
-                let t0 = (start * 1e9).round() as i64;
-                let h = (step * 1e9).round() as i64;
-                (t0 + k as i64 * h) as f64 / 1e9
-            }
-        }
-    }
-
-    /// The step size from `t_k` to `t_k+1`.
-    pub fn step(self, start: f64, step: f64, k: u64) -> f64 {
-        match self {
-            Clock::Exact => step,
-            Clock::Nanoseconds => self.point(start, step, k + 1) - self.point(start, step, k),
-        }
-    }
-}
-
-impl std::str::FromStr for Clock {
-    type Err = Error;
-    fn from_str(s: &str) -> Result<Self, Error> {
-        match s {
-            "exact" => Ok(Clock::Exact),
-            "nanoseconds" => Ok(Clock::Nanoseconds),
-            other => Err(Error::Scenario(format!(
-                "unknown clock {other:?}: expected \"exact\" or \"nanoseconds\""
-            ))),
-        }
-    }
-}
-
-impl std::str::FromStr for Algorithm {
-    type Err = Error;
-    fn from_str(s: &str) -> Result<Self, Error> {
-        match s {
-            "gauss-seidel" => Ok(Algorithm::GaussSeidel),
-            "jacobi" => Ok(Algorithm::Jacobi),
-            other => Err(Error::Scenario(format!(
-                "unknown algorithm {other:?}: expected \"gauss-seidel\" or \"jacobi\""
-            ))),
-        }
-    }
-}
+pub use cosim::{Algorithm, Clock};
 
 /// The reference the controller follows.
 #[derive(Clone, Debug, PartialEq)]
@@ -418,10 +335,12 @@ impl Scenario {
             s.step = as_f64(v, "\"step\"")?;
         }
         if let Some(v) = obj.get("algorithm") {
-            s.algorithm = as_str(v, "\"algorithm\"")?.parse()?;
+            s.algorithm = as_str(v, "\"algorithm\"")?
+                .parse()
+                .map_err(Error::Scenario)?;
         }
         if let Some(v) = obj.get("clock") {
-            s.clock = as_str(v, "\"clock\"")?.parse()?;
+            s.clock = as_str(v, "\"clock\"")?.parse().map_err(Error::Scenario)?;
         }
         if let Some(v) = obj.get("output_interval") {
             s.output_interval = Some(as_f64(v, "\"output_interval\"")?);

@@ -1,0 +1,270 @@
+//! Output: the rows recorded during the loop (every output of both FMUs, one Get call per
+//! type, checked finite), `trajectory.csv` (`%.17g` numbers, [`crate::g17`]) and
+//! `summary.json`.
+
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use cosim::{fmi_status, Exchange, Failure, Flow, Observer, Side};
+use fmi::fmi2::instance::{Common, InstanceCS};
+use serde_json::{json, Value};
+
+use crate::{g17, tracking_from, Error, Fmu, Kind, Reference, Run};
+
+/// The outputs of one FMU as CSV columns, read with one Get call per type.
+pub(crate) struct OutSet {
+    real_vrs: Vec<u32>,
+    int_vrs: Vec<u32>,
+    bool_vrs: Vec<u32>,
+    rbuf: Vec<f64>,
+    ibuf: Vec<i32>,
+    bbuf: Vec<i32>,
+    /// Per column in order: (0 real | 1 integer | 2 boolean, index in its buffer).
+    cols: Vec<(u8, usize)>,
+}
+
+impl OutSet {
+    pub fn new(f: &Fmu, header: &mut Vec<String>) -> OutSet {
+        let mut s = OutSet {
+            real_vrs: vec![],
+            int_vrs: vec![],
+            bool_vrs: vec![],
+            rbuf: vec![],
+            ibuf: vec![],
+            bbuf: vec![],
+            cols: vec![],
+        };
+        for v in f.outputs() {
+            let col = match v.kind {
+                Kind::Real => {
+                    s.real_vrs.push(v.vr);
+                    (0, s.real_vrs.len() - 1)
+                }
+                Kind::Integer | Kind::Enumeration(_) => {
+                    s.int_vrs.push(v.vr);
+                    (1, s.int_vrs.len() - 1)
+                }
+                Kind::Boolean => {
+                    s.bool_vrs.push(v.vr);
+                    (2, s.bool_vrs.len() - 1)
+                }
+                Kind::String => continue, // not a number: no column
+            };
+            s.cols.push(col);
+            header.push(format!("{}.{}", f.role, v.name));
+        }
+        s.rbuf = vec![0.0; s.real_vrs.len()];
+        s.ibuf = vec![0; s.int_vrs.len()];
+        s.bbuf = vec![0; s.bool_vrs.len()];
+        s
+    }
+
+    /// Read every output and append them to `data`.
+    fn read_into(
+        &mut self,
+        inst: &mut InstanceCS,
+        data: &mut Vec<f64>,
+    ) -> Result<(), (&'static str, &'static str)> {
+        let status = |r| match fmi_status(r) {
+            cosim::Status::Ok => None,
+            st => Some(st.name()),
+        };
+        if !self.real_vrs.is_empty() {
+            if let Some(st) = status(inst.get_real(&self.real_vrs, &mut self.rbuf)) {
+                return Err(("fmi2GetReal(all outputs)", st));
+            }
+        }
+        if !self.int_vrs.is_empty() {
+            if let Some(st) = status(inst.get_integer(&self.int_vrs, &mut self.ibuf)) {
+                return Err(("fmi2GetInteger(all outputs)", st));
+            }
+        }
+        if !self.bool_vrs.is_empty() {
+            if let Some(st) = status(inst.get_boolean(&self.bool_vrs, &mut self.bbuf)) {
+                return Err(("fmi2GetBoolean(all outputs)", st));
+            }
+        }
+        for &(ty, i) in &self.cols {
+            data.push(match ty {
+                0 => self.rbuf[i],
+                1 => self.ibuf[i] as f64,
+                _ => (self.bbuf[i] != 0) as i32 as f64,
+            });
+        }
+        Ok(())
+    }
+}
+
+/// The loop's observer of the native master: a row at `start_time` and after every
+/// `output_every`-th step, into a preallocated buffer.
+pub(crate) struct Recorder<'a> {
+    pub plant: OutSet,
+    pub controller: OutSet,
+    /// Rows, row-major.
+    pub data: Vec<f64>,
+    pub header: &'a [String],
+    pub every: u64,
+}
+
+impl Recorder<'_> {
+    /// Append the row at `t`; a failed Get or a non-finite value ends the run.
+    fn record(&mut self, t: f64, p: &mut InstanceCS, c: &mut InstanceCS) -> Result<(), Failure> {
+        let data = &mut self.data;
+        let row_start = data.len();
+        data.push(t);
+        if let Err((what, st)) = self.plant.read_into(p, data) {
+            return Err(Failure {
+                side: Side::Plant,
+                call: what.into(),
+                time: t,
+                status: st,
+            });
+        }
+        if let Err((what, st)) = self.controller.read_into(c, data) {
+            return Err(Failure {
+                side: Side::Controller,
+                call: what.into(),
+                time: t,
+                status: st,
+            });
+        }
+        let row = &data[row_start..];
+        if !row.iter().all(|x| x.is_finite()) {
+            let header = self.header;
+            let first = row.iter().position(|x| !x.is_finite()).unwrap_or(0);
+            let bad: Vec<&str> = header
+                .iter()
+                .zip(row)
+                .filter(|(_, x)| !x.is_finite())
+                .map(|(n, _)| n.as_str())
+                .take(8)
+                .collect();
+            return Err(Failure {
+                side: if header[first].starts_with("plant.") {
+                    Side::Plant
+                } else {
+                    Side::Controller
+                },
+                call: format!(
+                    "fmi2GetReal(all outputs) gave non-finite {}",
+                    bad.join(", ")
+                ),
+                time: t,
+                status: "non-finite value",
+            });
+        }
+        Ok(())
+    }
+}
+
+impl Observer<InstanceCS, InstanceCS> for Recorder<'_> {
+    #[inline]
+    fn observe(
+        &mut self,
+        steps: u64,
+        t: f64,
+        p: &mut InstanceCS,
+        c: &mut InstanceCS,
+        _: &Exchange,
+    ) -> Result<Flow, Failure> {
+        #[allow(clippy::manual_is_multiple_of)] // u64::is_multiple_of is newer than rust-version 1.85
+        if steps % self.every == 0 {
+            self.record(t, p, c)?;
+        }
+        Ok(Flow::Continue)
+    }
+}
+
+/// Write `<out>/<name>/trajectory.csv` and `summary.json`; returns the folder.
+pub fn write_outputs(run: &Run, out: &Path) -> Result<PathBuf, Error> {
+    let dir = out.join(&run.scenario.name);
+    let io = |path: &Path, what: &str, e: std::io::Error| Error::Io {
+        path: path.to_path_buf(),
+        what: what.into(),
+        source: e,
+    };
+    std::fs::create_dir_all(&dir).map_err(|e| io(&dir, "cannot create", e))?;
+    let t0 = Instant::now();
+    let csv = dir.join("trajectory.csv");
+    write_csv(run, &csv).map_err(|e| io(&csv, "cannot write", e))?;
+    let write_time = t0.elapsed();
+    let summary = dir.join("summary.json");
+    let text = serde_json::to_string_pretty(&summary_json(run, write_time))
+        .unwrap_or_else(|_| "{}".into());
+    std::fs::write(&summary, text + "\n").map_err(|e| io(&summary, "cannot write", e))?;
+    Ok(dir)
+}
+
+/// The CSV text: header, then `%.17g` numbers.
+pub fn write_csv(run: &Run, path: &Path) -> std::io::Result<()> {
+    use std::io::Write;
+    let mut w = std::io::BufWriter::with_capacity(1 << 20, std::fs::File::create(path)?);
+    writeln!(w, "{}", run.header.join(","))?;
+    let mut line = String::with_capacity(32 * run.ncols().max(1));
+    let mut scratch = String::with_capacity(32);
+    for i in 0..run.nrows() {
+        line.clear();
+        for (j, &v) in run.row(i).iter().enumerate() {
+            if j > 0 {
+                line.push(',');
+            }
+            g17::push_g17(&mut line, v, &mut scratch);
+        }
+        line.push('\n');
+        w.write_all(line.as_bytes())?;
+    }
+    w.flush()
+}
+
+fn num(x: f64) -> Value {
+    if x.is_finite() {
+        json!(x)
+    } else {
+        Value::Null
+    }
+}
+
+/// The content of summary.json.
+pub fn summary_json(run: &Run, write_time: Duration) -> Value {
+    let sc = &run.scenario;
+    let from = tracking_from(sc);
+    let tr = run.tracking(from);
+    json!({
+        "name": sc.name,
+        "status": if run.ok() { "ok" } else { "failed" },
+        "failure": run.failure.as_ref().map(|f| json!({
+            "fmu": f.fmu,
+            "call": f.call,
+            "time": f.time,
+            "status": f.status,
+            "log": f.log,
+        })),
+        "algorithm": sc.algorithm.as_str(),
+        "start_time": sc.start_time,
+        "duration": sc.duration,
+        "step": sc.step,
+        "output_every": sc.output_every(),
+        "steps": run.steps,
+        "steps_planned": run.steps_planned,
+        "rows": run.nrows(),
+        "columns": run.ncols(),
+        "reference": match &sc.reference {
+            Reference::PaperHelix => "paper_helix",
+            Reference::Hover => "hover",
+            Reference::FigureEight { .. } => "figure_eight",
+            Reference::Table { .. } => "table",
+        },
+        "tracking": {
+            "from_time": from,
+            "rows": tr.rows,
+            "rmse": {"x": num(tr.rmse[0]), "y": num(tr.rmse[1]), "z": num(tr.rmse[2]), "pos": num(tr.rmse_pos)},
+            "max_abs_error": {"x": num(tr.max_abs[0]), "y": num(tr.max_abs[1]), "z": num(tr.max_abs[2])},
+        },
+        "wall_time_s": run.wall_time.as_secs_f64(),
+        "load_time_s": run.load_time.as_secs_f64(),
+        "write_time_s": write_time.as_secs_f64(),
+        "plant": run.plant_path.display().to_string(),
+        "controller": run.controller_path.display().to_string(),
+        "master": "rust (fmi crate 0.8.0)",
+    })
+}
