@@ -12,7 +12,7 @@ use std::time::{Duration, Instant};
 
 use bench::abi::{Fmu, OK};
 use bench::mission::{record, Mission, Recording};
-use bench::{vrs, OMEGA, PLANT_MISSION, WIRED};
+use bench::{ports, PLANT_MISSION};
 use criterion::{criterion_group, criterion_main, Criterion};
 use fmu_controller::Controller;
 use fmu_plant::Plant;
@@ -25,7 +25,7 @@ fn controller_at_start(rec: &Recording, stop: f64) -> Fmu<Controller> {
     let mut c = Fmu::<Controller>::instantiate("controller");
     c.setup(0.0, Some(stop));
     c.enter_init();
-    let v = vrs::<Controller, 12>(&WIRED);
+    let v = ports().controller_in;
     assert_eq!(c.set_real(&v, &rec.meas0), OK);
     c.exit_init();
     c
@@ -36,10 +36,9 @@ fn steps(c: &mut Criterion) {
     let h = m.h;
     let rec = record(&m);
     let n = rec.omega.len();
-    let p_omega = vrs::<Plant, 4>(&OMEGA);
-    let c_meas = vrs::<Controller, 12>(&WIRED);
-    let p_meas = vrs::<Plant, 12>(&WIRED);
-    let c_omega = vrs::<Controller, 4>(&OMEGA);
+    let w = ports();
+    let (p_omega, c_meas, p_meas, c_omega) =
+        (w.plant_in, w.controller_in, w.plant_out, w.controller_out);
 
     let mut g = c.benchmark_group("fmi2DoStep");
     g.measurement_time(Duration::from_secs(8));

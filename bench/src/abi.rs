@@ -187,3 +187,73 @@ impl<M: Model> Drop for Fmu<M> {
 
 /// `fmi2_cs::sys::fmi2Status_fmi2OK`, re-exported for the benches.
 pub const OK: fmi2Status = fmi2Status_fmi2OK;
+
+/// The loop's calls through the C entry points (`cosim::run` drives this as any slave).
+impl<M: Model> cosim::Slave for Fmu<M> {
+    fn setup_experiment(&mut self, start: f64, stop: f64) -> cosim::Status {
+        // SAFETY: live component.
+        status(unsafe { abi::setup_experiment::<M>(self.c, 0, 0.0, start, 1, stop) })
+    }
+
+    fn set_start(&mut self, vr: u32, value: cosim::Typed) -> cosim::Status {
+        let vr = [vr];
+        // SAFETY: live component, one-element arrays.
+        status(unsafe {
+            match value {
+                cosim::Typed::Real(x) => abi::set_real::<M>(self.c, vr.as_ptr(), 1, &x),
+                cosim::Typed::Integer(i) => abi::set_integer::<M>(self.c, vr.as_ptr(), 1, &i),
+                cosim::Typed::Boolean(b) => {
+                    abi::set_boolean::<M>(self.c, vr.as_ptr(), 1, &(b as fmi2Boolean))
+                }
+            }
+        })
+    }
+
+    fn enter_initialization_mode(&mut self) -> cosim::Status {
+        // SAFETY: live component.
+        status(unsafe { abi::enter_initialization_mode::<M>(self.c) })
+    }
+
+    fn exit_initialization_mode(&mut self) -> cosim::Status {
+        // SAFETY: live component.
+        status(unsafe { abi::exit_initialization_mode::<M>(self.c) })
+    }
+
+    #[inline]
+    fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> cosim::Status {
+        status(Fmu::get_real(self, vrs, out))
+    }
+
+    #[inline]
+    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> cosim::Status {
+        status(Fmu::set_real(self, vrs, values))
+    }
+
+    #[inline]
+    fn do_step(&mut self, t: f64, h: f64) -> cosim::Status {
+        status(Fmu::do_step(self, t, h))
+    }
+
+    fn terminate(&mut self) -> cosim::Status {
+        // SAFETY: live component.
+        status(unsafe { abi::terminate::<M>(self.c) })
+    }
+}
+
+/// An `fmi2Status` as the loop's status.
+#[inline]
+pub fn status(s: fmi2Status) -> cosim::Status {
+    if s == fmi2Status_fmi2OK {
+        cosim::Status::Ok
+    } else if s == fmi2Status_fmi2Warning {
+        cosim::Status::Warning
+    } else if s == fmi2Status_fmi2Discard {
+        cosim::Status::Discard
+    } else if s == fmi2Status_fmi2Fatal {
+        cosim::Status::Fatal
+    } else if s == fmi2Status_fmi2Pending {
+        cosim::Status::Pending
+    } else {
+        cosim::Status::Error
+    }
+}

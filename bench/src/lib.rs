@@ -5,22 +5,18 @@
 //! - [`mission::run_models`]: the two model crates' `Model` methods on their `Values`, no
 //!   FMI layer at all (the floor of the floor);
 //! - [`mission::run_instance`]: through `fmi2_cs::Instance` (state machine, checks,
-//!   rollback), no FFI: the loop of `fmu-controller/tests/common/mod.rs` without its figures;
-//! - [`mission::run_abi`]: through the C entry points (pointer checks, `catch_unwind`), as a
-//!   native master calls the FMUs.
+//!   rollback), no FFI: the shared loop `cosim::run`, as the controller's closed-loop tests
+//!   fly it, without their figures;
+//! - [`mission::run_abi`]: the same loop through the C entry points (pointer checks,
+//!   `catch_unwind`), as a native master calls the FMUs.
 //!
 //! Every loop is the Gauss-Seidel loop of `docs/scenario-format.md` ("The loop") with the
 //! paper mission's defaults (plant at rest on the ground at (0, 2, 0), default disturbances,
-//! controller defaults, paper helix).
+//! controller defaults, paper helix); the wiring is `cosim::wiring` (the repository's
+//! `wiring.json`).
 
 pub mod abi;
 pub mod mission;
-
-/// The plant outputs wired to the controller inputs of the same names (interface.md).
-pub const WIRED: [&str; 12] = fmu_controller::FROM_PLANT;
-
-/// The controller outputs wired to the plant inputs of the same names.
-pub const OMEGA: [&str; 4] = fmu_controller::TO_PLANT;
 
 /// The plant parameters of the paper mission (start at rest on the ground at (0, 2, 0)).
 pub const PLANT_MISSION: [(&str, f64); 3] = [("x0", 0.0), ("y0", 2.0), ("z0", 0.0)];
@@ -32,4 +28,10 @@ pub fn vrs<M: fmi2_cs::Model, const N: usize>(names: &[&str; N]) -> [u32; N] {
             .unwrap_or_else(|| panic!("no variable {}", names[i]))
             .vr
     })
+}
+
+/// The wiring's value references in the two model crates' tables.
+pub fn ports() -> cosim::Ports {
+    cosim::ports_of::<fmu_plant::Plant, fmu_controller::Controller>()
+        .unwrap_or_else(|e| panic!("wiring.json: {e}"))
 }

@@ -1,13 +1,16 @@
 //! The paper mission's closed loop (Gauss-Seidel, `docs/scenario-format.md` "The loop") at
-//! three levels of the stack. Each returns what the flight ended with, so that the three can
+//! three levels of the stack: the bare models (their own loop: they are no slaves), and the
+//! shared loop `cosim::run` over `fmi2_cs::Instance` and over the C entry points. Each returns what the flight ended with, so that the three can
 //! be checked against each other and the optimizer cannot drop the work.
 
-use fmi2_cs::{Instance, Log, Model, Status, Values};
+use cosim::wiring::{CONTROLLER_INPUTS, CONTROLLER_OUTPUTS, NREF, PLANT_INPUTS, PLANT_OUTPUTS};
+use cosim::{typed_by_name, Algorithm, Clock, Exchange, Failure, Flow, Observer, Setup, Slave};
+use fmi2_cs::{Instance, Log, Model, Values};
 use fmu_controller::Controller;
 use fmu_plant::Plant;
 
-use crate::abi::{Fmu, OK};
-use crate::{vrs, OMEGA, PLANT_MISSION, WIRED};
+use crate::abi::Fmu;
+use crate::{ports, vrs, PLANT_MISSION};
 
 /// One flight: duration, communication step, and optionally the `max_internal_step` of
 /// both FMUs (`None`: their defaults, 1 ms each).
@@ -60,10 +63,6 @@ pub struct Outcome {
     pub end: [f64; 3],
 }
 
-fn ok(s: Status, what: &str) {
-    assert!(matches!(s, Status::Ok | Status::Warning), "{what}: {s:?}");
-}
-
 /// The two model crates' [`Model`] methods on their value stores: no FMI layer, no
 /// backups, no checks (what the layer calls, in the order `Instance` calls it).
 pub fn run_models(m: &Mission) -> Outcome {
@@ -77,10 +76,10 @@ pub fn run_models(m: &Mission) -> Outcome {
     for (k, x) in m.controller_params() {
         cv.set_raw(vrs::<Controller, 1>(&[k])[0], x);
     }
-    let p_meas = vrs::<Plant, 12>(&WIRED);
-    let c_meas = vrs::<Controller, 12>(&WIRED);
-    let p_omega = vrs::<Plant, 4>(&OMEGA);
-    let c_omega = vrs::<Controller, 4>(&OMEGA);
+    let p_meas = vrs::<Plant, 12>(&PLANT_OUTPUTS);
+    let c_meas = vrs::<Controller, 12>(&CONTROLLER_INPUTS);
+    let p_omega = vrs::<Plant, 4>(&PLANT_INPUTS);
+    let c_omega = vrs::<Controller, 4>(&CONTROLLER_OUTPUTS);
     let mut plant = Plant::new();
     let mut ctrl = Controller::new();
     plant.initialize(&mut pv, 0.0, &mut plog).unwrap();
@@ -112,8 +111,72 @@ pub fn run_models(m: &Mission) -> Outcome {
     }
 }
 
+/// The paper mission's run of the shared loop (`cosim::run`): Gauss-Seidel, `[0, t_end]`,
+/// the start values of `m` set before initialization.
+fn flight<P: Slave, C: Slave, O: Observer<P, C>>(
+    m: &Mission,
+    plant: &mut P,
+    ctrl: &mut C,
+    observer: &mut O,
+) -> cosim::Outcome {
+    let typed = |k: &str, x: f64, p: bool| {
+        if p {
+            typed_by_name::<Plant>(k, x)
+        } else {
+            typed_by_name::<Controller>(k, x)
+        }
+        .unwrap_or_else(|| panic!("no variable {k}"))
+    };
+    let ps: Vec<_> = m
+        .plant_params()
+        .into_iter()
+        .map(|(k, x)| typed(k, x, true))
+        .collect();
+    let cs: Vec<_> = m
+        .controller_params()
+        .into_iter()
+        .map(|(k, x)| typed(k, x, false))
+        .collect();
+    let setup = Setup {
+        algorithm: Algorithm::GaussSeidel,
+        clock: Clock::Exact,
+        start: 0.0,
+        stop: m.t_end,
+        h: m.h,
+        steps: m.steps() as u64,
+        plant_start: &ps,
+        controller_start: &cs,
+        ports: ports(),
+    };
+    let o = cosim::run(&setup, plant, ctrl, NO_REFERENCE, observer);
+    if let Some(f) = &o.failure {
+        panic!(
+            "{} {} returned {} at t = {}",
+            f.side.as_str(),
+            f.call,
+            f.status,
+            f.time
+        );
+    }
+    o
+}
+
+/// No external reference (the controller's own helix).
+const NO_REFERENCE: Option<fn(f64) -> [f64; NREF]> = None;
+
+/// The plant's `meas_x, meas_y, meas_z` among the values moved last.
+fn end_point(o: &cosim::Outcome) -> [f64; 3] {
+    ["meas_x", "meas_y", "meas_z"].map(|n| {
+        let i = PLANT_OUTPUTS
+            .iter()
+            .position(|w| *w == n)
+            .unwrap_or_else(|| panic!("wiring.json does not wire {n}"));
+        o.exchange.to_controller[i]
+    })
+}
+
 /// Through `fmi2_cs::Instance` (every FMI rule, rollback backups, finiteness checks), no
-/// FFI: the wiring of `fmu-controller/tests/common/mod.rs` without its figures.
+/// FFI: the shared loop, as the controller's closed-loop tests fly it, without the figures.
 pub fn run_instance(m: &Mission) -> Outcome {
     let mut plant = Instance::<Plant>::new("plant", Log::silent(Plant::INFO.log_categories), false);
     let mut ctrl = Instance::<Controller>::new(
@@ -121,85 +184,22 @@ pub fn run_instance(m: &Mission) -> Outcome {
         Log::silent(Controller::INFO.log_categories),
         false,
     );
-    ok(plant.setup_experiment(None, 0.0, Some(m.t_end)), "setup");
-    ok(ctrl.setup_experiment(None, 0.0, Some(m.t_end)), "setup");
-    ok(plant.enter_initialization_mode(), "init");
-    ok(ctrl.enter_initialization_mode(), "init");
-    for (k, x) in m.plant_params() {
-        ok(plant.set_by_name(k, x), k);
-    }
-    for (k, x) in m.controller_params() {
-        ok(ctrl.set_by_name(k, x), k);
-    }
-    let p_meas = vrs::<Plant, 12>(&WIRED);
-    let c_meas = vrs::<Controller, 12>(&WIRED);
-    let p_omega = vrs::<Plant, 4>(&OMEGA);
-    let c_omega = vrs::<Controller, 4>(&OMEGA);
-    let mut meas = [0.0; 12];
-    let mut w = [0.0; 4];
-    ok(plant.get_real(&p_meas, &mut meas), "get meas");
-    ok(ctrl.set_real(&c_meas, &meas), "set meas");
-    ok(plant.exit_initialization_mode(), "exit init");
-    ok(ctrl.exit_initialization_mode(), "exit init");
-    ok(ctrl.get_real(&c_omega, &mut w), "get omega");
-    ok(plant.set_real(&p_omega, &w), "set omega");
-    let n = m.steps();
-    for k in 0..n {
-        let t = k as f64 * m.h;
-        ok(plant.do_step(t, m.h), "plant step");
-        ok(plant.get_real(&p_meas, &mut meas), "get meas");
-        ok(ctrl.set_real(&c_meas, &meas), "set meas");
-        ok(ctrl.do_step(t, m.h), "controller step");
-        ok(ctrl.get_real(&c_omega, &mut w), "get omega");
-        ok(plant.set_real(&p_omega, &w), "set omega");
-    }
+    let o = flight(m, &mut plant, &mut ctrl, &mut ());
     Outcome {
-        steps: n,
-        end: [meas[0], meas[1], meas[2]],
+        steps: o.steps as usize,
+        end: end_point(&o),
     }
 }
 
 /// Through the FMI 2.0 C entry points (`fmi2_cs::abi`), in process: what a native master
-/// does with the packed `.so`s, without `dlopen`.
+/// does with the packed `.so`s, without `dlopen`; the shared loop.
 pub fn run_abi(m: &Mission) -> Outcome {
     let mut plant = Fmu::<Plant>::instantiate("plant");
     let mut ctrl = Fmu::<Controller>::instantiate("controller");
-    plant.setup(0.0, Some(m.t_end));
-    ctrl.setup(0.0, Some(m.t_end));
-    plant.enter_init();
-    ctrl.enter_init();
-    for (k, x) in m.plant_params() {
-        plant.set_by_name(k, x);
-    }
-    for (k, x) in m.controller_params() {
-        ctrl.set_by_name(k, x);
-    }
-    let p_meas = vrs::<Plant, 12>(&WIRED);
-    let c_meas = vrs::<Controller, 12>(&WIRED);
-    let p_omega = vrs::<Plant, 4>(&OMEGA);
-    let c_omega = vrs::<Controller, 4>(&OMEGA);
-    let mut meas = [0.0; 12];
-    let mut w = [0.0; 4];
-    assert_eq!(plant.get_real(&p_meas, &mut meas), OK);
-    assert_eq!(ctrl.set_real(&c_meas, &meas), OK);
-    plant.exit_init();
-    ctrl.exit_init();
-    assert_eq!(ctrl.get_real(&c_omega, &mut w), OK);
-    assert_eq!(plant.set_real(&p_omega, &w), OK);
-    let n = m.steps();
-    for k in 0..n {
-        let t = k as f64 * m.h;
-        let s = plant.do_step(t, m.h)
-            | plant.get_real(&p_meas, &mut meas)
-            | ctrl.set_real(&c_meas, &meas)
-            | ctrl.do_step(t, m.h)
-            | ctrl.get_real(&c_omega, &mut w)
-            | plant.set_real(&p_omega, &w);
-        assert_eq!(s, OK, "step {k}");
-    }
+    let o = flight(m, &mut plant, &mut ctrl, &mut ());
     Outcome {
-        steps: n,
-        end: [meas[0], meas[1], meas[2]],
+        steps: o.steps as usize,
+        end: end_point(&o),
     }
 }
 
@@ -214,51 +214,49 @@ pub struct Recording {
     pub meas: Vec<[f64; 12]>,
 }
 
+/// Keeps the values the loop moves (Gauss-Seidel: after step `j`, the controller's inputs of
+/// its step `j - 1` and the plant's inputs of its step `j`).
+struct Recorder {
+    n: u64,
+    rec: Recording,
+}
+
+impl<P, C> Observer<P, C> for Recorder {
+    fn observe(
+        &mut self,
+        steps: u64,
+        _: f64,
+        _: &mut P,
+        _: &mut C,
+        x: &Exchange,
+    ) -> Result<Flow, Failure> {
+        if steps == 0 {
+            self.rec.meas0 = x.to_controller;
+        } else {
+            self.rec.meas.push(x.to_controller);
+        }
+        if steps < self.n {
+            self.rec.omega.push(x.to_plant);
+        }
+        Ok(Flow::Continue)
+    }
+}
+
 /// Fly `m` once and keep every FMU's inputs ([`Recording`]).
 pub fn record(m: &Mission) -> Recording {
     let mut plant = Fmu::<Plant>::instantiate("plant");
     let mut ctrl = Fmu::<Controller>::instantiate("controller");
-    plant.setup(0.0, Some(m.t_end));
-    ctrl.setup(0.0, Some(m.t_end));
-    plant.enter_init();
-    ctrl.enter_init();
-    for (k, x) in m.plant_params() {
-        plant.set_by_name(k, x);
-    }
-    for (k, x) in m.controller_params() {
-        ctrl.set_by_name(k, x);
-    }
-    let p_meas = vrs::<Plant, 12>(&WIRED);
-    let c_meas = vrs::<Controller, 12>(&WIRED);
-    let p_omega = vrs::<Plant, 4>(&OMEGA);
-    let c_omega = vrs::<Controller, 4>(&OMEGA);
-    let mut meas = [0.0; 12];
-    let mut w = [0.0; 4];
-    plant.get_real(&p_meas, &mut meas);
-    let meas0 = meas;
-    ctrl.set_real(&c_meas, &meas);
-    plant.exit_init();
-    ctrl.exit_init();
-    ctrl.get_real(&c_omega, &mut w);
-    plant.set_real(&p_omega, &w);
     let n = m.steps();
-    let (mut ws, mut ms) = (Vec::with_capacity(n), Vec::with_capacity(n));
-    for k in 0..n {
-        let t = k as f64 * m.h;
-        ws.push(w);
-        assert_eq!(plant.do_step(t, m.h), OK);
-        plant.get_real(&p_meas, &mut meas);
-        ms.push(meas);
-        ctrl.set_real(&c_meas, &meas);
-        assert_eq!(ctrl.do_step(t, m.h), OK);
-        ctrl.get_real(&c_omega, &mut w);
-        plant.set_real(&p_omega, &w);
-    }
-    Recording {
-        meas0,
-        omega: ws,
-        meas: ms,
-    }
+    let mut r = Recorder {
+        n: n as u64,
+        rec: Recording {
+            meas0: [0.0; 12],
+            omega: Vec::with_capacity(n),
+            meas: Vec::with_capacity(n),
+        },
+    };
+    flight(m, &mut plant, &mut ctrl, &mut r);
+    r.rec
 }
 
 /// Which loop of this module.

@@ -3,10 +3,11 @@
 //! `fmi2*` symbols call), in the paper mission's closed loop (Gauss-Seidel) with a C logger
 //! installed. Counted with a global allocator counting the current thread's allocations.
 //!
-//! Self-contained (it uses only `fmi2_cs`, `fmu_plant` and `fmu_controller`), so that it can
-//! move as is to `fmi2-cs/tests/alloc_abi.rs` once `fmi2-cs` has the two model crates as
-//! dev-dependencies.
+//! The loop is the shared one (`cosim::run`, as the benches and the masters step), over the
+//! benchmark crate's C-ABI driver wrapped in a counter; the loop itself is checked not to
+//! allocate either.
 
+use cosim::{Exchange, Failure, Flow, Observer, Slave, Status, Typed};
 use fmi2_cs::sys::*;
 use fmu_controller::Controller;
 use fmu_plant::Plant;
@@ -18,9 +19,108 @@ use fmi2_cs::testing::allocs;
 
 // The C-side driver is the benchmark crate's (bench::abi): the same entry points, a quiet logger.
 use bench::abi::{Fmu, OK};
-use bench::{vrs, OMEGA, WIRED};
+use bench::{ports, vrs};
 
 const PLANT_MISSION: [(&str, f64); 3] = [("x0", 0.0), ("y0", 2.0), ("z0", 0.0)];
+
+/// A slave whose `fmi2DoStep`, `fmi2SetReal` and `fmi2GetReal` count the allocations made
+/// inside them once `on` (after initialization).
+struct Counted<S> {
+    inner: S,
+    on: bool,
+    /// `[DoStep, SetReal, GetReal]`.
+    n: [u64; 3],
+}
+
+impl<S> Counted<S> {
+    fn new(inner: S) -> Self {
+        Counted {
+            inner,
+            on: false,
+            n: [0; 3],
+        }
+    }
+
+    fn count(&mut self, i: usize, f: impl FnOnce(&mut S) -> Status) -> Status {
+        let before = allocs();
+        let s = f(&mut self.inner);
+        if self.on {
+            self.n[i] += allocs() - before;
+        }
+        s
+    }
+}
+
+impl<S: Slave> Slave for Counted<S> {
+    fn setup_experiment(&mut self, start: f64, stop: f64) -> Status {
+        self.inner.setup_experiment(start, stop)
+    }
+    fn set_start(&mut self, vr: u32, value: Typed) -> Status {
+        self.inner.set_start(vr, value)
+    }
+    fn enter_initialization_mode(&mut self) -> Status {
+        self.inner.enter_initialization_mode()
+    }
+    fn exit_initialization_mode(&mut self) -> Status {
+        self.inner.exit_initialization_mode()
+    }
+    fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Status {
+        self.count(2, |s| s.get_real(vrs, out))
+    }
+    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
+        self.count(1, |s| s.set_real(vrs, values))
+    }
+    fn do_step(&mut self, t: f64, h: f64) -> Status {
+        self.count(0, |s| s.do_step(t, h))
+    }
+    fn terminate(&mut self) -> Status {
+        self.inner.terminate()
+    }
+}
+
+type P = Counted<Fmu<Plant>>;
+type C = Counted<Fmu<Controller>>;
+
+/// Reads the truth and the observers after every step, as a logging master would (more
+/// GetReal; in Gauss-Seidel after the new rotor speeds were set: a set followed by a get,
+/// so the plant's direct-feedthrough outputs are refreshed), and counts what a whole loop
+/// step allocates.
+struct Logging {
+    p_truth: [u32; 6],
+    c_obs: [u32; 6],
+    six: [f64; 6],
+    z_vr: [u32; 1],
+    z: f64,
+    /// Allocations at the last observation, and those of whole steps since.
+    last: u64,
+    loop_allocs: u64,
+}
+
+impl Observer<P, C> for Logging {
+    fn observe(
+        &mut self,
+        steps: u64,
+        _: f64,
+        p: &mut P,
+        c: &mut C,
+        _: &Exchange,
+    ) -> Result<Flow, Failure> {
+        let now = allocs();
+        if steps == 0 {
+            p.on = true;
+            c.on = true;
+        } else {
+            self.loop_allocs += now - self.last;
+        }
+        assert_eq!(p.get_real(&self.p_truth, &mut self.six), Status::Ok);
+        assert_eq!(c.get_real(&self.c_obs, &mut self.six), Status::Ok);
+        let mut z = [0.0];
+        assert_eq!(p.get_real(&self.z_vr, &mut z), Status::Ok);
+        self.z = z[0];
+        self.last = allocs();
+        Ok(Flow::Continue)
+    }
+}
 
 // ------------------------------------------------------------------------------ tests
 
@@ -28,67 +128,70 @@ const PLANT_MISSION: [(&str, f64); 3] = [("x0", 0.0), ("y0", 2.0), ("z0", 0.0)];
 /// controller DoStep, controller SetReal, controller GetReal]`.
 type Counts = [u64; 6];
 
-fn count(c: &mut u64, f: impl FnOnce() -> u32) {
-    let before = allocs();
-    let s = f();
-    *c += allocs() - before;
-    assert_eq!(s, OK);
-}
-
-/// Fly `steps` steps of `h` through the C entry points; the plant and controller parameters
-/// are applied in initialization mode.
+/// Fly `steps` steps of `h` through the C entry points with the shared loop; the plant and
+/// controller parameters are set before initialization.
 fn fly(plant_params: &[(&str, f64)], ctrl_params: &[(&str, f64)], h: f64, steps: usize) -> Counts {
     let t_end = h * steps as f64;
-    let mut plant = Fmu::<Plant>::instantiate("plant");
-    let mut ctrl = Fmu::<Controller>::instantiate("controller");
-    plant.setup(0.0, Some(t_end));
-    ctrl.setup(0.0, Some(t_end));
-    plant.enter_init();
-    ctrl.enter_init();
-    for (k, x) in PLANT_MISSION.iter().chain(plant_params) {
-        plant.set_by_name(k, *x);
-    }
-    for (k, x) in ctrl_params {
-        ctrl.set_by_name(k, *x);
-    }
-    let p_meas = vrs::<Plant, 12>(&WIRED);
-    let c_meas = vrs::<Controller, 12>(&WIRED);
-    let p_omega = vrs::<Plant, 4>(&OMEGA);
-    let c_omega = vrs::<Controller, 4>(&OMEGA);
-    // the truth and the observers, read as a logging master would (more GetReal)
-    let p_truth = vrs::<Plant, 6>(&["x", "y", "z", "phi", "theta", "psi"]);
-    let c_obs = vrs::<Controller, 6>(&["d_hat_x", "d_hat_y", "d_hat_z", "x_hat", "y_hat", "z_hat"]);
-    let (mut meas, mut w, mut six) = ([0.0; 12], [0.0; 4], [0.0; 6]);
-    assert_eq!(plant.get_real(&p_meas, &mut meas), OK);
-    assert_eq!(ctrl.set_real(&c_meas, &meas), OK);
-    plant.exit_init();
-    ctrl.exit_init();
-    assert_eq!(ctrl.get_real(&c_omega, &mut w), OK);
-    assert_eq!(plant.set_real(&p_omega, &w), OK);
-    let mut n: Counts = [0; 6];
-    for k in 0..steps {
-        let t = k as f64 * h;
-        let [pd, ps, pg, cd, cs, cg] = &mut n;
-        count(pd, || plant.do_step(t, h));
-        count(pg, || plant.get_real(&p_meas, &mut meas));
-        count(pg, || plant.get_real(&p_truth, &mut six));
-        count(cs, || ctrl.set_real(&c_meas, &meas));
-        count(cd, || ctrl.do_step(t, h));
-        count(cg, || ctrl.get_real(&c_omega, &mut w));
-        count(cg, || ctrl.get_real(&c_obs, &mut six));
-        count(ps, || plant.set_real(&p_omega, &w));
-        // a set followed by a get: the plant's direct-feedthrough outputs are refreshed
-        count(pg, || plant.get_real(&p_truth, &mut six));
-    }
-    let mut z = [0.0];
-    plant.get_real(&vrs::<Plant, 1>(&["z"]), &mut z);
+    let typed = |(k, x): &(&str, f64), plant: bool| {
+        if plant {
+            cosim::typed_by_name::<Plant>(k, *x)
+        } else {
+            cosim::typed_by_name::<Controller>(k, *x)
+        }
+        .unwrap_or_else(|| panic!("no {k}"))
+    };
+    let ps: Vec<_> = PLANT_MISSION
+        .iter()
+        .chain(plant_params)
+        .map(|p| typed(p, true))
+        .collect();
+    let cs: Vec<_> = ctrl_params.iter().map(|p| typed(p, false)).collect();
+    let setup = cosim::Setup {
+        algorithm: cosim::Algorithm::GaussSeidel,
+        clock: cosim::Clock::Exact,
+        start: 0.0,
+        stop: t_end,
+        h,
+        steps: steps as u64,
+        plant_start: &ps,
+        controller_start: &cs,
+        ports: ports(),
+    };
+    let mut plant = Counted::new(Fmu::<Plant>::instantiate("plant"));
+    let mut ctrl = Counted::new(Fmu::<Controller>::instantiate("controller"));
+    let mut log = Logging {
+        // the truth and the observers, read as a logging master would (more GetReal)
+        p_truth: vrs::<Plant, 6>(&["x", "y", "z", "phi", "theta", "psi"]),
+        c_obs: vrs::<Controller, 6>(&["d_hat_x", "d_hat_y", "d_hat_z", "x_hat", "y_hat", "z_hat"]),
+        six: [0.0; 6],
+        z_vr: vrs::<Plant, 1>(&["z"]),
+        z: 0.0,
+        last: 0,
+        loop_allocs: 0,
+    };
+    let o = cosim::run(
+        &setup,
+        &mut plant,
+        &mut ctrl,
+        None::<fn(f64) -> [f64; 4]>,
+        &mut log,
+    );
+    assert!(o.failure.is_none(), "{:?}", o.failure);
+    assert_eq!(o.steps, steps as u64);
+    assert_eq!(
+        log.loop_allocs, 0,
+        "the loop (cosim::run) allocated in its steps"
+    );
+    let z = [log.z];
     // (tracking is tested elsewhere: here only that the flight took off and stayed up)
     assert!(
         z[0] > 0.9 && z[0] < 1.0 + t_end / 10.0 + 1.0,
         "the flight should follow the helix (t = {t_end}, h = {h}: z = {})",
         z[0]
     );
-    n
+    let [pd, ps, pg] = plant.n;
+    let [cd, cs, cg] = ctrl.n;
+    [pd, ps, pg, cd, cs, cg]
 }
 
 fn assert_none(what: &str, n: Counts) {

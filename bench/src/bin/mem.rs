@@ -11,7 +11,7 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
 
 use bench::abi::Fmu;
-use bench::{vrs, PLANT_MISSION, WIRED};
+use bench::{ports, PLANT_MISSION};
 use fmi2_cs::Model;
 use fmu_controller::Controller;
 use fmu_plant::Plant;
@@ -101,14 +101,14 @@ fn main() {
     let meas0 = {
         let mut p = Fmu::<Plant>::initialized("plant", 120.0, &PLANT_MISSION);
         let mut m = [0.0; 12];
-        p.get_real(&vrs::<Plant, 12>(&WIRED), &mut m);
+        p.get_real(&ports().plant_out, &mut m);
         m
     };
     measure::<Controller>("QuadrotorController", n, || {
         let mut c = Fmu::<Controller>::instantiate("controller");
         c.setup(0.0, Some(120.0));
         c.enter_init();
-        c.set_real(&vrs::<Controller, 12>(&WIRED), &meas0);
+        c.set_real(&ports().controller_in, &meas0);
         c.exit_init();
         assert_eq!(c.do_step(0.0, 1e-3), bench::abi::OK);
         c
