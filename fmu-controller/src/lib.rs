@@ -46,25 +46,6 @@ pub use presets::preset;
 use reference::ReferenceKind;
 pub use variables::{vr, VARIABLES};
 
-/// The closed loop's wiring (interface.md): the controller inputs fed by the plant outputs of
-/// the same names, in the order measured position and attitude, then the true rates.
-pub const FROM_PLANT: [&str; 12] = [
-    "meas_x",
-    "meas_y",
-    "meas_z",
-    "meas_phi",
-    "meas_theta",
-    "meas_psi",
-    "vx",
-    "vy",
-    "vz",
-    "phi_dot",
-    "theta_dot",
-    "psi_dot",
-];
-/// The controller outputs that feed the plant inputs of the same names.
-pub const TO_PLANT: [&str; 4] = ["omega1", "omega2", "omega3", "omega4"];
-
 /// Roll channel index.
 pub const PHI: usize = 0;
 /// Pitch channel index.

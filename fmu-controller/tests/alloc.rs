@@ -13,7 +13,7 @@ static GLOBAL: fmi2_cs::testing::CountingAlloc = fmi2_cs::testing::CountingAlloc
 
 use fmi2_cs::testing::allocs;
 
-use fmu_controller::{FROM_PLANT as WIRED, TO_PLANT as OMEGA};
+use cosim::wiring::{CONTROLLER_INPUTS, CONTROLLER_OUTPUTS, PLANT_INPUTS, PLANT_OUTPUTS};
 
 fn vr<M: Model>(n: &str) -> u32 {
     find_var(M::VARIABLES, n)
@@ -33,10 +33,16 @@ fn controller_allocs(params: &[(&str, f64)], h: f64, steps: usize) -> u64 {
     let mut plog = Log::silent(Plant::INFO.log_categories);
     // a capturing logger: warnings are on, so a message would allocate (and be seen)
     let mut clog = Log::capture(Controller::INFO.log_categories);
-    let p_meas: Vec<u32> = WIRED.iter().map(|n| vr::<Plant>(n)).collect();
-    let c_meas: Vec<u32> = WIRED.iter().map(|n| vr::<Controller>(n)).collect();
-    let p_omega: Vec<u32> = OMEGA.iter().map(|n| vr::<Plant>(n)).collect();
-    let c_omega: Vec<u32> = OMEGA.iter().map(|n| vr::<Controller>(n)).collect();
+    let p_meas: Vec<u32> = PLANT_OUTPUTS.iter().map(|n| vr::<Plant>(n)).collect();
+    let c_meas: Vec<u32> = CONTROLLER_INPUTS
+        .iter()
+        .map(|n| vr::<Controller>(n))
+        .collect();
+    let p_omega: Vec<u32> = PLANT_INPUTS.iter().map(|n| vr::<Plant>(n)).collect();
+    let c_omega: Vec<u32> = CONTROLLER_OUTPUTS
+        .iter()
+        .map(|n| vr::<Controller>(n))
+        .collect();
     let mut plant = Plant::new();
     let mut ctrl = Controller::new();
     plant.initialize(&mut pv, 0.0, &mut plog).unwrap();

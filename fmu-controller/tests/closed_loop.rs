@@ -206,25 +206,37 @@ fn presets_fly_and_measure_as_documented() {
     assert!(fixed.rmse.iter().all(|&e| e < 0.05), "{:?}", fixed.rmse);
 }
 
-/// The wiring constants name controller inputs fed by plant outputs, and controller outputs
-/// feeding plant inputs, of the same names and units.
+/// The wiring of wiring.json (`cosim::wiring`) joins plant outputs to controller inputs and
+/// controller outputs to plant inputs of the same units, and the reference inputs are
+/// controller inputs.
 #[test]
 fn the_wiring_names_match_both_tables() {
+    use cosim::wiring::{
+        CONTROLLER_INPUTS, CONTROLLER_OUTPUTS, PLANT_INPUTS, PLANT_OUTPUTS, REFERENCE_INPUTS,
+    };
     use fmi2_cs::{find_var, Causality, Model};
-    use fmu_controller::{Controller, FROM_PLANT, TO_PLANT};
+    use fmu_controller::Controller;
     use fmu_plant::Plant;
-    let from = FROM_PLANT
+    let from = PLANT_OUTPUTS
         .iter()
-        .map(|n| (n, Causality::Output, Causality::Input));
-    let to = TO_PLANT
+        .zip(CONTROLLER_INPUTS)
+        .map(|(p, c)| (*p, c, Causality::Output, Causality::Input));
+    let to = PLANT_INPUTS
         .iter()
-        .map(|n| (n, Causality::Input, Causality::Output));
-    for (name, plant_causality, controller_causality) in from.chain(to) {
+        .zip(CONTROLLER_OUTPUTS)
+        .map(|(p, c)| (*p, c, Causality::Input, Causality::Output));
+    for (plant_name, controller_name, plant_causality, controller_causality) in from.chain(to) {
+        let (name, cname) = (plant_name, controller_name);
         let p = find_var(Plant::VARIABLES, name).unwrap_or_else(|| panic!("plant: no {name}"));
+        let c = find_var(Controller::VARIABLES, cname)
+            .unwrap_or_else(|| panic!("controller: no {cname}"));
+        assert_eq!(p.causality, plant_causality, "plant {name}");
+        assert_eq!(c.causality, controller_causality, "controller {cname}");
+        assert_eq!(p.unit, c.unit, "{name}");
+    }
+    for name in REFERENCE_INPUTS {
         let c = find_var(Controller::VARIABLES, name)
             .unwrap_or_else(|| panic!("controller: no {name}"));
-        assert_eq!(p.causality, plant_causality, "plant {name}");
-        assert_eq!(c.causality, controller_causality, "controller {name}");
-        assert_eq!(p.unit, c.unit, "{name}");
+        assert_eq!(c.causality, Causality::Input, "controller {name}");
     }
 }

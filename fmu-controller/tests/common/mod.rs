@@ -1,13 +1,13 @@
-//! In-process closed loop of the two model crates (no FFI), driven through
-//! `fmi2_cs::Instance` like a co-simulation master, and the figures of a flight.
-//!
-//! Wiring (interface.md): plant `meas_*` -> controller `meas_*`; plant true rates -> controller
-//! rate inputs; controller `omega1..4` -> plant `omega1..4`.
+//! In-process closed loop of the two model crates (no FFI): the shared loop `cosim::run`
+//! (docs/scenario-format.md "The loop", the wiring of the repository's `wiring.json`) over
+//! `fmi2_cs::Instance`, as a co-simulation master drives them, and the figures of a flight
+//! (an observer of the loop).
 
 #![allow(dead_code)]
 
+use cosim::{Exchange, Failure, Flow, Observer, Setup};
 use fmi2_cs::{Instance, Log, Model, Status};
-use fmu_controller::{Controller, FROM_PLANT, TO_PLANT};
+use fmu_controller::Controller;
 use fmu_plant::Plant;
 
 /// How the master orders the two FMUs in a communication step.
@@ -112,15 +112,106 @@ impl Figures {
     }
 }
 
+fn vr<M: Model>(name: &str) -> u32 {
+    Instance::<M>::vr(name).unwrap_or_else(|| panic!("no variable {name}"))
+}
+
 fn vrs<M: Model>(names: &[&str]) -> Vec<u32> {
-    names
-        .iter()
-        .map(|n| Instance::<M>::vr(n).unwrap_or_else(|| panic!("no variable {n}")))
-        .collect()
+    names.iter().map(|n| vr::<M>(n)).collect()
 }
 
 fn ok(s: Status, what: &str) {
     assert!(matches!(s, Status::Ok | Status::Warning), "{what}: {s:?}");
+}
+
+/// The figures, measured after every step of the loop.
+struct Measure {
+    n: u64,
+    omega_max: f64,
+    reference: fn(f64) -> [f64; 4],
+    c_omega: Vec<u32>,
+    p_truth: Vec<u32>,
+    c_obs: Vec<u32>,
+    c_sat: Vec<u32>,
+    fig: Figures,
+    se: [f64; 3],
+    sd: [f64; 3],
+    sda: [f64; 3],
+    ses: [f64; 3],
+    ne: usize,
+    nd: usize,
+}
+
+impl Observer<Instance<Plant>, Instance<Controller>> for Measure {
+    fn observe(
+        &mut self,
+        steps: u64,
+        t1: f64,
+        plant: &mut Instance<Plant>,
+        ctrl: &mut Instance<Controller>,
+        _: &Exchange,
+    ) -> Result<Flow, Failure> {
+        let fig = &mut self.fig;
+        if steps < self.n {
+            // the rotor speeds the plant flies the next step with (the controller's at t1)
+            let mut w = [0.0; 4];
+            ok(ctrl.get_real(&self.c_omega, &mut w), "get omega");
+            if w.iter().any(|&x| x <= 0.0 || x >= self.omega_max) {
+                fig.sat_steps += 1;
+            }
+        }
+        if steps == 0 {
+            return Ok(Flow::Continue);
+        }
+        let mut truth = [0.0; 11];
+        let mut obs = [0.0; 9];
+        let mut sat = [false];
+        ok(plant.get_real(&self.p_truth, &mut truth), "get truth");
+        ok(ctrl.get_real(&self.c_obs, &mut obs), "get obs");
+        ok(ctrl.get_boolean(&self.c_sat, &mut sat), "get saturated");
+        if sat[0] {
+            fig.sat_steps += 1;
+        }
+        let r = (self.reference)(t1);
+        for i in 0..2 {
+            if truth[3 + i].abs() > fig.max_tilt[i] {
+                fig.max_tilt[i] = truth[3 + i].abs();
+                fig.t_max_tilt[i] = t1;
+            }
+        }
+        if !truth.iter().all(|x| x.is_finite()) || truth[2].abs() > 1e3 {
+            fig.failed_at = Some(t1);
+            return Ok(Flow::Stop);
+        }
+        if t1 < 10.0 {
+            fig.overshoot_z = fig.overshoot_z.max(truth[2] - r[2]);
+        } else {
+            self.ne += 1;
+            for i in 0..3 {
+                let e = truth[i] - r[i];
+                self.se[i] += e * e;
+                fig.max_err[i] = fig.max_err[i].max(e.abs());
+                let es = obs[6 + i] - truth[i];
+                self.ses[i] += es * es;
+            }
+            let excluded = (50.0..52.0).contains(&t1) || (100.0..102.0).contains(&t1);
+            if !excluded {
+                self.nd += 1;
+                for i in 0..3 {
+                    let e = obs[i] - truth[5 + i];
+                    self.sd[i] += e * e;
+                    let e = obs[3 + i] - truth[8 + i];
+                    self.sda[i] += e * e;
+                }
+            }
+        }
+        Ok(Flow::Continue)
+    }
+}
+
+/// `(value reference, typed value)` of a start value by name.
+fn start<M: Model>(name: &str, x: f64) -> (u32, cosim::Typed) {
+    cosim::typed_by_name::<M>(name, x).unwrap_or_else(|| panic!("no variable {name}"))
 }
 
 /// Fly one configuration and measure it.
@@ -132,144 +223,80 @@ pub fn fly(cfg: &Config) -> Figures {
         Log::capture(Controller::INFO.log_categories),
         false,
     );
-    ok(
-        plant.setup_experiment(None, 0.0, Some(cfg.t_end)),
-        "plant setup",
-    );
-    ok(
-        ctrl.setup_experiment(None, 0.0, Some(cfg.t_end)),
-        "controller setup",
-    );
-    ok(plant.enter_initialization_mode(), "plant init");
-    ok(ctrl.enter_initialization_mode(), "controller init");
-    for (k, v) in &cfg.plant {
-        ok(plant.set_by_name(k, *v), k);
-    }
-    for (k, v) in &cfg.controller {
-        ok(ctrl.set_by_name(k, *v), k);
-    }
-    if cfg.external.is_some() {
-        ok(ctrl.set_by_name("reference", 2.0), "reference");
-    }
-    ok(plant.exit_initialization_mode(), "plant exit init");
-
-    let p_meas = vrs::<Plant>(&FROM_PLANT);
-    let c_meas = vrs::<Controller>(&FROM_PLANT);
-    let p_truth = vrs::<Plant>(&[
-        "x", "y", "z", "phi", "theta", "d_x", "d_y", "d_z", "d_phi", "d_theta", "d_psi",
-    ]);
-    let c_ext = vrs::<Controller>(&["x_ref", "y_ref", "z_ref", "psi_ref"]);
-    let c_omega = vrs::<Controller>(&TO_PLANT);
-    let p_omega = vrs::<Plant>(&TO_PLANT);
-    let c_obs = vrs::<Controller>(&[
-        "d_hat_x",
-        "d_hat_y",
-        "d_hat_z",
-        "d_hat_phi",
-        "d_hat_theta",
-        "d_hat_psi",
-        "x_hat",
-        "y_hat",
-        "z_hat",
-    ]);
-    let c_sat = vrs::<Controller>(&["rotor_saturated"]);
-    let mut sat = [false];
-    let omega_max = cfg
+    let plant_start: Vec<_> = cfg
         .plant
         .iter()
-        .rev()
-        .find(|p| p.0 == "omega_max")
-        .map_or(1500.0, |p| p.1);
-
-    let mut meas = [0.0; 12];
-    ok(plant.get_real(&p_meas, &mut meas), "get meas");
-    ok(ctrl.set_real(&c_meas, &meas), "set meas");
-    if let Some(f) = cfg.external {
-        ok(ctrl.set_real(&c_ext, &f(0.0)), "set ext");
+        .map(|(k, v)| start::<Plant>(k, *v))
+        .collect();
+    let mut controller_start: Vec<_> = cfg
+        .controller
+        .iter()
+        .map(|(k, v)| start::<Controller>(k, *v))
+        .collect();
+    if cfg.external.is_some() {
+        controller_start.push(start::<Controller>("reference", 2.0));
     }
-    ok(ctrl.exit_initialization_mode(), "controller exit init");
-
-    let mut w = [0.0; 4];
-    let mut truth = [0.0; 11];
-    let mut obs = [0.0; 9];
-    let n = (cfg.t_end / cfg.h).round() as usize;
-    let reference = cfg.external.or(cfg.compare).unwrap_or(helix);
-    let mut fig = Figures {
-        overshoot_z: f64::NEG_INFINITY,
-        ..Default::default()
+    let n = (cfg.t_end / cfg.h).round() as u64;
+    let setup = Setup {
+        algorithm: match cfg.master {
+            Master::GaussSeidel => cosim::Algorithm::GaussSeidel,
+            Master::Jacobi => cosim::Algorithm::Jacobi,
+        },
+        clock: cosim::Clock::Exact,
+        start: 0.0,
+        stop: cfg.t_end,
+        h: cfg.h,
+        steps: n,
+        plant_start: &plant_start,
+        controller_start: &controller_start,
+        ports: cosim::ports_of::<Plant, Controller>().unwrap_or_else(|e| panic!("{e}")),
     };
-    let (mut se, mut sd, mut sda, mut ses) = ([0.0; 3], [0.0; 3], [0.0; 3], [0.0; 3]);
-    let (mut ne, mut nd) = (0usize, 0usize);
-    for k in 0..n {
-        let t = k as f64 * cfg.h;
-        let t1 = t + cfg.h;
-        ok(ctrl.get_real(&c_omega, &mut w), "get omega");
-        if w.iter().any(|&x| x <= 0.0 || x >= omega_max) {
-            fig.sat_steps += 1;
-        }
-        ok(plant.set_real(&p_omega, &w), "set omega");
-        if cfg.master == Master::Jacobi {
-            ok(plant.get_real(&p_meas, &mut meas), "get meas");
-            ok(ctrl.set_real(&c_meas, &meas), "set meas");
-            if let Some(f) = cfg.external {
-                ok(ctrl.set_real(&c_ext, &f(t)), "set ext");
-            }
-        }
-        if !matches!(plant.do_step(t, cfg.h), Status::Ok | Status::Warning) {
-            fig.failed_at = Some(t);
-            break;
-        }
-        if cfg.master == Master::GaussSeidel {
-            ok(plant.get_real(&p_meas, &mut meas), "get meas");
-            ok(ctrl.set_real(&c_meas, &meas), "set meas");
-            if let Some(f) = cfg.external {
-                ok(ctrl.set_real(&c_ext, &f(t1)), "set ext");
-            }
-        }
-        if !matches!(ctrl.do_step(t, cfg.h), Status::Ok | Status::Warning) {
-            fig.failed_at = Some(t);
-            break;
-        }
-        ok(plant.get_real(&p_truth, &mut truth), "get truth");
-        ok(ctrl.get_real(&c_obs, &mut obs), "get obs");
-        ok(ctrl.get_boolean(&c_sat, &mut sat), "get saturated");
-        if sat[0] {
-            fig.sat_steps += 1;
-        }
-        let r = reference(t1);
-        for i in 0..2 {
-            if truth[3 + i].abs() > fig.max_tilt[i] {
-                fig.max_tilt[i] = truth[3 + i].abs();
-                fig.t_max_tilt[i] = t1;
-            }
-        }
-        if !truth.iter().all(|x| x.is_finite()) || truth[2].abs() > 1e3 {
-            fig.failed_at = Some(t1);
-            break;
-        }
-        if t1 < 10.0 {
-            fig.overshoot_z = fig.overshoot_z.max(truth[2] - r[2]);
-        } else {
-            ne += 1;
-            for i in 0..3 {
-                let e = truth[i] - r[i];
-                se[i] += e * e;
-                fig.max_err[i] = fig.max_err[i].max(e.abs());
-                let es = obs[6 + i] - truth[i];
-                ses[i] += es * es;
-            }
-            let excluded = (50.0..52.0).contains(&t1) || (100.0..102.0).contains(&t1);
-            if !excluded {
-                nd += 1;
-                for i in 0..3 {
-                    let e = obs[i] - truth[5 + i];
-                    sd[i] += e * e;
-                    let e = obs[3 + i] - truth[8 + i];
-                    sda[i] += e * e;
-                }
-            }
-        }
+    let mut m = Measure {
+        n,
+        omega_max: cfg
+            .plant
+            .iter()
+            .rev()
+            .find(|p| p.0 == "omega_max")
+            .map_or(1500.0, |p| p.1),
+        reference: cfg.external.or(cfg.compare).unwrap_or(helix),
+        c_omega: cosim::wiring::CONTROLLER_OUTPUTS
+            .iter()
+            .map(|n| vr::<Controller>(n))
+            .collect(),
+        p_truth: vrs::<Plant>(&[
+            "x", "y", "z", "phi", "theta", "d_x", "d_y", "d_z", "d_phi", "d_theta", "d_psi",
+        ]),
+        c_obs: vrs::<Controller>(&[
+            "d_hat_x",
+            "d_hat_y",
+            "d_hat_z",
+            "d_hat_phi",
+            "d_hat_theta",
+            "d_hat_psi",
+            "x_hat",
+            "y_hat",
+            "z_hat",
+        ]),
+        c_sat: vrs::<Controller>(&["rotor_saturated"]),
+        fig: Figures {
+            overshoot_z: f64::NEG_INFINITY,
+            ..Default::default()
+        },
+        se: [0.0; 3],
+        sd: [0.0; 3],
+        sda: [0.0; 3],
+        ses: [0.0; 3],
+        ne: 0,
+        nd: 0,
+    };
+    let outcome = cosim::run(&setup, &mut plant, &mut ctrl, cfg.external, &mut m);
+    let mut fig = m.fig;
+    if let Some(f) = outcome.failure {
+        // a step the FMU refused (or a value it could not compute)
+        fig.failed_at = Some(f.time);
     }
+    let (se, sd, sda, ses, ne, nd) = (m.se, m.sd, m.sda, m.ses, m.ne, m.nd);
     for i in 0..3 {
         fig.rmse[i] = (se[i] / ne.max(1) as f64).sqrt();
         fig.est_rmse[i] = (ses[i] / ne.max(1) as f64).sqrt();
