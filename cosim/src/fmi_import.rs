@@ -5,8 +5,9 @@ use fmi::fmi2::{Fmi2Error, Fmi2Res};
 
 use crate::{Slave, Status, Typed};
 
+/// The status of an `fmi` crate call (`TypesPlatformMismatch` is an fmi2Error).
 #[inline]
-fn status(r: Result<Fmi2Res, Fmi2Error>) -> Status {
+pub fn fmi_status(r: Result<Fmi2Res, Fmi2Error>) -> Status {
     match r {
         Ok(Fmi2Res::OK) => Status::Ok,
         Ok(Fmi2Res::Warning) => Status::Warning,
@@ -19,11 +20,11 @@ fn status(r: Result<Fmi2Res, Fmi2Error>) -> Status {
 
 impl Slave for InstanceCS {
     fn setup_experiment(&mut self, start: f64, stop: f64) -> Status {
-        status(Common::setup_experiment(self, None, start, Some(stop)))
+        fmi_status(Common::setup_experiment(self, None, start, Some(stop)))
     }
 
     fn set_start(&mut self, vr: u32, value: Typed) -> Status {
-        status(match value {
+        fmi_status(match value {
             Typed::Real(x) => Common::set_real(self, &[vr], &[x]),
             Typed::Integer(i) => Common::set_integer(self, &[vr], &[i]),
             Typed::Boolean(b) => Common::set_boolean(self, &[vr], &[b as i32]),
@@ -31,29 +32,29 @@ impl Slave for InstanceCS {
     }
 
     fn enter_initialization_mode(&mut self) -> Status {
-        status(Common::enter_initialization_mode(self))
+        fmi_status(Common::enter_initialization_mode(self))
     }
 
     fn exit_initialization_mode(&mut self) -> Status {
-        status(Common::exit_initialization_mode(self))
+        fmi_status(Common::exit_initialization_mode(self))
     }
 
     #[inline]
     fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Status {
-        status(Common::get_real(self, vrs, out))
+        fmi_status(Common::get_real(self, vrs, out))
     }
 
     #[inline]
     fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
-        status(Common::set_real(self, vrs, values))
+        fmi_status(Common::set_real(self, vrs, values))
     }
 
     #[inline]
     fn do_step(&mut self, t: f64, h: f64) -> Status {
-        status(CoSimulation::do_step(self, t, h, true))
+        fmi_status(CoSimulation::do_step(self, t, h, true))
     }
 
     fn terminate(&mut self) -> Status {
-        status(Common::terminate(self))
+        fmi_status(Common::terminate(self))
     }
 }

@@ -28,5 +28,7 @@ pub use slave::{Slave, Status, Typed};
 pub use stepping::{run, Exchange, Failure, Flow, Observer, Outcome, Setup, Side};
 pub use wiring::Ports;
 
+#[cfg(feature = "fmi")]
+pub use fmi_import::fmi_status;
 #[cfg(feature = "fmi2-cs")]
 pub use instance::{ports_of, typed_by_name};

@@ -167,7 +167,8 @@ impl Observer<InstanceCS, InstanceCS> for Recorder<'_> {
         c: &mut InstanceCS,
         _: &Exchange,
     ) -> Result<Flow, Failure> {
-        #[allow(clippy::manual_is_multiple_of)] // u64::is_multiple_of is newer than rust-version 1.85
+        #[allow(clippy::manual_is_multiple_of)]
+        // u64::is_multiple_of is newer than rust-version 1.85
         if steps % self.every == 0 {
             self.record(t, p, c)?;
         }
