@@ -461,3 +461,222 @@ where
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    //! The loop's calls, in order, against docs/scenario-format.md ("The loop"), with mock
+    //! slaves whose outputs are their own time (so a value tells when it was read).
+
+    use super::*;
+    use std::cell::RefCell;
+    use std::rc::Rc;
+
+    type Trace = Rc<RefCell<Vec<String>>>;
+
+    struct Mock {
+        name: &'static str,
+        trace: Trace,
+        t: f64,
+        /// Outputs are NaN from this time on.
+        nan_from: f64,
+    }
+
+    impl Mock {
+        fn log(&self, s: String) {
+            self.trace.borrow_mut().push(format!("{}.{s}", self.name));
+        }
+    }
+
+    impl Slave for Mock {
+        fn setup_experiment(&mut self, start: f64, stop: f64) -> Status {
+            self.t = start;
+            self.log(format!("setup({start}, {stop})"));
+            Status::Ok
+        }
+        fn set_start(&mut self, vr: u32, value: Typed) -> Status {
+            self.log(format!("start({vr}, {value:?})"));
+            Status::Ok
+        }
+        fn enter_initialization_mode(&mut self) -> Status {
+            self.log("enter".into());
+            Status::Ok
+        }
+        fn exit_initialization_mode(&mut self) -> Status {
+            self.log("exit".into());
+            Status::Ok
+        }
+        fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Status {
+            let v = if self.t >= self.nan_from {
+                f64::NAN
+            } else {
+                self.t
+            };
+            out.fill(v);
+            self.log(format!("get{}", vrs.len()));
+            Status::Ok
+        }
+        fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
+            self.log(format!("set{}({})", vrs.len(), values[0]));
+            Status::Ok
+        }
+        fn do_step(&mut self, t: f64, h: f64) -> Status {
+            self.log(format!("step({t}, {h})"));
+            self.t = t + h;
+            Status::Ok
+        }
+        fn terminate(&mut self) -> Status {
+            self.log("terminate".into());
+            Status::Ok
+        }
+    }
+
+    fn fly(algorithm: Algorithm, nan_from: f64) -> (Outcome, Vec<String>) {
+        let trace = Trace::default();
+        let mock = |name| Mock {
+            name,
+            trace: trace.clone(),
+            t: f64::NAN,
+            nan_from,
+        };
+        let (mut p, mut c) = (mock("p"), mock("c"));
+        let setup = Setup {
+            algorithm,
+            clock: Clock::Exact,
+            start: 0.0,
+            stop: 1.0,
+            h: 0.5,
+            steps: 2,
+            plant_start: &[(7, Typed::Real(2.0))],
+            controller_start: &[(9, Typed::Integer(2))],
+            ports: Ports {
+                plant_out: [0; P2C],
+                controller_in: [0; P2C],
+                controller_out: [0; C2P],
+                plant_in: [0; C2P],
+                reference_in: [0; NREF],
+            },
+        };
+        // the reference's value is its time: it tells when it was evaluated
+        let o = run(&setup, &mut p, &mut c, Some(|t: f64| [t; NREF]), &mut ());
+        let v = trace.borrow().clone();
+        (o, v)
+    }
+
+    fn expected(init: &str, steps: &[&str]) -> Vec<String> {
+        let mut v: Vec<String> = init.split_whitespace().map(str::to_owned).collect();
+        for s in steps {
+            v.extend(s.split_whitespace().map(str::to_owned));
+        }
+        v.extend(["p.terminate".into(), "c.terminate".into()]);
+        v
+    }
+
+    const INIT: &str = "p.setup(0,1) c.setup(0,1) p.start(7,Real(2.0)) c.start(9,Integer(2)) \
+        p.enter c.enter p.get12 c.set12(0) c.set4(0) p.exit c.exit c.get4 p.set4(0)";
+
+    fn squash(v: Vec<String>) -> Vec<String> {
+        v.into_iter().map(|s| s.replace(", ", ",")).collect()
+    }
+
+    #[test]
+    fn gauss_seidel_plant_first_with_the_new_outputs() {
+        let (o, trace) = fly(Algorithm::GaussSeidel, f64::INFINITY);
+        assert_eq!(o.steps, 2);
+        assert_eq!(o.failure, None);
+        // values read after a step are at t_k+1; the reference is set at t_k+1
+        let want = expected(
+            INIT,
+            &[
+                "p.step(0,0.5) p.get12 c.set12(0.5) c.set4(0.5) c.step(0,0.5) c.get4 p.set4(0.5)",
+                "p.step(0.5,0.5) p.get12 c.set12(1) c.set4(1) c.step(0.5,0.5) c.get4 p.set4(1)",
+            ],
+        );
+        assert_eq!(squash(trace), want);
+        assert_eq!(o.exchange.to_controller, [1.0; P2C]);
+        assert_eq!(o.exchange.to_plant, [1.0; C2P]);
+    }
+
+    #[test]
+    fn jacobi_both_from_the_outputs_at_t_k() {
+        let (o, trace) = fly(Algorithm::Jacobi, f64::INFINITY);
+        assert_eq!((o.steps, o.failure), (2, None));
+        let want = expected(
+            INIT,
+            &[
+                "p.get12 c.get4 c.set12(0) p.set4(0) c.set4(0) p.step(0,0.5) c.step(0,0.5)",
+                "p.get12 c.get4 c.set12(0.5) p.set4(0.5) c.set4(0.5) p.step(0.5,0.5) c.step(0.5,0.5)",
+            ],
+        );
+        assert_eq!(squash(trace), want);
+    }
+
+    #[test]
+    fn a_non_finite_value_ends_the_run_without_terminate() {
+        let (o, trace) = fly(Algorithm::GaussSeidel, 1.0);
+        // step 0 done; step 1's plant outputs (at t = 1) are NaN
+        assert_eq!(o.steps, 1);
+        let f = o.failure.expect("a failure");
+        assert_eq!(
+            (f.side, f.time, f.status),
+            (Side::Plant, 1.0, "non-finite value")
+        );
+        assert!(f.call.contains("meas_x = NaN"), "{}", f.call);
+        assert!(!trace.iter().any(|s| s.contains("terminate")));
+        assert_eq!(trace.last().map(String::as_str), Some("p.get12"));
+    }
+
+    #[test]
+    fn an_observer_sees_every_point_and_can_stop() {
+        struct Stop(Vec<(u64, f64)>);
+        impl<P, C> Observer<P, C> for Stop {
+            fn observe(
+                &mut self,
+                steps: u64,
+                t: f64,
+                _: &mut P,
+                _: &mut C,
+                _: &Exchange,
+            ) -> Result<Flow, Failure> {
+                self.0.push((steps, t));
+                Ok(if steps == 1 {
+                    Flow::Stop
+                } else {
+                    Flow::Continue
+                })
+            }
+        }
+        let trace = Trace::default();
+        let mock = |name| Mock {
+            name,
+            trace: trace.clone(),
+            t: 0.0,
+            nan_from: f64::INFINITY,
+        };
+        let (mut p, mut c) = (mock("p"), mock("c"));
+        let setup = Setup {
+            algorithm: Algorithm::GaussSeidel,
+            clock: Clock::Nanoseconds,
+            start: 0.25,
+            stop: 1.0,
+            h: 0.25,
+            steps: 3,
+            plant_start: &[],
+            controller_start: &[],
+            ports: Ports::resolve(|_, _| Ok::<u32, ()>(0), |_, _| Ok(0), false).unwrap(),
+        };
+        let mut obs = Stop(vec![]);
+        let o = run(
+            &setup,
+            &mut p,
+            &mut c,
+            None::<fn(f64) -> [f64; NREF]>,
+            &mut obs,
+        );
+        assert_eq!(obs.0, [(0, 0.25), (1, 0.5)]);
+        assert_eq!((o.steps, o.failure), (1, None));
+        let trace = trace.borrow();
+        assert_eq!(trace[trace.len() - 2..], ["p.terminate", "c.terminate"]);
+        // no reference inputs set without a reference
+        assert!(!trace.iter().any(|s| s.starts_with("c.set4")));
+    }
+}
