@@ -73,7 +73,7 @@ CONTROLLER_CONNECTORS = [("input", WIRING.controller_inputs),
 CONNECTIONS = ([(PLANT, a, CONTROLLER, b) for a, b in WIRING.plant_to_controller]
                + [(CONTROLLER, a, PLANT, b) for a, b in WIRING.controller_to_plant])
 
-# The paper's mission (section 5.1): the plant at rest on the ground at (0, 2, 0), level,
+# The paper's mission (section 4.1): the plant at rest on the ground at (0, 2, 0), level,
 # with the built-in disturbances on.
 MISSION = {"x0": 0.0, "y0": 2.0, "z0": 0.0, "phi0": 0.0, "theta0": 0.0, "psi0": 0.0,
            "vx0": 0.0, "vy0": 0.0, "vz0": 0.0,

@@ -1,4 +1,4 @@
-"""An independent implementation of the QuadrotorPlant equations (shared/design/model.md).
+"""An independent implementation of the QuadrotorPlant equations (docs/model.md).
 
 Written from the design note alone, not from the Rust code, so that the FMU can be checked
 against it. State order (paper's x1..x12):
@@ -54,7 +54,7 @@ class PlantParams:
 
 
 def mixing(w, p: PlantParams):
-    """Rotor speeds -> (U_p, U_phi, U_theta, U_psi, Omega_r), model.md 'Rotor mixing'."""
+    """Rotor speeds -> (U_p, U_phi, U_theta, U_psi, Omega_r), docs/model.md 'Rotor mixing'."""
     w1, w2, w3, w4 = w
     b, d = p.thrust_coeff, p.torque_coeff
     s1, s2, s3, s4 = w1 * w1, w2 * w2, w3 * w3, w4 * w4

@@ -1,5 +1,5 @@
 """The packed controller FMU (when its modelDescription is checked in): valid, and the names of
-interface.md's controller table are there with the causality it gives."""
+docs/interface.md's controller table are there with the causality it gives."""
 
 from __future__ import annotations
 
@@ -43,11 +43,11 @@ def test_controller_validates(controller_md):
 def test_controller_interface_names(controller_md):
     v = {x.name: x for x in controller_md.modelVariables}
     missing = [n for n in INPUTS + OUTPUTS + PARAMETERS + list(BOOLEANS) + list(ENUMS) if n not in v]
-    assert not missing, f"interface.md names missing from QuadrotorController: {missing}"
+    assert not missing, f"docs/interface.md names missing from QuadrotorController: {missing}"
     wrong = [(n, v[n].causality, c) for c, names in (("input", INPUTS), ("output", OUTPUTS),
                                                      ("parameter", PARAMETERS))
              for n in names if v[n].causality != c]
-    assert not wrong, f"(name, causality, interface.md's): {wrong}"
+    assert not wrong, f"(name, causality, docs/interface.md's): {wrong}"
     for n in BOOLEANS:
         assert v[n].type == "Boolean" and v[n].causality == "parameter", n
     assert v["model_drag"].start in ("true", True)
@@ -59,6 +59,6 @@ def test_controller_enumerations(controller_md):
     v = {x.name: x for x in controller_md.modelVariables}
     for name, items in ENUMS.items():
         var = v[name]
-        assert var.type == "Enumeration", f"{name} is a {var.type}, interface.md says Enumeration"
+        assert var.type == "Enumeration", f"{name} is a {var.type}, docs/interface.md says Enumeration"
         got = {it.name: int(it.value) for it in var.declaredType.items}
-        assert got == items, f"{name}: items {got}, interface.md gives {items}"
+        assert got == items, f"{name}: items {got}, docs/interface.md gives {items}"

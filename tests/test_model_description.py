@@ -1,4 +1,4 @@
-"""The packed plant FMU is a valid FMI 2.0 co-simulation FMU and honours interface.md."""
+"""The packed plant FMU is a valid FMI 2.0 co-simulation FMU and honours docs/interface.md."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ import zipfile
 
 import pytest
 
-# interface.md's plant table: name -> (causality, type, unit or None when the note gives none).
+# docs/interface.md's plant table: name -> (causality, type, unit or None when the note gives none).
 # Units as written in the note; compared after normalization (see _norm), so "N m" == "N.m".
 _IN, _OUT, _PAR = "input", "output", "parameter"
 EXPECTED = {}
@@ -35,7 +35,7 @@ for n, u in (("U_p", "N"), ("U_phi", "N"), ("U_theta", "N"), ("U_psi", "N m"),
 for i in range(1, 5):
     EXPECTED[f"f{i}"] = (_OUT, "Real", "N")
     EXPECTED[f"tau{i}"] = (_OUT, "Real", "N m")
-# Table 1 ("SI"; the units are the ones model.md gives the values in)
+# Table 1 ("SI"; the units are the ones docs/model.md gives the values in)
 for n, u in (("mass", "kg"), ("arm_length", "m"), ("thrust_coeff", "N s^2"),
              ("torque_coeff", "N m s^2"), ("rotor_inertia", "kg m^2"), ("Ix", "kg m^2"),
              ("Iy", "kg m^2"), ("Iz", "kg m^2"), ("Ax", "kg/s"), ("Ay", "kg/s"),
@@ -56,7 +56,7 @@ EXPECTED["omega_max"] = (_PAR, "Real", "rad/s")
 EXPECTED["ground_contact"] = (_PAR, "Boolean", None)
 EXPECTED["max_internal_step"] = (_PAR, "Real", "s")
 
-# The six initial rates: interface.md does not name them; these are the plant's names.
+# The six initial rates: docs/interface.md does not name them; these are the plant's names.
 INITIAL_RATES = {"vx0": "m/s", "vy0": "m/s", "vz0": "m/s", "phi_dot0": "rad/s",
                  "theta_dot0": "rad/s", "psi_dot0": "rad/s"}
 
@@ -94,10 +94,10 @@ def test_model_description_header(plant_md):
 @pytest.mark.parametrize("name", sorted(EXPECTED))
 def test_interface_variable(plant_md, name):
     variables = {v.name: v for v in plant_md.modelVariables}
-    assert name in variables, f"interface.md variable {name!r} is missing from the FMU"
+    assert name in variables, f"docs/interface.md variable {name!r} is missing from the FMU"
     v = variables[name]
     causality, typ, unit = EXPECTED[name]
-    assert v.causality == causality, f"{name}: causality {v.causality}, interface.md says {causality}"
+    assert v.causality == causality, f"{name}: causality {v.causality}, docs/interface.md says {causality}"
     assert v.type == typ, f"{name}: type {v.type}, expected {typ}"
     assert v.description, f"{name} has no description"
     if unit == "-":
@@ -106,7 +106,7 @@ def test_interface_variable(plant_md, name):
     if typ == "Real":
         assert v.unit, f"{name} has no unit"
     if unit is not None:
-        assert _norm(v.unit) == _norm(unit), f"{name}: unit {v.unit!r}, interface/model.md gives {unit!r}"
+        assert _norm(v.unit) == _norm(unit), f"{name}: unit {v.unit!r}, docs/interface.md and docs/model.md give {unit!r}"
 
 
 def test_initial_rate_parameters(plant_md):

@@ -1,4 +1,4 @@
-"""The FMU against an independent integration of model.md's plant equations.
+"""The FMU against an independent integration of docs/model.md's plant equations.
 
 tests/reference_model.py implements the equations in numpy; scipy's DOP853 (rtol = atol =
 1e-12) integrates them over each communication step with the FMU's inputs held (zero-order

@@ -1,4 +1,4 @@
-//! Command-filtered backstepping law of one channel (model.md "Controller" steps 2, 4, 5).
+//! Command-filtered backstepping law of one channel (docs/model.md "Controller" steps 2, 4, 5).
 //!
 //! ```text
 //! xi1 = a_hat - z1                       (step 2; paper xi_1 = x_1 - x_1^c)
@@ -9,19 +9,19 @@
 //!
 //! giving `xi1' = -p xi1 + xi2 + (s - nu)` and `xi2' = -k xi2 - xi1 + (d - d_hat)`.
 
-/// Tracking error `xi1 = a_hat - z1` (model.md step 2).
+/// Tracking error `xi1 = a_hat - z1` (docs/model.md step 2).
 #[inline]
 pub fn xi1(a_hat: f64, z1: f64) -> f64 {
     a_hat - z1
 }
 
-/// Virtual control `nu = -p xi1 + z2` (model.md step 2).
+/// Virtual control `nu = -p xi1 + z2` (docs/model.md step 2).
 #[inline]
 pub fn nu(p: f64, xi1: f64, z2: f64) -> f64 {
     -p * xi1 + z2
 }
 
-/// Second error `xi2 = r_hat - s` (model.md step 4).
+/// Second error `xi2 = r_hat - s` (docs/model.md step 4).
 #[inline]
 pub fn xi2(r_hat: f64, s: f64) -> f64 {
     r_hat - s
@@ -43,7 +43,7 @@ pub struct LawInputs {
     pub k: f64,
 }
 
-/// Control law `u = (1/g)(-f - d_hat + (nu - s)/tau - k xi2 - xi1)` (model.md step 5).
+/// Control law `u = (1/g)(-f - d_hat + (nu - s)/tau - k xi2 - xi1)` (docs/model.md step 5).
 #[inline]
 pub fn control(i: &LawInputs) -> f64 {
     (-i.f - i.d_hat + i.s_dot - i.k * i.xi2 - i.xi1) / i.g
@@ -56,7 +56,7 @@ mod tests {
     use crate::levant::Levant;
 
     /// State-feedback loop on a double integrator a'' = g u + d with the law above and the
-    /// exact disturbance: the error dynamics are the linear ones of model.md, so a constant
+    /// exact disturbance: the error dynamics are the linear ones of docs/model.md, so a constant
     /// reference is reached with no steady error.
     #[test]
     fn law_regulates_a_double_integrator() {

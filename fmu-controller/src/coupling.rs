@@ -1,4 +1,4 @@
-//! Position -> attitude coupling (model.md "Coupling", paper eq. `eq:Pos_U1`), with limits on
+//! Position -> attitude coupling (docs/model.md "Coupling", paper eq. `eq:Pos_U1`), with limits on
 //! the vertical acceleration `U_z + g` and on the tilt.
 //!
 //! ```text
@@ -73,7 +73,7 @@ pub fn couple(
 }
 
 /// The acceleration the thrust `U_p` produces at attitude `(phi, theta, psi)` (paper eq. 1
-/// without drag and disturbance; model.md's `f_4(x_hat, U_p)` with `sin x1 sin x5`).
+/// without drag and disturbance; docs/model.md's `f_4(x_hat, U_p)` with `sin x1 sin x5`).
 pub fn thrust_acceleration(
     phi: f64,
     theta: f64,

@@ -1,4 +1,4 @@
-//! Nonlinear disturbance observer of Chen (2000) for one channel (model.md "Controller"
+//! Nonlinear disturbance observer of Chen (2000) for one channel (docs/model.md "Controller"
 //! step 6), with `p(x) = lambda r`, so `l(x) g2 = lambda`:
 //!
 //! ```text
@@ -46,7 +46,7 @@ impl Do {
         }
     }
 
-    /// The estimate `d_hat = gamma + lambda r` (model.md step 6).
+    /// The estimate `d_hat = gamma + lambda r` (docs/model.md step 6).
     #[inline]
     pub fn d_hat(&self, lambda: f64, r: f64) -> f64 {
         self.gamma + lambda * r

@@ -1,4 +1,4 @@
-//! First-order dynamic-surface filter (model.md "Controller" step 3, paper
+//! First-order dynamic-surface filter (docs/model.md "Controller" step 3, paper
 //! `tau s' + s = nu`, `s(0) = nu(0)`), updated exactly under a zero-order hold of `nu`.
 //!
 //! With `nu` held over a step of length `h`, `tau s' = nu - s` has the exact solution
@@ -21,11 +21,11 @@ impl Dsc {
 
     /// One exact ZOH step: `s <- nu + (s - nu) exp(-h / tau)`.
     pub fn step(&mut self, nu: f64, h: f64, tau: f64) {
-        // model.md step 3, exact solution of tau s' = nu - s with nu held
+        // docs/model.md step 3, exact solution of tau s' = nu - s with nu held
         self.s = nu + (self.s - nu) * (-h / tau).exp();
     }
 
-    /// The filter's rate `s' = (nu - s) / tau` (the term of the control law, model.md step 5).
+    /// The filter's rate `s' = (nu - s) / tau` (the term of the control law, docs/model.md step 5).
     pub fn rate(&self, nu: f64, tau: f64) -> f64 {
         (nu - self.s) / tau
     }

@@ -1,4 +1,4 @@
-//! High-gain observer of one channel (model.md "Controller" step 7, paper eq. `eq:HGO_roll`),
+//! High-gain observer of one channel (docs/model.md "Controller" step 7, paper eq. `eq:HGO_roll`),
 //! measured `y = a`:
 //!
 //! ```text

@@ -1,4 +1,4 @@
-//! Command filter: Levant's robust exact differentiator (model.md "Controller" step 1, paper
+//! Command filter: Levant's robust exact differentiator (docs/model.md "Controller" step 1, paper
 //! eq. `eq_comm_fill_roll` / `eq_comm_fill_pos_x`), discretized by implicit Euler solved in
 //! closed form.
 //!
@@ -53,7 +53,7 @@ pub struct Levant {
 }
 
 impl Levant {
-    /// A filter resting on `r0`: `z1(0) = r(0)`, `z2(0) = 0` (model.md "Reference": no
+    /// A filter resting on `r0`: `z1(0) = r(0)`, `z2(0) = 0` (docs/model.md "Reference": no
     /// take-off overshoot).
     pub fn on_reference(r0: f64) -> Self {
         Levant { z1: r0, z2: 0.0 }

@@ -3,7 +3,7 @@
 //! (DO off, state feedback) and a cascaded PID baseline.
 //!
 //! The spec is `docs/model.md` ("Controller", "Coupling", "Gains", "Numerics"); each block of
-//! the paper is one module, and each equation carries a comment naming its model.md step or
+//! the paper is one module, and each equation carries a comment naming its docs/model.md step or
 //! paper equation.
 //!
 //! - [`variables`]: every variable declared once (the table and the value references [`vr`]);

@@ -1,4 +1,4 @@
-//! Inversion of the plant's rotor mixing (model.md "Plant", plus configuration) to rotor speeds.
+//! Inversion of the plant's rotor mixing (docs/model.md "Plant", plus configuration) to rotor speeds.
 //!
 //! The plant maps squared speeds `W_i = w_i^2` to
 //!

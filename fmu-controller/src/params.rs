@@ -109,7 +109,7 @@ impl Params {
         Ok(())
     }
 
-    /// Input gains `g` of the attitude channels (model.md "Controller"): `l/Ix, l/Iy, 1/Iz`.
+    /// Input gains `g` of the attitude channels (docs/model.md "Controller"): `l/Ix, l/Iy, 1/Iz`.
     pub(crate) fn g_att(&self) -> [f64; 3] {
         [
             self.arm_length / self.ix,

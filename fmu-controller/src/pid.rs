@@ -1,5 +1,5 @@
 //! Classic cascaded PID baseline (`control_law = pid`): the linear controller practitioners
-//! reach for first (model.md "The comparison in the paper").
+//! reach for first (docs/model.md "The comparison in the paper").
 //!
 //! Outer loop, per position axis: `U = kp e + ki int(e) + kd e'`, `e = z1 - a`, `e' = z2 - r`
 //! (reference and its rate from the same command filters, state from the same observer or

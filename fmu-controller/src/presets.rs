@@ -1,7 +1,7 @@
 //! Named parameter sets (overrides by variable name), also shipped as JSON under
 //! `fmu-controller/presets/` for scripts and SSP parameter sets (a test keeps both in sync).
 //!
-//! * `default`: the shipped start values (model.md "Default set": the author's-code `p, k,
+//! * `default`: the shipped start values (docs/model.md "Default set": the author's-code `p, k,
 //!   lambda, tau, eps, beta` with Levant gains `m1 = 5, m2 = 10` attitude and `m1 = 1.5,
 //!   m2 = 1` position, drag modelled).
 //! * `table2`: the paper's Table 2 as printed (`p, k, beta1, beta2, m1, m2`); the values it

@@ -1,4 +1,4 @@
-//! The reference trajectory (model.md "Reference", paper section 5.1).
+//! The reference trajectory (docs/model.md "Reference", paper section 4.1).
 //!
 //! ```text
 //! x_r = 3 - 3 cos(t/15),   y_r = 2 + 3 sin(t/15),   z_r = 1 + t/10,   psi_r = psi_helix
@@ -33,7 +33,7 @@ impl ReferenceKind {
 
 /// The paper's helix at time `t`: `[x_r, y_r, z_r, psi_r]`.
 pub fn paper_helix(t: f64, psi: f64) -> [f64; 4] {
-    // paper section 5.1, r(t)
+    // paper section 4.1, r(t)
     [
         3.0 - 3.0 * (t / 15.0).cos(),
         2.0 + 3.0 * (t / 15.0).sin(),

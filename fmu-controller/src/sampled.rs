@@ -211,7 +211,7 @@ impl Controller {
                     lerp(self.y_prev[i], y_cur[i], s1),
                 );
                 if p.use_state_observer {
-                    // HGO, exact step with first-order hold of y (model.md step 7, hgo.rs)
+                    // HGO, exact step with first-order hold of y (docs/model.md step 7, hgo.rs)
                     let w = forcing[i]
                         + if p.hgo_uses_d_hat {
                             c.dob.d_hat(p.lambda[i], r_old)
@@ -227,12 +227,12 @@ impl Controller {
                     c.a = y1;
                     c.r = lerp(self.rate_prev[i], rate_cur[i], s1);
                 }
-                // DO, exact step (model.md step 6, disturbance_observer.rs)
+                // DO, exact step (docs/model.md step 6, disturbance_observer.rs)
                 c.dob.step(p.lambda[i], hs, r_old, c.r, forcing[i]);
-                // DSC filter, exact ZOH step (model.md step 3)
+                // DSC filter, exact ZOH step (docs/model.md step 3)
                 c.dsc.step(nu[i], hs, p.tau);
             }
-            // command filters (model.md step 1): positions and yaw on the raw reference at
+            // command filters (docs/model.md step 1): positions and yaw on the raw reference at
             // t1, roll and pitch on the coupling's last phi_des, theta_des (held)
             let ext: [f64; 4] = std::array::from_fn(|i| lerp(self.ext_prev[i], ext_cur[i], s1));
             let rf = Self::reference_at(&p, t1, &ext);
@@ -271,7 +271,7 @@ impl Controller {
         let p = self.par();
         let f = self.drift();
         let ga = p.g_att();
-        // position: f_4(x_hat, U_p) = thrust acceleration at the measured attitude (model.md,
+        // position: f_4(x_hat, U_p) = thrust acceleration at the measured attitude (docs/model.md,
         // the paper's sin x1 sin x5 reading) plus the nominal drag -A/m v_hat
         let acc =
             coupling::thrust_acceleration(ang[0], ang[1], ang[2], self.applied.u_p, p.mass, p.g);
@@ -285,7 +285,7 @@ impl Controller {
         ]
     }
 
-    /// The nominal drift `f(x_hat)` of every channel (model.md "Controller"): the attitude
+    /// The nominal drift `f(x_hat)` of every channel (docs/model.md "Controller"): the attitude
     /// drifts, and for x, y, z the nominal drag `-A/m v_hat` (with `model_drag`; the position
     /// laws' input is the virtual acceleration, the observers add the thrust's, see
     /// [`Self::forcing`]).
@@ -302,11 +302,11 @@ impl Controller {
             }
         };
         [
-            // roll:  f = ((Iy - Iz) theta_dot psi_dot + Jr Omega_r theta_dot) / Ix   (model.md)
+            // roll:  f = ((Iy - Iz) theta_dot psi_dot + Jr Omega_r theta_dot) / Ix   (docs/model.md)
             ((p.iy - p.iz) * td * sd + jr_or * td) / p.ix,
-            // pitch: f = ((Iz - Ix) phi_dot psi_dot - Jr Omega_r phi_dot) / Iy      (model.md)
+            // pitch: f = ((Iz - Ix) phi_dot psi_dot - Jr Omega_r phi_dot) / Iy      (docs/model.md)
             ((p.iz - p.ix) * pd * sd - jr_or * pd) / p.iy,
-            // yaw:   f = (Ix - Iy) phi_dot theta_dot / Iz                            (model.md)
+            // yaw:   f = (Ix - Iy) phi_dot theta_dot / Iz                            (docs/model.md)
             (p.ix - p.iy) * pd * td / p.iz,
             drag(0),
             drag(1),
@@ -328,14 +328,14 @@ impl Controller {
         let p = *self.par();
         let c = &mut self.ch[i];
         if first {
-            // model.md "Reference": z1(0) = r(0), z2(0) = 0
+            // docs/model.md "Reference": z1(0) = r(0), z2(0) = 0
             c.cf = Levant::on_reference(reference);
         }
-        // xi1 = a_hat - z1, nu = -p xi1 + z2            (model.md step 2)
+        // xi1 = a_hat - z1, nu = -p xi1 + z2            (docs/model.md step 2)
         let xi1 = backstepping::xi1(c.a, c.cf.z1);
         let nu = backstepping::nu(p.p[i], xi1, c.cf.z2);
         if first {
-            // s(0) = nu(0)                                 (model.md step 3)
+            // s(0) = nu(0)                                 (docs/model.md step 3)
             c.dsc = Dsc::start(nu);
         }
         match p.control_law {
@@ -345,10 +345,10 @@ impl Controller {
                 } else {
                     0.0
                 };
-                // u = (1/g)(-f - d_hat + (nu - s)/tau - k xi2 - xi1)   (model.md step 5)
+                // u = (1/g)(-f - d_hat + (nu - s)/tau - k xi2 - xi1)   (docs/model.md step 5)
                 backstepping::control(&LawInputs {
                     xi1,
-                    // xi2 = r_hat - s                       (model.md step 4)
+                    // xi2 = r_hat - s                       (docs/model.md step 4)
                     xi2: backstepping::xi2(c.r, c.dsc.s),
                     s_dot: c.dsc.rate(nu, p.tau),
                     f,
@@ -412,7 +412,7 @@ impl Controller {
         }
         self.warner
             .record(t, saturated, &w_sq, p.omega_min, p.omega_max, log);
-        // what the plant will apply: the observers use it (model.md "Numerics")
+        // what the plant will apply: the observers use it (docs/model.md "Numerics")
         let (applied, omega_r) = mixing::forward(&omega, p.thrust_coeff, p.torque_coeff);
         self.omega = omega;
         self.applied = applied;

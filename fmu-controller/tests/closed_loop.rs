@@ -180,7 +180,7 @@ fn pid_baseline_flies_and_backstepping_beats_it() {
 #[test]
 fn presets_fly_and_measure_as_documented() {
     // Table 2 as printed: stable, but its weak z channel (p = 0.1, k = 1) overshoots the
-    // take-off and loses the d_z drop at 100 s (model.md "Gains").
+    // take-off and loses the d_z drop at 100 s (docs/model.md "Gains").
     let t2 = fly(&Config::default().preset("table2"));
     println!("{}", report("table2 preset", &t2));
     assert!(t2.failed_at.is_none());
@@ -188,7 +188,7 @@ fn presets_fly_and_measure_as_documented() {
     assert!(t2.overshoot_z > 0.05);
     // The author's-code gains with its Levant gains m2 = 1 on roll/pitch (< max |phi_des''|):
     // the attitude command filters lag and the loop falls into a limit cycle in x and y
-    // (model.md "Gains"); it stays airborne and finite.
+    // (docs/model.md "Gains"); it stays airborne and finite.
     let ac = fly(&Config::default().preset("authors_code"));
     println!("{}", report("authors_code preset", &ac));
     assert!(ac.failed_at.is_none());

@@ -1,5 +1,5 @@
-//! Built-in disturbance profiles (model.md, Plant: built-in profiles and timing; paper
-//! section 5.1), their jump instants, and the random held samples.
+//! Built-in disturbance profiles (docs/model.md, Plant: built-in profiles and timing; paper
+//! section 4.1), their jump instants, and the random held samples.
 //!
 //! Channel order everywhere: `x, y, z, phi, theta, psi`. The deterministic profiles use the
 //! absolute time `t`; the held random profiles count their sample instants from the start
@@ -12,9 +12,9 @@ use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal, Uniform};
 use serde::{Deserialize, Serialize};
 
-/// `d_y` steps from 0 to 1 here [s] (model.md: `d_y = 1 for t >= 50 s`).
+/// `d_y` steps from 0 to 1 here [s] (docs/model.md: `d_y = 1 for t >= 50 s`).
 pub const D_Y_STEP_TIME: f64 = 50.0;
-/// `d_z` ramps until here, then is 0 [s] (model.md: `d_z = 0.1 + 0.01 t for t < 100 s`).
+/// `d_z` ramps until here, then is 0 [s] (docs/model.md: `d_z = 0.1 + 0.01 t for t < 100 s`).
 pub const D_Z_END_TIME: f64 = 100.0;
 /// Sample time of `d_phi` [s].
 pub const TS_PHI: f64 = 15.0;
@@ -119,19 +119,19 @@ impl HeldSampler {
 fn draw(kind: Kind, ts: f64, rng: &mut impl Rng) -> f64 {
     match kind {
         Kind::Gaussian => {
-            // model.md: d_phi Gaussian, mean 0.75, variance 0.1 (= Normal(0.75, sqrt 0.1))
+            // docs/model.md: d_phi Gaussian, mean 0.75, variance 0.1 (= Normal(0.75, sqrt 0.1))
             let n: f64 = StandardNormal.sample(rng);
             PHI_MEAN + PHI_VARIANCE.sqrt() * n
         }
         Kind::Uniform => {
-            // model.md: d_theta uniform on [-0.5, 0.5]
+            // docs/model.md: d_theta uniform on [-0.5, 0.5]
             match Uniform::new_inclusive(THETA_LOW, THETA_HIGH) {
                 Ok(u) => u.sample(rng),
                 Err(_) => 0.0, // unreachable: constant, valid bounds
             }
         }
         Kind::BandLimited => {
-            // model.md: d_psi = sqrt(power / Ts) N(0, 1), Simulink band-limited white noise
+            // docs/model.md: d_psi = sqrt(power / Ts) N(0, 1), Simulink band-limited white noise
             let n: f64 = StandardNormal.sample(rng);
             (PSI_NOISE_POWER / ts).sqrt() * n
         }
@@ -173,13 +173,13 @@ impl Segment {
         let g = &self.gains;
         let e = &self.ext;
         [
-            // model.md, built-in profiles: d_x = sin(0.1 t)
+            // docs/model.md, built-in profiles: d_x = sin(0.1 t)
             g[0] * (0.1 * t).sin() + e[0],
-            // model.md: d_y = 1 for t >= 50 s, else 0
+            // docs/model.md: d_y = 1 for t >= 50 s, else 0
             g[1] * self.y_step + e[1],
-            // model.md: d_z = 0.1 + 0.01 t for t < 100 s, else 0
+            // docs/model.md: d_z = 0.1 + 0.01 t for t < 100 s, else 0
             g[2] * if self.z_ramp { 0.1 + 0.01 * t } else { 0.0 } + e[2],
-            // model.md: d_phi, d_theta, d_psi held samples
+            // docs/model.md: d_phi, d_theta, d_psi held samples
             g[3] * self.held[0] + e[3],
             g[4] * self.held[1] + e[4],
             g[5] * self.held[2] + e[5],

@@ -111,23 +111,23 @@ pub fn applied_speeds(cmd: [f64; 4], omega_max: f64) -> [f64; 4] {
     cmd.map(|w| w.clamp(0.0, omega_max))
 }
 
-/// Plus-configuration mixing of applied rotor speeds `w` (model.md, Plant: rotor mixing).
+/// Plus-configuration mixing of applied rotor speeds `w` (docs/model.md, Plant: rotor mixing).
 pub fn mix(b: f64, d: f64, w: &[f64; 4]) -> Mixing {
     let w2 = w.map(|wi| wi * wi);
     Mixing {
-        // model.md, Plant: U_p = b (w1^2 + w2^2 + w3^2 + w4^2)
+        // docs/model.md, Plant: U_p = b (w1^2 + w2^2 + w3^2 + w4^2)
         u_p: b * (w2[0] + w2[1] + w2[2] + w2[3]),
-        // model.md, Plant: U_phi = b (w4^2 - w2^2) (the paper prints a sum; model.md reads a difference)
+        // docs/model.md, Plant: U_phi = b (w4^2 - w2^2) (the paper prints a sum; docs/model.md reads a difference)
         u_phi: b * (w2[3] - w2[1]),
-        // model.md, Plant: U_theta = b (w3^2 - w1^2) (likewise)
+        // docs/model.md, Plant: U_theta = b (w3^2 - w1^2) (likewise)
         u_theta: b * (w2[2] - w2[0]),
-        // model.md, Plant: U_psi = d (w1^2 - w2^2 + w3^2 - w4^2) (as printed)
+        // docs/model.md, Plant: U_psi = d (w1^2 - w2^2 + w3^2 - w4^2) (as printed)
         u_psi: d * (w2[0] - w2[1] + w2[2] - w2[3]),
-        // model.md, Plant: Omega_r = w1 - w2 + w3 - w4
+        // docs/model.md, Plant: Omega_r = w1 - w2 + w3 - w4
         omega_r: w[0] - w[1] + w[2] - w[3],
-        // model.md, Plant: f_i = b w_i^2
+        // docs/model.md, Plant: f_i = b w_i^2
         f: w2.map(|x| b * x),
-        // model.md, Plant: tau_i = d w_i^2
+        // docs/model.md, Plant: tau_i = d w_i^2
         tau: w2.map(|x| d * x),
     }
 }
@@ -142,12 +142,12 @@ pub fn free_vertical_accel(p: &Params, x: &State, u_p: f64, d_z: f64) -> f64 {
 /// [`free_vertical_accel`] from `cos phi`, `cos theta` already computed.
 #[inline]
 fn vertical_accel(p: &Params, cphi: f64, cth: f64, vz: f64, u_p: f64, d_z: f64) -> f64 {
-    // model.md, Dynamics: z_ddot = (cos phi cos theta) U_p/m - g - (Az/m) vz + d_z
+    // docs/model.md, Dynamics: z_ddot = (cos phi cos theta) U_p/m - g - (Az/m) vz + d_z
     cphi * cth * u_p / p.m - p.g - p.az / p.m * vz + d_z
 }
 
 /// Whether the ground holds the vehicle: contact on, at or below z = 0, not rising, and the
-/// free vertical acceleration not lifting it (model.md ground contact, as decided for the FMU).
+/// free vertical acceleration not lifting it (docs/model.md ground contact, as decided for the FMU).
 #[inline]
 pub fn resting(p: &Params, x: &State, az_free: f64) -> bool {
     p.ground_contact && x[Z] <= 0.0 && x[VZ] <= 0.0 && az_free <= 0.0
@@ -167,20 +167,20 @@ pub fn derivatives(p: &Params, x: &State, u: &Mixing, dist: &[f64; 6]) -> State 
     let (phi_dot, theta_dot, psi_dot) = (x[PHI_DOT], x[THETA_DOT], x[PSI_DOT]);
     let (spsi, cpsi) = psi.sin_cos();
 
-    // model.md, Dynamics: phi_ddot = theta_dot psi_dot (Iy - Iz)/Ix + theta_dot Omega_r Jr/Ix + (l/Ix) U_phi + d_phi
+    // docs/model.md, Dynamics: phi_ddot = theta_dot psi_dot (Iy - Iz)/Ix + theta_dot Omega_r Jr/Ix + (l/Ix) U_phi + d_phi
     let phi_ddot = theta_dot * psi_dot * (p.iy - p.iz) / p.ix
         + theta_dot * u.omega_r * p.jr / p.ix
         + p.l / p.ix * u.u_phi
         + dist[3];
-    // model.md, Dynamics: theta_ddot = phi_dot psi_dot (Iz - Ix)/Iy - phi_dot Omega_r Jr/Iy + (l/Iy) U_theta + d_theta
+    // docs/model.md, Dynamics: theta_ddot = phi_dot psi_dot (Iz - Ix)/Iy - phi_dot Omega_r Jr/Iy + (l/Iy) U_theta + d_theta
     let theta_ddot = phi_dot * psi_dot * (p.iz - p.ix) / p.iy - phi_dot * u.omega_r * p.jr / p.iy
         + p.l / p.iy * u.u_theta
         + dist[4];
-    // model.md, Dynamics: psi_ddot = phi_dot theta_dot (Ix - Iy)/Iz + (1/Iz) U_psi + d_psi
+    // docs/model.md, Dynamics: psi_ddot = phi_dot theta_dot (Ix - Iy)/Iz + (1/Iz) U_psi + d_psi
     let psi_ddot = phi_dot * theta_dot * (p.ix - p.iy) / p.iz + u.u_psi / p.iz + dist[5];
-    // model.md, Dynamics: x_ddot = (cos phi sin theta cos psi + sin phi sin psi) U_p/m - (Ax/m) vx + d_x
+    // docs/model.md, Dynamics: x_ddot = (cos phi sin theta cos psi + sin phi sin psi) U_p/m - (Ax/m) vx + d_x
     let x_ddot = (cphi * sth * cpsi + sphi * spsi) * u.u_p / p.m - p.ax / p.m * x[VX] + dist[0];
-    // model.md, Dynamics: y_ddot = (cos phi sin theta sin psi - sin phi cos psi) U_p/m - (Ay/m) vy + d_y
+    // docs/model.md, Dynamics: y_ddot = (cos phi sin theta sin psi - sin phi cos psi) U_p/m - (Ay/m) vy + d_y
     let y_ddot = (cphi * sth * spsi - sphi * cpsi) * u.u_p / p.m - p.ay / p.m * x[VY] + dist[1];
 
     // paper eq. (state-space form): x1' = x2, x3' = x4, ..., x11' = x12
@@ -292,7 +292,7 @@ mod tests {
 
     #[test]
     fn derivative_terms_analytic() {
-        // A generic state: every coupling term of model.md, Dynamics against a hand evaluation.
+        // A generic state: every coupling term of docs/model.md, Dynamics against a hand evaluation.
         let x: State = [
             0.1, 0.3, -0.2, 0.5, 0.7, -0.4, 1.0, 2.0, 3.0, -1.0, 5.0, 0.5,
         ];

@@ -160,7 +160,7 @@ impl Plant {
     }
 
     fn mixing(&self, w_cmd: &[f64; 4]) -> Mixing {
-        // model.md, Plant: rotor speeds applied = inputs clamped to [0, omega_max]
+        // docs/model.md, Plant: rotor speeds applied = inputs clamped to [0, omega_max]
         mix(self.p.b, self.p.d, &applied_speeds(*w_cmd, self.omega_max))
     }
 

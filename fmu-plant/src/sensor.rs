@@ -1,5 +1,5 @@
 //! The position and attitude sensor: true value plus seeded Gaussian noise
-//! (interface.md: `meas_* = true + optional seeded noise`).
+//! (docs/interface.md: `meas_* = true + optional seeded noise`).
 //!
 //! One ChaCha8 generator (seeded from `noise_seed`, its own stream) draws six standard
 //! normal numbers per communication point, in the fixed order

@@ -160,7 +160,7 @@ fmi2_cs::variables! {
         OMEGA_MAX "omega_max": param(1500.0, "rad/s", "Largest rotor speed the plant applies (inputs are clamped to [0, omega_max]; > 0)").gt(0.0),
         GROUND_CONTACT "ground_contact": bool_param(true, "Ground at z = 0: the vehicle rests on it and lands inelastically"),
         MAX_INTERNAL_STEP "max_internal_step": param(1e-3, "s", "Largest internal RK4 step (> 0); steps also end at every disturbance jump").gt(0.0),
-        // ---- outputs added beyond interface.md ----------------------------------------------
+        // ---- outputs added beyond docs/interface.md ----------------------------------------------
         ON_GROUND "on_ground": bool_output("True while the vehicle is in contact with the ground (ground_contact on, z <= 0, vz <= 0)"),
         MAX_PITCH "max_pitch": param(std::f64::consts::FRAC_PI_2, "rad", "Validity limit on |theta| (> 0): a step that reaches it is discarded (fmi2Discard); pi/2 is the gimbal lock of the Euler angles of eq. 1, a larger value lets the equations run past it").gt(0.0),
     ];

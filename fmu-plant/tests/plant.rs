@@ -5,7 +5,7 @@ use fmi2_cs::{
 };
 use fmu_plant::{vr, Plant, HOVER_OMEGA};
 
-// Table 1 (model.md), written out independently of the table's start values.
+// Table 1 (docs/model.md), written out independently of the table's start values.
 const M: f64 = 0.650;
 const L: f64 = 0.235;
 const B: f64 = 2.980e-6;
@@ -150,7 +150,7 @@ fn variable_table_is_consistent() {
             );
         }
     }
-    // The interface.md contract, by causality.
+    // The docs/interface.md contract, by causality.
     let check = |names: &[&str], c: Causality| {
         for n in names {
             let v = find_var(vars, n).unwrap_or_else(|| panic!("missing {n}"));

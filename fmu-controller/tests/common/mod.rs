@@ -362,7 +362,7 @@ fn ramped_phase(t: f64, w: f64, t_ramp: f64) -> f64 {
 
 /// A figure-eight (a 1:2 Lissajous curve) of 6 m x 2 m at 1.5 m height,
 /// period 20 s, starting at rest at (0, 2, 1.5) above the paper's start point; peak
-/// acceleration about 0.4 m/s2 (model.md "Gains").
+/// acceleration about 0.4 m/s2 (docs/model.md "Gains").
 pub fn figure_eight(t: f64) -> [f64; 4] {
     let ph = ramped_phase(t, 2.0 * std::f64::consts::PI / 20.0, 10.0);
     [3.0 * ph.sin(), 2.0 + (2.0 * ph).sin(), 1.5, 0.0]
