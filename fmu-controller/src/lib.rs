@@ -43,7 +43,6 @@ pub use presets::preset;
 pub use sampled::{Controller, MAX_INTERNAL_STEPS};
 pub use variables::{vr, VARIABLES};
 
-
 // The FMI 2.0 C entry points (only in the packaged shared library, see Cargo.toml).
 #[cfg(feature = "export")]
 fmi2_cs::export_fmi2!(Controller);
