@@ -51,17 +51,17 @@ pub fn couple(
     // U_z + g, limited
     let az = (u_z + g).clamp(lim.accel_z_min, lim.accel_z_max);
     // horizontal pair, scaled so that atan(|U_h| / (U_z + g)) <= tilt_max
-    let h_max = az * lim.tilt_max.tan();
-    let h = u_x.hypot(u_y);
+    let h_max = az * libm::tan(lim.tilt_max);
+    let h = libm::hypot(u_x, u_y);
     let scale = if h > h_max { h_max / h } else { 1.0 };
     let (ux, uy) = (u_x * scale, u_y * scale);
-    let (sp, cp) = psi_des.sin_cos();
+    let (sp, cp) = libm::sincos(psi_des);
     // theta_des = atan((U_x cos psi + U_y sin psi) / (U_z + g))      (paper eq:Pos_U1)
-    let theta_des = ((ux * cp + uy * sp) / az).atan();
+    let theta_des = libm::atan((ux * cp + uy * sp) / az);
     // phi_des = atan((U_x sin psi - U_y cos psi) cos theta_des / (U_z + g))   (paper eq:Pos_U1)
-    let phi_des = ((ux * sp - uy * cp) * theta_des.cos() / az).atan();
+    let phi_des = libm::atan((ux * sp - uy * cp) * libm::cos(theta_des) / az);
     // U_p = m (U_z + g) / (cos phi_des cos theta_des)               (paper eq:Pos_U1)
-    let u_p = mass * az / (phi_des.cos() * theta_des.cos());
+    let u_p = mass * az / (libm::cos(phi_des) * libm::cos(theta_des));
     AttitudeCommand {
         u_x: ux,
         u_y: uy,
@@ -82,9 +82,9 @@ pub fn thrust_acceleration(
     mass: f64,
     g: f64,
 ) -> [f64; 3] {
-    let (sf, cf) = phi.sin_cos();
-    let (st, ct) = theta.sin_cos();
-    let (ss, cs) = psi.sin_cos();
+    let (sf, cf) = libm::sincos(phi);
+    let (st, ct) = libm::sincos(theta);
+    let (ss, cs) = libm::sincos(psi);
     let a = u_p / mass;
     [
         (cf * st * cs + sf * ss) * a,
@@ -94,6 +94,7 @@ pub fn thrust_acceleration(
 }
 
 #[cfg(test)]
+#[allow(clippy::disallowed_methods, clippy::disallowed_types)] // std's functions as independent references
 mod tests {
     use super::*;
 

@@ -55,7 +55,7 @@ impl Do {
     /// One exact step of length `h` (derivation above): `r0`, `r1` the rate at the start and
     /// end of the step, `forcing = f(x_hat) + g u` held over it.
     pub fn step(&mut self, lambda: f64, h: f64, r0: f64, r1: f64, forcing: f64) {
-        let e = (-lambda * h).exp();
+        let e = libm::exp(-lambda * h);
         let d0 = self.d_hat(lambda, r0);
         // d_hat1 = E d_hat0 + (1 - E)((r1 - r0)/h - F)
         let d1 = e * d0 + (1.0 - e) * ((r1 - r0) / h - forcing);
@@ -64,6 +64,7 @@ impl Do {
 }
 
 #[cfg(test)]
+#[allow(clippy::disallowed_methods, clippy::disallowed_types)] // std's functions as independent references
 mod tests {
     use super::*;
 

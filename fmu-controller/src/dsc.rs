@@ -22,7 +22,7 @@ impl Dsc {
     /// One exact ZOH step: `s <- nu + (s - nu) exp(-h / tau)`.
     pub fn step(&mut self, nu: f64, h: f64, tau: f64) {
         // model.md step 3, exact solution of tau s' = nu - s with nu held
-        self.s = nu + (self.s - nu) * (-h / tau).exp();
+        self.s = nu + (self.s - nu) * libm::exp(-h / tau);
     }
 
     /// The filter's rate `s' = (nu - s) / tau` (the term of the control law, model.md step 5).
@@ -32,6 +32,7 @@ impl Dsc {
 }
 
 #[cfg(test)]
+#[allow(clippy::disallowed_methods, clippy::disallowed_types)] // std's functions as independent references
 mod tests {
     use super::*;
 

@@ -60,22 +60,22 @@ pub fn expm2(m: &Matrix2<f64>) -> Matrix2<f64> {
     let (c0, c1) = if d2 > 0.0 {
         let delta = d2.sqrt();
         if delta < 1e-4 {
-            let e = mu.exp();
+            let e = libm::exp(mu);
             (e * (1.0 + 0.5 * d2), e * (1.0 + d2 / 6.0))
         } else {
-            let ep = (mu + delta).exp();
-            let em = (mu - delta).exp();
+            let ep = libm::exp(mu + delta);
+            let em = libm::exp(mu - delta);
             (0.5 * (ep + em), 0.5 * (ep - em) / delta)
         }
     } else {
         let om = (-d2).sqrt();
-        let e = mu.exp();
+        let e = libm::exp(mu);
         let sinc = if om < 1e-4 {
             1.0 - om * om / 6.0
         } else {
-            om.sin() / om
+            libm::sin(om) / om
         };
-        (e * om.cos(), e * sinc)
+        (e * libm::cos(om), e * sinc)
     };
     Matrix2::identity() * c0 + (m - Matrix2::identity() * mu) * c1
 }
@@ -114,6 +114,7 @@ impl Hgo {
 }
 
 #[cfg(test)]
+#[allow(clippy::disallowed_methods, clippy::disallowed_types)] // std's functions as independent references
 mod tests {
     use super::*;
 

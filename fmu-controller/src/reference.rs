@@ -35,8 +35,8 @@ impl ReferenceKind {
 pub fn paper_helix(t: f64, psi: f64) -> [f64; 4] {
     // paper section 5.1, r(t)
     [
-        3.0 - 3.0 * (t / 15.0).cos(),
-        2.0 + 3.0 * (t / 15.0).sin(),
+        3.0 - 3.0 * libm::cos(t / 15.0),
+        2.0 + 3.0 * libm::sin(t / 15.0),
         1.0 + t / 10.0,
         psi,
     ]
@@ -44,7 +44,7 @@ pub fn paper_helix(t: f64, psi: f64) -> [f64; 4] {
 
 /// The helix's velocity at time `t` (for tests).
 pub fn paper_helix_rate(t: f64) -> [f64; 3] {
-    [0.2 * (t / 15.0).sin(), 0.2 * (t / 15.0).cos(), 0.1]
+    [0.2 * libm::sin(t / 15.0), 0.2 * libm::cos(t / 15.0), 0.1]
 }
 
 #[cfg(test)]

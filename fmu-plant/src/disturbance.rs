@@ -6,10 +6,10 @@
 //! time `t0`: sample `k` covers `[t0 + k Ts, t0 + (k + 1) Ts)`. Every profile is
 //! right-continuous.
 
+use rand::distr::{Distribution, Uniform};
 use rand::Rng;
 use rand_chacha::rand_core::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use rand_distr::{Distribution, StandardNormal, Uniform};
 use serde::{Deserialize, Serialize};
 
 /// `d_y` steps from 0 to 1 here [s] (model.md: `d_y = 1 for t >= 50 s`).
@@ -120,7 +120,7 @@ fn draw(kind: Kind, ts: f64, rng: &mut impl Rng) -> f64 {
     match kind {
         Kind::Gaussian => {
             // model.md: d_phi Gaussian, mean 0.75, variance 0.1 (= Normal(0.75, sqrt 0.1))
-            let n: f64 = StandardNormal.sample(rng);
+            let n = crate::normal::standard_normal(rng);
             PHI_MEAN + PHI_VARIANCE.sqrt() * n
         }
         Kind::Uniform => {
@@ -132,7 +132,7 @@ fn draw(kind: Kind, ts: f64, rng: &mut impl Rng) -> f64 {
         }
         Kind::BandLimited => {
             // model.md: d_psi = sqrt(power / Ts) N(0, 1), Simulink band-limited white noise
-            let n: f64 = StandardNormal.sample(rng);
+            let n = crate::normal::standard_normal(rng);
             (PSI_NOISE_POWER / ts).sqrt() * n
         }
     }
@@ -174,7 +174,7 @@ impl Segment {
         let e = &self.ext;
         [
             // model.md, built-in profiles: d_x = sin(0.1 t)
-            g[0] * (0.1 * t).sin() + e[0],
+            g[0] * libm::sin(0.1 * t) + e[0],
             // model.md: d_y = 1 for t >= 50 s, else 0
             g[1] * self.y_step + e[1],
             // model.md: d_z = 0.1 + 0.01 t for t < 100 s, else 0
@@ -257,6 +257,7 @@ impl Profiles {
 }
 
 #[cfg(test)]
+#[allow(clippy::disallowed_methods, clippy::disallowed_types)] // std's functions as independent references
 mod tests {
     use super::*;
 

@@ -148,7 +148,7 @@ pub fn mix(b: f64, d: f64, w: &[f64; 4]) -> Mixing {
 /// disturbance): the right-hand side of `z_ddot`.
 #[inline]
 pub fn free_vertical_accel(p: &Params, x: &State, u_p: f64, d_z: f64) -> f64 {
-    vertical_accel(p, x[PHI].cos(), x[THETA].cos(), x[VZ], u_p, d_z)
+    vertical_accel(p, libm::cos(x[PHI]), libm::cos(x[THETA]), x[VZ], u_p, d_z)
 }
 
 /// [`free_vertical_accel`] from `cos phi`, `cos theta` already computed.
@@ -169,15 +169,15 @@ pub fn resting(p: &Params, x: &State, az_free: f64) -> bool {
 /// `dist = [d_x, d_y, d_z, d_phi, d_theta, d_psi]`.
 pub fn derivatives(p: &Params, x: &State, u: &Mixing, dist: &[f64; 6]) -> State {
     let (phi, theta, psi) = (x[PHI], x[THETA], x[PSI]);
-    let (sphi, cphi) = phi.sin_cos();
-    let (sth, cth) = theta.sin_cos();
+    let (sphi, cphi) = libm::sincos(phi);
+    let (sth, cth) = libm::sincos(theta);
     let z_ddot = vertical_accel(p, cphi, cth, x[VZ], u.u_p, dist[2]);
     if resting(p, x, z_ddot) {
         // Resting on the ground: the ground holds position and attitude, velocities are zero.
         return [0.0; 12];
     }
     let (phi_dot, theta_dot, psi_dot) = (x[PHI_DOT], x[THETA_DOT], x[PSI_DOT]);
-    let (spsi, cpsi) = psi.sin_cos();
+    let (spsi, cpsi) = libm::sincos(psi);
 
     // model.md, Dynamics: phi_ddot = theta_dot psi_dot (Iy - Iz)/Ix + theta_dot Omega_r Jr/Ix + (l/Ix) U_phi + d_phi
     let phi_ddot = theta_dot * psi_dot * (p.iy - p.iz) / p.ix
@@ -248,6 +248,7 @@ pub fn substeps(len: f64, max_step: f64) -> u64 {
 }
 
 #[cfg(test)]
+#[allow(clippy::disallowed_methods, clippy::disallowed_types)] // std's functions as independent references
 mod tests {
     use super::*;
 

@@ -13,6 +13,7 @@
 
 pub mod disturbance;
 pub mod dynamics;
+pub mod normal;
 pub mod sensor;
 pub mod variables;
 

@@ -8,7 +8,6 @@
 
 use rand_chacha::rand_core::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
 
 /// ChaCha8 stream of the sensor noise (distinct from the disturbance streams 0..2, so equal
@@ -43,7 +42,7 @@ impl Sensor {
     /// Draw the noise of the next communication point.
     pub fn draw(&mut self) {
         for ni in self.n.iter_mut() {
-            *ni = StandardNormal.sample(&mut self.rng);
+            *ni = crate::normal::standard_normal(&mut self.rng);
         }
     }
 
@@ -62,6 +61,7 @@ impl Sensor {
 }
 
 #[cfg(test)]
+#[allow(clippy::disallowed_methods, clippy::disallowed_types)] // std's functions as independent references
 mod tests {
     use super::*;
 

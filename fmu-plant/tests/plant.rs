@@ -1,5 +1,7 @@
 //! The plant driven through the `Model` trait, against analytic or independent expectations.
 
+#![allow(clippy::disallowed_methods)] // std's functions as independent references
+
 use fmi2_cs::{
     find_var, Causality, Log, LogStatus, Model, ModelError, Values, VarType, Variability,
 };

@@ -4,6 +4,7 @@
 //! Wiring (interface.md): plant `meas_*` -> controller `meas_*`; plant true rates -> controller
 //! rate inputs; controller `omega1..4` -> plant `omega1..4`.
 
+#![allow(clippy::disallowed_methods)] // std's functions as independent references
 #![allow(dead_code)]
 
 use fmi2_cs::{Instance, Log, Model, Status};
