@@ -2,6 +2,10 @@
 # Set up a fresh machine for this workspace (idempotent; a second run does nothing).
 #
 #  - libclang-dev (fmi-sys runs bindgen at build time), via apt when missing;
+#  - the win64 cross build (docs/platforms.md): Debian's mingw-w64 gcc and wine64 via apt, and
+#    a Rust compiler + std source from Debian (bookworm-security's rustc-web 1.96, pinned
+#    below) fetched with `apt-get download` and unpacked into .toolchains/rust-win64 (they
+#    conflict with Debian's rustc, so they are not installed); skipped with FMU_SKIP_WIN64=1;
 #  - .venv at the repository root with the pinned requirements.txt (Python 3.11).
 #
 # The venv is reinstalled only when requirements.txt changed: its sha256 is kept in
@@ -16,8 +20,13 @@ log() { printf '[setup] %s\n' "$*"; }
 # --- system packages -------------------------------------------------------------------
 # libclang-dev: fmi-sys runs bindgen at build time; valgrind: scripts/memcheck.sh and the
 # short memcheck of tests/test_abi_suite.py; gcc builds its C driver.
+WANT_PKGS=(libclang-dev valgrind gcc)
+if [ "${FMU_SKIP_WIN64:-0}" != 1 ]; then
+    # win64: the linker, and wine to run the Windows-side test (tests/test_win64.py)
+    WANT_PKGS+=(gcc-mingw-w64-x86-64 wine64)
+fi
 missing=()
-for pkg in libclang-dev valgrind gcc; do
+for pkg in "${WANT_PKGS[@]}"; do
     if dpkg -s "$pkg" >/dev/null 2>&1; then
         log "$pkg: installed"
     else
@@ -41,6 +50,57 @@ if command -v rustup >/dev/null 2>&1; then
             rustup component add "${comp}"
         fi
     done
+fi
+
+# --- win64 Rust toolchain (Debian packages, unpacked, never installed) -----------------
+# Pinned: a change here is a new toolchain; .toolchains/rust-win64/.packages records what was
+# unpacked, so a second run does nothing. rustc needs libLLVM and cargo libgit2 (and theirs),
+# unpacked alongside. Bookworm's own libstd-rust-dev-windows is rustc 1.63: too old for our
+# dependencies, so std is built from rust-web-src (-Z build-std, scripts/build_fmus.sh).
+WIN64_DEBS=(
+    rustc-web=1.96.0+dfsg1-1~deb12u2
+    cargo-web=1.96.0+dfsg1-1~deb12u2
+    libstd-rust-web-1.96=1.96.0+dfsg1-1~deb12u2
+    libstd-rust-web-dev=1.96.0+dfsg1-1~deb12u2
+    rust-web-src=1.96.0+dfsg1-1~deb12u2
+    libllvm22=1:22.1.8-1~deb12u1
+    libgit2-1.5=1.5.1+ds-1+deb12u2
+    libmbedtls14=2.28.3-1
+    libmbedx509-1=2.28.3-1
+    libmbedcrypto7=2.28.3-1
+    libhttp-parser2.9=2.9.4-5
+)
+TC="$ROOT/.toolchains/rust-win64"
+if [ "${FMU_SKIP_WIN64:-0}" = 1 ]; then
+    log "win64 toolchain: skipped (FMU_SKIP_WIN64=1)"
+elif [ -f "$TC/.packages" ] && [ "$(cat "$TC/.packages")" = "${WIN64_DEBS[*]}" ]; then
+    log "win64 toolchain: up to date (.toolchains/rust-win64)"
+else
+    log "win64 toolchain: fetching ${#WIN64_DEBS[@]} Debian packages into .toolchains/rust-win64"
+    rm -rf "$TC"
+    mkdir -p "$TC/debs"
+    chmod 777 "$TC/debs"  # apt's _apt user downloads into it
+    if ! (cd "$TC/debs" && apt-get download -q "${WIN64_DEBS[@]}"); then
+        # try once more after refreshing the package lists (a fresh machine has none)
+        SUDO=""; if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+        $SUDO apt-get update -q
+        if ! (cd "$TC/debs" && apt-get download -q "${WIN64_DEBS[@]}"); then
+            log "error: cannot fetch the pinned win64 toolchain packages (${WIN64_DEBS[*]})."
+            log "       Debian may have replaced these versions: 'apt-cache policy rustc-web' shows"
+            log "       what is there now; update WIN64_DEBS in scripts/setup.sh (docs/platforms.md)."
+            log "       FMU_SKIP_WIN64=1 builds linux64 only."
+            exit 1
+        fi
+    fi
+    for deb in "$TC"/debs/*.deb; do dpkg-deb -x "$deb" "$TC"; done
+    rm -rf "$TC/debs"
+    export LD_LIBRARY_PATH="$TC/usr/lib/x86_64-linux-gnu"
+    "$TC/usr/bin/rustc" --version >/dev/null && "$TC/usr/bin/cargo" --version >/dev/null || {
+        log "error: the unpacked win64 toolchain does not run (see above)"; exit 1; }
+    [ -f "$TC/usr/lib/rustlib/src/rust/library/Cargo.lock" ] || {
+        log "error: rust-web-src did not provide library/Cargo.lock"; exit 1; }
+    echo "${WIN64_DEBS[*]}" > "$TC/.packages"
+    log "win64 toolchain: $("$TC/usr/bin/rustc" --version)"
 fi
 
 # --- Python venv -----------------------------------------------------------------------
