@@ -34,7 +34,8 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "scripts"))
 
 import quadsim.scenario as sc  # noqa: E402
-from quadsim.master import CONTROLLER_TO_PLANT, PLANT_TO_CONTROLLER, run_scenario  # noqa: E402
+from quadsim.master import run_scenario  # noqa: E402
+from quadsim.wiring import WIRING  # noqa: E402
 
 SRC = ROOT / "tests" / "win64"
 FMUS = {"plant": ROOT / "dist" / "QuadrotorPlant.fmu",
@@ -101,6 +102,7 @@ def work(tmp_path_factory):
     pvals, cvals, pinfo, cinfo = sc.resolve(s, FMUS["plant"], FMUS["controller"])
     assert s["algorithm"] == "gauss-seidel" and s.get("clock", "exact") == "exact"
     assert sc.output_every(s) == 1 and s["reference"]["kind"] == "paper_helix"
+    assert sc.reference_function(s["reference"]) is None, "the importer has no external reference"
     lines = [f"guid 0 {pinfo.model_description.guid}", f"guid 1 {cinfo.model_description.guid}",
              f"steps {sc.n_steps(s)}", f"step {_hex(s['step'])}", f"start {_hex(s['start_time'])}"]
     for r, vals in ((0, pvals), (1, cvals)):
@@ -111,10 +113,11 @@ def work(tmp_path_factory):
                 lines.append(f"int {r} {v.valueReference} {int(x)}")
             else:
                 lines.append(f"bool {r} {v.valueReference} {1 if x else 0}")
-    for n in PLANT_TO_CONTROLLER:
-        lines.append(f"p2c {pinfo.variables[n].valueReference} {cinfo.variables[n].valueReference}")
-    for n in CONTROLLER_TO_PLANT:
-        lines.append(f"c2p {cinfo.variables[n].valueReference} {pinfo.variables[n].valueReference}")
+    # the wiring of wiring.json, in its order (the order the masters set the inputs)
+    for a, b in WIRING.plant_to_controller:
+        lines.append(f"p2c {pinfo.variables[a].valueReference} {cinfo.variables[b].valueReference}")
+    for a, b in WIRING.controller_to_plant:
+        lines.append(f"c2p {cinfo.variables[a].valueReference} {pinfo.variables[b].valueReference}")
     columns = ["time"]
     for r, role, info in ((0, "plant", pinfo), (1, "controller", cinfo)):
         reals = [v for v in info.outputs if v.type == "Real"]
