@@ -70,8 +70,10 @@ else
         # bindgen (fmi-sys) parses the mingw headers; clang needs gcc's mm_malloc.h for them
         BINDGEN_EXTRA_CLANG_ARGS_x86_64_pc_windows_gnu="-isystem $(x86_64-w64-mingw32-gcc -print-file-name=include)"
         export BINDGEN_EXTRA_CLANG_ARGS_x86_64_pc_windows_gnu
-        # the DLL without DWARF (the code is the same; 11 MB -> a third)
-        export CARGO_PROFILE_RELEASE_STRIP=debuginfo
+        # the DLL without DWARF (the code is the same; 11 MB -> a third), and none generated:
+        # debug info does not change the code, and not writing it for std and every
+        # dependency shortens the cold build
+        export CARGO_PROFILE_RELEASE_DEBUG=0 CARGO_PROFILE_RELEASE_STRIP=debuginfo
         "$TC/bin/cargo" build --release -Z build-std=std,panic_unwind --target "$TRIPLE" \
             --target-dir target/win64 "${pkgs[@]}" --features "$features"
     )
