@@ -22,6 +22,7 @@
 pub mod disturbance;
 pub mod dynamics;
 pub mod model;
+pub mod normal;
 pub mod plant;
 pub mod sensor;
 pub mod variables;

@@ -3,6 +3,7 @@
 //! `fmi2_cs::Instance`, as a co-simulation master drives them, and the figures of a flight
 //! (an observer of the loop).
 
+#![allow(clippy::disallowed_methods)] // std's functions as independent references
 #![allow(dead_code)]
 
 use cosim::{Exchange, Failure, Flow, Observer, Setup};
