@@ -19,6 +19,7 @@
 //!
 //! Channels are indexed `PHI THETA PSI X Y Z` (the paper's pairs `x1..x12`).
 
+pub mod adaptive_eps;
 pub mod backstepping;
 pub mod coupling;
 pub mod disturbance_observer;
@@ -34,6 +35,7 @@ pub mod variables;
 use fmi2_cs::{EnumType, Log, Model, ModelError, ModelInfo, Values, Var};
 use serde::{Deserialize, Serialize};
 
+use adaptive_eps::{NoiseEps, PhiCache};
 use backstepping::LawInputs;
 use coupling::{AttitudeCommand, CouplingLimits};
 use disturbance_observer::Do;
@@ -166,6 +168,11 @@ pub struct Params {
     pub kp: [f64; 6],
     pub ki: [f64; 6],
     pub kd: [f64; 6],
+    /// Adaptive HGO (adaptive_eps.rs): gains of the position and attitude channels, filter
+    /// time constant.
+    pub hgo_c_pos: f64,
+    pub hgo_c_att: f64,
+    pub hgo_noise_tau: f64,
 }
 
 fn channel_gains(v: &Values, first: u32) -> [f64; 6] {
@@ -231,6 +238,9 @@ impl Params {
             kp: channel_gains(v, vr::pid_kp_phi),
             ki: channel_gains(v, vr::pid_ki_phi),
             kd: channel_gains(v, vr::pid_kd_phi),
+            hgo_c_pos: v.real(vr::hgo_c_pos),
+            hgo_c_att: v.real(vr::hgo_c_att),
+            hgo_noise_tau: v.real(vr::hgo_noise_tau),
         };
         p.validate(v)?;
         Ok(p)
@@ -296,6 +306,8 @@ impl Params {
                 )));
             }
         }
+        adaptive_eps::validate(self.hgo_c_pos, self.hgo_c_att, self.hgo_noise_tau)
+            .map_err(ModelError::error)?;
         if self.omega_max <= self.omega_min {
             return Err(ModelError::error(format!(
                 "omega_max = {} must exceed omega_min = {}",
@@ -326,6 +338,15 @@ impl Params {
         ]
     }
 
+    /// The adaptive HGO's gain of channel `i` (adaptive_eps.rs).
+    fn hgo_c(&self, i: usize) -> f64 {
+        if i >= X {
+            self.hgo_c_pos
+        } else {
+            self.hgo_c_att
+        }
+    }
+
     fn coupling_limits(&self) -> CouplingLimits {
         CouplingLimits {
             accel_z_min: self.accel_z_min,
@@ -344,6 +365,8 @@ pub struct Channel {
     pub dsc: Dsc,
     /// High-gain observer.
     pub hgo: Hgo,
+    /// Its noise estimate and eps (adaptive_eps.rs).
+    pub noise: NoiseEps,
     /// Disturbance observer.
     pub dob: Do,
     /// PID baseline state.
@@ -379,10 +402,10 @@ pub struct Controller {
     ref_now: [f64; 4],
     saturated: bool,
     warner: SaturationWarner,
-    /// `hgo::transition` of every channel for the internal step `hs` it was computed for
-    /// (a cache: recomputed when `hs` changes; not part of the FMU state).
+    /// `hgo::transition` of every channel for the `(hs, eps)` it was computed for (a cache:
+    /// not part of the FMU state).
     #[serde(skip)]
-    phi_cache: Option<(f64, [nalgebra::Matrix2<f64>; 6])>,
+    phi_cache: PhiCache,
 }
 
 impl Controller {
@@ -587,6 +610,8 @@ impl Controller {
             v.set_real(vr::d_hat_phi + i as u32, c.dob.d_hat(p.lambda[i], c.r));
             v.set_real(vr::z1_phi + i as u32, c.cf.z1);
             v.set_real(vr::z2_phi + i as u32, c.cf.z2);
+            v.set_real(vr::eps_hat_phi + i as u32, c.noise.eps);
+            v.set_real(vr::sigma_hat_phi + i as u32, c.noise.sigma());
         }
         v.set_bool(vr::rotor_saturated, self.saturated);
     }
@@ -635,7 +660,7 @@ impl Model for Controller {
             ref_now: [0.0; 4],
             saturated: false,
             warner: SaturationWarner::default(),
-            phi_cache: None,
+            phi_cache: PhiCache::default(),
         }
     }
 
@@ -652,6 +677,7 @@ impl Model for Controller {
             c.a = y;
             c.r = r;
             c.hgo = Hgo::start(y, r);
+            c.noise = NoiseEps::start(y, p.hgo_c(i), p.eps[i]);
             // d_hat(0) = 0
             c.dob = Do::start(0.0, p.lambda[i], r);
             self.y_prev[i] = y;
@@ -687,15 +713,10 @@ impl Model for Controller {
         let y_cur: [f64; 6] = std::array::from_fn(|i| v.real(MEAS[i]));
         let rate_cur: [f64; 6] = std::array::from_fn(|i| v.real(RATE[i]));
         let ext_cur: [f64; 4] = std::array::from_fn(|i| v.real(EXT[i]));
-        let phi_m = match self.phi_cache {
-            Some((c_hs, m)) if c_hs == hs => m,
-            _ => {
-                let m: [nalgebra::Matrix2<f64>; 6] =
-                    std::array::from_fn(|i| hgo::transition(p.beta1[i], p.beta2[i], p.eps[i], hs));
-                self.phi_cache = Some((hs, m));
-                m
-            }
-        };
+        let phi_m: [nalgebra::Matrix2<f64>; 6] = std::array::from_fn(|i| {
+            let eps = self.ch[i].noise.eps;
+            self.phi_cache.get(i, p.beta1[i], p.beta2[i], eps, hs)
+        });
         for j in 0..n {
             let (s0, s1) = (j as f64 / n as f64, (j + 1) as f64 / n as f64);
             let sm = 0.5 * (s0 + s1);
@@ -725,8 +746,9 @@ impl Model for Controller {
                         } else {
                             0.0
                         };
+                    c.noise.accumulate(w);
                     c.hgo
-                        .step(&phi_m[i], p.beta1[i], p.beta2[i], p.eps[i], hs, y0, y1, w);
+                        .step(&phi_m[i], p.beta1[i], p.beta2[i], c.noise.eps, hs, y0, y1, w);
                     c.a = c.hgo.a_hat;
                     c.r = c.hgo.r_hat;
                 } else {
@@ -747,6 +769,11 @@ impl Model for Controller {
             for (i, c) in self.ch.iter_mut().enumerate() {
                 c.cf.step(refs[i], hs, p.m1[i], p.m2[i]);
             }
+        }
+        // noise estimate and eps of the next step (adaptive_eps.rs)
+        for (i, c) in self.ch.iter_mut().enumerate() {
+            c.noise
+                .sample(y_cur[i], h, p.hgo_noise_tau, p.hgo_c(i), p.eps[i]);
         }
         self.y_prev = y_cur;
         self.rate_prev = rate_cur;

@@ -1,0 +1,121 @@
+//! The sensor-noise study of docs/robustness.md: the paper mission (and other paths and
+//! masters) at the noise levels of the study, with fixed eps and with the adaptive HGO.
+//!
+//! `cargo run --release -p fmu-controller --example noise_sweep -- MODE [SEED...]`, MODE one of
+//! `fixed` (all six eps alike), `split` (position x attitude eps), `adaptive` (the defaults),
+//! `cgrid` (hgo_c_pos x hgo_c_att), `paths` (figure-eight, Jacobi, steps of 10 and 50 ms,
+//! start-up without initialization-mode exchange). Seeds default to 2 (the plant's default).
+
+#[path = "../tests/common/mod.rs"]
+mod common;
+#[path = "../tests/robust/mod.rs"]
+mod robust;
+
+use robust::*;
+
+fn mm(x: [f64; 3]) -> String {
+    format!("{:.1} / {:.1} / {:.1}", 1e3 * x[0], 1e3 * x[1], 1e3 * x[2])
+}
+
+fn line(level: (f64, f64), what: &str, seed: i32, o: &Out) {
+    println!(
+        "| {:.0} mm / {:.0} mrad | {what} | {seed} | {} | {} | {} / {} | eps x {:.4} phi {:.4} psi {:.4} | sigma x {:.2e} phi {:.2e}{} |",
+        level.0 * 1e3,
+        level.1 * 1e3,
+        mm(o.rmse),
+        mm(o.max_err),
+        o.sat_steps,
+        o.sat_after,
+        o.eps_end[3],
+        o.eps_end[0],
+        o.eps_end[2],
+        o.sigma_end[3],
+        o.sigma_end[0],
+        o.failed_at.map_or(String::new(), |t| format!(" FAILED at {t:.2}")),
+    );
+}
+
+fn att_pos(mut cfg: Config, ep: f64, ea: f64) -> Config {
+    for (i, c) in fmu_controller::CHANNELS.iter().enumerate() {
+        cfg = cfg.ctrl(&format!("eps_{c}"), if i >= 3 { ep } else { ea });
+    }
+    cfg.ctrl("hgo_c_pos", 0.0).ctrl("hgo_c_att", 0.0)
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let mode = args.first().map_or("adaptive", |s| s.as_str()).to_string();
+    let seeds: Vec<i32> = if args.len() > 1 {
+        args[1..].iter().map(|s| s.parse().expect("seed")).collect()
+    } else {
+        vec![2]
+    };
+    println!("| noise pos / att | setting | seed | RMSE x / y / z [mm] | max err x / y / z [mm] | sat steps all / after 2 s | eps, sigma_hat at 120 s |");
+    println!("|---|---|---|---|---|---|---|");
+    match mode.as_str() {
+        "fixed" => {
+            for &seed in &seeds {
+                for level in LEVELS {
+                    for eps in [1e-5, 0.005, 0.01, 0.02, 0.03, 0.05, 0.1] {
+                        let o = fly(&fixed_eps(noisy(Config::default(), level, seed), eps), true, false);
+                        line(level, &format!("eps {eps}"), seed, &o);
+                    }
+                }
+            }
+        }
+        "split" => {
+            for &seed in &seeds {
+                for level in LEVELS {
+                    for ep in [0.01, 0.02, 0.03, 0.05] {
+                        for ea in [0.003, 0.01, 0.02, 0.03, 0.05] {
+                            let o = fly(&att_pos(noisy(Config::default(), level, seed), ep, ea), true, false);
+                            line(level, &format!("eps pos {ep} att {ea}"), seed, &o);
+                        }
+                    }
+                }
+            }
+        }
+        "cgrid" => {
+            let cp: Vec<f64> = std::env::var("CP").map_or(vec![0.2, 0.3, 0.4], |s| s.split(',').map(|x| x.parse().unwrap()).collect());
+            let ca: Vec<f64> = std::env::var("CA").map_or(vec![0.1, 0.2, 0.3], |s| s.split(',').map(|x| x.parse().unwrap()).collect());
+            for &seed in &seeds {
+                for &a in &cp {
+                    for &b in &ca {
+                        for level in LEVELS {
+                            let cfg = noisy(Config::default(), level, seed).ctrl("hgo_c_pos", a).ctrl("hgo_c_att", b);
+                            let o = fly(&cfg, true, false);
+                            line(level, &format!("c_pos {a} c_att {b}"), seed, &o);
+                        }
+                    }
+                }
+            }
+        }
+        "adaptive" => {
+            for &seed in &seeds {
+                for level in LEVELS {
+                    let o = fly(&noisy(Config::default(), level, seed), true, false);
+                    line(level, "adaptive (defaults)", seed, &o);
+                }
+            }
+        }
+        "paths" => {
+            for &seed in &seeds {
+                for level in LEVELS {
+                    let f8 = Config { external: Some(figure_eight), ..Config::default() };
+                    let jac = Config { master: Master::Jacobi, ..Config::default() };
+                    let h10 = Config { h: 1e-2, ..Config::default() };
+                    let h50 = Config { h: 5e-2, ..Config::default() };
+                    for (name, cfg) in [("figure-eight", f8), ("Jacobi", jac), ("h = 10 ms", h10), ("h = 50 ms", h50)] {
+                        let o = fly(&noisy(cfg.clone(), level, seed), true, false);
+                        line(level, &format!("{name}, adaptive"), seed, &o);
+                        for eps in [0.01, 0.02, 0.05] {
+                            let o = fly(&fixed_eps(noisy(cfg.clone(), level, seed), eps), true, false);
+                            line(level, &format!("{name}, eps {eps}"), seed, &o);
+                        }
+                    }
+                }
+            }
+        }
+        m => panic!("unknown mode {m}"),
+    }
+}
