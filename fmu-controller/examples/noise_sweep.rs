@@ -57,7 +57,11 @@ fn main() {
             for &seed in &seeds {
                 for level in LEVELS {
                     for eps in [1e-5, 0.005, 0.01, 0.02, 0.03, 0.05, 0.1] {
-                        let o = fly(&fixed_eps(noisy(Config::default(), level, seed), eps), true, false);
+                        let o = fly(
+                            &fixed_eps(noisy(Config::default(), level, seed), eps),
+                            true,
+                            false,
+                        );
                         line(level, &format!("eps {eps}"), seed, &o);
                     }
                 }
@@ -68,7 +72,11 @@ fn main() {
                 for level in LEVELS {
                     for ep in [0.01, 0.02, 0.03, 0.05] {
                         for ea in [0.003, 0.01, 0.02, 0.03, 0.05] {
-                            let o = fly(&att_pos(noisy(Config::default(), level, seed), ep, ea), true, false);
+                            let o = fly(
+                                &att_pos(noisy(Config::default(), level, seed), ep, ea),
+                                true,
+                                false,
+                            );
                             line(level, &format!("eps pos {ep} att {ea}"), seed, &o);
                         }
                     }
@@ -76,13 +84,19 @@ fn main() {
             }
         }
         "cgrid" => {
-            let cp: Vec<f64> = std::env::var("CP").map_or(vec![0.2, 0.3, 0.4], |s| s.split(',').map(|x| x.parse().unwrap()).collect());
-            let ca: Vec<f64> = std::env::var("CA").map_or(vec![0.1, 0.2, 0.3], |s| s.split(',').map(|x| x.parse().unwrap()).collect());
+            let cp: Vec<f64> = std::env::var("CP").map_or(vec![0.2, 0.3, 0.4], |s| {
+                s.split(',').map(|x| x.parse().unwrap()).collect()
+            });
+            let ca: Vec<f64> = std::env::var("CA").map_or(vec![0.1, 0.2, 0.3], |s| {
+                s.split(',').map(|x| x.parse().unwrap()).collect()
+            });
             for &seed in &seeds {
                 for &a in &cp {
                     for &b in &ca {
                         for level in LEVELS {
-                            let cfg = noisy(Config::default(), level, seed).ctrl("hgo_c_pos", a).ctrl("hgo_c_att", b);
+                            let cfg = noisy(Config::default(), level, seed)
+                                .ctrl("hgo_c_pos", a)
+                                .ctrl("hgo_c_att", b);
                             let o = fly(&cfg, true, false);
                             line(level, &format!("c_pos {a} c_att {b}"), seed, &o);
                         }
@@ -101,19 +115,48 @@ fn main() {
         "paths" => {
             for &seed in &seeds {
                 for level in LEVELS {
-                    let f8 = Config { external: Some(figure_eight), ..Config::default() };
-                    let jac = Config { master: Master::Jacobi, ..Config::default() };
-                    let h10 = Config { h: 1e-2, ..Config::default() };
-                    let h50 = Config { h: 5e-2, ..Config::default() };
-                    for (name, cfg) in [("figure-eight", f8), ("Jacobi", jac), ("h = 10 ms", h10), ("h = 50 ms", h50)] {
+                    let f8 = Config {
+                        external: Some(figure_eight),
+                        ..Config::default()
+                    };
+                    let jac = Config {
+                        master: Master::Jacobi,
+                        ..Config::default()
+                    };
+                    let h10 = Config {
+                        h: 1e-2,
+                        ..Config::default()
+                    };
+                    let h50 = Config {
+                        h: 5e-2,
+                        ..Config::default()
+                    };
+                    for (name, cfg) in [
+                        ("figure-eight", f8),
+                        ("Jacobi", jac),
+                        ("h = 10 ms", h10),
+                        ("h = 50 ms", h50),
+                    ] {
                         let o = fly(&noisy(cfg.clone(), level, seed), true, false);
                         line(level, &format!("{name}, adaptive"), seed, &o);
                         for eps in [0.01, 0.02, 0.05] {
-                            let o = fly(&fixed_eps(noisy(cfg.clone(), level, seed), eps), true, false);
+                            let o = fly(
+                                &fixed_eps(noisy(cfg.clone(), level, seed), eps),
+                                true,
+                                false,
+                            );
                             line(level, &format!("{name}, eps {eps}"), seed, &o);
                         }
                     }
                 }
+            }
+        }
+        "dump" => {
+            // dump PRESET: the paper mission's t, x, y, z at full precision (CSV, no header)
+            let preset = std::env::var("PRESET").unwrap_or_else(|_| "default".into());
+            let o = fly(&Config::default().preset(&preset), true, true);
+            for r in &o.traj {
+                eprintln!("{:?},{:?},{:?},{:?}", r[0], r[1], r[2], r[3]);
             }
         }
         m => panic!("unknown mode {m}"),

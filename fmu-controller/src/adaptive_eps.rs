@@ -235,7 +235,10 @@ mod tests {
                     worst = worst.max((o.sigma() / sigma - 1.0).abs());
                 }
             }
-            assert!(worst < 0.1, "sigma {sigma}, h {h}: worst relative error {worst}");
+            assert!(
+                worst < 0.1,
+                "sigma {sigma}, h {h}: worst relative error {worst}"
+            );
             // eps = c sqrt(sigma) up to the estimate's error and the hysteresis
             let want = 0.3 * sigma.sqrt();
             assert!((o.eps / want - 1.0).abs() < 0.1, "eps {} vs {want}", o.eps);

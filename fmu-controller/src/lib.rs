@@ -30,6 +30,7 @@ pub mod mixing;
 pub mod pid;
 pub mod presets;
 pub mod reference;
+pub mod startup;
 pub mod variables;
 
 use fmi2_cs::{EnumType, Log, Model, ModelError, ModelInfo, Values, Var};
@@ -402,6 +403,9 @@ pub struct Controller {
     ref_now: [f64; 4],
     saturated: bool,
     warner: SaturationWarner,
+    /// No measurement came in initialization mode: start on the first `do_step`'s sample
+    /// (startup.rs).
+    pending_start: bool,
     /// `hgo::transition` of every channel for the `(hs, eps)` it was computed for (a cache:
     /// not part of the FMU state).
     #[serde(skip)]
@@ -411,6 +415,24 @@ pub struct Controller {
 impl Controller {
     fn par(&self) -> &Params {
         self.par.as_ref().expect("initialized")
+    }
+
+    /// Start the observers on the measurement `y` and the rate inputs `rate` (channel order).
+    fn start_observers(&mut self, y: &[f64; 6], rate: &[f64; 6]) {
+        let p = *self.par();
+        for i in 0..6 {
+            // The HGO starts on the measurement at rest; state feedback reads the rate input.
+            let r = if p.use_state_observer { 0.0 } else { rate[i] };
+            let c = &mut self.ch[i];
+            c.a = y[i];
+            c.r = r;
+            c.hgo = Hgo::start(y[i], r);
+            c.noise = NoiseEps::start(y[i], p.hgo_c(i), p.eps[i]);
+            // d_hat(0) = 0
+            c.dob = Do::start(0.0, p.lambda[i], r);
+        }
+        self.y_prev = *y;
+        self.rate_prev = *rate;
     }
 
     /// The channel states (for tests and diagnostics).
@@ -660,6 +682,7 @@ impl Model for Controller {
             ref_now: [0.0; 4],
             saturated: false,
             warner: SaturationWarner::default(),
+            pending_start: false,
             phi_cache: PhiCache::default(),
         }
     }
@@ -668,21 +691,9 @@ impl Model for Controller {
         *self = Self::new();
         let p = Params::read(v)?;
         self.par = Some(p);
-        for i in 0..6 {
-            let y = v.real(MEAS[i]);
-            let rate = v.real(RATE[i]);
-            // The HGO starts on the measurement at rest; state feedback reads the rate input.
-            let r = if p.use_state_observer { 0.0 } else { rate };
-            let c = &mut self.ch[i];
-            c.a = y;
-            c.r = r;
-            c.hgo = Hgo::start(y, r);
-            c.noise = NoiseEps::start(y, p.hgo_c(i), p.eps[i]);
-            // d_hat(0) = 0
-            c.dob = Do::start(0.0, p.lambda[i], r);
-            self.y_prev[i] = y;
-            self.rate_prev[i] = rate;
-        }
+        let y: [f64; 6] = std::array::from_fn(|i| v.real(MEAS[i]));
+        let rate: [f64; 6] = std::array::from_fn(|i| v.real(RATE[i]));
+        self.start_observers(&y, &rate);
         self.ext_prev = std::array::from_fn(|i| v.real(EXT[i]));
         // hover command as the "last applied" input before the first computation
         let hover_sq = p.mass * p.g / (4.0 * p.thrust_coeff);
@@ -690,7 +701,27 @@ impl Model for Controller {
         let (applied, omega_r) = mixing::forward(&[w0; 4], p.thrust_coeff, p.torque_coeff);
         self.applied = applied;
         self.omega_r = omega_r;
-        self.compute(v, t0, 0.0, true, log)
+        let start: [f64; 6] =
+            std::array::from_fn(|i| VARIABLES[MEAS[i] as usize].start.unwrap_or(0.0));
+        if startup::received(&y, &start) {
+            return self.compute(v, t0, 0.0, true, log);
+        }
+        // no sample yet (startup.rs): outputs from the start values, quietly, and hover
+        self.pending_start = true;
+        self.compute(
+            v,
+            t0,
+            0.0,
+            true,
+            &mut Log::silent(Self::INFO.log_categories),
+        )?;
+        self.warner = SaturationWarner::default();
+        self.omega = [w0; 4];
+        self.applied = applied;
+        self.omega_r = omega_r;
+        self.saturated = false;
+        self.write_outputs(v);
+        Ok(())
     }
 
     fn do_step(&mut self, v: &mut Values, t: f64, h: f64, log: &mut Log) -> Result<(), ModelError> {
@@ -713,6 +744,17 @@ impl Model for Controller {
         let y_cur: [f64; 6] = std::array::from_fn(|i| v.real(MEAS[i]));
         let rate_cur: [f64; 6] = std::array::from_fn(|i| v.real(RATE[i]));
         let ext_cur: [f64; 4] = std::array::from_fn(|i| v.real(EXT[i]));
+        if self.pending_start {
+            // the first sample (startup.rs): start as initialization does, with what the
+            // plant was given (hover) as the applied input
+            self.pending_start = false;
+            let (applied, omega_r) = (self.applied, self.omega_r);
+            self.start_observers(&y_cur, &rate_cur);
+            self.ext_prev = ext_cur;
+            self.compute(v, t, 0.0, true, log)?;
+            self.applied = applied;
+            self.omega_r = omega_r;
+        }
         let phi_m: [nalgebra::Matrix2<f64>; 6] = std::array::from_fn(|i| {
             let eps = self.ch[i].noise.eps;
             self.phi_cache.get(i, p.beta1[i], p.beta2[i], eps, hs)
@@ -747,8 +789,16 @@ impl Model for Controller {
                             0.0
                         };
                     c.noise.accumulate(w);
-                    c.hgo
-                        .step(&phi_m[i], p.beta1[i], p.beta2[i], c.noise.eps, hs, y0, y1, w);
+                    c.hgo.step(
+                        &phi_m[i],
+                        p.beta1[i],
+                        p.beta2[i],
+                        c.noise.eps,
+                        hs,
+                        y0,
+                        y1,
+                        w,
+                    );
                     c.a = c.hgo.a_hat;
                     c.r = c.hgo.r_hat;
                 } else {

@@ -11,11 +11,19 @@
 //!   `eps = 1e-5`, `tau = 0.1`, `beta = 1, 2`, command filter `m1 = 1, m2 = 1` attitude and
 //!   `m1 = 1, m2 = 0.1` position.
 //!
+//! * `paper`: the `default` gains with the paper's fixed high-gain observer (`eps = 1e-5` on
+//!   every channel, the adaptation off: `hgo_c_pos = hgo_c_att = 0`), i.e. the shipped default
+//!   before the adaptive HGO (adaptive_eps.rs); it reproduces that flight bit for bit.
+//!
+//! `default` sets the adaptive HGO's gains `hgo_c_pos, hgo_c_att` (the start values);
+//! `table2`, `authors_code` and `paper` set them to 0 (the fixed-eps observer they were
+//! published with).
+//!
 //! Presets set controller gains only; the reference (yaw, start height) and the switches keep
 //! their values.
 
 /// The names of the presets.
-pub const NAMES: &[&str] = &["default", "table2", "authors_code"];
+pub const NAMES: &[&str] = &["default", "table2", "authors_code", "paper"];
 
 macro_rules! channels {
     ($g:literal: $a:expr, $b:expr, $c:expr, $d:expr, $e:expr, $f:expr) => {
@@ -30,9 +38,11 @@ macro_rules! channels {
     };
 }
 
+/// The 48 per-channel gains, `tau`, then the adaptive HGO's gains `hgo_c_pos, hgo_c_att`.
 const fn concat_sets<const N: usize>(
     sets: [[(&'static str, f64); 6]; 8],
     tau: f64,
+    hgo_c: [f64; 2],
 ) -> [(&'static str, f64); N] {
     let mut out = [("tau", tau); N];
     let mut i = 0;
@@ -44,10 +54,12 @@ const fn concat_sets<const N: usize>(
         }
         i += 1;
     }
+    out[49] = ("hgo_c_pos", hgo_c[0]);
+    out[50] = ("hgo_c_att", hgo_c[1]);
     out
 }
 
-static DEFAULT: [(&str, f64); 49] = concat_sets(
+static DEFAULT: [(&str, f64); 51] = concat_sets(
     [
         channels!("p": 20.0, 20.0, 20.0, 2.0, 2.0, 2.0),
         channels!("k": 5.0, 5.0, 5.0, 2.0, 2.0, 2.0),
@@ -59,9 +71,10 @@ static DEFAULT: [(&str, f64); 49] = concat_sets(
         channels!("lambda": 10.0, 10.0, 10.0, 2.0, 2.0, 2.0),
     ],
     0.1,
+    [0.35, 0.3],
 );
 
-static TABLE2: [(&str, f64); 49] = concat_sets(
+static TABLE2: [(&str, f64); 51] = concat_sets(
     [
         channels!("p": 100.0, 100.0, 1.0, 0.1, 0.1, 0.1),
         channels!("k": 120.0, 120.0, 10.0, 5.0, 5.0, 1.0),
@@ -73,9 +86,10 @@ static TABLE2: [(&str, f64); 49] = concat_sets(
         channels!("lambda": 10.0, 10.0, 10.0, 2.0, 2.0, 2.0),
     ],
     0.1,
+    [0.0, 0.0],
 );
 
-static AUTHORS_CODE: [(&str, f64); 49] = concat_sets(
+static AUTHORS_CODE: [(&str, f64); 51] = concat_sets(
     [
         channels!("p": 20.0, 20.0, 20.0, 2.0, 2.0, 2.0),
         channels!("k": 5.0, 5.0, 5.0, 2.0, 2.0, 2.0),
@@ -87,6 +101,22 @@ static AUTHORS_CODE: [(&str, f64); 49] = concat_sets(
         channels!("lambda": 10.0, 10.0, 10.0, 2.0, 2.0, 2.0),
     ],
     0.1,
+    [0.0, 0.0],
+);
+
+static PAPER: [(&str, f64); 51] = concat_sets(
+    [
+        channels!("p": 20.0, 20.0, 20.0, 2.0, 2.0, 2.0),
+        channels!("k": 5.0, 5.0, 5.0, 2.0, 2.0, 2.0),
+        channels!("beta1": 1.0, 1.0, 1.0, 1.0, 1.0, 1.0),
+        channels!("beta2": 2.0, 2.0, 2.0, 2.0, 2.0, 2.0),
+        channels!("eps": 1e-5, 1e-5, 1e-5, 1e-5, 1e-5, 1e-5),
+        channels!("m1": 5.0, 5.0, 5.0, 1.5, 1.5, 1.5),
+        channels!("m2": 10.0, 10.0, 10.0, 1.0, 1.0, 1.0),
+        channels!("lambda": 10.0, 10.0, 10.0, 2.0, 2.0, 2.0),
+    ],
+    0.1,
+    [0.0, 0.0],
 );
 
 /// The parameter overrides of a named preset, by variable name (empty for an unknown name;
@@ -96,6 +126,7 @@ pub fn preset(name: &str) -> &'static [(&'static str, f64)] {
         "default" => &DEFAULT,
         "table2" => &TABLE2,
         "authors_code" => &AUTHORS_CODE,
+        "paper" => &PAPER,
         _ => &[],
     }
 }

@@ -370,7 +370,7 @@ pub static VARIABLES: &[Var] = &[
     Var::output(vr::sigma_hat_x, "sigma_hat_x", "m", "Measurement-noise standard deviation estimated from the samples (model-corrected second differences), x channel"),
     Var::output(vr::sigma_hat_y, "sigma_hat_y", "m", "Measurement-noise standard deviation estimated from the samples (model-corrected second differences), y channel"),
     Var::output(vr::sigma_hat_z, "sigma_hat_z", "m", "Measurement-noise standard deviation estimated from the samples (model-corrected second differences), z channel"),
-    Var::param(vr::hgo_c_pos, "hgo_c_pos", 0.3, "s/sqrt(m)", "Adaptive HGO gain of the position channels: eps = max(eps_*, hgo_c_pos sqrt(sigma_hat)); 0: fixed eps_* (the paper)").min(0.0),
+    Var::param(vr::hgo_c_pos, "hgo_c_pos", 0.35, "s/sqrt(m)", "Adaptive HGO gain of the position channels: eps = max(eps_*, hgo_c_pos sqrt(sigma_hat)); 0: fixed eps_* (the paper)").min(0.0),
     Var::param(vr::hgo_c_att, "hgo_c_att", 0.3, "s/sqrt(rad)", "Adaptive HGO gain of the attitude channels: eps = max(eps_*, hgo_c_att sqrt(sigma_hat)); 0: fixed eps_* (the paper)").min(0.0),
     Var::param(vr::hgo_noise_tau, "hgo_noise_tau", 2.0, "s", "Time constant of the noise-variance filter of the adaptive HGO (> 0)").min(0.0),
 ];

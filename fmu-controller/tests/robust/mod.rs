@@ -81,7 +81,11 @@ pub fn fly(cfg: &Config, init_exchange: bool, record: bool) -> Out {
     let c_sat = vrs::<Controller>(&["rotor_saturated"]);
     let names: Vec<String> = ["eps_hat", "sigma_hat"]
         .iter()
-        .flat_map(|g| fmu_controller::CHANNELS.iter().map(move |c| format!("{g}_{c}")))
+        .flat_map(|g| {
+            fmu_controller::CHANNELS
+                .iter()
+                .map(move |c| format!("{g}_{c}"))
+        })
         .collect();
     let c_adapt = vrs::<Controller>(&names.iter().map(|s| s.as_str()).collect::<Vec<_>>());
     let omega_max = cfg
