@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="QuadrotorController" guid="{5ab6dd24-5009-8ce0-abf2-61db3a440970}" description="Command-filtered backstepping quadrotor controller with a disturbance observer and a high-gain observer (Mustafa 2025), sampled-data, with a cascaded PID baseline" author="fmu-controller" version="0.1.0" generationTool="fmi2-cs (quadrotor FMUs, Rust)" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="QuadrotorController" guid="{2458fa67-5967-04ce-218b-4f4e1b4a5c99}" description="Command-filtered backstepping quadrotor controller with a disturbance observer and a high-gain observer (Mustafa 2025), sampled-data, with a cascaded PID baseline" author="fmu-controller" version="0.1.0" generationTool="fmi2-cs (quadrotor FMUs, Rust)" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="QuadrotorController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -58,6 +58,8 @@
     <Unit name="1/s3">
       <BaseUnit s="-3"/>
     </Unit>
+    <Unit name="s/sqrt(m)"/>
+    <Unit name="s/sqrt(rad)"/>
   </UnitDefinitions>
   <TypeDefinitions>
     <SimpleType name="ControlLaw" description="Which control law runs">
@@ -560,6 +562,51 @@
     <ScalarVariable name="pid_kd_z" valueReference="158" description="PID baseline, derivative gain, z channel" causality="parameter" variability="fixed">
       <Real unit="1/s" start="3" min="0"/>
     </ScalarVariable>
+    <ScalarVariable name="eps_hat_phi" valueReference="159" description="High-gain observer eps in use (adaptive: max(eps_phi, c sqrt(sigma_hat_phi))), roll channel" causality="output" variability="continuous">
+      <Real unit="s"/>
+    </ScalarVariable>
+    <ScalarVariable name="eps_hat_theta" valueReference="160" description="High-gain observer eps in use (adaptive: max(eps_theta, c sqrt(sigma_hat_theta))), pitch channel" causality="output" variability="continuous">
+      <Real unit="s"/>
+    </ScalarVariable>
+    <ScalarVariable name="eps_hat_psi" valueReference="161" description="High-gain observer eps in use (adaptive: max(eps_psi, c sqrt(sigma_hat_psi))), yaw channel" causality="output" variability="continuous">
+      <Real unit="s"/>
+    </ScalarVariable>
+    <ScalarVariable name="eps_hat_x" valueReference="162" description="High-gain observer eps in use (adaptive: max(eps_x, c sqrt(sigma_hat_x))), x channel" causality="output" variability="continuous">
+      <Real unit="s"/>
+    </ScalarVariable>
+    <ScalarVariable name="eps_hat_y" valueReference="163" description="High-gain observer eps in use (adaptive: max(eps_y, c sqrt(sigma_hat_y))), y channel" causality="output" variability="continuous">
+      <Real unit="s"/>
+    </ScalarVariable>
+    <ScalarVariable name="eps_hat_z" valueReference="164" description="High-gain observer eps in use (adaptive: max(eps_z, c sqrt(sigma_hat_z))), z channel" causality="output" variability="continuous">
+      <Real unit="s"/>
+    </ScalarVariable>
+    <ScalarVariable name="sigma_hat_phi" valueReference="165" description="Measurement-noise standard deviation estimated from the samples (model-corrected second differences), roll channel" causality="output" variability="continuous">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="sigma_hat_theta" valueReference="166" description="Measurement-noise standard deviation estimated from the samples (model-corrected second differences), pitch channel" causality="output" variability="continuous">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="sigma_hat_psi" valueReference="167" description="Measurement-noise standard deviation estimated from the samples (model-corrected second differences), yaw channel" causality="output" variability="continuous">
+      <Real unit="rad"/>
+    </ScalarVariable>
+    <ScalarVariable name="sigma_hat_x" valueReference="168" description="Measurement-noise standard deviation estimated from the samples (model-corrected second differences), x channel" causality="output" variability="continuous">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="sigma_hat_y" valueReference="169" description="Measurement-noise standard deviation estimated from the samples (model-corrected second differences), y channel" causality="output" variability="continuous">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="sigma_hat_z" valueReference="170" description="Measurement-noise standard deviation estimated from the samples (model-corrected second differences), z channel" causality="output" variability="continuous">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="hgo_c_pos" valueReference="171" description="Adaptive HGO gain of the position channels: eps = max(eps_*, hgo_c_pos sqrt(sigma_hat)); 0: fixed eps_* (the paper)" causality="parameter" variability="fixed">
+      <Real unit="s/sqrt(m)" start="0.35" min="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="hgo_c_att" valueReference="172" description="Adaptive HGO gain of the attitude channels: eps = max(eps_*, hgo_c_att sqrt(sigma_hat)); 0: fixed eps_* (the paper)" causality="parameter" variability="fixed">
+      <Real unit="s/sqrt(rad)" start="0.3" min="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="hgo_noise_tau" valueReference="173" description="Time constant of the noise-variance filter of the adaptive HGO (&gt; 0)" causality="parameter" variability="fixed">
+      <Real unit="s" start="2" min="0"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -611,6 +658,18 @@
       <Unknown index="62" dependencies=""/>
       <Unknown index="63" dependencies=""/>
       <Unknown index="64" dependencies=""/>
+      <Unknown index="160" dependencies=""/>
+      <Unknown index="161" dependencies=""/>
+      <Unknown index="162" dependencies=""/>
+      <Unknown index="163" dependencies=""/>
+      <Unknown index="164" dependencies=""/>
+      <Unknown index="165" dependencies=""/>
+      <Unknown index="166" dependencies=""/>
+      <Unknown index="167" dependencies=""/>
+      <Unknown index="168" dependencies=""/>
+      <Unknown index="169" dependencies=""/>
+      <Unknown index="170" dependencies=""/>
+      <Unknown index="171" dependencies=""/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="17"/>
@@ -661,6 +720,18 @@
       <Unknown index="62"/>
       <Unknown index="63"/>
       <Unknown index="64"/>
+      <Unknown index="160"/>
+      <Unknown index="161"/>
+      <Unknown index="162"/>
+      <Unknown index="163"/>
+      <Unknown index="164"/>
+      <Unknown index="165"/>
+      <Unknown index="166"/>
+      <Unknown index="167"/>
+      <Unknown index="168"/>
+      <Unknown index="169"/>
+      <Unknown index="170"/>
+      <Unknown index="171"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -154,7 +154,16 @@ fn main() {
         "dump" => {
             // dump PRESET: the paper mission's t, x, y, z at full precision (CSV, no header)
             let preset = std::env::var("PRESET").unwrap_or_else(|_| "default".into());
-            let o = fly(&Config::default().preset(&preset), true, true);
+            let master = if std::env::var("JACOBI").is_ok() {
+                Master::Jacobi
+            } else {
+                Master::GaussSeidel
+            };
+            let cfg = Config {
+                master,
+                ..Config::default().preset(&preset)
+            };
+            let o = fly(&cfg, std::env::var("NO_INIT").is_err(), true);
             for r in &o.traj {
                 eprintln!("{:?},{:?},{:?},{:?}", r[0], r[1], r[2], r[3]);
             }

@@ -744,6 +744,7 @@ impl Model for Controller {
         let y_cur: [f64; 6] = std::array::from_fn(|i| v.real(MEAS[i]));
         let rate_cur: [f64; 6] = std::array::from_fn(|i| v.real(RATE[i]));
         let ext_cur: [f64; 4] = std::array::from_fn(|i| v.real(EXT[i]));
+        let mut missed = None;
         if self.pending_start {
             // the first sample (startup.rs): start as initialization does, with what the
             // plant was given (hover) as the applied input
@@ -752,6 +753,7 @@ impl Model for Controller {
             self.start_observers(&y_cur, &rate_cur);
             self.ext_prev = ext_cur;
             self.compute(v, t, 0.0, true, log)?;
+            missed = Some(startup::difference(&self.applied, &applied));
             self.applied = applied;
             self.omega_r = omega_r;
         }
@@ -828,7 +830,21 @@ impl Model for Controller {
         self.y_prev = y_cur;
         self.rate_prev = rate_cur;
         self.ext_prev = ext_cur;
-        self.compute(v, t + h, h, false, log)
+        self.compute(v, t + h, h, false, log)?;
+        if let Some(d) = missed {
+            // deliver the first step's missed command one step late (startup.rs)
+            let p = self.par();
+            let want = startup::sum(&self.applied, &d);
+            let w_sq = mixing::invert(&want, p.thrust_coeff, p.torque_coeff);
+            let (omega, saturated) = mixing::rotor_speeds(&w_sq, p.omega_min, p.omega_max);
+            let (applied, omega_r) = mixing::forward(&omega, p.thrust_coeff, p.torque_coeff);
+            self.omega = omega;
+            self.applied = applied;
+            self.omega_r = omega_r;
+            self.saturated = saturated;
+            self.write_outputs(v);
+        }
+        Ok(())
     }
 }
 

@@ -28,18 +28,37 @@ fn fly_all(cfgs: Vec<Config>) -> Vec<Out> {
     })
 }
 
-fn check_seed(seed: i32) {
-    let mut cfgs = vec![];
-    for level in LEVELS {
-        cfgs.push(noisy(Config::default(), level, seed));
-        for eps in COLUMNS {
-            cfgs.push(fixed_eps(noisy(Config::default(), level, seed), eps));
+/// The columns flown at the noisy levels: `eps = 1e-5` diverges or saturates there and `0.1` is
+/// worse than `0.05` on every axis (docs/robustness.md, seeds 2, 3, 4), so neither can be the
+/// best of an axis; leaving them out keeps the debug-build test short without loosening it.
+const NOISY_COLUMNS: [f64; 3] = [0.01, 0.02, 0.05];
+
+#[test]
+fn defaults_within_1_15_of_the_best_fixed_eps_for_seeds_3_and_4() {
+    // noise-free flights do not depend on the seed: flown once
+    let mut rows: Vec<(String, Vec<Config>)> = vec![(
+        "noise-free".into(),
+        std::iter::once(Config::default())
+            .chain(COLUMNS.iter().map(|&e| fixed_eps(Config::default(), e)))
+            .collect(),
+    )];
+    for seed in [3, 4] {
+        for level in &LEVELS[1..] {
+            let row = std::iter::once(noisy(Config::default(), *level, seed))
+                .chain(
+                    NOISY_COLUMNS
+                        .iter()
+                        .map(|&e| fixed_eps(noisy(Config::default(), *level, seed), e)),
+                )
+                .collect();
+            rows.push((format!("seed {seed}, noise {level:?}"), row));
         }
     }
-    let outs = fly_all(cfgs);
+    let lens: Vec<usize> = rows.iter().map(|r| r.1.len()).collect();
+    let mut outs = fly_all(rows.iter().flat_map(|r| r.1.clone()).collect()).into_iter();
     let mut bad = vec![];
-    for (l, level) in LEVELS.iter().enumerate() {
-        let row = &outs[l * (1 + COLUMNS.len())..(l + 1) * (1 + COLUMNS.len())];
+    for ((name, _), n) in rows.iter().zip(lens) {
+        let row: Vec<Out> = outs.by_ref().take(n).collect();
         let adaptive = &row[0];
         let best: [f64; 3] = std::array::from_fn(|i| {
             row[1..]
@@ -48,39 +67,23 @@ fn check_seed(seed: i32) {
                 .fold(f64::INFINITY, f64::min)
         });
         println!(
-            "seed {seed}, noise {:?}: adaptive RMSE {:.4?} (eps_x {:.4}, eps_phi {:.4}), best fixed {:.4?}, sat after take-off {}",
-            level, adaptive.rmse, adaptive.eps_end[3], adaptive.eps_end[0], best, adaptive.sat_after
+            "{name}: adaptive RMSE {:.4?} (eps_x {:.4}, eps_phi {:.4}), best fixed {:.4?}, sat after take-off {}",
+            adaptive.rmse, adaptive.eps_end[3], adaptive.eps_end[0], best, adaptive.sat_after
         );
-        assert!(
-            adaptive.failed_at.is_none(),
-            "seed {seed} {level:?}: failed"
-        );
+        assert!(adaptive.failed_at.is_none(), "{name}: failed");
         for i in 0..3 {
             if adaptive.rmse[i] > 1.15 * best[i] {
                 bad.push(format!(
-                    "seed {seed} {level:?} axis {i}: {} > 1.15 x {}",
+                    "{name} axis {i}: {} > 1.15 x {}",
                     adaptive.rmse[i], best[i]
                 ));
             }
         }
         if adaptive.sat_after != 0 {
-            bad.push(format!(
-                "seed {seed} {level:?}: {} saturated steps",
-                adaptive.sat_after
-            ));
+            bad.push(format!("{name}: {} saturated steps", adaptive.sat_after));
         }
     }
     assert!(bad.is_empty(), "{bad:#?}");
-}
-
-#[test]
-fn defaults_within_1_15_of_the_best_fixed_eps_seed_3() {
-    check_seed(3);
-}
-
-#[test]
-fn defaults_within_1_15_of_the_best_fixed_eps_seed_4() {
-    check_seed(4);
 }
 
 /// The noise estimate of the closed loop recovers the plant's sigma on every channel (the
