@@ -7,6 +7,8 @@
 //! `eps = 1e-5, 0.01, 0.02, 0.05, 0.1` (all six eps alike), with no rotor saturation after the
 //! take-off.
 
+#![allow(clippy::needless_range_loop)]
+
 mod common;
 mod robust;
 

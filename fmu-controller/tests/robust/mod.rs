@@ -9,6 +9,7 @@ use fmi2_cs::{Instance, Log, Model, Status};
 use fmu_controller::{Controller, FROM_PLANT, TO_PLANT};
 use fmu_plant::Plant;
 
+#[allow(unused_imports)]
 pub use crate::common::{figure_eight, helix, Config, Master};
 
 /// Saturation is counted "after the take-off" from this time on [s].
@@ -167,9 +168,7 @@ pub fn fly(cfg: &Config, init_exchange: bool, record: bool) -> Out {
             }
         }
     }
-    for i in 0..3 {
-        out.rmse[i] = (se[i] / ne.max(1) as f64).sqrt();
-    }
+    out.rmse = se.map(|x| (x / ne.max(1) as f64).sqrt());
     if out.failed_at.is_some() || ne == 0 {
         out.rmse = [f64::INFINITY; 3];
         out.max_err = [f64::INFINITY; 3];
