@@ -152,19 +152,6 @@ impl NoiseEps {
     }
 }
 
-/// Check the adaptation's parameters; the error names the parameter.
-pub fn validate(c_pos: f64, c_att: f64, tau: f64) -> Result<(), String> {
-    for (name, x) in [("hgo_c_pos", c_pos), ("hgo_c_att", c_att)] {
-        if !(x.is_finite() && x >= 0.0) {
-            return Err(format!("{name} = {x} must be non-negative"));
-        }
-    }
-    if !(tau.is_finite() && tau > 0.0) {
-        return Err(format!("hgo_noise_tau = {tau} must be positive"));
-    }
-    Ok(())
-}
-
 /// `hgo::transition` of every channel for the `(hs, eps)` it was computed for: recomputed
 /// only when a channel's key changes (a cache: not part of the FMU state).
 #[derive(Clone, Copy, Debug)]
@@ -270,17 +257,5 @@ mod tests {
             o.sample(rng.next(), 1e-3, 2.0, 0.0, 1e-5);
             assert_eq!(o.eps, 1e-5);
         }
-    }
-
-    #[test]
-    fn validation_names_the_parameter() {
-        assert!(validate(0.3, 0.1, 2.0).is_ok());
-        assert!(validate(-1.0, 0.1, 2.0).unwrap_err().contains("hgo_c_pos"));
-        assert!(validate(0.3, f64::NAN, 2.0)
-            .unwrap_err()
-            .contains("hgo_c_att"));
-        assert!(validate(0.3, 0.1, 0.0)
-            .unwrap_err()
-            .contains("hgo_noise_tau"));
     }
 }

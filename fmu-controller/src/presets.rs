@@ -1,7 +1,7 @@
 //! Named parameter sets (overrides by variable name), also shipped as JSON under
 //! `fmu-controller/presets/` for scripts and SSP parameter sets (a test keeps both in sync).
 //!
-//! * `default`: the shipped start values (model.md "Default set": the author's-code `p, k,
+//! * `default`: the shipped start values (docs/model.md "Default set": the author's-code `p, k,
 //!   lambda, tau, eps, beta` with Levant gains `m1 = 5, m2 = 10` attitude and `m1 = 1.5,
 //!   m2 = 1` position, drag modelled).
 //! * `table2`: the paper's Table 2 as printed (`p, k, beta1, beta2, m1, m2`); the values it
@@ -15,12 +15,14 @@
 //!   every channel, the adaptation off: `hgo_c_pos = hgo_c_att = 0`), i.e. the shipped default
 //!   before the adaptive HGO (adaptive_eps.rs); it reproduces that flight bit for bit.
 //!
-//! `default` sets the adaptive HGO's gains `hgo_c_pos, hgo_c_att` (the start values);
+//! `default` sets the adaptive HGO's gains `hgo_c_pos, hgo_c_att` (their start values);
 //! `table2`, `authors_code` and `paper` set them to 0 (the fixed-eps observer they were
 //! published with).
 //!
 //! Presets set controller gains only; the reference (yaw, start height) and the switches keep
 //! their values.
+
+use crate::variables::{vr, VARIABLES};
 
 /// The names of the presets.
 pub const NAMES: &[&str] = &["default", "table2", "authors_code", "paper"];
@@ -59,20 +61,34 @@ const fn concat_sets<const N: usize>(
     out
 }
 
-static DEFAULT: [(&str, f64); 51] = concat_sets(
-    [
-        channels!("p": 20.0, 20.0, 20.0, 2.0, 2.0, 2.0),
-        channels!("k": 5.0, 5.0, 5.0, 2.0, 2.0, 2.0),
-        channels!("beta1": 1.0, 1.0, 1.0, 1.0, 1.0, 1.0),
-        channels!("beta2": 2.0, 2.0, 2.0, 2.0, 2.0, 2.0),
-        channels!("eps": 1e-5, 1e-5, 1e-5, 1e-5, 1e-5, 1e-5),
-        channels!("m1": 5.0, 5.0, 5.0, 1.5, 1.5, 1.5),
-        channels!("m2": 10.0, 10.0, 10.0, 1.0, 1.0, 1.0),
-        channels!("lambda": 10.0, 10.0, 10.0, 2.0, 2.0, 2.0),
-    ],
-    0.1,
-    [0.35, 0.3],
-);
+/// The shipped start values of the gains `p_phi ..= lambda_z` and `tau` (contiguous in the
+/// table, in this order), then of `hgo_c_pos, hgo_c_att` (contiguous too), from the
+/// declarations: the defaults are stated there only.
+static DEFAULT: [(&str, f64); 51] = start_values(false);
+
+/// The `default` gains with the adaptation off (`hgo_c_pos = hgo_c_att = 0`): the fixed
+/// `eps = 1e-5` of the paper (the declared `eps_*`).
+static PAPER: [(&str, f64); 51] = start_values(true);
+
+const fn start_values<const N: usize>(fixed_eps: bool) -> [(&'static str, f64); N] {
+    let mut out = [("", 0.0); N];
+    let gains = N - 2;
+    let mut i = 0;
+    while i < N {
+        let var = if i < gains {
+            &VARIABLES[vr::p_phi as usize + i]
+        } else {
+            &VARIABLES[vr::hgo_c_pos as usize + i - gains]
+        };
+        out[i] = match var.start {
+            Some(_) if i >= gains && fixed_eps => (var.name, 0.0),
+            Some(x) => (var.name, x),
+            None => panic!("a gain without a start value"),
+        };
+        i += 1;
+    }
+    out
+}
 
 static TABLE2: [(&str, f64); 51] = concat_sets(
     [
@@ -98,21 +114,6 @@ static AUTHORS_CODE: [(&str, f64); 51] = concat_sets(
         channels!("eps": 1e-5, 1e-5, 1e-5, 1e-5, 1e-5, 1e-5),
         channels!("m1": 1.0, 1.0, 1.0, 1.0, 1.0, 1.0),
         channels!("m2": 1.0, 1.0, 1.0, 0.1, 0.1, 0.1),
-        channels!("lambda": 10.0, 10.0, 10.0, 2.0, 2.0, 2.0),
-    ],
-    0.1,
-    [0.0, 0.0],
-);
-
-static PAPER: [(&str, f64); 51] = concat_sets(
-    [
-        channels!("p": 20.0, 20.0, 20.0, 2.0, 2.0, 2.0),
-        channels!("k": 5.0, 5.0, 5.0, 2.0, 2.0, 2.0),
-        channels!("beta1": 1.0, 1.0, 1.0, 1.0, 1.0, 1.0),
-        channels!("beta2": 2.0, 2.0, 2.0, 2.0, 2.0, 2.0),
-        channels!("eps": 1e-5, 1e-5, 1e-5, 1e-5, 1e-5, 1e-5),
-        channels!("m1": 5.0, 5.0, 5.0, 1.5, 1.5, 1.5),
-        channels!("m2": 10.0, 10.0, 10.0, 1.0, 1.0, 1.0),
         channels!("lambda": 10.0, 10.0, 10.0, 2.0, 2.0, 2.0),
     ],
     0.1,
@@ -149,7 +150,6 @@ pub fn to_json(name: &str) -> Option<String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::variables::VARIABLES;
     use fmi2_cs::find_var;
 
     #[test]
@@ -178,6 +178,19 @@ mod tests {
     fn default_preset_equals_the_start_values() {
         for (k, v) in preset("default") {
             assert_eq!(find_var(VARIABLES, k).unwrap().start, Some(*v), "{k}");
+        }
+    }
+
+    /// `paper` is `default` with the adaptation off and the paper's eps.
+    #[test]
+    fn paper_preset_is_default_with_fixed_eps() {
+        for ((k, v), (kd, vd)) in preset("paper").iter().zip(preset("default")) {
+            assert_eq!(k, kd);
+            match *k {
+                "hgo_c_pos" | "hgo_c_att" => assert_eq!(*v, 0.0),
+                _ if k.starts_with("eps_") => assert_eq!(*v, 1e-5),
+                _ => assert_eq!(v, vd, "{k}"),
+            }
         }
     }
 

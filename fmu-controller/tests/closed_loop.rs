@@ -180,7 +180,7 @@ fn pid_baseline_flies_and_backstepping_beats_it() {
 #[test]
 fn presets_fly_and_measure_as_documented() {
     // Table 2 as printed: stable, but its weak z channel (p = 0.1, k = 1) overshoots the
-    // take-off and loses the d_z drop at 100 s (model.md "Gains").
+    // take-off and loses the d_z drop at 100 s (docs/model.md "Gains").
     let t2 = fly(&Config::default().preset("table2"));
     println!("{}", report("table2 preset", &t2));
     assert!(t2.failed_at.is_none());
@@ -188,7 +188,7 @@ fn presets_fly_and_measure_as_documented() {
     assert!(t2.overshoot_z > 0.05);
     // The author's-code gains with its Levant gains m2 = 1 on roll/pitch (< max |phi_des''|):
     // the attitude command filters lag and the loop falls into a limit cycle in x and y
-    // (model.md "Gains"); it stays airborne and finite.
+    // (docs/model.md "Gains"); it stays airborne and finite.
     let ac = fly(&Config::default().preset("authors_code"));
     println!("{}", report("authors_code preset", &ac));
     assert!(ac.failed_at.is_none());
@@ -206,25 +206,37 @@ fn presets_fly_and_measure_as_documented() {
     assert!(fixed.rmse.iter().all(|&e| e < 0.05), "{:?}", fixed.rmse);
 }
 
-/// The wiring constants name controller inputs fed by plant outputs, and controller outputs
-/// feeding plant inputs, of the same names and units.
+/// The wiring of wiring.json (`cosim::wiring`) joins plant outputs to controller inputs and
+/// controller outputs to plant inputs of the same units, and the reference inputs are
+/// controller inputs.
 #[test]
 fn the_wiring_names_match_both_tables() {
+    use cosim::wiring::{
+        CONTROLLER_INPUTS, CONTROLLER_OUTPUTS, PLANT_INPUTS, PLANT_OUTPUTS, REFERENCE_INPUTS,
+    };
     use fmi2_cs::{find_var, Causality, Model};
-    use fmu_controller::{Controller, FROM_PLANT, TO_PLANT};
+    use fmu_controller::Controller;
     use fmu_plant::Plant;
-    let from = FROM_PLANT
+    let from = PLANT_OUTPUTS
         .iter()
-        .map(|n| (n, Causality::Output, Causality::Input));
-    let to = TO_PLANT
+        .zip(CONTROLLER_INPUTS)
+        .map(|(p, c)| (*p, c, Causality::Output, Causality::Input));
+    let to = PLANT_INPUTS
         .iter()
-        .map(|n| (n, Causality::Input, Causality::Output));
-    for (name, plant_causality, controller_causality) in from.chain(to) {
+        .zip(CONTROLLER_OUTPUTS)
+        .map(|(p, c)| (*p, c, Causality::Input, Causality::Output));
+    for (plant_name, controller_name, plant_causality, controller_causality) in from.chain(to) {
+        let (name, cname) = (plant_name, controller_name);
         let p = find_var(Plant::VARIABLES, name).unwrap_or_else(|| panic!("plant: no {name}"));
+        let c = find_var(Controller::VARIABLES, cname)
+            .unwrap_or_else(|| panic!("controller: no {cname}"));
+        assert_eq!(p.causality, plant_causality, "plant {name}");
+        assert_eq!(c.causality, controller_causality, "controller {cname}");
+        assert_eq!(p.unit, c.unit, "{name}");
+    }
+    for name in REFERENCE_INPUTS {
         let c = find_var(Controller::VARIABLES, name)
             .unwrap_or_else(|| panic!("controller: no {name}"));
-        assert_eq!(p.causality, plant_causality, "plant {name}");
-        assert_eq!(c.causality, controller_causality, "controller {name}");
-        assert_eq!(p.unit, c.unit, "{name}");
+        assert_eq!(c.causality, Causality::Input, "controller {name}");
     }
 }

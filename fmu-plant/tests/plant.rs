@@ -5,7 +5,7 @@ use fmi2_cs::{
 };
 use fmu_plant::{vr, Plant, HOVER_OMEGA};
 
-// Table 1 (model.md), written out independently of the table's start values.
+// Table 1 (docs/model.md), written out independently of the table's start values.
 const M: f64 = 0.650;
 const L: f64 = 0.235;
 const B: f64 = 2.980e-6;
@@ -150,7 +150,7 @@ fn variable_table_is_consistent() {
             );
         }
     }
-    // The interface.md contract, by causality.
+    // The docs/interface.md contract, by causality.
     let check = |names: &[&str], c: Causality| {
         for n in names {
             let v = find_var(vars, n).unwrap_or_else(|| panic!("missing {n}"));
@@ -336,6 +336,49 @@ fn start_values() {
     }
     for n in ["noise_std_pos", "noise_std_att"] {
         assert_eq!(find_var(Plant::VARIABLES, n).unwrap().min, Some(0.0));
+    }
+}
+
+#[test]
+fn parameter_reader_reads_the_declared_defaults() {
+    use fmi2_cs::Parameters;
+    use fmu_plant::PlantParameters;
+    let s = PlantParameters::start();
+    assert_eq!(
+        PlantParameters::read(&Values::from_start(Plant::VARIABLES)),
+        Ok(s)
+    );
+    let p = s.p;
+    assert_eq!(
+        [p.m, p.l, p.b, p.d, p.jr, p.ix, p.iy, p.iz, p.ax, p.ay, p.az, p.g],
+        [M, L, B, D, JR, IX, IY, IZ, A_DRAG, A_DRAG, A_DRAG, G]
+    );
+    assert!(p.ground_contact && s.disturbances);
+    assert_eq!((s.disturbance_seed, s.noise_seed), (1, 2));
+    assert_eq!(s.x0[8], 2.0, "y0 in the paper's state order");
+    // the step checks the tunable gains for finiteness only: they have no bounds
+    for &r in &vr::DIST_GAINS {
+        let g = &Plant::VARIABLES[r as usize];
+        assert!(g.min.is_none() && g.max.is_none(), "{}", g.name);
+    }
+    // strict bounds (> 0) where the model divides by the parameter or needs it positive,
+    // inclusive ones (>= 0) elsewhere; both with min = 0 in the XML
+    for n in Plant::VARIABLES.iter().filter(|v| v.min.is_some()) {
+        let strict = [
+            "mass",
+            "arm_length",
+            "thrust_coeff",
+            "torque_coeff",
+            "Ix",
+            "Iy",
+            "Iz",
+            "omega_max",
+            "max_internal_step",
+            "max_pitch",
+        ]
+        .contains(&n.name);
+        assert_eq!(n.min, Some(0.0), "{}", n.name);
+        assert_eq!(n.min_exclusive, strict, "{}", n.name);
     }
 }
 

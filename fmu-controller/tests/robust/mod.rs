@@ -1,12 +1,14 @@
-//! A closed loop for the noise and start-up studies (docs/robustness.md): the in-process loop
-//! of `tests/common/mod.rs` with two more choices, whether the master hands the plant's outputs
-//! to the controller in initialization mode, and a record of the trajectory; it counts rotor
-//! saturation after the take-off separately and reads the adaptive HGO's outputs at the end.
+//! A closed loop for the noise and start-up studies (docs/robustness.md): the shared loop
+//! `cosim::run` (as in `tests/common/mod.rs`) with two more choices, whether the master hands
+//! the plant's outputs to the controller in initialization mode, and a record of the
+//! trajectory; it counts rotor saturation after the take-off separately and reads the adaptive
+//! HGO's outputs at the end.
 
 #![allow(dead_code)]
 
+use cosim::{Exchange, Failure, Flow, Observer, Setup, Slave, Typed};
 use fmi2_cs::{Instance, Log, Model, Status};
-use fmu_controller::{Controller, FROM_PLANT, TO_PLANT};
+use fmu_controller::Controller;
 use fmu_plant::Plant;
 
 #[allow(unused_imports)]
@@ -37,15 +39,135 @@ pub struct Out {
     pub sigma_end: [f64; 6],
 }
 
+fn vr<M: Model>(name: &str) -> u32 {
+    Instance::<M>::vr(name).unwrap_or_else(|| panic!("no variable {name}"))
+}
+
 fn vrs<M: Model>(names: &[&str]) -> Vec<u32> {
-    names
-        .iter()
-        .map(|n| Instance::<M>::vr(n).unwrap_or_else(|| panic!("no variable {n}")))
-        .collect()
+    names.iter().map(|n| vr::<M>(n)).collect()
 }
 
 fn ok(s: Status, what: &str) {
     assert!(matches!(s, Status::Ok | Status::Warning), "{what}: {s:?}");
+}
+
+/// The controller as the loop sees it, for a master that sets no input in initialization
+/// mode: with `init_exchange = false` the `fmi2SetReal` calls between
+/// `fmi2EnterInitializationMode` and `fmi2ExitInitializationMode` are not made (the loop's
+/// start values, set before, still are), so the first inputs the controller sees are those set
+/// before its first `fmi2DoStep`.
+struct Ctrl {
+    inner: Instance<Controller>,
+    init_exchange: bool,
+    in_init: bool,
+}
+
+impl Slave for Ctrl {
+    fn setup_experiment(&mut self, start: f64, stop: f64) -> cosim::Status {
+        Slave::setup_experiment(&mut self.inner, start, stop)
+    }
+    fn set_start(&mut self, vr: u32, value: Typed) -> cosim::Status {
+        Slave::set_start(&mut self.inner, vr, value)
+    }
+    fn enter_initialization_mode(&mut self) -> cosim::Status {
+        self.in_init = true;
+        Slave::enter_initialization_mode(&mut self.inner)
+    }
+    fn exit_initialization_mode(&mut self) -> cosim::Status {
+        self.in_init = false;
+        Slave::exit_initialization_mode(&mut self.inner)
+    }
+    fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> cosim::Status {
+        Slave::get_real(&mut self.inner, vrs, out)
+    }
+    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> cosim::Status {
+        if self.in_init && !self.init_exchange {
+            return cosim::Status::Ok;
+        }
+        Slave::set_real(&mut self.inner, vrs, values)
+    }
+    fn do_step(&mut self, t: f64, h: f64) -> cosim::Status {
+        Slave::do_step(&mut self.inner, t, h)
+    }
+    fn terminate(&mut self) -> cosim::Status {
+        Slave::terminate(&mut self.inner)
+    }
+}
+
+/// The figures of [`Out`], measured after every step of the loop.
+struct Measure {
+    n: u64,
+    omega_max: f64,
+    record: bool,
+    reference: fn(f64) -> [f64; 4],
+    c_omega: Vec<u32>,
+    p_truth: Vec<u32>,
+    c_sat: Vec<u32>,
+    /// Saturated rotor command for the coming step (the plant's limits).
+    plant_limit: bool,
+    out: Out,
+    se: [f64; 3],
+    ne: usize,
+}
+
+impl Observer<Instance<Plant>, Ctrl> for Measure {
+    fn observe(
+        &mut self,
+        steps: u64,
+        t1: f64,
+        plant: &mut Instance<Plant>,
+        ctrl: &mut Ctrl,
+        _: &Exchange,
+    ) -> Result<Flow, Failure> {
+        let out = &mut self.out;
+        let mut sat = [false];
+        if steps > 0 {
+            let mut truth = [0.0; 3];
+            ok(plant.get_real(&self.p_truth, &mut truth), "get truth");
+            ok(
+                ctrl.inner.get_boolean(&self.c_sat, &mut sat),
+                "get saturated",
+            );
+            // the command flown over the last step reached the plant's limits, or the
+            // controller clamped its new one
+            if sat[0] || self.plant_limit {
+                out.sat_steps += 1;
+                if t1 >= T_AFTER_TAKEOFF {
+                    out.sat_after += 1;
+                }
+            }
+            if self.record {
+                out.traj.push([t1, truth[0], truth[1], truth[2]]);
+            }
+            if !truth.iter().all(|x| x.is_finite()) || truth[2].abs() > 1e3 {
+                out.failed_at = Some(t1);
+                return Ok(Flow::Stop);
+            }
+            let r = (self.reference)(t1);
+            if t1 < 10.0 {
+                out.overshoot_z = out.overshoot_z.max(truth[2] - r[2]);
+            } else {
+                self.ne += 1;
+                for i in 0..3 {
+                    let e = truth[i] - r[i];
+                    self.se[i] += e * e;
+                    out.max_err[i] = out.max_err[i].max(e.abs());
+                }
+            }
+        }
+        if steps < self.n {
+            // the rotor speeds the plant flies the next step with (the controller's at t1)
+            let mut w = [0.0; 4];
+            ok(ctrl.inner.get_real(&self.c_omega, &mut w), "get omega");
+            self.plant_limit = w.iter().any(|&x| x <= 0.0 || x >= self.omega_max);
+        }
+        Ok(Flow::Continue)
+    }
+}
+
+/// `(value reference, typed value)` of a start value by name.
+fn start<M: Model>(name: &str, x: f64) -> (u32, Typed) {
+    cosim::typed_by_name::<M>(name, x).unwrap_or_else(|| panic!("no variable {name}"))
 }
 
 /// Fly `cfg`; `init_exchange`: the master sets the plant's outputs into the controller in
@@ -54,32 +176,80 @@ fn ok(s: Status, what: &str) {
 pub fn fly(cfg: &Config, init_exchange: bool, record: bool) -> Out {
     let mut plant =
         Instance::<Plant>::new("plant", Log::capture(Plant::INFO.log_categories), false);
-    let mut ctrl = Instance::<Controller>::new(
-        "controller",
-        Log::capture(Controller::INFO.log_categories),
-        false,
-    );
-    ok(plant.setup_experiment(None, 0.0, Some(cfg.t_end)), "setup");
-    ok(ctrl.setup_experiment(None, 0.0, Some(cfg.t_end)), "setup");
-    ok(plant.enter_initialization_mode(), "plant init");
-    ok(ctrl.enter_initialization_mode(), "controller init");
-    for (k, v) in &cfg.plant {
-        ok(plant.set_by_name(k, *v), k);
-    }
-    for (k, v) in &cfg.controller {
-        ok(ctrl.set_by_name(k, *v), k);
-    }
+    let mut ctrl = Ctrl {
+        inner: Instance::<Controller>::new(
+            "controller",
+            Log::capture(Controller::INFO.log_categories),
+            false,
+        ),
+        init_exchange,
+        in_init: false,
+    };
+    let plant_start: Vec<_> = cfg
+        .plant
+        .iter()
+        .map(|(k, v)| start::<Plant>(k, *v))
+        .collect();
+    let mut controller_start: Vec<_> = cfg
+        .controller
+        .iter()
+        .map(|(k, v)| start::<Controller>(k, *v))
+        .collect();
     if cfg.external.is_some() {
-        ok(ctrl.set_by_name("reference", 2.0), "reference");
+        controller_start.push(start::<Controller>("reference", 2.0));
     }
-    ok(plant.exit_initialization_mode(), "plant exit init");
-    let p_meas = vrs::<Plant>(&FROM_PLANT);
-    let c_meas = vrs::<Controller>(&FROM_PLANT);
-    let p_truth = vrs::<Plant>(&["x", "y", "z"]);
-    let c_ext = vrs::<Controller>(&["x_ref", "y_ref", "z_ref", "psi_ref"]);
-    let c_omega = vrs::<Controller>(&TO_PLANT);
-    let p_omega = vrs::<Plant>(&TO_PLANT);
-    let c_sat = vrs::<Controller>(&["rotor_saturated"]);
+    let n = (cfg.t_end / cfg.h).round() as u64;
+    let setup = Setup {
+        algorithm: match cfg.master {
+            Master::GaussSeidel => cosim::Algorithm::GaussSeidel,
+            Master::Jacobi => cosim::Algorithm::Jacobi,
+        },
+        clock: cosim::Clock::Exact,
+        start: 0.0,
+        stop: cfg.t_end,
+        h: cfg.h,
+        steps: n,
+        plant_start: &plant_start,
+        controller_start: &controller_start,
+        ports: cosim::ports_of::<Plant, Controller>().unwrap_or_else(|e| panic!("{e}")),
+    };
+    let mut m = Measure {
+        n,
+        omega_max: cfg
+            .plant
+            .iter()
+            .rev()
+            .find(|p| p.0 == "omega_max")
+            .map_or(1500.0, |p| p.1),
+        record,
+        reference: cfg.external.or(cfg.compare).unwrap_or(helix),
+        c_omega: cosim::wiring::CONTROLLER_OUTPUTS
+            .iter()
+            .map(|n| vr::<Controller>(n))
+            .collect(),
+        p_truth: vrs::<Plant>(&["x", "y", "z"]),
+        c_sat: vrs::<Controller>(&["rotor_saturated"]),
+        plant_limit: false,
+        out: Out {
+            overshoot_z: f64::NEG_INFINITY,
+            ..Default::default()
+        },
+        se: [0.0; 3],
+        ne: 0,
+    };
+    let outcome = cosim::run(&setup, &mut plant, &mut ctrl, cfg.external, &mut m);
+    let mut out = m.out;
+    if let Some(f) = outcome.failure {
+        // a step the FMU refused (or a value it could not compute); fmi2Terminate is fine
+        if f.call != "fmi2Terminate()" {
+            out.failed_at = Some(f.time);
+        }
+    }
+    out.rmse = m.se.map(|x| (x / m.ne.max(1) as f64).sqrt());
+    if out.failed_at.is_some() || m.ne == 0 {
+        out.rmse = [f64::INFINITY; 3];
+        out.max_err = [f64::INFINITY; 3];
+    }
     let names: Vec<String> = ["eps_hat", "sigma_hat"]
         .iter()
         .flat_map(|g| {
@@ -89,92 +259,11 @@ pub fn fly(cfg: &Config, init_exchange: bool, record: bool) -> Out {
         })
         .collect();
     let c_adapt = vrs::<Controller>(&names.iter().map(|s| s.as_str()).collect::<Vec<_>>());
-    let omega_max = cfg
-        .plant
-        .iter()
-        .rev()
-        .find(|p| p.0 == "omega_max")
-        .map_or(1500.0, |p| p.1);
-    let mut meas = [0.0; 12];
-    if init_exchange {
-        ok(plant.get_real(&p_meas, &mut meas), "get meas");
-        ok(ctrl.set_real(&c_meas, &meas), "set meas");
-        if let Some(f) = cfg.external {
-            ok(ctrl.set_real(&c_ext, &f(0.0)), "set ext");
-        }
-    }
-    ok(ctrl.exit_initialization_mode(), "controller exit init");
-    let n = (cfg.t_end / cfg.h).round() as usize;
-    let reference = cfg.external.or(cfg.compare).unwrap_or(helix);
-    let mut out = Out {
-        overshoot_z: f64::NEG_INFINITY,
-        ..Default::default()
-    };
-    let (mut w, mut truth, mut sat) = ([0.0; 4], [0.0; 3], [false]);
-    let mut se = [0.0; 3];
-    let mut ne = 0usize;
-    for k in 0..n {
-        let t = k as f64 * cfg.h;
-        let t1 = t + cfg.h;
-        ok(ctrl.get_real(&c_omega, &mut w), "get omega");
-        let plant_limit = w.iter().any(|&x| x <= 0.0 || x >= omega_max);
-        ok(plant.set_real(&p_omega, &w), "set omega");
-        if cfg.master == Master::Jacobi {
-            ok(plant.get_real(&p_meas, &mut meas), "get meas");
-            ok(ctrl.set_real(&c_meas, &meas), "set meas");
-            if let Some(f) = cfg.external {
-                ok(ctrl.set_real(&c_ext, &f(t)), "set ext");
-            }
-        }
-        if !matches!(plant.do_step(t, cfg.h), Status::Ok | Status::Warning) {
-            out.failed_at = Some(t);
-            break;
-        }
-        if cfg.master == Master::GaussSeidel {
-            ok(plant.get_real(&p_meas, &mut meas), "get meas");
-            ok(ctrl.set_real(&c_meas, &meas), "set meas");
-            if let Some(f) = cfg.external {
-                ok(ctrl.set_real(&c_ext, &f(t1)), "set ext");
-            }
-        }
-        if !matches!(ctrl.do_step(t, cfg.h), Status::Ok | Status::Warning) {
-            out.failed_at = Some(t);
-            break;
-        }
-        ok(plant.get_real(&p_truth, &mut truth), "get truth");
-        ok(ctrl.get_boolean(&c_sat, &mut sat), "get saturated");
-        if sat[0] || plant_limit {
-            out.sat_steps += 1;
-            if t1 >= T_AFTER_TAKEOFF {
-                out.sat_after += 1;
-            }
-        }
-        if record {
-            out.traj.push([t1, truth[0], truth[1], truth[2]]);
-        }
-        if !truth.iter().all(|x| x.is_finite()) || truth[2].abs() > 1e3 {
-            out.failed_at = Some(t1);
-            break;
-        }
-        let r = reference(t1);
-        if t1 < 10.0 {
-            out.overshoot_z = out.overshoot_z.max(truth[2] - r[2]);
-        } else {
-            ne += 1;
-            for i in 0..3 {
-                let e = truth[i] - r[i];
-                se[i] += e * e;
-                out.max_err[i] = out.max_err[i].max(e.abs());
-            }
-        }
-    }
-    out.rmse = se.map(|x| (x / ne.max(1) as f64).sqrt());
-    if out.failed_at.is_some() || ne == 0 {
-        out.rmse = [f64::INFINITY; 3];
-        out.max_err = [f64::INFINITY; 3];
-    }
     let mut a = [0.0; 12];
-    ok(ctrl.get_real(&c_adapt, &mut a), "get eps_hat, sigma_hat");
+    ok(
+        ctrl.inner.get_real(&c_adapt, &mut a),
+        "get eps_hat, sigma_hat",
+    );
     out.eps_end.copy_from_slice(&a[..6]);
     out.sigma_end.copy_from_slice(&a[6..]);
     out
