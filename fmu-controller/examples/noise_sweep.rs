@@ -4,7 +4,11 @@
 //! `cargo run --release -p fmu-controller --example noise_sweep -- MODE [SEED...]`, MODE one of
 //! `fixed` (all six eps alike), `split` (position x attitude eps), `adaptive` (the defaults),
 //! `cgrid` (hgo_c_pos x hgo_c_att), `paths` (figure-eight, Jacobi, steps of 10 and 50 ms,
-//! start-up without initialization-mode exchange). Seeds default to 2 (the plant's default).
+//! start-up without initialization-mode exchange), `table` (the done-when table: the defaults
+//! against the best fixed eps per axis over 1e-5, 0.01, 0.02, 0.05, 0.1, with the ratio),
+//! `startup` (the largest position difference between a start with and without
+//! initialization-mode exchange, both masters). Seeds default to 2 (the plant's default);
+//! `LEVELS=0,2` picks levels of the study by index (`table`).
 
 #[path = "../tests/common/mod.rs"]
 mod common;
@@ -149,6 +153,88 @@ fn main() {
                         }
                     }
                 }
+            }
+        }
+        "table" => {
+            let pick: Vec<usize> = std::env::var("LEVELS")
+                .map_or((0..LEVELS.len()).collect(), |s| {
+                    s.split(',').map(|x| x.parse().unwrap()).collect()
+                });
+            println!();
+            println!("| noise pos / att | seed | defaults RMSE x / y / z [mm] | best fixed x / y / z [mm] (eps) | ratio x / y / z | worst | sat after 2 s | eps_x / eps_phi at 120 s |");
+            println!("|---|---|---|---|---|---|---|---|");
+            for &seed in &seeds {
+                for &li in &pick {
+                    let level = LEVELS[li];
+                    let a = fly(&noisy(Config::default(), level, seed), true, false);
+                    let mut best = [(f64::INFINITY, 0.0); 3];
+                    for eps in [1e-5, 0.01, 0.02, 0.05, 0.1] {
+                        let o = fly(
+                            &fixed_eps(noisy(Config::default(), level, seed), eps),
+                            true,
+                            false,
+                        );
+                        for i in 0..3 {
+                            if o.rmse[i] < best[i].0 {
+                                best[i] = (o.rmse[i], eps);
+                            }
+                        }
+                    }
+                    let ratio: [f64; 3] = std::array::from_fn(|i| a.rmse[i] / best[i].0);
+                    println!(
+                        "| {:.0} mm / {:.0} mrad | {seed} | {} | {:.1} / {:.1} / {:.1} ({} / {} / {}) | {:.3} / {:.3} / {:.3} | {:.3} | {} | {:.4} / {:.4} |",
+                        level.0 * 1e3,
+                        level.1 * 1e3,
+                        mm(a.rmse),
+                        1e3 * best[0].0,
+                        1e3 * best[1].0,
+                        1e3 * best[2].0,
+                        best[0].1,
+                        best[1].1,
+                        best[2].1,
+                        ratio[0],
+                        ratio[1],
+                        ratio[2],
+                        ratio.iter().cloned().fold(0.0, f64::max),
+                        a.sat_after,
+                        a.eps_end[3],
+                        a.eps_end[0],
+                    );
+                }
+            }
+        }
+        "startup" => {
+            // the paper mission at the defaults, noise-free, with and without the exchange
+            println!();
+            println!(
+                "| master | max \\|p_init - p_none\\| over the flight [mm] | axis | at t [s] |"
+            );
+            println!("|---|---|---|---|");
+            for (name, master) in [
+                ("Gauss-Seidel", Master::GaussSeidel),
+                ("Jacobi", Master::Jacobi),
+            ] {
+                let cfg = Config {
+                    master,
+                    ..Config::default()
+                };
+                let (a, b) = (fly(&cfg, true, true), fly(&cfg, false, true));
+                assert_eq!(a.traj.len(), b.traj.len());
+                let mut worst = (0.0, 0, 0.0);
+                for (ra, rb) in a.traj.iter().zip(&b.traj) {
+                    for i in 0..3 {
+                        let d = (ra[1 + i] - rb[1 + i]).abs();
+                        if d > worst.0 {
+                            worst = (d, i, ra[0]);
+                        }
+                    }
+                }
+                println!(
+                    "| {name} | {:.4} | {} | {:.3} |",
+                    1e3 * worst.0,
+                    ["x", "y", "z"][worst.1],
+                    worst.2
+                );
             }
         }
         "dump" => {
