@@ -6,11 +6,12 @@ mod common;
 
 use common::*;
 
+/// A fixed eps on every channel (the adaptive HGO off).
 fn eps_all(mut c: Config, eps: f64) -> Config {
     for ch in ["phi", "theta", "psi", "x", "y", "z"] {
         c = c.ctrl(&format!("eps_{ch}"), eps);
     }
-    c
+    c.ctrl("hgo_c_pos", 0.0).ctrl("hgo_c_att", 0.0)
 }
 
 fn noisy_eps(eps: f64) -> Config {
@@ -136,12 +137,14 @@ fn main() {
                 .ctrl("lambda_y", 5.0)
                 .ctrl("lambda_z", 5.0),
         ),
+        ("noise 1 mm / 1 mrad, eps 1e-5", noisy_eps(1e-5)),
         (
-            "noise 1 mm / 1 mrad, eps 1e-5",
+            "noise 1 mm / 1 mrad, defaults (adaptive eps)",
             Config::default()
                 .plant("noise_std_pos", 1e-3)
                 .plant("noise_std_att", 1e-3),
         ),
+        ("paper preset (fixed eps 1e-5)", Config::default().preset("paper")),
         ("noise 1 mm / 1 mrad, eps 0.02", noisy_eps(0.02)),
         ("noise 1 mm / 1 mrad, eps 0.05", noisy_eps(0.05)),
         ("eps = 0.01 (no noise)", eps_all(Config::default(), 0.01)),
