@@ -144,7 +144,10 @@ fn main() {
                 .plant("noise_std_pos", 1e-3)
                 .plant("noise_std_att", 1e-3),
         ),
-        ("paper preset (fixed eps 1e-5)", Config::default().preset("paper")),
+        (
+            "paper preset (fixed eps 1e-5)",
+            Config::default().preset("paper"),
+        ),
         ("noise 1 mm / 1 mrad, eps 0.02", noisy_eps(0.02)),
         ("noise 1 mm / 1 mrad, eps 0.05", noisy_eps(0.05)),
         ("eps = 0.01 (no noise)", eps_all(Config::default(), 0.01)),

@@ -174,9 +174,9 @@ fn main() {
                             true,
                             false,
                         );
-                        for i in 0..3 {
-                            if o.rmse[i] < best[i].0 {
-                                best[i] = (o.rmse[i], eps);
+                        for (b, &r) in best.iter_mut().zip(&o.rmse) {
+                            if r < b.0 {
+                                *b = (r, eps);
                             }
                         }
                     }
