@@ -11,6 +11,11 @@
 //! the previous and the current sample and the rotor command held. After the step every
 //! output describes `t + h`: the command for `[t + h, t + 2h)` computed from the state at
 //! `t + h`.
+//!
+//! Each HGO runs over a communication step with the `eps` its noise estimate set at the step's
+//! start (adaptive_eps.rs). The start happens on the first measurement received: at
+//! initialization, or at the first `do_step` when initialization saw only the start values
+//! (startup.rs).
 
 use fmi2_cs::{Log, Model, ModelError, Values};
 use serde::{Deserialize, Serialize};
