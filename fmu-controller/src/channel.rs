@@ -4,6 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::adaptive_eps::NoiseEps;
 use crate::disturbance_observer::Do;
 use crate::dsc::Dsc;
 use crate::hgo::Hgo;
@@ -35,6 +36,8 @@ pub struct Channel {
     pub dsc: Dsc,
     /// High-gain observer.
     pub hgo: Hgo,
+    /// Its noise estimate and eps (adaptive_eps.rs).
+    pub noise: NoiseEps,
     /// Disturbance observer.
     pub dob: Do,
     /// PID baseline state.

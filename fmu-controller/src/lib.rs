@@ -13,13 +13,17 @@
 //! - [`channel`]: the channel indices `PHI THETA PSI X Y Z` (the paper's pairs `x1..x12`)
 //!   and the state of one channel;
 //! - the blocks: [`reference`], [`levant`] (command filter), [`backstepping`], [`dsc`],
-//!   [`coupling`], [`mixing`], [`disturbance_observer`], [`hgo`], [`pid`]; [`presets`].
+//!   [`coupling`], [`mixing`], [`disturbance_observer`], [`hgo`] with its noise-adaptive
+//!   gain [`adaptive_eps`], [`pid`]; [`presets`];
+//! - [`startup`]: the start on the first measurement received (initialization or the first
+//!   `do_step`).
 
 // No unsafe code in the model, in any module. The FMI entry points that `export_fmi2!` emits
 // (`#[no_mangle]`, raw pointers) are the layer's code: rustc does not report lints inside the
 // expansion of another crate's macro, so they compile under this `forbid` (docs/fmi2-layer.md).
 #![forbid(unsafe_code)]
 
+pub mod adaptive_eps;
 pub mod backstepping;
 pub mod channel;
 pub mod coupling;
@@ -34,6 +38,7 @@ pub mod pid;
 pub mod presets;
 pub mod reference;
 pub mod sampled;
+pub mod startup;
 pub mod variables;
 
 pub use channel::{Channel, CHANNELS, PHI, PSI, THETA, X, Y, Z};

@@ -6,6 +6,7 @@ use fmi2_cs::declare::not_an_item;
 use fmi2_cs::{FromSlot, ModelError, Var};
 use serde::{Deserialize, Serialize};
 
+use crate::channel::X;
 use crate::coupling::CouplingLimits;
 use crate::model::ENUM_TYPES;
 use crate::reference::ReferenceKind;
@@ -80,6 +81,11 @@ fmi2_cs::parameters! {
         pub kp: [f64; 6] = [pid_kp_phi, pid_kp_theta, pid_kp_psi, pid_kp_x, pid_kp_y, pid_kp_z],
         pub ki: [f64; 6] = [pid_ki_phi, pid_ki_theta, pid_ki_psi, pid_ki_x, pid_ki_y, pid_ki_z],
         pub kd: [f64; 6] = [pid_kd_phi, pid_kd_theta, pid_kd_psi, pid_kd_x, pid_kd_y, pid_kd_z],
+        /// Adaptive HGO (adaptive_eps.rs): gains of the position and attitude channels, and the
+        /// noise filter's time constant.
+        pub hgo_c_pos: f64 = hgo_c_pos,
+        pub hgo_c_att: f64 = hgo_c_att,
+        pub hgo_noise_tau: f64 = hgo_noise_tau,
     }
 }
 
@@ -116,6 +122,16 @@ impl Params {
             self.arm_length / self.iy,
             1.0 / self.iz,
         ]
+    }
+
+    /// The adaptive HGO's gain `c` of channel `i` (adaptive_eps.rs): `hgo_c_pos` for x, y, z,
+    /// `hgo_c_att` for the angles.
+    pub(crate) fn hgo_c(&self, i: usize) -> f64 {
+        if i >= X {
+            self.hgo_c_pos
+        } else {
+            self.hgo_c_att
+        }
     }
 
     pub(crate) fn coupling_limits(&self) -> CouplingLimits {
@@ -190,8 +206,28 @@ mod tests {
             error(&[(vr::reference, 0.0)]),
             "reference = 0 is not 1 (paper_helix), 2 (external) or 3 (hover)"
         );
+        // the adaptive HGO's parameters (declared >= 0, >= 0, > 0)
+        assert_eq!(
+            error(&[(vr::hgo_c_pos, -1.0)]),
+            "hgo_c_pos = -1 must be non-negative"
+        );
+        assert_eq!(
+            error(&[(vr::hgo_c_att, f64::NAN)]),
+            "hgo_c_att = NaN must be non-negative"
+        );
+        assert_eq!(
+            error(&[(vr::hgo_noise_tau, 0.0)]),
+            "hgo_noise_tau = 0 must be positive"
+        );
         // zero where >= 0 is declared
-        for r in [vr::rotor_inertia, vr::Ax, vr::omega_min, vr::pid_ki_x] {
+        for r in [
+            vr::rotor_inertia,
+            vr::Ax,
+            vr::omega_min,
+            vr::pid_ki_x,
+            vr::hgo_c_pos,
+            vr::hgo_c_att,
+        ] {
             assert_eq!(error(&[(r, 0.0)]), "", "{}", VARIABLES[r as usize].name);
         }
     }

@@ -11,13 +11,21 @@
 //!   `eps = 1e-5`, `tau = 0.1`, `beta = 1, 2`, command filter `m1 = 1, m2 = 1` attitude and
 //!   `m1 = 1, m2 = 0.1` position.
 //!
+//! * `paper`: the `default` gains with the paper's fixed high-gain observer (`eps = 1e-5` on
+//!   every channel, the adaptation off: `hgo_c_pos = hgo_c_att = 0`), i.e. the shipped default
+//!   before the adaptive HGO (adaptive_eps.rs); it reproduces that flight bit for bit.
+//!
+//! `default` sets the adaptive HGO's gains `hgo_c_pos, hgo_c_att` (their start values);
+//! `table2`, `authors_code` and `paper` set them to 0 (the fixed-eps observer they were
+//! published with).
+//!
 //! Presets set controller gains only; the reference (yaw, start height) and the switches keep
 //! their values.
 
 use crate::variables::{vr, VARIABLES};
 
 /// The names of the presets.
-pub const NAMES: &[&str] = &["default", "table2", "authors_code"];
+pub const NAMES: &[&str] = &["default", "table2", "authors_code", "paper"];
 
 macro_rules! channels {
     ($g:literal: $a:expr, $b:expr, $c:expr, $d:expr, $e:expr, $f:expr) => {
@@ -32,9 +40,11 @@ macro_rules! channels {
     };
 }
 
+/// The 48 per-channel gains, `tau`, then the adaptive HGO's gains `hgo_c_pos, hgo_c_att`.
 const fn concat_sets<const N: usize>(
     sets: [[(&'static str, f64); 6]; 8],
     tau: f64,
+    hgo_c: [f64; 2],
 ) -> [(&'static str, f64); N] {
     let mut out = [("tau", tau); N];
     let mut i = 0;
@@ -46,19 +56,32 @@ const fn concat_sets<const N: usize>(
         }
         i += 1;
     }
+    out[49] = ("hgo_c_pos", hgo_c[0]);
+    out[50] = ("hgo_c_att", hgo_c[1]);
     out
 }
 
 /// The shipped start values of the gains `p_phi ..= lambda_z` and `tau` (contiguous in the
-/// table, in this order), from the declarations: the defaults are stated there only.
-static DEFAULT: [(&str, f64); 49] = start_values();
+/// table, in this order), then of `hgo_c_pos, hgo_c_att` (contiguous too), from the
+/// declarations: the defaults are stated there only.
+static DEFAULT: [(&str, f64); 51] = start_values(false);
 
-const fn start_values<const N: usize>() -> [(&'static str, f64); N] {
+/// The `default` gains with the adaptation off (`hgo_c_pos = hgo_c_att = 0`): the fixed
+/// `eps = 1e-5` of the paper (the declared `eps_*`).
+static PAPER: [(&str, f64); 51] = start_values(true);
+
+const fn start_values<const N: usize>(fixed_eps: bool) -> [(&'static str, f64); N] {
     let mut out = [("", 0.0); N];
+    let gains = N - 2;
     let mut i = 0;
     while i < N {
-        let var = &VARIABLES[vr::p_phi as usize + i];
+        let var = if i < gains {
+            &VARIABLES[vr::p_phi as usize + i]
+        } else {
+            &VARIABLES[vr::hgo_c_pos as usize + i - gains]
+        };
         out[i] = match var.start {
+            Some(_) if i >= gains && fixed_eps => (var.name, 0.0),
             Some(x) => (var.name, x),
             None => panic!("a gain without a start value"),
         };
@@ -67,7 +90,7 @@ const fn start_values<const N: usize>() -> [(&'static str, f64); N] {
     out
 }
 
-static TABLE2: [(&str, f64); 49] = concat_sets(
+static TABLE2: [(&str, f64); 51] = concat_sets(
     [
         channels!("p": 100.0, 100.0, 1.0, 0.1, 0.1, 0.1),
         channels!("k": 120.0, 120.0, 10.0, 5.0, 5.0, 1.0),
@@ -79,9 +102,10 @@ static TABLE2: [(&str, f64); 49] = concat_sets(
         channels!("lambda": 10.0, 10.0, 10.0, 2.0, 2.0, 2.0),
     ],
     0.1,
+    [0.0, 0.0],
 );
 
-static AUTHORS_CODE: [(&str, f64); 49] = concat_sets(
+static AUTHORS_CODE: [(&str, f64); 51] = concat_sets(
     [
         channels!("p": 20.0, 20.0, 20.0, 2.0, 2.0, 2.0),
         channels!("k": 5.0, 5.0, 5.0, 2.0, 2.0, 2.0),
@@ -93,6 +117,7 @@ static AUTHORS_CODE: [(&str, f64); 49] = concat_sets(
         channels!("lambda": 10.0, 10.0, 10.0, 2.0, 2.0, 2.0),
     ],
     0.1,
+    [0.0, 0.0],
 );
 
 /// The parameter overrides of a named preset, by variable name (empty for an unknown name;
@@ -102,6 +127,7 @@ pub fn preset(name: &str) -> &'static [(&'static str, f64)] {
         "default" => &DEFAULT,
         "table2" => &TABLE2,
         "authors_code" => &AUTHORS_CODE,
+        "paper" => &PAPER,
         _ => &[],
     }
 }
@@ -152,6 +178,19 @@ mod tests {
     fn default_preset_equals_the_start_values() {
         for (k, v) in preset("default") {
             assert_eq!(find_var(VARIABLES, k).unwrap().start, Some(*v), "{k}");
+        }
+    }
+
+    /// `paper` is `default` with the adaptation off and the paper's eps.
+    #[test]
+    fn paper_preset_is_default_with_fixed_eps() {
+        for ((k, v), (kd, vd)) in preset("paper").iter().zip(preset("default")) {
+            assert_eq!(k, kd);
+            match *k {
+                "hgo_c_pos" | "hgo_c_att" => assert_eq!(*v, 0.0),
+                _ if k.starts_with("eps_") => assert_eq!(*v, 1e-5),
+                _ => assert_eq!(v, vd, "{k}"),
+            }
         }
     }
 

@@ -11,22 +11,29 @@
 //! the previous and the current sample and the rotor command held. After the step every
 //! output describes `t + h`: the command for `[t + h, t + 2h)` computed from the state at
 //! `t + h`.
+//!
+//! Each HGO runs over a communication step with the `eps` its noise estimate set at the step's
+//! start (adaptive_eps.rs). The start happens on the first measurement received: at
+//! initialization, or at the first `do_step` when initialization saw only the start values
+//! (startup.rs).
 
-use fmi2_cs::{Log, ModelError, Values};
+use fmi2_cs::{Log, Model, ModelError, Values};
 use serde::{Deserialize, Serialize};
 
+use crate::adaptive_eps::{NoiseEps, PhiCache};
 use crate::backstepping::{self, LawInputs};
 use crate::channel::{Channel, PHI, PSI, THETA, X, Y, Z};
 use crate::coupling::{self, AttitudeCommand};
 use crate::disturbance_observer::Do;
 use crate::dsc::Dsc;
-use crate::hgo::{self, Hgo};
+use crate::hgo::Hgo;
 use crate::levant::Levant;
 use crate::mixing::{self, Inputs, SaturationWarner};
 use crate::params::{ControlLaw, Params};
 use crate::pid;
 use crate::reference::{self, ReferenceKind};
-use crate::variables::vr;
+use crate::startup;
+use crate::variables::{vr, VARIABLES};
 
 /// A communication step needing more internal steps than this is refused.
 pub const MAX_INTERNAL_STEPS: f64 = 1e7;
@@ -90,10 +97,13 @@ pub struct Controller {
     ref_now: [f64; 4],
     saturated: bool,
     warner: SaturationWarner,
-    /// `hgo::transition` of every channel for the internal step `hs` it was computed for
-    /// (a cache: recomputed when `hs` changes; not part of the FMU state).
+    /// No measurement came in initialization mode: start on the first `do_step`'s sample
+    /// (startup.rs).
+    pending_start: bool,
+    /// `hgo::transition` of every channel for the `(hs, eps)` it was computed for (a cache:
+    /// not part of the FMU state).
     #[serde(skip)]
-    phi_cache: Option<(f64, [nalgebra::Matrix2<f64>; 6])>,
+    phi_cache: PhiCache,
 }
 
 impl Controller {
@@ -113,7 +123,8 @@ impl Controller {
             ref_now: [0.0; 4],
             saturated: false,
             warner: SaturationWarner::default(),
-            phi_cache: None,
+            pending_start: false,
+            phi_cache: PhiCache::default(),
         }
     }
 
@@ -127,20 +138,9 @@ impl Controller {
         log: &mut Log,
     ) -> Result<(), ModelError> {
         self.par = Some(p);
-        for i in 0..6 {
-            let y = v.real(MEAS[i]);
-            let rate = v.real(RATE[i]);
-            // The HGO starts on the measurement at rest; state feedback reads the rate input.
-            let r = if p.use_state_observer { 0.0 } else { rate };
-            let c = &mut self.ch[i];
-            c.a = y;
-            c.r = r;
-            c.hgo = Hgo::start(y, r);
-            // d_hat(0) = 0
-            c.dob = Do::start(0.0, p.lambda[i], r);
-            self.y_prev[i] = y;
-            self.rate_prev[i] = rate;
-        }
+        let y: [f64; 6] = std::array::from_fn(|i| v.real(MEAS[i]));
+        let rate: [f64; 6] = std::array::from_fn(|i| v.real(RATE[i]));
+        self.start_observers(&y, &rate);
         self.ext_prev = std::array::from_fn(|i| v.real(EXT[i]));
         // hover command as the "last applied" input before the first computation
         let hover_sq = p.mass * p.g / (4.0 * p.thrust_coeff);
@@ -148,7 +148,46 @@ impl Controller {
         let (applied, omega_r) = mixing::forward(&[w0; 4], p.thrust_coeff, p.torque_coeff);
         self.applied = applied;
         self.omega_r = omega_r;
-        self.compute(v, t0, 0.0, true, log)
+        let start: [f64; 6] =
+            std::array::from_fn(|i| VARIABLES[MEAS[i] as usize].start.unwrap_or(0.0));
+        if startup::received(&y, &start) {
+            return self.compute(v, t0, 0.0, true, log);
+        }
+        // no sample yet (startup.rs): outputs from the start values, quietly, and hover
+        self.pending_start = true;
+        self.compute(
+            v,
+            t0,
+            0.0,
+            true,
+            &mut Log::silent(<Self as Model>::INFO.log_categories),
+        )?;
+        self.warner = SaturationWarner::default();
+        self.omega = [w0; 4];
+        self.applied = applied;
+        self.omega_r = omega_r;
+        self.saturated = false;
+        self.write_outputs(v);
+        Ok(())
+    }
+
+    /// Start the observers on the measurement `y` and the rate inputs `rate` (channel order).
+    fn start_observers(&mut self, y: &[f64; 6], rate: &[f64; 6]) {
+        let p = *self.par();
+        for i in 0..6 {
+            // The HGO starts on the measurement at rest; state feedback reads the rate input.
+            let r = if p.use_state_observer { 0.0 } else { rate[i] };
+            let c = &mut self.ch[i];
+            c.a = y[i];
+            c.r = r;
+            c.hgo = Hgo::start(y[i], r);
+            // the noise estimate starts on the sample, eps at its start value (adaptive_eps.rs)
+            c.noise = NoiseEps::start(y[i], p.hgo_c(i), p.eps[i]);
+            // d_hat(0) = 0
+            c.dob = Do::start(0.0, p.lambda[i], r);
+        }
+        self.y_prev = *y;
+        self.rate_prev = *rate;
     }
 
     /// One communication step from `t` to `t + h`: take the inputs as the sample at `t + h`,
@@ -180,15 +219,24 @@ impl Controller {
         let y_cur: [f64; 6] = std::array::from_fn(|i| v.real(MEAS[i]));
         let rate_cur: [f64; 6] = std::array::from_fn(|i| v.real(RATE[i]));
         let ext_cur: [f64; 4] = std::array::from_fn(|i| v.real(EXT[i]));
-        let phi_m = match self.phi_cache {
-            Some((c_hs, m)) if c_hs == hs => m,
-            _ => {
-                let m: [nalgebra::Matrix2<f64>; 6] =
-                    std::array::from_fn(|i| hgo::transition(p.beta1[i], p.beta2[i], p.eps[i], hs));
-                self.phi_cache = Some((hs, m));
-                m
-            }
-        };
+        let mut missed = None;
+        if self.pending_start {
+            // the first sample (startup.rs): start as initialization does, with what the
+            // plant was given (hover) as the applied input
+            self.pending_start = false;
+            let (applied, omega_r) = (self.applied, self.omega_r);
+            self.start_observers(&y_cur, &rate_cur);
+            self.ext_prev = ext_cur;
+            self.compute(v, t, 0.0, true, log)?;
+            missed = Some(startup::difference(&self.applied, &applied));
+            self.applied = applied;
+            self.omega_r = omega_r;
+        }
+        // exp(A hs) of every channel's HGO at the eps in use (adaptive_eps.rs)
+        let phi_m: [nalgebra::Matrix2<f64>; 6] = std::array::from_fn(|i| {
+            let eps = self.ch[i].noise.eps;
+            self.phi_cache.get(i, p.beta1[i], p.beta2[i], eps, hs)
+        });
         for j in 0..n {
             let (s0, s1) = (j as f64 / n as f64, (j + 1) as f64 / n as f64);
             let sm = 0.5 * (s0 + s1);
@@ -218,8 +266,17 @@ impl Controller {
                         } else {
                             0.0
                         };
-                    c.hgo
-                        .step(&phi_m[i], p.beta1[i], p.beta2[i], p.eps[i], hs, y0, y1, w);
+                    c.noise.accumulate(w);
+                    c.hgo.step(
+                        &phi_m[i],
+                        p.beta1[i],
+                        p.beta2[i],
+                        c.noise.eps,
+                        hs,
+                        y0,
+                        y1,
+                        w,
+                    );
                     c.a = c.hgo.a_hat;
                     c.r = c.hgo.r_hat;
                 } else {
@@ -241,10 +298,29 @@ impl Controller {
                 c.cf.step(refs[i], hs, p.m1[i], p.m2[i]);
             }
         }
+        // noise estimate and eps of the next step (adaptive_eps.rs)
+        for (i, c) in self.ch.iter_mut().enumerate() {
+            c.noise
+                .sample(y_cur[i], h, p.hgo_noise_tau, p.hgo_c(i), p.eps[i]);
+        }
         self.y_prev = y_cur;
         self.rate_prev = rate_cur;
         self.ext_prev = ext_cur;
-        self.compute(v, t + h, h, false, log)
+        self.compute(v, t + h, h, false, log)?;
+        if let Some(d) = missed {
+            // deliver the first step's missed command one step late (startup.rs)
+            let p = self.par();
+            let want = startup::sum(&self.applied, &d);
+            let w_sq = mixing::invert(&want, p.thrust_coeff, p.torque_coeff);
+            let (omega, saturated) = mixing::rotor_speeds(&w_sq, p.omega_min, p.omega_max);
+            let (applied, omega_r) = mixing::forward(&omega, p.thrust_coeff, p.torque_coeff);
+            self.omega = omega;
+            self.applied = applied;
+            self.omega_r = omega_r;
+            self.saturated = saturated;
+            self.write_outputs(v);
+        }
+        Ok(())
     }
 
     fn par(&self) -> &Params {
@@ -448,6 +524,8 @@ impl Controller {
             v.set_real(vr::d_hat_phi + i as u32, c.dob.d_hat(p.lambda[i], c.r));
             v.set_real(vr::z1_phi + i as u32, c.cf.z1);
             v.set_real(vr::z2_phi + i as u32, c.cf.z2);
+            v.set_real(vr::eps_hat_phi + i as u32, c.noise.eps);
+            v.set_real(vr::sigma_hat_phi + i as u32, c.noise.sigma());
         }
         v.set_bool(vr::rotor_saturated, self.saturated);
     }

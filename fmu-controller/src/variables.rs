@@ -173,6 +173,23 @@ fmi2_cs::variables! {
         pid_kd_x: param(3.0, "1/s", "PID baseline, derivative gain, x channel").ge(0.0),
         pid_kd_y: param(3.0, "1/s", "PID baseline, derivative gain, y channel").ge(0.0),
         pid_kd_z: param(3.0, "1/s", "PID baseline, derivative gain, z channel").ge(0.0),
+        // additions (issue 13): the adaptive HGO (adaptive_eps.rs), after the existing rows so
+        // that no existing value reference moves
+        eps_hat_phi: output("s", "High-gain observer eps in use (adaptive: max(eps_phi, c sqrt(sigma_hat_phi))), roll channel"),
+        eps_hat_theta: output("s", "High-gain observer eps in use (adaptive: max(eps_theta, c sqrt(sigma_hat_theta))), pitch channel"),
+        eps_hat_psi: output("s", "High-gain observer eps in use (adaptive: max(eps_psi, c sqrt(sigma_hat_psi))), yaw channel"),
+        eps_hat_x: output("s", "High-gain observer eps in use (adaptive: max(eps_x, c sqrt(sigma_hat_x))), x channel"),
+        eps_hat_y: output("s", "High-gain observer eps in use (adaptive: max(eps_y, c sqrt(sigma_hat_y))), y channel"),
+        eps_hat_z: output("s", "High-gain observer eps in use (adaptive: max(eps_z, c sqrt(sigma_hat_z))), z channel"),
+        sigma_hat_phi: output("rad", "Measurement-noise standard deviation estimated from the samples (model-corrected second differences), roll channel"),
+        sigma_hat_theta: output("rad", "Measurement-noise standard deviation estimated from the samples (model-corrected second differences), pitch channel"),
+        sigma_hat_psi: output("rad", "Measurement-noise standard deviation estimated from the samples (model-corrected second differences), yaw channel"),
+        sigma_hat_x: output("m", "Measurement-noise standard deviation estimated from the samples (model-corrected second differences), x channel"),
+        sigma_hat_y: output("m", "Measurement-noise standard deviation estimated from the samples (model-corrected second differences), y channel"),
+        sigma_hat_z: output("m", "Measurement-noise standard deviation estimated from the samples (model-corrected second differences), z channel"),
+        hgo_c_pos: param(0.35, "s/sqrt(m)", "Adaptive HGO gain of the position channels: eps = max(eps_*, hgo_c_pos sqrt(sigma_hat)); 0: fixed eps_* (the paper)").ge(0.0),
+        hgo_c_att: param(0.3, "s/sqrt(rad)", "Adaptive HGO gain of the attitude channels: eps = max(eps_*, hgo_c_att sqrt(sigma_hat)); 0: fixed eps_* (the paper)").ge(0.0),
+        hgo_noise_tau: param(2.0, "s", "Time constant of the noise-variance filter of the adaptive HGO (> 0)").gt(0.0),
     ];
 }
 
@@ -192,8 +209,22 @@ mod tests {
             }
         }
         for first in [
-            "p", "k", "beta1", "beta2", "eps", "m1", "m2", "lambda", "d_hat", "z1", "z2", "pid_kp",
-            "pid_ki", "pid_kd",
+            "p",
+            "k",
+            "beta1",
+            "beta2",
+            "eps",
+            "m1",
+            "m2",
+            "lambda",
+            "d_hat",
+            "z1",
+            "z2",
+            "pid_kp",
+            "pid_ki",
+            "pid_kd",
+            "eps_hat",
+            "sigma_hat",
         ] {
             let base = fmi2_cs::find_var(VARIABLES, &format!("{first}_phi"))
                 .unwrap()
