@@ -182,6 +182,7 @@ impl PhiCache {
 }
 
 #[cfg(test)]
+#[allow(clippy::disallowed_methods, clippy::disallowed_types)] // std's functions in the test's own noise and path
 mod tests {
     use super::*;
 
