@@ -6,7 +6,9 @@
     .venv/bin/python scripts/fly.py --no-figures --out /tmp/out scenarios/*.json
 
 Each run writes out/<scenario name>/trajectory.csv, summary.json and the figures.
-Exit status: 0 when every run succeeded, 1 when a run failed, 2 for a bad scenario.
+Exit status (docs/scenario-format.md "Exit codes"): 0 every flight tracked; 1 a flight ended
+early (an FMU status other than OK, a non-finite value); 2 bad input (nothing flown); 3 every
+flight completed but one failed its limits (the scenario's "limits").
 """
 
 import sys

@@ -1,6 +1,7 @@
 //! The FMUs' log lines. The fmi crate's C logger forwards every FMU message to the `log` facade
 //! (target = instance name, module path "logger"); this module installs a `log::Log` that keeps
-//! the last lines of each instance, so a failed call can be reported with its messages.
+//! the last lines of each instance, so a failed call can be reported with its messages, and
+//! counts each instance's `fmi2Warning` messages (the crate logs them at level Warn).
 
 use std::collections::{HashMap, VecDeque};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -10,11 +11,13 @@ const KEEP: usize = 200;
 
 struct Capture {
     lines: Mutex<HashMap<String, VecDeque<String>>>,
+    warnings: Mutex<HashMap<String, usize>>,
     echo: AtomicBool,
 }
 
 static CAPTURE: std::sync::LazyLock<Capture> = std::sync::LazyLock::new(|| Capture {
     lines: Mutex::new(HashMap::new()),
+    warnings: Mutex::new(HashMap::new()),
     echo: AtomicBool::new(false),
 });
 
@@ -32,6 +35,11 @@ impl log::Log for Forward {
         let line = format!("[{}] {}", record.level(), record.args());
         if CAPTURE.echo.load(Ordering::Relaxed) {
             eprintln!("{}: {line}", record.target());
+        }
+        if record.level() == log::Level::Warn {
+            if let Ok(mut map) = CAPTURE.warnings.lock() {
+                *map.entry(record.target().to_string()).or_default() += 1;
+            }
         }
         if let Ok(mut map) = CAPTURE.lines.lock() {
             let q = map.entry(record.target().to_string()).or_default();
@@ -71,4 +79,14 @@ pub fn take(name: &str) -> Vec<String> {
         .and_then(|mut m| m.remove(name))
         .map(Vec::from)
         .unwrap_or_default()
+}
+
+/// Take (and forget) the number of `fmi2Warning` messages of the instance `name`.
+pub fn take_warnings(name: &str) -> usize {
+    CAPTURE
+        .warnings
+        .lock()
+        .ok()
+        .and_then(|mut m| m.remove(name))
+        .unwrap_or(0)
 }

@@ -6,6 +6,17 @@ use std::fmt::Write;
 
 /// Append `%.17g` of `v` to `out`; `scratch` is a reusable buffer.
 pub fn push_g17(out: &mut String, v: f64, scratch: &mut String) {
+    push_g(out, v, 17, scratch);
+}
+
+/// `%.<prec>g` of `v` (prec 1 ..= 17; Python's `f"{v:.4g}"` for a finite `v`) as a new string.
+pub fn fmt_g(v: f64, prec: usize) -> String {
+    let mut out = String::new();
+    push_g(&mut out, v, prec.clamp(1, 17), &mut String::new());
+    out
+}
+
+fn push_g(out: &mut String, v: f64, prec: usize, scratch: &mut String) {
     if v.is_nan() {
         out.push_str(if v.is_sign_negative() { "-nan" } else { "nan" });
         return;
@@ -15,18 +26,19 @@ pub fn push_g17(out: &mut String, v: f64, scratch: &mut String) {
         return;
     }
     scratch.clear();
-    let _ = write!(scratch, "{v:.16e}");
+    let _ = write!(scratch, "{v:.*e}", prec - 1);
     let (mant, exp) = scratch.split_once('e').unwrap_or((scratch.as_str(), "0"));
     let exp: i32 = exp.parse().unwrap_or(0);
     let (neg, mant) = match mant.strip_prefix('-') {
         Some(m) => (true, m),
         None => (false, mant),
     };
-    // 17 digits: mant is "d.dddddddddddddddd"
-    let mut digits = [b'0'; 17];
+    // prec digits: mant is "d.ddd..."
+    let mut buf = [b'0'; 17];
+    let digits = &mut buf[..prec];
     let mut n = 0;
     for b in mant.bytes().filter(|b| b.is_ascii_digit()) {
-        if n < 17 {
+        if n < prec {
             digits[n] = b;
             n += 1;
         }
@@ -39,7 +51,7 @@ pub fn push_g17(out: &mut String, v: f64, scratch: &mut String) {
             out.push(b as char);
         }
     };
-    if (-4..17).contains(&exp) {
+    if (-4..prec as i32).contains(&exp) {
         if exp >= 0 {
             let int_len = exp as usize + 1;
             push(out, &digits[..int_len]);
@@ -84,7 +96,24 @@ pub fn g17(v: f64) -> String {
 
 #[cfg(test)]
 mod tests {
-    use super::g17;
+    use super::{fmt_g, g17};
+
+    #[test]
+    fn short_precisions_match_python() {
+        // expected strings are Python's f"{x:.4g}" / f"{x:g}"
+        let cases: &[(f64, usize, &str)] = &[
+            (4.123456, 4, "4.123"),
+            (0.2, 6, "0.2"),
+            (1.0, 6, "1"),
+            (12345.0, 4, "1.234e+04"),
+            (0.000123456, 4, "0.0001235"),
+            (0.5, 4, "0.5"),
+            (99999.5, 4, "1e+05"),
+        ];
+        for &(v, p, want) in cases {
+            assert_eq!(fmt_g(v, p), want, "fmt_g({v:e}, {p})");
+        }
+    }
 
     #[test]
     fn matches_c_printf() {

@@ -9,7 +9,7 @@
 //!
 //! By concern: [`scenario`] (the file), `plan` (scenario -> start values, presets, references,
 //! value references), `fmu` (loading, variables by name), `stepping` ([`run`]: instances and
-//! the shared loop), `output` (rows, CSV, summary.json), `tracking` (metrics).
+//! the shared loop), `output` (rows, CSV, summary.json), `tracking` (metrics, the verdict).
 //!
 //! ```no_run
 //! let scenario = master::Scenario::from_path("scenarios/paper_mission.json")?;
@@ -31,8 +31,8 @@ mod tracking;
 pub use cosim::Typed;
 pub use error::Error;
 pub use fmu::{Fmu, Kind, Var};
-pub use output::{summary_json, write_csv, write_outputs};
+pub use output::{summary_json, verdict_json, verdict_line, write_csv, write_outputs};
 pub use plan::{repo_root, Options};
-pub use scenario::{Algorithm, Clock, Reference, Scenario};
+pub use scenario::{Algorithm, Clock, Limits, Reference, Scenario};
 pub use stepping::{run, Failure, Run};
-pub use tracking::{tracking_from, Tracking, TRACKING_FROM};
+pub use tracking::{tracking_from, Check, Tracking, Verdict, TRACKING_FROM};

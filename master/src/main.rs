@@ -8,25 +8,27 @@ use master::{Algorithm, Options, Scenario};
 const USAGE: &str = "\
 usage: quadsim [--plant FMU] [--controller FMU] [--presets DIR] [--out DIR]
                [--algorithm gauss-seidel|jacobi] [--step H] [--fmu-logging] [--quiet]
-               SCENARIO.json
+               SCENARIO.json...
 
-Runs the quadrotor closed loop of docs/scenario-format.md and writes
-OUT/<name>/trajectory.csv and OUT/<name>/summary.json.
+Runs the quadrotor closed loop of docs/scenario-format.md for each scenario and writes
+OUT/<name>/trajectory.csv and OUT/<name>/summary.json (with the verdict: tracked or failed,
+against the scenario's \"limits\").
 Defaults: dist/QuadrotorPlant.fmu, dist/QuadrotorController.fmu, fmu-controller/presets,
-out (relative to the repository root). Exit code 0: done; 1: an FMU returned a non-OK
-status (the rows until then are written); 2: bad input.";
+out (relative to the repository root). Exit code 0: every flight tracked; 1: a flight ended
+early (an FMU returned a non-OK status or a value was not finite; the rows until then are
+written); 2: bad input (nothing flown); 3: every flight completed, one failed its limits.";
 
 struct Cli {
     opts: Options,
     out: PathBuf,
-    scenario: PathBuf,
+    scenarios: Vec<PathBuf>,
     quiet: bool,
 }
 
 fn parse_args() -> Result<Option<Cli>, String> {
     let mut opts = Options::default();
     let mut out = master::repo_root().join("out");
-    let mut scenario = None;
+    let mut scenarios = vec![];
     let mut quiet = false;
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
@@ -68,19 +70,16 @@ fn parse_args() -> Result<Option<Cli>, String> {
             s if s.starts_with('-') && s.len() > 1 => {
                 return Err(format!("unknown option {s}"));
             }
-            _ => {
-                if scenario.is_some() {
-                    return Err(format!("one scenario file only (got a second: {a})"));
-                }
-                scenario = Some(PathBuf::from(a));
-            }
+            _ => scenarios.push(PathBuf::from(a)),
         }
     }
-    let scenario = scenario.ok_or("no scenario file given")?;
+    if scenarios.is_empty() {
+        return Err("no scenario file given".into());
+    }
     Ok(Some(Cli {
         opts,
         out,
-        scenario,
+        scenarios,
         quiet,
     }))
 }
@@ -97,29 +96,46 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    let scenario = match Scenario::from_path(&cli.scenario) {
-        Ok(s) => s,
-        Err(e) => {
-            eprintln!("quadsim: {e}");
-            return ExitCode::from(2);
+    // every file checked before the first flight (docs/scenario-format.md "Exit codes")
+    let mut scenarios = vec![];
+    for path in &cli.scenarios {
+        match Scenario::from_path(path) {
+            Ok(s) => scenarios.push(s),
+            Err(e) => {
+                eprintln!("quadsim: {e}");
+                return ExitCode::from(2);
+            }
         }
-    };
-    let run = match master::run(&scenario, &cli.opts) {
-        Ok(r) => r,
-        Err(e) => {
-            eprintln!("quadsim: {e}");
-            return ExitCode::from(2);
+    }
+    let (mut ended_early, mut failed) = (false, false);
+    for scenario in &scenarios {
+        match fly(scenario, &cli) {
+            Ok(run) => {
+                ended_early |= !run.ok();
+                failed |= !run.verdict().tracked();
+            }
+            Err(e) => {
+                eprintln!("quadsim: {e}");
+                return ExitCode::from(2);
+            }
         }
-    };
-    let dir = match master::write_outputs(&run, &cli.out) {
-        Ok(d) => d,
-        Err(e) => {
-            eprintln!("quadsim: {e}");
-            return ExitCode::from(2);
-        }
-    };
+    }
+    ExitCode::from(if ended_early {
+        1
+    } else if failed {
+        3
+    } else {
+        0
+    })
+}
+
+/// Fly one scenario, write its outputs, print its lines (the verdict and a failure always).
+fn fly(scenario: &Scenario, cli: &Cli) -> Result<master::Run, master::Error> {
+    let run = master::run(scenario, &cli.opts)?;
+    let dir = master::write_outputs(&run, &cli.out)?;
     let from = master::tracking_from(&run.scenario);
     let tr = run.tracking(from);
+    let verdict = master::verdict_line(&run);
     if !cli.quiet {
         println!(
             "quadsim: {} ({}, h = {}): {} of {} steps, {} rows, {:.3} s wall (loop), {}",
@@ -138,12 +154,18 @@ fn main() -> ExitCode {
                 from, tr.rmse[0], tr.rmse[1], tr.rmse[2]
             );
         }
+        println!(
+            "quadsim: FMU warnings: {} (plant {}, controller {})",
+            run.warnings[0] + run.warnings[1],
+            run.warnings[0],
+            run.warnings[1]
+        );
+        println!("quadsim: {}: verdict: {verdict}", run.scenario.name);
+    } else if !run.verdict().tracked() {
+        eprintln!("quadsim: {}: verdict: {verdict}", run.scenario.name);
     }
-    match &run.failure {
-        None => ExitCode::SUCCESS,
-        Some(f) => {
-            eprintln!("quadsim: run ended early: {f}");
-            ExitCode::from(1)
-        }
+    if let Some(f) = &run.failure {
+        eprintln!("quadsim: {}: run ended early: {f}", run.scenario.name);
     }
+    Ok(run)
 }

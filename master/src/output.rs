@@ -225,6 +225,64 @@ fn num(x: f64) -> Value {
     }
 }
 
+/// `"verdict"` of summary.json (docs/scenario-format.md "limits and the verdict").
+pub fn verdict_json(run: &Run) -> Value {
+    let v = run.verdict();
+    let mut reasons = vec![];
+    if let (Some(kind), Some(f)) = (v.early, &run.failure) {
+        reasons.push(json!({
+            "kind": kind,
+            "fmu": f.fmu,
+            "call": f.call,
+            "status": f.status,
+            "time": num(f.time),
+            "message": format!("{} {} returned {} at t = {} s", f.fmu, f.call, f.status, f.time),
+        }));
+    }
+    for c in v.failing() {
+        reasons.push(json!({
+            "kind": c.kind,
+            "value": num(c.value),
+            "limit": c.limit,
+            "message": c.message(),
+        }));
+    }
+    let checks: serde_json::Map<String, Value> = v
+        .checks
+        .iter()
+        .map(|c| {
+            (
+                c.kind.to_string(),
+                json!({"value": num(c.value), "limit": c.limit, "ok": c.ok}),
+            )
+        })
+        .collect();
+    json!({
+        "status": v.status(),
+        "window_start": v.window_start,
+        "window_rows": v.window_rows,
+        "checks": checks,
+        "reasons": reasons,
+    })
+}
+
+/// One line: `tracked` or `FAILED: kind: message; ...` (as the fmpy master prints it).
+pub fn verdict_line(run: &Run) -> String {
+    let v = run.verdict();
+    if v.tracked() {
+        return "tracked".into();
+    }
+    let mut parts = vec![];
+    if let (Some(kind), Some(f)) = (v.early, &run.failure) {
+        parts.push(format!(
+            "{kind}: {} {} returned {} at t = {} s",
+            f.fmu, f.call, f.status, f.time
+        ));
+    }
+    parts.extend(v.failing().map(|c| format!("{}: {}", c.kind, c.message())));
+    format!("FAILED: {}", parts.join("; "))
+}
+
 /// The content of summary.json.
 pub fn summary_json(run: &Run, write_time: Duration) -> Value {
     let sc = &run.scenario;
@@ -261,6 +319,14 @@ pub fn summary_json(run: &Run, write_time: Duration) -> Value {
             "rmse": {"x": num(tr.rmse[0]), "y": num(tr.rmse[1]), "z": num(tr.rmse[2]), "pos": num(tr.rmse_pos)},
             "max_abs_error": {"x": num(tr.max_abs[0]), "y": num(tr.max_abs[1]), "z": num(tr.max_abs[2])},
         },
+        "limits": {
+            "after": sc.limits.after,
+            "max_position_error": sc.limits.max_position_error,
+            "max_rmse": sc.limits.max_rmse,
+            "max_saturation_fraction": sc.limits.max_saturation_fraction,
+        },
+        "verdict": verdict_json(run),
+        "warnings": {"plant": run.warnings[0], "controller": run.warnings[1]},
         "wall_time_s": run.wall_time.as_secs_f64(),
         "load_time_s": run.load_time.as_secs_f64(),
         "write_time_s": write_time.as_secs_f64(),

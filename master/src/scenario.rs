@@ -94,6 +94,77 @@ impl Reference {
     }
 }
 
+/// The tracking limits that judge a flight (docs/scenario-format.md "limits and the verdict");
+/// `None`: not checked.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Limits {
+    /// The window starts at `start_time + after` (the whole flight when it is not longer).
+    pub after: f64,
+    /// Max of the 3-D position error norm over the window, m.
+    pub max_position_error: Option<f64>,
+    /// RMS of the 3-D position error norm over the window, m.
+    pub max_rmse: Option<f64>,
+    /// Fraction of the window's rows with `controller.rotor_saturated`, 0 .. 1.
+    pub max_saturation_fraction: Option<f64>,
+}
+
+impl Default for Limits {
+    fn default() -> Self {
+        Limits {
+            after: 2.0,
+            max_position_error: Some(1.0),
+            max_rmse: Some(0.5),
+            max_saturation_fraction: Some(0.2),
+        }
+    }
+}
+
+fn parse_limits(v: &Value) -> Result<Limits, Error> {
+    let obj = as_object(v, "\"limits\"")?;
+    check_keys(
+        obj,
+        "\"limits\"",
+        &[
+            "after",
+            "max_position_error",
+            "max_rmse",
+            "max_saturation_fraction",
+        ],
+    )?;
+    let mut l = Limits::default();
+    if let Some(v) = obj.get("after") {
+        l.after = as_f64(v, "limits.after")?;
+        if l.after < 0.0 {
+            return Err(err(format!("limits.after must be >= 0 s, got {}", l.after)));
+        }
+    }
+    for (key, slot) in [
+        ("max_position_error", &mut l.max_position_error),
+        ("max_rmse", &mut l.max_rmse),
+        ("max_saturation_fraction", &mut l.max_saturation_fraction),
+    ] {
+        match obj.get(key) {
+            None => {}
+            Some(Value::Null) => *slot = None,
+            Some(v) => {
+                let x = as_f64(v, &format!("limits.{key}"))?;
+                if x <= 0.0 {
+                    return Err(err(format!(
+                        "limits.{key} must be > 0 (or null: not checked), got {x}"
+                    )));
+                }
+                if key == "max_saturation_fraction" && x > 1.0 {
+                    return Err(err(format!(
+                        "limits.{key} is a fraction of the rows: 0 .. 1, got {x}"
+                    )));
+                }
+                *slot = Some(x);
+            }
+        }
+    }
+    Ok(l)
+}
+
 /// A parsed scenario file.
 #[derive(Clone, Debug)]
 pub struct Scenario {
@@ -113,6 +184,8 @@ pub struct Scenario {
     pub controller_preset: Option<String>,
     pub controller_parameters: Vec<(String, Value)>,
     pub reference: Reference,
+    /// The tracking limits of the verdict.
+    pub limits: Limits,
 }
 
 impl Default for Scenario {
@@ -130,6 +203,7 @@ impl Default for Scenario {
             controller_preset: None,
             controller_parameters: Vec::new(),
             reference: Reference::PaperHelix,
+            limits: Limits::default(),
         }
     }
 }
@@ -307,6 +381,7 @@ impl Scenario {
                 "plant",
                 "controller",
                 "reference",
+                "limits",
             ],
         )?;
         let mut s = Scenario {
@@ -364,6 +439,9 @@ impl Scenario {
         }
         if let Some(v) = obj.get("reference") {
             s.reference = parse_reference(v)?;
+        }
+        if let Some(v) = obj.get("limits").filter(|v| !v.is_null()) {
+            s.limits = parse_limits(v)?;
         }
         s.validate()?;
         Ok(s)

@@ -56,6 +56,8 @@ pub struct Run {
     /// Steps the scenario asks for.
     pub steps_planned: u64,
     pub failure: Option<Failure>,
+    /// `fmi2Warning` messages of the plant and of the controller during the run.
+    pub warnings: [usize; 2],
     /// Unzipping and parsing both FMUs.
     pub load_time: Duration,
     /// Instantiation, initialization and the stepping loop.
@@ -179,6 +181,7 @@ pub fn run(scenario: &Scenario, opts: &Options) -> Result<Run, Error> {
     });
     let _ = fmulog::take(&p_name);
     let _ = fmulog::take(&c_name);
+    let warnings = [fmulog::take_warnings(&p_name), fmulog::take_warnings(&c_name)];
     let data = rec.data;
 
     Ok(Run {
@@ -190,6 +193,7 @@ pub fn run(scenario: &Scenario, opts: &Options) -> Result<Run, Error> {
         data,
         steps: outcome.steps,
         failure,
+        warnings,
         load_time,
         wall_time,
     })

@@ -77,3 +77,138 @@ pub fn tracking_from(sc: &Scenario) -> f64 {
         sc.start_time
     }
 }
+
+/// One checked limit of the verdict.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Check {
+    /// The limit's key in the scenario's `limits`.
+    pub kind: &'static str,
+    pub value: f64,
+    pub limit: f64,
+    pub ok: bool,
+}
+
+impl Check {
+    /// "position error 4.1 m > 1 m" (as the fmpy master's message).
+    pub fn message(&self) -> String {
+        let (what, unit) = match self.kind {
+            "max_position_error" => ("position error", " m"),
+            "max_rmse" => ("position RMSE", " m"),
+            _ => ("saturated fraction of the rows", ""),
+        };
+        format!(
+            "{what} {}{unit} > {}{unit}",
+            crate::g17::fmt_g(self.value, 4),
+            crate::g17::fmt_g(self.limit, 6)
+        )
+    }
+}
+
+/// Tracked or failed, and why (docs/scenario-format.md "limits and the verdict").
+#[derive(Clone, Debug, PartialEq)]
+pub struct Verdict {
+    /// Start of the window: `start_time + after` (`start_time` for a flight not longer).
+    pub window_start: f64,
+    /// Rows in the window.
+    pub window_rows: usize,
+    /// The run ended early: `divergence` (fmi2DoStep returned fmi2Discard, or a non-finite
+    /// value) or `fmu_error`; the limits were not checked.
+    pub early: Option<&'static str>,
+    /// Every checked limit, in the table's order.
+    pub checks: Vec<Check>,
+}
+
+impl Verdict {
+    pub fn tracked(&self) -> bool {
+        self.early.is_none() && self.checks.iter().all(|c| c.ok)
+    }
+
+    /// "tracked" or "failed".
+    pub fn status(&self) -> &'static str {
+        if self.tracked() {
+            "tracked"
+        } else {
+            "failed"
+        }
+    }
+
+    /// The failing limits.
+    pub fn failing(&self) -> impl Iterator<Item = &Check> {
+        self.checks.iter().filter(|c| !c.ok)
+    }
+}
+
+impl Run {
+    /// The verdict of the run against its scenario's limits.
+    pub fn verdict(&self) -> Verdict {
+        let sc = &self.scenario;
+        let lim = sc.limits;
+        let after = if sc.duration > lim.after { lim.after } else { 0.0 };
+        let start = sc.start_time + after;
+        let mut v = Verdict {
+            window_start: start,
+            window_rows: 0,
+            early: None,
+            checks: vec![],
+        };
+        if let Some(f) = &self.failure {
+            let diverged = f.status == "non-finite value"
+                || (f.status == "fmi2Discard" && f.call.starts_with("fmi2DoStep"));
+            v.early = Some(if diverged { "divergence" } else { "fmu_error" });
+            return v;
+        }
+        let cols = ["x", "y", "z"].map(|a| {
+            (
+                self.column_index(&format!("plant.{a}")),
+                self.column_index(&format!("controller.ref_{a}")),
+            )
+        });
+        let sat_col = self.column_index("controller.rotor_saturated");
+        let (mut sum_sq, mut max_sq, mut saturated, mut rows) = (0.0f64, 0.0f64, 0usize, 0usize);
+        for i in 0..self.nrows() {
+            let r = self.row(i);
+            if r[0] < start - 1e-9 {
+                continue;
+            }
+            rows += 1;
+            let mut sq = 0.0;
+            for &(p, q) in &cols {
+                let e = match (p, q) {
+                    (Some(p), Some(q)) => r[p] - r[q],
+                    _ => f64::NAN,
+                };
+                sq += e * e;
+            }
+            sum_sq += sq;
+            max_sq = if sq.is_nan() { f64::NAN } else { max_sq.max(sq) };
+            if let Some(j) = sat_col {
+                saturated += (r[j] > 0.5) as usize;
+            }
+        }
+        v.window_rows = rows;
+        if rows == 0 {
+            return v;
+        }
+        let n = rows as f64;
+        let values = [
+            ("max_position_error", lim.max_position_error, Some(max_sq.sqrt())),
+            ("max_rmse", lim.max_rmse, Some((sum_sq / n).sqrt())),
+            (
+                "max_saturation_fraction",
+                lim.max_saturation_fraction,
+                sat_col.map(|_| saturated as f64 / n),
+            ),
+        ];
+        for (kind, limit, value) in values {
+            if let (Some(limit), Some(value)) = (limit, value) {
+                v.checks.push(Check {
+                    kind,
+                    value,
+                    limit,
+                    ok: value <= limit,
+                });
+            }
+        }
+        v
+    }
+}

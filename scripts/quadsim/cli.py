@@ -8,6 +8,7 @@ from pathlib import Path
 
 from . import scenario as sc
 from .master import run_scenario
+from .metrics import verdict_line
 from .scenario import ScenarioError
 
 DEFAULT_SCENARIO = sc.SCENARIOS / "paper_mission.json"
@@ -17,15 +18,34 @@ def _f(x, fmt="{:.4f}"):
     return "-" if x is None else fmt.format(x)
 
 
+def _verdict_cell(s) -> str:
+    v = s.get("verdict")
+    if v is None:
+        return "-"
+    if v["status"] == "tracked":
+        return "tracked"
+    return "FAILED (" + ", ".join(r["kind"] for r in v["reasons"]) + ")"
+
+
+def exit_code(results) -> int:
+    """docs/scenario-format.md "Exit codes": 1 a flight ended early, 3 a flight failed its
+    limits, 0 every flight tracked (2, bad input, is decided before any flight)."""
+    if any(not r.ok for r in results):
+        return 1
+    if any(r.summary.get("verdict", {}).get("status") != "tracked" for r in results):
+        return 3
+    return 0
+
+
 def summary_table(results) -> str:
-    head = ("| scenario | ok | RMSE x / y / z [m] | max err x / y / z [m] | z overshoot [m] | "
+    head = ("| scenario | verdict | warnings | RMSE x / y / z [m] | max err x / y / z [m] | z overshoot [m] | "
             "max abs roll / pitch [rad] | DO RMSE x / y / z [m/s2] | sat. [s] | wall [s] |")
-    lines = [head, "|" + "---|" * 9]
+    lines = [head, "|" + "---|" * 10]
     for r in results:
         s = r.summary
         rm, mx, do = s.get("rmse", {}), s.get("max_error", {}), s.get("rmse_disturbance_estimate", {})
         lines.append(
-            f"| {s['name']} | {'yes' if r.ok else 'FAILED'} | "
+            f"| {s['name']} | {_verdict_cell(s)} | {sum(s.get('warnings', {}).values())} | "
             f"{' / '.join(_f(rm.get(a)) for a in 'xyz')} | {' / '.join(_f(mx.get(a)) for a in 'xyz')} | "
             f"{_f(s.get('takeoff_overshoot_z'))} | {_f(s.get('max_abs_roll'), '{:.3f}')} / "
             f"{_f(s.get('max_abs_pitch'), '{:.3f}')} | {' / '.join(_f(do.get(a)) for a in 'xyz')} | "
@@ -65,9 +85,13 @@ def main(argv=None, prog="quadsim") -> int:
                          figures=not args.no_figures)
         results.append(r)
         where = r.out_dir if r.out_dir else ""
-        print(f"{s['name']}: {'ok' if r.ok else 'FAILED'} ({r.summary['rows']} rows, "
+        w = r.summary["warnings"]
+        print(f"{s['name']}: {'ok' if r.ok else 'ended early'} ({r.summary['rows']} rows, "
               f"{r.summary['wall_time_s']:.1f} s wall) -> {where}", file=sys.stderr)
+        print(f"  verdict: {verdict_line(r.summary['verdict'])}", file=sys.stderr)
+        print(f"  FMU warnings: {sum(w.values())} (plant {w['plant']}, controller "
+              f"{w['controller']})", file=sys.stderr)
         if not r.ok:
             print(f"  error: {r.error}", file=sys.stderr)
     print(summary_table(results))
-    return 0 if all(r.ok for r in results) else 1
+    return exit_code(results)

@@ -17,6 +17,7 @@ import numpy as np
 
 from . import scenario as sc
 from .fmu import FMUCallError, Slave, status_name, vr_array
+from .metrics import VERDICT_COLUMNS, verdict
 from .wiring import WIRING
 
 # The wiring as name lists, as they were before wiring.json (the outputs' side)
@@ -179,7 +180,8 @@ class Session:
 
         ``outputs``: the columns to record (``["plant.x", ...]``; default every output, and then
         the summary has every figure of merit of quadsim.metrics; with a subset it has only the
-        run's facts: ok, error, steps, rows, warnings). Raises :class:`ScenarioError` for a bad
+        run's facts: ok, error, steps, rows, warnings, and the limits and the verdict when the
+        subset has :data:`quadsim.metrics.VERDICT_COLUMNS`). Raises :class:`ScenarioError` for a bad
         scenario; an FMU failure during the run does not raise: it ends the run, ``ok`` is False
         and ``error`` says which call failed, when, and what the FMU logged."""
         if self.closed:
@@ -398,6 +400,9 @@ class Session:
                          "controller": ctrl.logger.counts["warning"]},
             "first_warnings": plant.logger.first_warnings[:5] + ctrl.logger.first_warnings[:5],
         })
+        if all(col in columns for col in VERDICT_COLUMNS):
+            res.summary["limits"] = dict(s["limits"])
+            res.summary["verdict"] = verdict(res, err_detail or None)
         return res
 
 

@@ -1,10 +1,11 @@
 """Figures of merit of one run, in one place: quadsim's summary.json (:func:`summarize`) and the
-campaign's per-flight table row (:func:`flight_row`).
+campaign's per-flight table row (:func:`flight_row`), and the flight's verdict against its
+scenario's limits (:func:`verdict`, docs/scenario-format.md "limits and the verdict").
 
 Windows: tracking and DO figures over t >= start + settle (settle = 10 s, or the campaign's
 ``settle_time``; the whole flight when it is not longer than settle); the DO figures also leave
 out the 2 s after each disturbance jump at 50 s and 100 s. Roll, pitch and tilt over the whole
-flight."""
+flight. The verdict's window is the scenario's own (``limits.after``, 2 s by default)."""
 
 from __future__ import annotations
 
@@ -198,3 +199,72 @@ def failure_of(res):
     kind = "diverged" if status == "fmi2Discard" and call == "fmi2DoStep" else "fmu_error"
     tail = " | ".join(e.get("log", {}).get(fmu, [])[-3:])
     return kind, f"{fmu}: {call} returned {status} at t = {t!r} s" + (f" ({tail})" if tail else ""), t
+
+
+# ---- the verdict (docs/scenario-format.md "limits and the verdict") -----------------------
+VERDICT_COLUMNS = ("time", "plant.x", "plant.y", "plant.z", "controller.ref_x", "controller.ref_y",
+                   "controller.ref_z", "controller.rotor_saturated")
+LIMIT_MESSAGES = {"max_position_error": ("position error", "m"),
+                  "max_rmse": ("position RMSE", "m"),
+                  "max_saturation_fraction": ("saturated fraction of the rows", "")}
+
+
+def _early_reason(error: dict) -> dict:
+    """The one reason of a run that ended early, from quadsim's structured error."""
+    fmu, status = error.get("fmu"), error.get("status")
+    call = error.get("call") or ""
+    if fmu is None or (status == "fmi2Discard" and call.startswith("fmi2DoStep")):
+        kind = "divergence"
+    else:
+        kind = "fmu_error"
+    return {"kind": kind, "fmu": fmu, "call": call or None, "status": status,
+            "time": error.get("time"), "message": error.get("message", "")}
+
+
+def verdict(res, error=None) -> dict:
+    """Tracked or failed, and why: the run ended early (``error``: quadsim's structured error;
+    divergence or fmu_error) or the flight's limits (``scenario["limits"]``) over the window
+    ``t >= start_time + after`` (all rows when the flight is not longer than ``after``)."""
+    s = res.scenario
+    lim = s["limits"]
+    after = lim["after"] if s["duration"] > lim["after"] else 0.0
+    start = s["start_time"] + after
+    out = {"status": "tracked", "window_start": start, "window_rows": 0, "checks": {},
+           "reasons": []}
+    if not res.ok:
+        out["status"] = "failed"
+        out["reasons"].append(_early_reason(error or {}))
+        return out
+    c = _columns(res)
+    t = res.data[:, 0]
+    win = t >= start - 1e-9
+    out["window_rows"] = n = int(win.sum())
+    if n == 0:
+        return out
+    e = np.column_stack([c(f"plant.{a}") - c(f"controller.ref_{a}") for a in AXES])[win]
+    sq = np.sum(e ** 2, axis=1)
+    sat = c("controller.rotor_saturated")
+    values = {"max_position_error": float(np.sqrt(sq.max())),
+              "max_rmse": float(np.sqrt(np.mean(sq))),
+              "max_saturation_fraction": (float(np.sum(sat[win] > 0.5)) / n
+                                          if sat is not None else None)}
+    for k, v in values.items():
+        if lim[k] is None or v is None:
+            continue
+        ok = v <= lim[k]
+        out["checks"][k] = {"value": v, "limit": lim[k], "ok": ok}
+        if not ok:
+            what, unit = LIMIT_MESSAGES[k]
+            u = f" {unit}" if unit else ""
+            out["reasons"].append({"kind": k, "value": v, "limit": lim[k],
+                                   "message": f"{what} {v:.4g}{u} > {lim[k]:g}{u}"})
+    if out["reasons"]:
+        out["status"] = "failed"
+    return out
+
+
+def verdict_line(v: dict) -> str:
+    """One line: ``tracked`` or ``FAILED: reason; reason``."""
+    if v["status"] == "tracked":
+        return "tracked"
+    return "FAILED: " + "; ".join(f"{r['kind']}: {r['message']}" for r in v["reasons"])

@@ -23,10 +23,13 @@ PRESETS = ROOT / "fmu-controller" / "presets"
 SCENARIOS = ROOT / "scenarios"
 
 TOP_KEYS = {"name", "description", "duration", "start_time", "step", "algorithm", "clock",
-            "output_interval", "plant", "controller", "reference"}
+            "output_interval", "plant", "controller", "reference", "limits"}
 ALGORITHMS = ("gauss-seidel", "jacobi")
 CLOCKS = ("exact", "nanoseconds")
 REFERENCE_KINDS = {"paper_helix": 1, "hover": 3, "figure_eight": 2, "table": 2}
+# the tracking limits of the verdict (docs/scenario-format.md "limits and the verdict")
+LIMIT_DEFAULTS = {"after": 2.0, "max_position_error": 1.0, "max_rmse": 0.5,
+                  "max_saturation_fraction": 0.2}
 FIGURE_EIGHT_DEFAULTS = {"a": 2.0, "b": 1.0, "period": 40.0, "climb": 0.0, "psi": 0.0}
 
 # inputs the master drives itself (wiring.json): a start value for them would be overwritten
@@ -189,6 +192,28 @@ def _validate_reference(ref, where="reference"):
     return {"kind": kind, "points": rows}
 
 
+def _validate_limits(raw, where="limits"):
+    """The limits with every default filled in; ``None`` = not checked (``after`` is a number)."""
+    if raw is None:
+        raw = {}
+    _check_keys(where, raw, LIMIT_DEFAULTS)
+    out = {}
+    for k, d in LIMIT_DEFAULTS.items():
+        v = raw.get(k, d)
+        if v is None and k != "after":
+            out[k] = None
+            continue
+        x = _number(f"{where}.{k}", v)
+        if k == "after" and x < 0:
+            raise ScenarioError(f"{where}.after must be >= 0 s, got {x}")
+        if k != "after" and x <= 0:
+            raise ScenarioError(f"{where}.{k} must be > 0 (or null: not checked), got {x}")
+        if k == "max_saturation_fraction" and x > 1:
+            raise ScenarioError(f"{where}.{k} is a fraction of the rows: 0 .. 1, got {x}")
+        out[k] = x
+    return out
+
+
 def load_scenario(path_or_dict, plant_fmu=PLANT_FMU, controller_fmu=CONTROLLER_FMU) -> dict:
     """Read and validate a scenario (a path to a JSON file or a dict); return it normalized,
     every default filled in. Parameter names are checked against the FMUs' modelDescription.xml
@@ -255,6 +280,7 @@ def _normalize(raw, stem, plant_fmu, controller_fmu):
         load_preset(ctrl["preset"])  # exists and parses
         s["controller"]["preset"] = ctrl["preset"]
     s["reference"] = _validate_reference(raw.get("reference"))
+    s["limits"] = _validate_limits(raw.get("limits"))
 
     if plant_fmu is not None and controller_fmu is not None:
         resolve(s, plant_fmu, controller_fmu)  # names, types, ranges
