@@ -4,7 +4,8 @@ same ``trajectory.csv`` header and numbers to 1e-9 (docs/scenario-format.md is t
 
 Scenarios: a few seconds of the paper mission in Gauss-Seidel and in Jacobi, an external
 figure-eight reference in both algorithms, an external table reference (held before its first
-and after its last point), and a coarser output interval with a non-zero start time. The Rust master is
+and after its last point), and a coarser output interval with a non-zero start time; their verdicts (tracked or failed, the
+checked values, the FMUs' warning counts) agree too. The Rust master is
 built here (``cargo build --release -p master``) when its binary is missing; the FMUs must be in
 ``dist/`` (``scripts/build_fmus.sh``): the test fails rather than skips without them.
 """
@@ -64,6 +65,10 @@ SCENARIOS = {
                                       clock="nanoseconds", start_time=0.25),
     "paper_every10_start1": _variant("agree_paper_every10", output_interval=0.01, start_time=1.0,
                                      duration=2.0),
+    # limits it fails (exit 3 in both; the verdicts must still agree)
+    "paper_tight_limits": _variant("agree_paper_tight", limits={
+        "after": 1.0, "max_position_error": 0.05, "max_rmse": 0.01,
+        "max_saturation_fraction": None}),
 }
 
 
@@ -115,11 +120,13 @@ def _run_rust(binary, scenario, tmp: Path):
     r = subprocess.run([str(binary), "--quiet", "--plant", str(PLANT_FMU), "--controller",
                         str(CONTROLLER_FMU), "--out", str(out), str(sc_path)],
                        cwd=ROOT, capture_output=True, text=True)
-    assert r.returncode == 0, f"quadsim exited with {r.returncode}:\n{r.stderr}"
     folder = out / scenario["name"]
     summary = json.loads((folder / "summary.json").read_text())
     assert summary["status"] == "ok", summary
-    return (*_read_csv(folder / "trajectory.csv"), folder / "trajectory.csv")
+    # docs/scenario-format.md "Exit codes": 0 tracked, 3 a completed flight that failed its limits
+    want = 0 if summary["verdict"]["status"] == "tracked" else 3
+    assert r.returncode == want, f"quadsim exited with {r.returncode}:\n{r.stderr}"
+    return (*_read_csv(folder / "trajectory.csv"), folder / "trajectory.csv", summary)
 
 
 def _run_fmpy(quadsim, scenario, tmp: Path):
@@ -128,14 +135,32 @@ def _run_fmpy(quadsim, scenario, tmp: Path):
                                plant_fmu=PLANT_FMU, controller_fmu=CONTROLLER_FMU, figures=False)
     assert res.ok, res.error
     path = out / scenario["name"] / "trajectory.csv"
-    return (*_read_csv(path), path)
+    return (*_read_csv(path), path, res.summary)
+
+
+def assert_same_verdict(rust, fmpy):
+    """The verdicts of docs/scenario-format.md "limits and the verdict" agree: status, the
+    reasons' kinds, the window, every check's value (1e-9 relative), limit and outcome, and the
+    FMUs' warning counts."""
+    vr, vf = rust["verdict"], fmpy["verdict"]
+    assert vr["status"] == vf["status"], (vr, vf)
+    assert [x["kind"] for x in vr["reasons"]] == [x["kind"] for x in vf["reasons"]], (vr, vf)
+    assert vr["window_rows"] == vf["window_rows"]
+    assert vr["window_start"] == pytest.approx(vf["window_start"], abs=1e-12)
+    assert set(vr["checks"]) == set(vf["checks"])
+    for k, c in vr["checks"].items():
+        assert (c["ok"], c["limit"]) == (vf["checks"][k]["ok"], vf["checks"][k]["limit"]), k
+        assert c["value"] == pytest.approx(vf["checks"][k]["value"], rel=1e-9, abs=1e-12), k
+    assert rust["limits"] == fmpy["limits"]
+    assert rust["warnings"] == fmpy["warnings"]
 
 
 @pytest.mark.parametrize("key", list(SCENARIOS))
 def test_masters_agree(key, fmus, rust_master, fmpy_master, tmp_path):
     scenario = SCENARIOS[key]
-    h_rust, d_rust, csv_rust = _run_rust(rust_master, scenario, tmp_path)
-    h_fmpy, d_fmpy, csv_fmpy = _run_fmpy(fmpy_master, scenario, tmp_path)
+    h_rust, d_rust, csv_rust, sum_rust = _run_rust(rust_master, scenario, tmp_path)
+    h_fmpy, d_fmpy, csv_fmpy, sum_fmpy = _run_fmpy(fmpy_master, scenario, tmp_path)
+    assert_same_verdict(sum_rust, sum_fmpy)
 
     assert h_rust == h_fmpy, (
         "headers differ: first difference at column "
@@ -167,8 +192,8 @@ def test_csv_text_identical(fmus, rust_master, fmpy_master, tmp_path):
     """Both write %.17g: on the same doubles the files are the same text (a stricter check than
     1e-9, kept separate so a last-digit difference shows as this test alone)."""
     scenario = _variant("agree_text", duration=1.0)
-    *_, csv_rust = _run_rust(rust_master, scenario, tmp_path)
-    *_, csv_fmpy = _run_fmpy(fmpy_master, scenario, tmp_path)
+    *_, csv_rust, _ = _run_rust(rust_master, scenario, tmp_path)
+    *_, csv_fmpy, _ = _run_fmpy(fmpy_master, scenario, tmp_path)
     a = csv_rust.read_text().splitlines()
     b = csv_fmpy.read_text().splitlines()
     assert len(a) == len(b)

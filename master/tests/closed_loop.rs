@@ -257,6 +257,14 @@ fn bad_input_is_a_clear_error() {
     assert!(m.contains("default"), "{m}");
     let m = msg(r#"{"duration": 0.01, "reference": {"kind": "circle"}}"#);
     assert!(m.contains("unknown reference kind"), "{m}");
+    let m = msg(r#"{"duration": 0.01, "limits": {"max_rmse_m": 1.0}}"#);
+    assert!(m.contains("unknown key \"max_rmse_m\""), "{m}");
+    let m = msg(r#"{"duration": 0.01, "limits": {"max_saturation_fraction": 1.5}}"#);
+    assert!(m.contains("0 .. 1"), "{m}");
+    let m = msg(r#"{"duration": 0.01, "limits": {"after": -1}}"#);
+    assert!(m.contains("limits.after"), "{m}");
+    let m = msg(r#"{"duration": 0.01, "limits": {"max_position_error": 0}}"#);
+    assert!(m.contains("limits.max_position_error must be > 0"), "{m}");
     // an Enumeration by item name or by integer is fine
     for v in ["\"pid\"", "2"] {
         let s = scenario(&format!(
@@ -305,5 +313,55 @@ fn a_non_ok_status_ends_the_run_and_is_reported() {
         serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["status"], "failed");
     assert_eq!(summary["failure"]["status"], "fmi2Error");
+    // the verdict: failed, an FMU error (not a divergence), no limit checked
+    assert_eq!(summary["verdict"]["status"], "failed");
+    assert_eq!(summary["verdict"]["reasons"][0]["kind"], "fmu_error");
+    assert_eq!(summary["verdict"]["checks"], serde_json::json!({}));
+    assert_eq!(run.verdict().early, Some("fmu_error"));
     let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn verdict_of_a_flight_against_its_limits() {
+    // on the helix from the start: tracked with the default limits over t >= 0.5 s
+    let json = PAPER_ON_HELIX.replace(
+        r#""reference": {"kind": "paper_helix"}"#,
+        r#""reference": {"kind": "paper_helix"}, "limits": {"after": 0.5}"#,
+    );
+    let run = fly(&json, Algorithm::GaussSeidel);
+    let v = run.verdict();
+    assert!(v.tracked(), "{v:?}");
+    assert_eq!(v.status(), "tracked");
+    assert_eq!(v.window_start, 0.5);
+    assert_eq!(v.window_rows, 1501);
+    let kinds: Vec<_> = v.checks.iter().map(|c| c.kind).collect();
+    assert_eq!(
+        kinds,
+        ["max_position_error", "max_rmse", "max_saturation_fraction"]
+    );
+    assert!(v.checks[0].value < 0.1 && v.checks[1].value <= v.checks[0].value);
+    assert_eq!(master::verdict_line(&run), "tracked");
+    assert_eq!(run.warnings, [0, 0]);
+
+    // the same flight against limits it cannot hold: failed, each failing limit named
+    let json = PAPER_ON_HELIX.replace(
+        r#""reference": {"kind": "paper_helix"}"#,
+        r#""reference": {"kind": "paper_helix"},
+           "limits": {"after": 0.5, "max_position_error": 1e-6, "max_rmse": null}"#,
+    );
+    let run = fly(&json, Algorithm::GaussSeidel);
+    let v = run.verdict();
+    assert_eq!(v.status(), "failed");
+    let failing: Vec<_> = v.failing().map(|c| c.kind).collect();
+    assert_eq!(failing, ["max_position_error"]);
+    assert_eq!(v.checks.len(), 2, "max_rmse = null is not checked");
+    let line = master::verdict_line(&run);
+    assert!(
+        line.starts_with("FAILED: max_position_error: position error ") && line.ends_with("> 1e-06 m"),
+        "{line}"
+    );
+    let j = master::verdict_json(&run);
+    assert_eq!(j["reasons"][0]["kind"], "max_position_error");
+    assert_eq!(j["reasons"][0]["limit"], 1e-6);
+    assert!(j["reasons"][0]["value"].as_f64().unwrap() > 1e-6);
 }
