@@ -69,6 +69,7 @@ def rust_master():
 
 def _files(tmp: Path, *scenarios):
     paths = []
+    tmp.mkdir(parents=True, exist_ok=True)
     for s in scenarios:
         p = tmp / f"{s['name']}.json"
         p.write_text(json.dumps(s))
