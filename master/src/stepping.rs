@@ -181,7 +181,10 @@ pub fn run(scenario: &Scenario, opts: &Options) -> Result<Run, Error> {
     });
     let _ = fmulog::take(&p_name);
     let _ = fmulog::take(&c_name);
-    let warnings = [fmulog::take_warnings(&p_name), fmulog::take_warnings(&c_name)];
+    let warnings = [
+        fmulog::take_warnings(&p_name),
+        fmulog::take_warnings(&c_name),
+    ];
     let data = rec.data;
 
     Ok(Run {

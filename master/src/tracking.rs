@@ -143,7 +143,11 @@ impl Run {
     pub fn verdict(&self) -> Verdict {
         let sc = &self.scenario;
         let lim = sc.limits;
-        let after = if sc.duration > lim.after { lim.after } else { 0.0 };
+        let after = if sc.duration > lim.after {
+            lim.after
+        } else {
+            0.0
+        };
         let start = sc.start_time + after;
         let mut v = Verdict {
             window_start: start,
@@ -180,7 +184,11 @@ impl Run {
                 sq += e * e;
             }
             sum_sq += sq;
-            max_sq = if sq.is_nan() { f64::NAN } else { max_sq.max(sq) };
+            max_sq = if sq.is_nan() {
+                f64::NAN
+            } else {
+                max_sq.max(sq)
+            };
             if let Some(j) = sat_col {
                 saturated += (r[j] > 0.5) as usize;
             }
@@ -191,7 +199,11 @@ impl Run {
         }
         let n = rows as f64;
         let values = [
-            ("max_position_error", lim.max_position_error, Some(max_sq.sqrt())),
+            (
+                "max_position_error",
+                lim.max_position_error,
+                Some(max_sq.sqrt()),
+            ),
             ("max_rmse", lim.max_rmse, Some((sum_sq / n).sqrt())),
             (
                 "max_saturation_fraction",

@@ -357,7 +357,8 @@ fn verdict_of_a_flight_against_its_limits() {
     assert_eq!(v.checks.len(), 2, "max_rmse = null is not checked");
     let line = master::verdict_line(&run);
     assert!(
-        line.starts_with("FAILED: max_position_error: position error ") && line.ends_with("> 1e-06 m"),
+        line.starts_with("FAILED: max_position_error: position error ")
+            && line.ends_with("> 1e-06 m"),
         "{line}"
     );
     let j = master::verdict_json(&run);
