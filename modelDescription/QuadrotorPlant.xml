@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="QuadrotorPlant" guid="{808bce97-75ee-8a0a-6072-59f2b9cbdb0c}" description="6-DOF quadrotor (paper eq. 1, Table 1): plus-configuration rotor mixing, gyroscopic term, linear drag, built-in and external disturbances, seeded sensor noise, ground contact; fixed-step RK4" author="" version="0.1.0" generationTool="fmi2-cs (quadrotor FMUs, Rust)" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="QuadrotorPlant" guid="{15680e00-422e-a438-4dcd-81bce7bcaf7e}" description="6-DOF quadrotor (paper eq. 1, Table 1): plus-configuration rotor mixing, gyroscopic term, linear drag, built-in and external disturbances, seeded sensor noise, ground contact; fixed-step RK4" author="" version="0.1.0" generationTool="fmi2-cs (quadrotor FMUs, Rust)" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="QuadrotorPlant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad/s">
@@ -316,6 +316,24 @@
     <ScalarVariable name="max_pitch" valueReference="86" description="Validity limit on |theta| (&gt; 0): a step that reaches it is discarded (fmi2Discard); pi/2 is the gimbal lock of the Euler angles of eq. 1, a larger value lets the equations run past it" causality="parameter" variability="fixed">
       <Real unit="rad" start="1.5707963267948966" min="0"/>
     </ScalarVariable>
+    <ScalarVariable name="omega1_applied" valueReference="87" description="Rotor 1 speed applied now: the clamped command (motor_tau = 0) or the lagged rotor state (motor_tau &gt; 0)" causality="output" variability="continuous">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="omega2_applied" valueReference="88" description="Rotor 2 speed applied now: the clamped command (motor_tau = 0) or the lagged rotor state (motor_tau &gt; 0)" causality="output" variability="continuous">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="omega3_applied" valueReference="89" description="Rotor 3 speed applied now: the clamped command (motor_tau = 0) or the lagged rotor state (motor_tau &gt; 0)" causality="output" variability="continuous">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="omega4_applied" valueReference="90" description="Rotor 4 speed applied now: the clamped command (motor_tau = 0) or the lagged rotor state (motor_tau &gt; 0)" causality="output" variability="continuous">
+      <Real unit="rad/s"/>
+    </ScalarVariable>
+    <ScalarVariable name="motor_tau" valueReference="91" description="Rotor time constant tau (&gt;= 0): tau w&apos; = clamp(omega_cmd) - w; 0 applies the clamped command at once; rotors start at the clamped command of initialization" causality="parameter" variability="fixed">
+      <Real unit="s" start="0" min="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="sensor_delay_samples" valueReference="92" description="Sensor delay in communication points (0..1000): meas_* at point k is the measurement taken at point k - N; the first measurement is repeated until N points exist" causality="parameter" variability="fixed">
+      <Integer start="0" min="0" max="1000"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -357,6 +375,10 @@
       <Unknown index="46" dependencies="1 2 3 4" dependenciesKind="dependent dependent dependent dependent"/>
       <Unknown index="47" dependencies="1 2 3 4" dependenciesKind="dependent dependent dependent dependent"/>
       <Unknown index="86" dependencies=""/>
+      <Unknown index="88" dependencies="1 2 3 4" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="89" dependencies="1 2 3 4" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="90" dependencies="1 2 3 4" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="91" dependencies="1 2 3 4" dependenciesKind="dependent dependent dependent dependent"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="11"/>
@@ -397,6 +419,10 @@
       <Unknown index="46"/>
       <Unknown index="47"/>
       <Unknown index="86"/>
+      <Unknown index="88"/>
+      <Unknown index="89"/>
+      <Unknown index="90"/>
+      <Unknown index="91"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

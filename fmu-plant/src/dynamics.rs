@@ -209,11 +209,26 @@ pub fn rk4_step(
     dt: f64,
     dist: impl Fn(f64) -> [f64; 6],
 ) -> State {
+    rk4_step_stages(p, [u, u, u], x, t, dt, dist)
+}
+
+/// [`rk4_step`] with the rotor inputs given at the stage times `t`, `t + dt/2`, `t + dt`
+/// (`u = [start, middle, end]`): the lagged rotors of docs/model.md "Rotor dynamics",
+/// whose speeds are known exactly along the step. Equal inputs give [`rk4_step`]'s bits.
+pub fn rk4_step_stages(
+    p: &Params,
+    u: [&Mixing; 3],
+    x: &State,
+    t: f64,
+    dt: f64,
+    dist: impl Fn(f64) -> [f64; 6],
+) -> State {
+    let [u0, um, u1] = u;
     let d_mid = dist(t + 0.5 * dt);
-    let k1 = derivatives(p, x, u, &dist(t));
-    let k2 = derivatives(p, &axpy(x, 0.5 * dt, &k1), u, &d_mid);
-    let k3 = derivatives(p, &axpy(x, 0.5 * dt, &k2), u, &d_mid);
-    let k4 = derivatives(p, &axpy(x, dt, &k3), u, &dist(t + dt));
+    let k1 = derivatives(p, x, u0, &dist(t));
+    let k2 = derivatives(p, &axpy(x, 0.5 * dt, &k1), um, &d_mid);
+    let k3 = derivatives(p, &axpy(x, 0.5 * dt, &k2), um, &d_mid);
+    let k4 = derivatives(p, &axpy(x, dt, &k3), u1, &dist(t + dt));
     let mut out = *x;
     for i in 0..12 {
         // RK4: x(t + dt) = x + dt/6 (k1 + 2 k2 + 2 k3 + k4)

@@ -12,7 +12,8 @@
 //! - [`model`]: [`Plant`] implements [`fmi2_cs::Model`].
 //! - [`dynamics`]: mixing, the derivative function, RK4.
 //! - [`disturbance`]: built-in profiles, random held samples, jump instants.
-//! - [`sensor`]: seeded measurement noise.
+//! - [`rotor`]: the rotor lag and the clamp warning.
+//! - [`sensor`]: seeded measurement noise and the delay line.
 
 // No unsafe code in the model, in any module. The FMI entry points that `export_fmi2!` emits
 // (`#[no_mangle]`, raw pointers) are the layer's code: rustc does not report lints inside the
@@ -24,12 +25,13 @@ pub mod dynamics;
 pub mod model;
 pub mod normal;
 pub mod plant;
+pub mod rotor;
 pub mod sensor;
 pub mod variables;
 
 pub use model::LOG_CATEGORIES;
 pub use plant::{Plant, MAX_INTERNAL_STEPS, POSITION_BOUND, RATE_BOUND, VELOCITY_BOUND};
-pub use variables::{vr, PlantParameters, HOVER_OMEGA, VARIABLES};
+pub use variables::{vr, PlantParameters, HOVER_OMEGA, MAX_SENSOR_DELAY_SAMPLES, VARIABLES};
 
 // The FMI 2.0 C entry points (only in the packaged shared library, see Cargo.toml).
 #[cfg(feature = "export")]

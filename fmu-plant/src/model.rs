@@ -38,8 +38,8 @@ impl Model for Plant {
         Plant::uninitialized()
     }
 
-    fn initialize(&mut self, v: &mut Values, t0: f64, _log: &mut Log) -> Result<(), ModelError> {
-        self.start(v, t0)
+    fn initialize(&mut self, v: &mut Values, t0: f64, log: &mut Log) -> Result<(), ModelError> {
+        self.start(v, t0, log)
     }
 
     fn update_outputs(&mut self, v: &mut Values, t: f64, _log: &mut Log) -> Result<(), ModelError> {

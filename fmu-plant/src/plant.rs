@@ -6,9 +6,11 @@ use serde::{Deserialize, Serialize};
 
 use crate::disturbance::{time_tol, Profiles, Segment};
 use crate::dynamics::{
-    self, applied_speeds, mix, rk4_step, substeps, Mixing, Params, State, RATES, STATE_NAMES,
+    self, applied_speeds, mix, rk4_step, rk4_step_stages, substeps, Mixing, Params, State,
+    RATES, STATE_NAMES,
 };
-use crate::sensor::Sensor;
+use crate::rotor::{self, ClampWarner};
+use crate::sensor::{DelayLine, Sensor};
 use crate::variables::{vr, PlantParameters, VARIABLES};
 
 /// A communication step needing more internal steps than this is refused.
@@ -68,8 +70,9 @@ fn read_gains(v: &Values) -> Result<[f64; 6], ModelError> {
 }
 
 /// The plant's internal state (the FMU state together with the layer's value store).
-/// Fixed-size fields only: cloned before every step and serialized with serde.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+/// Cloned (`clone_from`, which reuses the delay line's buffer) before every step and
+/// serialized with serde.
+#[derive(Debug, PartialEq, Serialize, Deserialize)]
 pub struct Plant {
     p: Params,
     omega_max: f64,
@@ -82,6 +85,55 @@ pub struct Plant {
     on_ground: bool,
     profiles: Profiles,
     sensor: Sensor,
+    /// Rotor time constant [s] (`motor_tau`; 0: the clamped command is applied at once).
+    motor_tau: f64,
+    /// The applied rotor speeds [rad/s]: the rotor state when `motor_tau > 0`, else the
+    /// clamped command of the last step.
+    w: [f64; 4],
+    /// Rate limiting of the clamp warning.
+    clamp: ClampWarner,
+    /// The sensor delay (`sensor_delay_samples`).
+    delay: DelayLine,
+}
+
+impl Clone for Plant {
+    fn clone(&self) -> Self {
+        let mut p = Plant::uninitialized();
+        p.clone_from(self);
+        p
+    }
+
+    /// Field by field, so that the delay line reuses its buffer (no allocation in the
+    /// layer's backup before every step). The destructuring names every field: a new one
+    /// does not compile until it is copied here.
+    fn clone_from(&mut self, source: &Self) {
+        let Plant {
+            p,
+            omega_max,
+            max_internal_step,
+            max_pitch,
+            x,
+            on_ground,
+            profiles,
+            sensor,
+            motor_tau,
+            w,
+            clamp,
+            delay,
+        } = source;
+        self.p = *p;
+        self.omega_max = *omega_max;
+        self.max_internal_step = *max_internal_step;
+        self.max_pitch = *max_pitch;
+        self.x = *x;
+        self.on_ground = *on_ground;
+        self.profiles.clone_from(profiles);
+        self.sensor.clone_from(sensor);
+        self.motor_tau = *motor_tau;
+        self.w = *w;
+        self.clamp = *clamp;
+        self.delay.clone_from(delay);
+    }
 }
 
 impl Plant {
@@ -103,6 +155,11 @@ impl Plant {
             profiles: Profiles::new(s.disturbances, s.disturbance_seed, t0),
             // seeds the sensor and draws the noise of the first communication point
             sensor: Sensor::new(s.noise_seed, s.noise_std_pos, s.noise_std_att),
+            motor_tau: s.motor_tau,
+            w: [0.0; 4],
+            clamp: ClampWarner::default(),
+            // the parameter check bounds it to 0..=MAX_SENSOR_DELAY_SAMPLES
+            delay: DelayLine::new(usize::try_from(s.sensor_delay_samples).unwrap_or(0)),
         }
     }
 
@@ -117,12 +174,19 @@ impl Plant {
         self.on_ground
     }
 
+    /// The applied rotor speeds [rad/s] (the rotor state when `motor_tau > 0`).
+    pub fn rotor_speeds(&self) -> &[f64; 4] {
+        &self.w
+    }
+
     /// The built-in disturbance profiles (random channels included).
     pub fn profiles(&self) -> &Profiles {
         &self.profiles
     }
 
-    fn write_state_outputs(&self, v: &mut Values) {
+    /// The state outputs at a new communication point: also takes the measurement of this
+    /// point into the delay line (call once per communication point).
+    fn write_state_outputs(&mut self, v: &mut Values) {
         for (&r, &xi) in vr::STATE.iter().zip(&self.x) {
             v.set_real(r, xi);
         }
@@ -131,6 +195,8 @@ impl Plant {
         let meas =
             self.sensor
                 .measure(&[x[d::X], x[d::Y], x[d::Z], x[d::PHI], x[d::THETA], x[d::PSI]]);
+        // docs/model.md, Sensor delay: the measurement of N communication points earlier
+        let meas = self.delay.push(meas);
         for (&r, m) in vr::MEAS.iter().zip(meas) {
             v.set_real(r, m);
         }
@@ -142,7 +208,12 @@ impl Plant {
     pub(crate) fn write_input_outputs(&mut self, v: &mut Values, t: f64) -> Result<(), ModelError> {
         let (w_cmd, ext) = read_inputs(v)?;
         let gains = read_gains(v)?;
-        let u = self.mixing(&w_cmd);
+        let w = self.applied_now(&w_cmd);
+        // docs/model.md, Plant: rotor mixing of the applied speeds
+        let u = mix(self.p.b, self.p.d, &w);
+        for (&r, wi) in vr::OMEGAS_APPLIED.iter().zip(w) {
+            v.set_real(r, wi);
+        }
         v.set_real(vr::U_P, u.u_p);
         v.set_real(vr::U_PHI, u.u_phi);
         v.set_real(vr::U_THETA, u.u_theta);
@@ -157,6 +228,16 @@ impl Plant {
             v.set_real(r, di);
         }
         Ok(())
+    }
+
+    /// The rotor speeds applied now: the clamped command (`motor_tau = 0`) or the rotor state.
+    fn applied_now(&self, w_cmd: &[f64; 4]) -> [f64; 4] {
+        if self.motor_tau > 0.0 {
+            self.w
+        } else {
+            // docs/model.md, Plant: rotor speeds applied = inputs clamped to [0, omega_max]
+            applied_speeds(*w_cmd, self.omega_max)
+        }
     }
 
     fn mixing(&self, w_cmd: &[f64; 4]) -> Mixing {
@@ -249,15 +330,49 @@ impl Plant {
         a: f64,
         b: f64,
         u: &Mixing,
+        w_applied: &[f64; 4],
         seg: &Segment,
         log: &mut Log,
     ) -> Result<(), ModelError> {
         let n = substeps(b - a, self.max_internal_step);
         let dt = (b - a) / n as f64;
+        let lagged = self.motor_tau > 0.0;
+        // docs/model.md, Rotor dynamics: exp(-dt/tau) and exp(-dt/(2 tau)), equal substeps
+        let (e_half, e_full) = if lagged {
+            (
+                rotor::decay(0.5 * dt, self.motor_tau),
+                rotor::decay(dt, self.motor_tau),
+            )
+        } else {
+            (0.0, 0.0)
+        };
+        let mut u_start = if lagged {
+            mix(self.p.b, self.p.d, &self.w)
+        } else {
+            *u
+        };
         for i in 0..n {
             let ti = a + i as f64 * dt;
             // Continuous profiles at each RK4 stage time, held ones constant on the segment.
-            self.x = rk4_step(&self.p, u, &self.x, ti, dt, |s| seg.at(s));
+            if lagged {
+                // The rotor speeds at the stage times, exact (docs/model.md, Rotor dynamics).
+                let w_mid = rotor::lag(&self.w, w_applied, e_half);
+                let w_end = rotor::lag(&self.w, w_applied, e_full);
+                let u_mid = mix(self.p.b, self.p.d, &w_mid);
+                let u_end = mix(self.p.b, self.p.d, &w_end);
+                self.x = rk4_step_stages(
+                    &self.p,
+                    [&u_start, &u_mid, &u_end],
+                    &self.x,
+                    ti,
+                    dt,
+                    |s| seg.at(s),
+                );
+                self.w = w_end;
+                u_start = u_end;
+            } else {
+                self.x = rk4_step(&self.p, u, &self.x, ti, dt, |s| seg.at(s));
+            }
             let t_after = if i + 1 == n {
                 b
             } else {
@@ -270,7 +385,12 @@ impl Plant {
     }
 
     /// Check the parameters and start values, set the state at `t0` and write every output.
-    pub(crate) fn start(&mut self, v: &mut Values, t0: f64) -> Result<(), ModelError> {
+    pub(crate) fn start(
+        &mut self,
+        v: &mut Values,
+        t0: f64,
+        log: &mut Log,
+    ) -> Result<(), ModelError> {
         if !t0.is_finite() {
             return Err(ModelError::error(format!(
                 "start time t0 = {t0} must be finite"
@@ -292,7 +412,11 @@ impl Plant {
             )));
         }
         let on_ground = s.p.ground_contact && x[dynamics::Z] <= 0.0 && x[dynamics::VZ] <= 0.0;
+        let (w_cmd, _) = read_inputs(v)?;
         *self = Plant::with_parameters(&s, x, on_ground, t0);
+        // docs/model.md, Rotor dynamics: the rotors start at the clamped command of initialization
+        self.w = applied_speeds(w_cmd, self.omega_max);
+        hover_check(&s, log);
         self.write_state_outputs(v);
         self.write_input_outputs(v, t0)
     }
@@ -323,7 +447,9 @@ impl Plant {
             )));
         }
         // Inputs held over the step (zero-order hold).
+        self.clamp.record(t, &w_cmd, self.omega_max, log);
         let u = self.mixing(&w_cmd);
+        let w_applied = applied_speeds(w_cmd, self.omega_max);
         let t_end = t + h;
         let mut a = t;
         // Split the step at every profile jump inside it.
@@ -335,12 +461,33 @@ impl Plant {
                 nj
             };
             let seg = self.profiles.segment(a, &gains, &ext);
-            self.integrate_segment(a, b, &u, &seg, log)?;
+            self.integrate_segment(a, b, &u, &w_applied, &seg, log)?;
             a = b;
+        }
+        if self.motor_tau == 0.0 {
+            self.w = w_applied;
         }
         // A new communication point: new sensor noise, outputs at t + h.
         self.sensor.draw();
         self.write_state_outputs(v);
         self.write_input_outputs(v, t_end)
+    }
+}
+
+/// The warning of initialization when `omega_max` cannot lift the vehicle:
+/// `4 b omega_max^2 < m g` (docs/model.md "Rotor dynamics").
+fn hover_check(s: &PlantParameters, log: &mut Log) {
+    let p = &s.p;
+    let (thrust, weight) = (4.0 * p.b * s.omega_max * s.omega_max, p.m * p.g);
+    if thrust < weight {
+        log.warning(format_args!(
+            "omega_max = {} rad/s cannot produce hover thrust: hover needs sqrt(m g / (4 b)) = {} rad/s \
+             (mass = {} kg, g = {} m/s2, thrust_coeff = {} N.s2; 4 b omega_max^2 = {thrust} N < m g = {weight} N)",
+            s.omega_max,
+            (weight / (4.0 * p.b)).sqrt(),
+            p.m,
+            p.g,
+            p.b
+        ));
     }
 }

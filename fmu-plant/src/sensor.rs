@@ -1,5 +1,6 @@
 //! The position and attitude sensor: true value plus seeded Gaussian noise
-//! (docs/interface.md: `meas_* = true + optional seeded noise`).
+//! (docs/interface.md: `meas_* = true + optional seeded noise`), optionally delayed by a
+//! whole number of communication points ([`DelayLine`]).
 //!
 //! One ChaCha8 generator (seeded from `noise_seed`, its own stream) draws six standard
 //! normal numbers per communication point, in the fixed order
@@ -60,6 +61,67 @@ impl Sensor {
     }
 }
 
+/// The sensor delay (docs/model.md "Sensor delay"): a ring of the last `N + 1`
+/// measurements, allocated once at initialization; a push stores the measurement of the
+/// current communication point and returns the one taken `N` points earlier (the first
+/// measurement while fewer than `N + 1` exist). `N = 0` keeps no buffer and returns the
+/// measurement itself. Part of the FMU state.
+#[derive(Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct DelayLine {
+    /// `N + 1` slots (empty for `N = 0`).
+    buf: Vec<[f64; 6]>,
+    /// The slot the next push writes.
+    head: usize,
+    /// Slots written so far (at most `buf.len()`).
+    filled: usize,
+}
+
+impl Clone for DelayLine {
+    fn clone(&self) -> Self {
+        DelayLine {
+            buf: self.buf.clone(),
+            head: self.head,
+            filled: self.filled,
+        }
+    }
+
+    /// Reuses the buffer: the layer's backup before every step allocates nothing once its
+    /// buffer has the length of the source's.
+    fn clone_from(&mut self, source: &Self) {
+        self.buf.clone_from(&source.buf);
+        self.head = source.head;
+        self.filled = source.filled;
+    }
+}
+
+impl DelayLine {
+    /// A delay of `n` communication points.
+    pub fn new(n: usize) -> Self {
+        DelayLine {
+            buf: if n == 0 { Vec::new() } else { vec![[0.0; 6]; n + 1] },
+            head: 0,
+            filled: 0,
+        }
+    }
+
+    /// Store the measurement `m` of this communication point and return the delayed one.
+    pub fn push(&mut self, m: [f64; 6]) -> [f64; 6] {
+        let len = self.buf.len();
+        if len == 0 {
+            return m;
+        }
+        self.buf[self.head % len] = m;
+        self.head = (self.head + 1) % len;
+        self.filled = (self.filled + 1).min(len);
+        // docs/model.md, Sensor delay: meas(t_k) = measurement(t_{k-N}), the first one until k >= N
+        if self.filled < len {
+            self.buf[0]
+        } else {
+            self.buf[self.head]
+        }
+    }
+}
+
 #[cfg(test)]
 #[allow(clippy::disallowed_methods, clippy::disallowed_types)] // std's functions as independent references
 mod tests {
@@ -97,6 +159,21 @@ mod tests {
         let std_att = (s2 / n as f64).sqrt();
         assert!((std_pos / 0.01 - 1.0).abs() < 0.03, "{std_pos}");
         assert!((std_att / 0.002 - 1.0).abs() < 0.03, "{std_att}");
+    }
+
+    #[test]
+    fn delay_line() {
+        let m = |k: usize| [k as f64; 6];
+        let mut d0 = DelayLine::new(0);
+        assert_eq!(d0.push(m(7)), m(7));
+        let mut d = DelayLine::new(3);
+        for k in 0..20 {
+            assert_eq!(d.push(m(k)), m(k.saturating_sub(3)), "{k}");
+        }
+        let mut c = DelayLine::new(0);
+        c.clone_from(&d);
+        assert_eq!(c, d);
+        assert_eq!(c.push(m(20)), d.push(m(20)));
     }
 
     #[test]

@@ -14,6 +14,10 @@ use crate::dynamics::{Params, State};
 /// (the start value of `omega1..4`; a test checks it against the formula).
 pub const HOVER_OMEGA: f64 = 731.396797345863;
 
+/// The largest `sensor_delay_samples` (the delay line holds this many past measurements
+/// plus the current one).
+pub const MAX_SENSOR_DELAY_SAMPLES: i32 = 1000;
+
 /// Every input the mixing outputs depend on.
 const W: &[u32] = &vr::OMEGAS;
 
@@ -50,6 +54,8 @@ fmi2_cs::variables! {
         pub const MEAS: [u32; 6] = [MEAS_X, MEAS_Y, MEAS_Z, MEAS_PHI, MEAS_THETA, MEAS_PSI];
         /// Rotor thrusts `f1..f4`.
         pub const FS: [u32; 4] = [F1, F2, F3, F4];
+        /// The applied rotor speeds `omega1_applied..omega4_applied`.
+        pub const OMEGAS_APPLIED: [u32; 4] = [OMEGA1_APPLIED, OMEGA2_APPLIED, OMEGA3_APPLIED, OMEGA4_APPLIED];
         /// Rotor reaction torques `tau1..tau4`.
         pub const TAUS: [u32; 4] = [TAU1, TAU2, TAU3, TAU4];
         /// The true-state outputs in the paper's state order x1..x12
@@ -163,6 +169,13 @@ fmi2_cs::variables! {
         // ---- outputs added beyond docs/interface.md ----------------------------------------------
         ON_GROUND "on_ground": bool_output("True while the vehicle is in contact with the ground (ground_contact on, z <= 0, vz <= 0)"),
         MAX_PITCH "max_pitch": param(std::f64::consts::FRAC_PI_2, "rad", "Validity limit on |theta| (> 0): a step that reaches it is discarded (fmi2Discard); pi/2 is the gimbal lock of the Euler angles of eq. 1, a larger value lets the equations run past it").gt(0.0),
+        // ---- actuators and sensor (issue 13): appended, so no earlier reference moves -------
+        OMEGA1_APPLIED "omega1_applied": output("rad/s", "Rotor 1 speed applied now: the clamped command (motor_tau = 0) or the lagged rotor state (motor_tau > 0)").depends(W),
+        OMEGA2_APPLIED "omega2_applied": output("rad/s", "Rotor 2 speed applied now: the clamped command (motor_tau = 0) or the lagged rotor state (motor_tau > 0)").depends(W),
+        OMEGA3_APPLIED "omega3_applied": output("rad/s", "Rotor 3 speed applied now: the clamped command (motor_tau = 0) or the lagged rotor state (motor_tau > 0)").depends(W),
+        OMEGA4_APPLIED "omega4_applied": output("rad/s", "Rotor 4 speed applied now: the clamped command (motor_tau = 0) or the lagged rotor state (motor_tau > 0)").depends(W),
+        MOTOR_TAU "motor_tau": param(0.0, "s", "Rotor time constant tau (>= 0): tau w' = clamp(omega_cmd) - w; 0 applies the clamped command at once; rotors start at the clamped command of initialization").ge(0.0),
+        SENSOR_DELAY_SAMPLES "sensor_delay_samples": int_param(0, "Sensor delay in communication points (0..1000): meas_* at point k is the measurement taken at point k - N; the first measurement is repeated until N points exist").range(0.0, MAX_SENSOR_DELAY_SAMPLES as f64),
     ];
 }
 
@@ -186,5 +199,9 @@ fmi2_cs::parameters! {
         pub noise_seed: i32 = NOISE_SEED,
         pub noise_std_pos: f64 = NOISE_STD_POS,
         pub noise_std_att: f64 = NOISE_STD_ATT,
+        /// Rotor time constant [s] (0: no lag).
+        pub motor_tau: f64 = MOTOR_TAU,
+        /// Sensor delay in communication points (0..=[`MAX_SENSOR_DELAY_SAMPLES`]).
+        pub sensor_delay_samples: i32 = SENSOR_DELAY_SAMPLES,
     }
 }
