@@ -6,8 +6,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::disturbance::{time_tol, Profiles, Segment};
 use crate::dynamics::{
-    self, applied_speeds, mix, rk4_step, rk4_step_stages, substeps, Mixing, Params, State,
-    RATES, STATE_NAMES,
+    self, applied_speeds, mix, rk4_step, rk4_step_stages, substeps, Mixing, Params, State, RATES,
+    STATE_NAMES,
 };
 use crate::rotor::{self, ClampWarner};
 use crate::sensor::{DelayLine, Sensor};
@@ -360,14 +360,10 @@ impl Plant {
                 let w_end = rotor::lag(&self.w, w_applied, e_full);
                 let u_mid = mix(self.p.b, self.p.d, &w_mid);
                 let u_end = mix(self.p.b, self.p.d, &w_end);
-                self.x = rk4_step_stages(
-                    &self.p,
-                    [&u_start, &u_mid, &u_end],
-                    &self.x,
-                    ti,
-                    dt,
-                    |s| seg.at(s),
-                );
+                self.x =
+                    rk4_step_stages(&self.p, [&u_start, &u_mid, &u_end], &self.x, ti, dt, |s| {
+                        seg.at(s)
+                    });
                 self.w = w_end;
                 u_start = u_end;
             } else {

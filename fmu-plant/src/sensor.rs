@@ -98,7 +98,11 @@ impl DelayLine {
     /// A delay of `n` communication points.
     pub fn new(n: usize) -> Self {
         DelayLine {
-            buf: if n == 0 { Vec::new() } else { vec![[0.0; 6]; n + 1] },
+            buf: if n == 0 {
+                Vec::new()
+            } else {
+                vec![[0.0; 6]; n + 1]
+            },
             head: 0,
             filled: 0,
         }

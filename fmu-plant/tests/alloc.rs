@@ -52,3 +52,43 @@ fn do_step_does_not_allocate() {
     assert!(allocs() > after);
     drop(probe);
 }
+
+#[test]
+fn do_step_with_rotor_lag_and_sensor_delay_does_not_allocate() {
+    let vars = Plant::VARIABLES;
+    let vr = |n: &str| find_var(vars, n).unwrap().vr;
+    let mut v = Values::from_start(vars);
+    v.set_real(vr("noise_std_pos"), 0.01);
+    v.set_real(vr("motor_tau"), 0.04);
+    v.set_int(vr("sensor_delay_samples"), 1000);
+    let ws = [vr("omega1"), vr("omega2"), vr("omega3"), vr("omega4")];
+    let mut log = Log::silent(Plant::INFO.log_categories);
+    let mut p = Plant::new();
+    p.initialize(&mut v, 0.0, &mut log).unwrap();
+    // the layer's backup before every step: clone_from reuses the delay line's buffer
+    // once it has its length (the first backup allocates it)
+    let mut backup = Plant::new();
+    backup.clone_from(&p);
+
+    let before = allocs();
+    let mut t = 0.0;
+    let h = 1e-3;
+    for n in 0..3000 {
+        // climb, then a clamped command (the warning goes to a silent log)
+        let w = if n < 300 { 1.2 * HOVER_OMEGA } else { -1.0 };
+        for &r in &ws {
+            v.set_real(r, w);
+        }
+        p.update_outputs(&mut v, t, &mut log).unwrap();
+        backup.clone_from(&p);
+        p.do_step(&mut v, t, h, &mut log).unwrap();
+        t += h;
+    }
+    let after = allocs();
+    assert_eq!(
+        after - before,
+        0,
+        "do_step allocated {} times",
+        after - before
+    );
+}
