@@ -55,6 +55,11 @@ EXPECTED["noise_seed"] = (_PAR, "Integer", None)
 EXPECTED["omega_max"] = (_PAR, "Real", "rad/s")
 EXPECTED["ground_contact"] = (_PAR, "Boolean", None)
 EXPECTED["max_internal_step"] = (_PAR, "Real", "s")
+# (added) real actuators and sensors
+for i in range(1, 5):
+    EXPECTED[f"omega{i}_applied"] = (_OUT, "Real", "rad/s")
+EXPECTED["motor_tau"] = (_PAR, "Real", "s")
+EXPECTED["sensor_delay_samples"] = (_PAR, "Integer", None)
 
 # The six initial rates: docs/interface.md does not name them; these are the plant's names.
 INITIAL_RATES = {"vx0": "m/s", "vy0": "m/s", "vz0": "m/s", "phi_dot0": "rad/s",
