@@ -154,8 +154,8 @@ fn rotor_step_response_is_the_exponential() {
         set_omegas(v, w0);
     });
     // the rotors start at the clamped command of initialization
-    for i in 0..4 {
-        assert_eq!(sim.get(&format!("omega{}_applied", i + 1)), w0[i]);
+    for (i, w) in w0.iter().enumerate() {
+        assert_eq!(sim.get(&format!("omega{}_applied", i + 1)), *w);
     }
     sim.set_inputs(wc);
     // the applied speed does not jump with the command
