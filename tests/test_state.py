@@ -157,3 +157,33 @@ def test_noise_statistics(plant):
     ex, ephi = y[1:, 1] - y[1:, 0], y[1:, 3] - y[1:, 2]
     assert abs(np.std(ex) / 0.01 - 1) < 0.1 and abs(np.mean(ex)) < 0.001
     assert abs(np.std(ephi) / 0.002 - 1) < 0.1 and abs(np.mean(ephi)) < 0.0002
+
+
+def test_state_with_rotor_lag_and_sensor_delay(plant):
+    """The rotor speeds (motor_tau) and the delay line (sensor_delay_samples) are part of the
+    FMU state: restored in place and, serialized, into an instance started without them."""
+    outputs = OUTPUTS + ("omega1_applied", "omega2_applied", "f3", "U_phi")
+    lagged = dict(NOISY, motor_tau=0.03, sensor_delay_samples=25)
+    s = plant()
+    s.initialize(lagged)
+    n = 700
+    s.run(n, H, outputs, inputs=wobble)
+    state = s.fmu.getFMUstate()
+    blob = s.fmu.serializeFMUstate(state)
+    t0 = n * H
+    _, a = s.run(n, H, outputs, inputs=lambda k, t: wobble(k + n, t), t0=t0)
+    s.fmu.setFMUstate(state)
+    s.fmu.freeFMUstate(state)
+    _, b = s.run(n, H, outputs, inputs=lambda k, t: wobble(k + n, t), t0=t0)
+    assert _same_bits(a, b), "after fmi2SetFMUstate: " + _first_difference(a, b, outputs)
+
+    other = plant(instance_name="other")
+    other.initialize(NOISY)  # no lag, no delay: the state brings both
+    st = other.fmu.deSerializeFMUstate(blob)
+    other.fmu.setFMUstate(st)
+    other.fmu.freeFMUstate(st)
+    _, c = other.run(n, H, outputs, inputs=lambda k, t: wobble(k + n, t), t0=t0)
+    assert _same_bits(a, c), "serialized state in another instance: " + \
+        _first_difference(a, c, outputs)
+    # the features act: the applied speed lags the command, the measurement lags the truth
+    assert not np.array_equal(a[:, outputs.index("meas_z")], a[:, outputs.index("z")])
