@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
+from . import grid as gridmod
 from . import spec as sp
 
 PERCENTILES = (5, 25, 50, 75, 95, 99)
@@ -107,6 +108,25 @@ def summarize(c: sp.Campaign, rows: list, key: str) -> dict:
                      "rmse_pos_p50": float(np.median(x)) if len(x) else None,
                      "rmse_pos_p95": float(np.percentile(x, 95)) if len(x) else None}
         out["by_variant"] = bv
+    if c.grid is not None:
+        out["grid"] = grid_summary(c, rows)
+    return out
+
+
+def grid_summary(c: sp.Campaign, rows: list) -> dict:
+    """Per cell: median RMSE and failures; the largest usable level of a step axis."""
+    g = c.grid
+    out = {"design": g.design, "repeats": g.repeats, "cells": len(g.cells),
+           "axes": {a.name: {"levels": list(a.labels), "nominal": a.labels[a.nominal],
+                             "unit": a.unit} for a in g.axes},
+           "pairs": {}}
+    for a, b in g.pairs():
+        med, fail = gridmod.cell_table(g, rows, a, b, "rmse_pos")
+        out["pairs"][gridmod.group_name(a, b)] = {
+            "rmse_pos_median": med.tolist(), "failed_fraction": fail.tolist()}
+    step_axes = [a.name for a in g.axes if all(set(lvl) == {"step"} for lvl in a.levels)]
+    if step_axes:
+        out["largest_usable_step"] = gridmod.largest_usable(g, rows, step_axes[0])
     return out
 
 
@@ -119,8 +139,10 @@ def summary_markdown(s: dict) -> str:
          + (": " + ", ".join(f"{k} {v}" for k, v in sorted(s["failure_kinds"].items()))
             if s["failure_kinds"] else ""),
          f"(limits: position error {s['failure_limits']['max_position_error']} m, "
-         f"tilt {s['failure_limits']['max_tilt']} rad; an FMU error or a non-finite value "
-         "always fails).", ""]
+         f"tilt {s['failure_limits']['max_tilt']} rad"
+         + (f", position RMSE {s['failure_limits']['max_rmse']} m"
+            if s['failure_limits'].get('max_rmse') is not None else "")
+         + "; an FMU error or a non-finite value always fails).", ""]
     if "run" in s and s["run"].get("flights_per_minute"):
         r = s["run"]
         L += [f"This run: {r['flights_run']} flights on {r['workers']} worker(s) in "
@@ -131,6 +153,16 @@ def summary_markdown(s: dict) -> str:
     for m, p in s["percentiles_of_completed_flights"].items():
         L.append(f"| {m} | {p['unit']} | " + " | ".join(f"{p[k]:.4g}" for k in
                  ("p5", "p25", "p50", "p75", "p95", "p99", "max", "mean")) + " |")
+    if "grid" in s and "largest_usable_step" in s["grid"]:
+        u = s["grid"]["largest_usable_step"]
+        unit = f" {u['unit']}" if u["unit"] else ""
+        L += ["", f"Largest usable communication step (axis `{u['axis']}`: every flight up to "
+              f"that step tracked within the limits): **{u['nominal'] or 'none'}{unit}** with "
+              "the other axes nominal.", "",
+              "| with | level | largest usable step |", "|---|---|---|"]
+        for o, by in u["by"].items():
+            for lvl, v in by.items():
+                L.append(f"| {o} | {lvl} | {v or 'none'}{unit if v else ''} |")
     if "by_variant" in s:
         L += ["", "| variant | flights | failures | RMSE p50 [m] | RMSE p95 [m] |", "|---|---|---|---|---|"]
         for v, b in s["by_variant"].items():
@@ -215,6 +247,74 @@ def figures(c: sp.Campaign, rows: list, d: Path) -> list:
     fig.savefig(p, dpi=110)
     plt.close(fig)
     made.append(p.name)
+    if c.grid is not None:
+        made += grid_figures(c, rows, d, plt)
+    return made
+
+
+def grid_figures(c: sp.Campaign, rows: list, d: Path, plt) -> list:
+    """envelope_rmse.png and envelope_failure.png: a heat map per pair of grid axes."""
+    from matplotlib.colors import LogNorm
+    g = c.grid
+    pairs = g.pairs()
+    if not pairs:
+        return []
+    made = []
+    ncol = min(len(pairs), 5 if len(pairs) > 6 else 3)
+    nrow = -(-len(pairs) // ncol)
+    lim = c.failure
+    limits = ", ".join(f"{k} {v:g}" for k, v in lim.items() if v is not None)
+    for kind in ("rmse", "failure"):
+        fig, axs = plt.subplots(nrow, ncol, figsize=(4.3 * ncol, 3.9 * nrow), squeeze=False)
+        for ax in axs.flat[len(pairs):]:
+            ax.set_visible(False)
+        vals = []
+        for a, b in pairs:
+            med, fail = gridmod.cell_table(g, rows, a, b, "rmse_pos")
+            vals.append((med * 1000.0, fail))
+        finite = np.concatenate([m[np.isfinite(m) & (m > 0)] for m, _ in vals]) \
+            if vals else np.array([])
+        norm = (LogNorm(vmin=max(finite.min(), 1e-3), vmax=max(finite.max(), finite.min() * 1.01))
+                if kind == "rmse" and finite.size else None)
+        im = None
+        for ax, (a, b), (med, fail) in zip(axs.flat, pairs, vals):
+            A, B = g.axis(a), g.axis(b)
+            if kind == "rmse":
+                im = ax.imshow(med, origin="lower", aspect="auto", cmap="viridis", norm=norm)
+            else:
+                im = ax.imshow(fail, origin="lower", aspect="auto", cmap="Reds", vmin=0, vmax=1)
+            for i in range(med.shape[0]):
+                for j in range(med.shape[1]):
+                    if kind == "rmse":
+                        txt = "-" if not np.isfinite(med[i, j]) else f"{med[i, j]:.3g}"
+                        if np.isfinite(fail[i, j]) and fail[i, j] > 0:
+                            txt += "\n×" if fail[i, j] == 1 else f"\n{100 * fail[i, j]:.0f}%×"
+                        color = "w"
+                    else:
+                        txt = "-" if not np.isfinite(fail[i, j]) else f"{100 * fail[i, j]:.0f}%"
+                        color = "k" if not np.isfinite(fail[i, j]) or fail[i, j] < 0.5 else "w"
+                    ax.text(j, i, txt, ha="center", va="center", fontsize=7, color=color)
+            ax.set_xticks(range(len(B.labels)), B.labels, fontsize=7, rotation=30)
+            ax.set_yticks(range(len(A.labels)), A.labels, fontsize=7)
+            ax.set_xlabel(f"{b}" + (f" [{B.unit}]" if B.unit else ""), fontsize=8)
+            ax.set_ylabel(f"{a}" + (f" [{A.unit}]" if A.unit else ""), fontsize=8)
+            nominal = ", ".join(f"{o.name} {o.labels[o.nominal]}" for o in g.axes
+                                if o.name not in (a, b))
+            ax.set_title(f"others: {nominal}" if nominal and g.design != "full" else "",
+                         fontsize=7)
+        if im is not None:
+            cb = fig.colorbar(im, ax=axs.ravel().tolist(), shrink=0.8)
+            cb.set_label("median 3-D position RMSE [mm]" if kind == "rmse"
+                         else "flights failed [fraction]")
+        what = ("median 3-D position RMSE [mm] per cell (×: failed)" if kind == "rmse"
+                else "failed flights per cell")
+        fig.suptitle(f"{c.name}: {what}; {len(rows)} flights of {c.base['duration']:g} s, "
+                     f"{g.repeats} per cell, metrics over {summarize_window(c)}; "
+                     f"failure: {limits}", fontsize=9)
+        p = d / f"envelope_{kind}.png"
+        fig.savefig(p, dpi=110)
+        plt.close(fig)
+        made.append(p.name)
     return made
 
 

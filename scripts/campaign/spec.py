@@ -17,6 +17,7 @@ import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from . import grid as gridmod
 from . import rng
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -24,20 +25,21 @@ SCRIPTS = ROOT / "scripts"
 PLANT_FMU = ROOT / "dist" / "QuadrotorPlant.fmu"
 CONTROLLER_FMU = ROOT / "dist" / "QuadrotorController.fmu"
 PRESETS = ROOT / "fmu-controller" / "presets"
-FORMAT = 1   # of the chunk files; a change makes old chunks stale
+FORMAT = 2   # of the chunk files; a change makes old chunks stale
 
 TOP_KEYS = {"name", "description", "scenario", "flights", "seed", "chunk_size", "duration",
-            "inputs", "failure", "settle_time"}
+            "inputs", "failure", "settle_time", "grid"}
 CHANNELS = ("x", "y", "z", "phi", "theta", "psi")
 SCALAR_INPUTS = (["disturbance_seed", "noise_seed", "dist_gain"]
                  + [f"dist_gain_{c}" for c in CHANNELS]
                  + ["mass_scale", "inertia_scale", "Ix_scale", "Iy_scale", "Iz_scale",
-                    "noise_std_pos", "noise_std_att"])
-INTEGER_INPUTS = {"disturbance_seed", "noise_seed"}
+                    "noise_std_pos", "noise_std_att", "motor_tau", "sensor_delay_samples",
+                    "step"])
+INTEGER_INPUTS = {"disturbance_seed", "noise_seed", "sensor_delay_samples"}
 INPUT_KEYS = set(SCALAR_INPUTS) | {"gains", "gain_scales", "variant"}
 VARIANT_KEYS = {"name", "preset", "control_law", "use_disturbance_observer",
                 "use_state_observer", "parameters"}
-FAILURE_DEFAULTS = {"max_position_error": 0.5, "max_tilt": 1.0}
+FAILURE_DEFAULTS = {"max_position_error": 0.5, "max_tilt": 1.0, "max_rmse": None}
 DEFAULT_CHUNK = 20
 INT32 = (-(2 ** 31), 2 ** 31 - 1)
 
@@ -161,6 +163,7 @@ class Campaign:
     failure: dict
     settle_time: float
     models: Models
+    grid: "gridmod.Grid | None" = None
     raw: dict = field(default_factory=dict)
     replay_args: str = ""   # the command-line overrides a replay needs too (--duration, --out)
 
@@ -182,13 +185,30 @@ class Campaign:
                 v.get("preset") for v in _variants(self.inputs.get("variant"))}:
             if p:
                 presets[p] = load_preset(p)
-        return {"format": FORMAT, "base": base, "presets": presets, "seed": self.seed,
-                "chunk_size": self.chunk_size, "inputs": self.inputs, "failure": self.failure,
-                "settle_time": self.settle_time, "fmu_sha256": self.models.sha256}
+        out = {"format": FORMAT, "base": base, "presets": presets, "seed": self.seed,
+               "chunk_size": self.chunk_size, "inputs": self.inputs, "failure": self.failure,
+               "settle_time": self.settle_time, "fmu_sha256": self.models.sha256}
+        if self.grid is not None:
+            out["grid"] = self.grid.identity()
+        return out
 
     def key(self) -> str:
         s = json.dumps(self.identity(), sort_keys=True, separators=(",", ":"))
         return hashlib.sha256(s.encode()).hexdigest()
+
+
+def check_step(where, base, h) -> float:
+    """A communication step h that divides the base scenario's duration (as quadsim's
+    scenario check demands); returns it as a float."""
+    if isinstance(h, bool) or not isinstance(h, (int, float)) or not math.isfinite(h) or h <= 0:
+        raise CampaignError(f"{where} (communication step, s) must be a number > 0, got {json.dumps(h)}")
+    h = float(h)
+    dur = base["duration"]
+    n = math.floor(dur / h + 0.5)
+    if n < 1 or abs(n * h - dur) > 1e-9 * max(1.0, dur):
+        raise CampaignError(f"{where} = {h:g} s does not divide the duration {dur:g} s into "
+                            "whole steps")
+    return h
 
 
 def _variants(spec):
@@ -216,7 +236,7 @@ def load_campaign(path_or_dict, flights=None, duration=None, plant_fmu=PLANT_FMU
         src, here, stem = str(p), p.resolve().parent, p.stem
     try:
         return _load(raw, src, here, stem, flights, duration, plant_fmu, controller_fmu)
-    except (CampaignError, rng.DistributionError) as e:
+    except (CampaignError, rng.DistributionError, gridmod.GridError) as e:
         raise CampaignError(f"{src}: {e}") from None
 
 
@@ -249,10 +269,28 @@ def _load(raw, src, here, stem, flights, duration, plant_fmu, controller_fmu):
     except qs.ScenarioError as e:
         raise CampaignError(f"scenario: {e}") from None
 
+    inputs = raw.get("inputs", {})
+    _check_keys("inputs", inputs, INPUT_KEYS)
+    grid = None
+    if "grid" in raw:
+        def check_level(where, key, value):
+            rng.validate(where, value, integer=key in INTEGER_INPUTS)
+            if key == "step":
+                check_step(where, base, value)
+        grid = gridmod.parse(raw["grid"], set(SCALAR_INPUTS), check_level)
+        clash = sorted({k for a in grid.axes for lvl in a.levels for k in lvl} & set(inputs))
+        if clash:
+            raise CampaignError(f"{', '.join(clash)}: set by the grid and by inputs; keep one")
+
     n = flights if flights is not None else raw.get("flights")
+    if n is None and grid is not None:
+        n = grid.n_flights
     if n is None:
         raise CampaignError("\"flights\" (the number of flights) is required")
     n = _int("flights", n, 1, 10 ** 7)
+    if grid is not None and n > grid.n_flights:
+        raise CampaignError(f"flights = {n}, but the grid has {grid.n_flights} flights "
+                            f"({len(grid.cells)} cells x {grid.repeats} repeats)")
     seed = _int("seed", raw.get("seed", 0), 0, 2 ** 63 - 1)
     chunk = _int("chunk_size", raw.get("chunk_size", DEFAULT_CHUNK), 1, 10 ** 6)
     settle = raw.get("settle_time", 10.0)
@@ -268,8 +306,6 @@ def _load(raw, src, here, stem, flights, duration, plant_fmu, controller_fmu):
             raise CampaignError(f"failure.{k} must be a number > 0 or null (no limit)")
         failure[k] = None if x is None else float(x)
 
-    inputs = raw.get("inputs", {})
-    _check_keys("inputs", inputs, INPUT_KEYS)
     for k in SCALAR_INPUTS:
         if k in inputs:
             rng.validate(f"inputs.{k}", inputs[k], integer=k in INTEGER_INPUTS)
@@ -293,7 +329,7 @@ def _load(raw, src, here, stem, flights, duration, plant_fmu, controller_fmu):
             _check_variant(f"inputs.variant[{i}]", v, models)
     c = Campaign(name=name, description=raw.get("description", ""), source=src, base=base,
                  flights=n, seed=seed, chunk_size=chunk, inputs=inputs, failure=failure,
-                 settle_time=float(settle), models=models, raw=raw)
+                 settle_time=float(settle), models=models, grid=grid, raw=raw)
     # every flight must resolve: check the first few (a bad range shows at once)
     for k in range(min(n, 3)):
         worker_spec(c, k)
@@ -338,13 +374,15 @@ def flight_inputs(c: Campaign, k: int):
     s["description"] = (f"flight {k} of campaign {c.name} (seed {c.seed}); "
                         f"base: {c.base.get('description', c.base['name'])}")
     pp, cp = s["plant"]["parameters"], s["controller"]["parameters"]
-    inp = c.inputs
+    inp = c.inputs if c.grid is None else {**c.inputs, **c.grid.inputs(k)}
     M = c.models
 
     def draw(name, spec):
         return rng.draw(spec, c.seed, k, name)
 
     row = {"flight": k}
+    if c.grid is not None:
+        row.update(c.grid.columns(k))
     # controller variant first: the nominal values and gains below read the values it sets
     if "variant" in inp:
         v = draw("variant", inp["variant"])
@@ -413,6 +451,17 @@ def flight_inputs(c: Campaign, k: int):
         if key in inp:
             pp[key] = float(draw(key, inp[key]))
         row[key] = float(plant_value(key))
+
+    if "step" in inp:
+        s["step"] = check_step("inputs.step", c.base, draw("step", inp["step"]))
+    row["step"] = float(s["step"])
+    if "motor_tau" in inp:
+        pp["motor_tau"] = float(draw("motor_tau", inp["motor_tau"]))
+    row["motor_tau"] = float(plant_value("motor_tau"))
+    if "sensor_delay_samples" in inp:
+        pp["sensor_delay_samples"] = int(draw("sensor_delay_samples", inp["sensor_delay_samples"]))
+    row["sensor_delay_samples"] = int(plant_value("sensor_delay_samples"))
+    row["sensor_delay_s"] = row["sensor_delay_samples"] * row["step"]
 
     for pname in sorted(inp.get("gains", {})):
         cp[pname] = float(draw(f"gains.{pname}", inp["gains"][pname]))

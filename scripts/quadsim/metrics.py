@@ -143,14 +143,15 @@ def _nan(x):
     return math.nan if x is None else x
 
 
-def flight_row(res, settle=SETTLE, max_position_error=None, max_tilt=None) -> dict:
+def flight_row(res, settle=SETTLE, max_position_error=None, max_tilt=None, max_rmse=None) -> dict:
     """A campaign flight's table row (docs/campaigns.md) from a run that recorded at least
     :data:`FLIGHT_COLUMNS`: the tracking errors over the metric window (no value: NaN), roll,
     pitch and saturation over the whole flight, and whether the flight failed: the run itself
     failed (``failure_kind`` from quadsim's error: ``diverged`` for a step the FMU discarded,
     ``non_finite``, else ``fmu_error``), or the 3-D position error passed
     ``max_position_error`` in the window, or the tilt (max of |roll|, |pitch|) passed
-    ``max_tilt`` (None: no limit)."""
+    ``max_tilt``, or the 3-D position RMSE over the window passed ``max_rmse`` (None: no
+    limit)."""
     s, c = res.scenario, _columns(res)
     t = res.data[:, 0]
     t0 = s["start_time"]
@@ -176,12 +177,16 @@ def flight_row(res, settle=SETTLE, max_position_error=None, max_tilt=None) -> di
         kind, t_fail = "max_error", float(t[tr["window"]][i])
         reason = (f"position error {out['max_err']:.4g} m > {max_position_error:g} m "
                   f"(first at t = {t_fail:.3f} s)")
-    elif max_tilt is not None and len(t):
+    if not kind and max_tilt is not None and len(t):
         tilt = np.maximum(np.abs(phi), np.abs(theta))
         if tilt.max() > max_tilt:
             i = int(np.argmax(tilt > max_tilt))
             kind, t_fail = "max_tilt", float(t[i])
             reason = f"tilt {tilt.max():.4g} rad > {max_tilt:g} rad (first at t = {t_fail:.3f} s)"
+    if not kind and max_rmse is not None and math.isfinite(out["rmse_pos"]) \
+            and out["rmse_pos"] > max_rmse:
+        kind, t_fail = "rmse", math.nan
+        reason = f"position RMSE {out['rmse_pos']:.4g} m > {max_rmse:g} m"
     out["failed"] = bool(kind)
     out["failure_kind"] = kind
     out["failure_reason"] = reason

@@ -1,0 +1,220 @@
+"""Grid campaigns (docs/campaigns.md "Grids", scripts/campaign/grid.py): the cells flown,
+the inputs they set (communication step, rotor time constant, sensor delay, noise, mass), the
+RMSE failure limit, and the envelope report (heat maps, largest usable step)."""
+
+from __future__ import annotations
+
+import copy
+import json
+import math
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+SCRIPTS = ROOT / "scripts"
+if str(SCRIPTS) not in sys.path:
+    sys.path.insert(0, str(SCRIPTS))
+
+pytest.importorskip("distributed")
+pytest.importorskip("pyarrow")
+
+from campaign import engine, grid, spec, worker  # noqa: E402
+
+NOISE = {"name": "noise", "nominal": "none", "levels": [
+    {"label": "none", "noise_std_pos": 0.0, "noise_std_att": 0.0},
+    {"label": "1 cm", "noise_std_pos": 0.01, "noise_std_att": 0.005}]}
+GRID = {
+    "name": "grid",
+    "scenario": "scenarios/paper_mission.json",
+    "duration": 3.0,
+    "settle_time": 1.0,
+    "seed": 3,
+    "chunk_size": 3,
+    "inputs": {"noise_seed": {"dist": "sequence", "start": 1}},
+    "grid": {"design": "pairs", "repeats": 2, "axes": [
+        NOISE,
+        {"name": "motor_tau", "levels": [0.0, 0.02], "unit": "s"},
+        {"name": "step", "levels": [0.001, 0.005, 0.01], "unit": "s"},
+        {"name": "sensor_delay_samples", "levels": [0, 3], "nominal": 0}]},
+}
+
+
+def _campaign(d=GRID, **kw):
+    return spec.load_campaign(copy.deepcopy(d), **kw)
+
+
+# ---- the cells -----------------------------------------------------------------------------
+def test_pairs_design_flies_every_pair_with_the_others_nominal():
+    c = _campaign()
+    g = c.grid
+    sizes = [2, 2, 3, 2]
+    want = sum(sizes[i] * sizes[j] for i in range(4) for j in range(i + 1, 4))
+    assert len(g.cells) == want == 4 + 6 + 4 + 6 + 4 + 6
+    assert c.flights == g.n_flights == 2 * want
+    seen = set()
+    for k in range(c.flights):
+        group, idx, rep = g.cell(k)
+        assert rep == k % 2
+        a, b = group.split(" x ")
+        for ax in g.axes:
+            if ax.name not in (a, b):
+                assert idx[ax.name] == ax.nominal
+        seen.add((group, tuple(sorted(idx.items()))))
+    assert len(seen) == want     # every cell once (its two repeats share it)
+
+
+def test_full_design_is_the_product_and_flights_can_be_fewer():
+    d = copy.deepcopy(GRID)
+    d["grid"]["design"] = "full"
+    c = _campaign(d)
+    assert len(c.grid.cells) == 2 * 2 * 3 * 2 and c.flights == 48
+    assert {grp for grp, _ in c.grid.cells} == {"full"}
+    assert _campaign(d, flights=5).flights == 5
+
+
+def test_the_cell_reaches_the_scenario_and_the_row():
+    c = _campaign()
+    g = c.grid
+    for k in range(c.flights):
+        row, s = spec.flight_inputs(c, k)
+        _, idx, rep = g.cell(k)
+        pp = s["plant"]["parameters"]
+        step = g.axis("step").levels[idx["step"]]["step"]
+        assert s["step"] == row["step"] == step
+        assert pp.get("motor_tau", 0.0) == row["motor_tau"] == [0.0, 0.02][idx["motor_tau"]]
+        n = [0, 3][idx["sensor_delay_samples"]]
+        assert row["sensor_delay_samples"] == n and row["sensor_delay_s"] == n * step
+        lvl = NOISE["levels"][idx["noise"]]
+        assert row["noise_std_pos"] == lvl["noise_std_pos"]
+        assert row["noise_std_att"] == lvl["noise_std_att"]
+        assert row["noise_seed"] == 1 + k == pp["noise_seed"]   # a new seed per flight
+        assert row["grid.noise"] == lvl["label"] and row["grid_repeat"] == rep
+        import quadsim
+        quadsim.load_scenario(s)    # a scenario the quadsim master accepts as it is
+
+
+@pytest.mark.parametrize("change, msg", [
+    (lambda d: d["grid"].update(design="latin"), "grid.design"),
+    (lambda d: d["grid"].update(repeats=0), "grid.repeats"),
+    (lambda d: d["grid"].update(shape=1), "unknown key"),
+    (lambda d: d["grid"]["axes"].append({"name": "wind", "levels": [1, 2]}), "must be an input"),
+    (lambda d: d["grid"]["axes"].append({"name": "m", "levels": [{"mas_scale": 1.0}]}),
+     "not a grid input"),
+    (lambda d: d["grid"]["axes"].append({"name": "noise", "levels": [0.0]}), "unique"),
+    (lambda d: d["grid"]["axes"].append({"name": "n2", "levels": [{"noise_std_pos": 0.1}]}),
+     "set by two axes"),
+    (lambda d: d["grid"]["axes"][0]["levels"][1].pop("noise_std_att"), "every level must set"),
+    (lambda d: d["grid"]["axes"][2]["levels"].append(0.007), "does not divide"),
+    (lambda d: d["grid"]["axes"][2]["levels"].append(-0.001), "must be a number > 0"),
+    (lambda d: d["grid"]["axes"][1].update(nominal=0.5), "not one of its levels"),
+    (lambda d: d["grid"]["axes"][1].update(levels=[0.0, 0.0]), "labels must differ"),
+    (lambda d: d["grid"]["axes"][1].update(levels=[0.0, {"motor_tau": {"dist": "uniform"}}]),
+     "a grid level is a constant"),
+    (lambda d: d["inputs"].update(motor_tau=0.01), "set by the grid and by inputs"),
+    (lambda d: d.update(flights=10 ** 4), "the grid has"),
+    (lambda d: d["grid"]["axes"][1].update(levels=[0.0, -1.0]), "below its minimum"),
+])
+def test_bad_grids_are_refused(change, msg):
+    d = copy.deepcopy(GRID)
+    change(d)
+    with pytest.raises(spec.CampaignError, match=msg):
+        c = _campaign(d)
+        for k in range(c.flights):      # a bad value shows at the latest in a worker spec
+            spec.worker_spec(c, k)
+
+
+# ---- flights -------------------------------------------------------------------------------
+def test_a_grid_flight_flies_as_quadsim_at_its_step():
+    """Flight with a 5 ms step, 20 ms rotor lag and a 3-sample delay: the worker's row equals
+    the quadsim master's run of the same scenario, and the run had duration / step steps."""
+    import quadsim
+    from quadsim.metrics import flight_row
+    c = _campaign()
+    k = next(k for k in range(c.flights)
+             if spec.flight_inputs(c, k)[0]["step"] == 0.005
+             and spec.flight_inputs(c, k)[0]["motor_tau"] == 0.02)
+    ws = spec.worker_spec(c, k)
+    pair = worker.Pair(worker.FlightSetup.from_files(spec.PLANT_FMU, spec.CONTROLLER_FMU))
+    try:
+        row = pair.fly(ws)
+    finally:
+        pair.close()
+    res = quadsim.run_scenario(spec.flight_scenario(c, k), out_dir=None)
+    assert res.ok
+    t = res.data[:, 0]
+    assert len(t) == round(3.0 / 0.005) + 1 and t[1] - t[0] == pytest.approx(0.005)
+    ref = flight_row(res, c.settle_time, **c.failure)
+    for key in ("rmse_x", "rmse_y", "rmse_z", "max_err", "saturation_time_s"):
+        assert row[key] == ref[key], key
+
+
+def test_rmse_limit_fails_a_flight_that_tracks_worse():
+    d = copy.deepcopy(GRID)
+    d["failure"] = {"max_rmse": 1e-9}
+    c = _campaign(d)
+    pair = worker.Pair(worker.FlightSetup.from_files(spec.PLANT_FMU, spec.CONTROLLER_FMU))
+    try:
+        r = pair.fly(spec.worker_spec(c, 0))
+    finally:
+        pair.close()
+    assert r["completed"] and r["failed"] and r["failure_kind"] == "rmse"
+    assert f"{r['rmse_pos']:.4g}" in r["failure_reason"]
+
+
+# ---- the envelope report -------------------------------------------------------------------
+def _fake_rows(g, failed):
+    rows = []
+    for k in range(g.n_flights):
+        row = {"flight": k, **g.columns(k), "completed": True}
+        row["failed"] = failed(row)
+        row["rmse_pos"] = 0.01 * (1 + row["grid.step_index"]) + 0.001 * row["grid_repeat"]
+        rows.append(row)
+    return rows
+
+
+def test_largest_usable_step_counts_from_the_smallest():
+    c = _campaign()
+    g = c.grid
+    # fails from 10 ms on; with rotor lag already at 5 ms; the delayed sensor fails one repeat
+    # of the 1 ms cell only (so the delay's largest usable step is none)
+    rows = _fake_rows(g, lambda r: r["grid.step_index"] >= 2
+                      or (r["grid.motor_tau_index"] == 1 and r["grid.step_index"] >= 1)
+                      or (r["grid.sensor_delay_samples_index"] == 1 and r["grid.step_index"] == 0
+                          and r["grid_repeat"] == 1))
+    u = grid.largest_usable(g, rows, "step")
+    assert u["nominal"] == "0.005"
+    assert u["by"]["motor_tau"] == {"0": "0.005", "0.02": "0.001"}
+    assert u["by"]["sensor_delay_samples"] == {"0": "0.005", "3": None}
+    assert u["by"]["noise"] == {"none": "0.005", "1 cm": "0.005"}
+    med, fail = grid.cell_table(g, rows, "motor_tau", "step", "rmse_pos")
+    assert med.shape == (2, 3)
+    assert med[0, 1] == pytest.approx(0.0205)          # median over the two repeats
+    assert fail.tolist() == [[0, 0, 1], [0, 1, 1]]
+
+
+def test_a_grid_campaign_writes_the_envelope(tmp_path):
+    d = copy.deepcopy(GRID)
+    d["grid"] = {"repeats": 1, "axes": [NOISE, {"name": "step", "levels": [0.001, 0.01]}]}
+    c = _campaign(d)
+    out = tmp_path / "grid"
+    s = engine.run_campaign(c, out, workers=1, progress=False, log=lambda m: None)
+    assert s["flights_done"] == 4
+    for f in ("envelope_rmse.png", "envelope_failure.png", "flights.csv", "summary.md"):
+        assert (out / f).is_file(), f
+    js = json.loads((out / "summary.json").read_text())
+    pair = js["grid"]["pairs"]["noise x step"]
+    import pyarrow.parquet as pq
+    t = pq.read_table(out / "flights.parquet").to_pylist()
+    for r in t:
+        got = pair["rmse_pos_median"][r["grid.noise_index"]][r["grid.step_index"]]
+        assert got == r["rmse_pos"] and math.isfinite(got)
+    u = js["grid"]["largest_usable_step"]
+    ok = [r["grid.step"] for r in sorted(t, key=lambda r: r["step"])
+          if r["grid.noise_index"] == 0]
+    first_fail = next((i for i, r in enumerate(sorted(
+        [r for r in t if r["grid.noise_index"] == 0], key=lambda r: r["step"])) if r["failed"]),
+        len(ok))
+    assert u["nominal"] == (ok[first_fail - 1] if first_fail else None)
+    assert "Largest usable communication step" in (out / "summary.md").read_text()
