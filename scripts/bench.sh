@@ -12,7 +12,7 @@
 #   (a)  instance  through fmi2_cs::Instance, no FFI (tests/common wiring)  target/release/mission
 #   (a') abi       through the C entry points fmi2_cs::abi, in process      target/release/mission
 #   (b)  quadsim   the native Rust master (fmi crate, dlopen of dist/*.fmu), CSV off / every step
-#   (c)  fmpy      the fmpy master scripts/quadsim run_scenario (in memory, no CSV, no figures)
+#   (c)  fmpy      the fmpy master python/quadsim run_scenario (in memory, no CSV, no figures)
 # Masters: (T(mission) - T(1 s mission)) / steps, so loading the FMUs cancels out.
 # Timings taken while other processes compile or test are noisy: the script says when cargo
 # runs; re-run on a quiet machine for the final table.

@@ -36,7 +36,7 @@ from pathlib import Path
 
 from lxml import etree
 
-from quadsim.wiring import WIRING  # scripts/quadsim, next to this script
+from quadsim.wiring import WIRING  # the quadsim package (python/quadsim)
 
 ROOT = Path(__file__).resolve().parent.parent
 SCHEMA_DIR = ROOT / "ssp" / "schema"

@@ -6,10 +6,8 @@
 """
 
 import sys
-from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
+from quadsim.campaign.cli import main
 
 if __name__ == "__main__":
-    from campaign.cli import main
     sys.exit(main())

@@ -12,11 +12,8 @@ flight completed but one failed its limits (the scenario's "limits").
 """
 
 import sys
-from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-
-from quadsim.cli import main  # noqa: E402
+from quadsim.cli import main
 
 if __name__ == "__main__":
     sys.exit(main(prog="fly.py"))

@@ -6,7 +6,9 @@
 #    a Rust compiler + std source from Debian (bookworm-security's rustc-web 1.96, pinned
 #    below) fetched with `apt-get download` and unpacked into .toolchains/rust-win64 (they
 #    conflict with Debian's rustc, so they are not installed); skipped with FMU_SKIP_WIN64=1;
-#  - .venv at the repository root with the pinned requirements.txt (Python 3.11).
+#  - .venv at the repository root with the pinned requirements.txt (Python 3.11), and the
+#    project's Python package `quadsim` (pyproject.toml, python/quadsim) installed into it in
+#    editable mode, with its console commands (quadsim-fly, quadsim-compare, ...).
 #
 # The venv is reinstalled only when requirements.txt changed: its sha256 is kept in
 # .venv/.requirements.sha256 after a successful install.
@@ -126,6 +128,20 @@ else
     "$VENV/bin/python" -m pip install -q --disable-pip-version-check -r requirements.txt
     "$VENV/bin/python" -c 'import fmpy, numpy, scipy, matplotlib, pytest, lxml'
     echo "$want" > "$STAMP"
+fi
+
+# the package, editable: python/ stays the source; reinstalled when pyproject.toml changed
+PKG_STAMP="$VENV/.pyproject.sha256"
+pkg_want="$(cat pyproject.toml requirements.txt | sha256sum | cut -d' ' -f1)"
+if [ -f "$PKG_STAMP" ] && [ "$(cat "$PKG_STAMP")" = "$pkg_want" ] \
+        && (cd / && "$VENV/bin/python" -c 'import quadsim' 2>/dev/null); then
+    log "python package quadsim: up to date (editable, python/quadsim)"
+else
+    log "python package quadsim: installing (pip install -e ., editable)"
+    "$VENV/bin/python" -m pip install -q --disable-pip-version-check --no-deps \
+        --no-build-isolation -e "$ROOT"
+    (cd / && "$VENV/bin/python" -c 'import quadsim, quadsim.campaign')
+    echo "$pkg_want" > "$PKG_STAMP"
 fi
 
 log "done"

@@ -31,7 +31,6 @@ PY = sys.executable
 @pytest.fixture(scope="module", autouse=True)
 def fmus_unzipped(tmp_path_factory):
     """Both FMUs unzipped once for every child process of this module."""
-    sys.path.insert(0, str(SUITE))
     import fmi2
     d = fmi2.extract(str(tmp_path_factory.mktemp("abi_fmus")))
     os.environ["ABI_SUITE_FMUS"] = d

@@ -1,4 +1,4 @@
-"""Monte Carlo campaigns on Dask (scripts/campaign/, docs/campaigns.md).
+"""Monte Carlo campaigns on Dask (python/quadsim/campaign/, docs/campaigns.md).
 
 Small campaigns (8 flights of 3 s): the same table with one and with two workers, a killed
 and resumed campaign gives the table of an uninterrupted one, reused FMU instances fly as fresh
@@ -20,13 +20,11 @@ import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
 SCRIPTS = ROOT / "scripts"
-if str(SCRIPTS) not in sys.path:
-    sys.path.insert(0, str(SCRIPTS))
 
 pytest.importorskip("distributed")
 pytest.importorskip("pyarrow")
 
-from campaign import engine, rng, spec, worker  # noqa: E402
+from quadsim.campaign import engine, rng, spec, worker  # noqa: E402
 
 SMALL = {
     "name": "small",

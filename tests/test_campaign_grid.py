@@ -1,4 +1,4 @@
-"""Grid campaigns (docs/campaigns.md "Grids", scripts/campaign/grid.py): the cells flown,
+"""Grid campaigns (docs/campaigns.md "Grids", python/quadsim/campaign/grid.py): the cells flown,
 the inputs they set (communication step, rotor time constant, sensor delay, noise, mass), the
 RMSE failure limit, and the envelope report (heat maps, largest usable step)."""
 
@@ -7,20 +7,16 @@ from __future__ import annotations
 import copy
 import json
 import math
-import sys
 from pathlib import Path
 
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
-SCRIPTS = ROOT / "scripts"
-if str(SCRIPTS) not in sys.path:
-    sys.path.insert(0, str(SCRIPTS))
 
 pytest.importorskip("distributed")
 pytest.importorskip("pyarrow")
 
-from campaign import engine, grid, spec, worker  # noqa: E402
+from quadsim.campaign import engine, grid, spec, worker  # noqa: E402
 
 NOISE = {"name": "noise", "nominal": "none", "levels": [
     {"label": "none", "noise_std_pos": 0.0, "noise_std_att": 0.0},

@@ -1,4 +1,4 @@
-"""The paper mission through the fmpy master (scripts/quadsim) on the packed FMUs in dist/.
+"""The paper mission through the fmpy master (python/quadsim) on the packed FMUs in dist/.
 
 Each distinct 120 s flight runs once per session (module-scoped fixture, in memory, no files):
 defaults at 1 ms Gauss-Seidel, Jacobi, 0.5 ms, and the disturbance observer switched off.
@@ -8,14 +8,12 @@ The thresholds are the acceptance criteria of the closed loop (docs/controller.m
 from __future__ import annotations
 
 import math
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT / "scripts"))
 
 from quadsim import load_scenario, run_scenario  # noqa: E402
 

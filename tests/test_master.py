@@ -1,4 +1,4 @@
-"""The fmpy master itself (scripts/quadsim): scenario validation, failing runs, the CSV of the
+"""The fmpy master itself (python/quadsim): scenario validation, failing runs, the CSV of the
 contract (docs/scenario-format.md), output thinning, external references, figures."""
 
 from __future__ import annotations
@@ -12,7 +12,6 @@ import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT / "scripts"))
 
 from quadsim import ScenarioError, load_scenario, run_scenario  # noqa: E402
 from quadsim.fmu import fmu_info  # noqa: E402

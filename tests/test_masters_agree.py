@@ -1,5 +1,5 @@
 """The two closed-loop masters agree: the native Rust master (``target/release/quadsim``, crate
-``master/``) and the fmpy master (``scripts/quadsim/``) fly the same short scenarios and write the
+``master/``) and the fmpy master (``python/quadsim/``) fly the same short scenarios and write the
 same ``trajectory.csv`` header and numbers to 1e-9 (docs/scenario-format.md is their contract).
 
 Scenarios: a few seconds of the paper mission in Gauss-Seidel and in Jacobi, an external
@@ -15,7 +15,6 @@ from __future__ import annotations
 import copy
 import json
 import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -95,14 +94,11 @@ def rust_master():
 
 @pytest.fixture(scope="session")
 def fmpy_master():
-    """The fmpy master package scripts/quadsim."""
-    scripts = str(ROOT / "scripts")
-    if scripts not in sys.path:
-        sys.path.insert(0, scripts)
+    """The fmpy master package python/quadsim."""
     try:
         import quadsim
     except ImportError as e:
-        pytest.fail(f"the fmpy master scripts/quadsim cannot be imported: {e}", pytrace=False)
+        pytest.fail(f"the fmpy master python/quadsim cannot be imported: {e}", pytrace=False)
     return quadsim
 
 

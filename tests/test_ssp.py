@@ -16,7 +16,6 @@ from __future__ import annotations
 import json
 import math
 import shutil
-import sys
 import tempfile
 import zipfile
 from pathlib import Path
@@ -26,7 +25,6 @@ import pytest
 from lxml import etree
 
 ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT / "scripts"))
 
 import build_ssp  # noqa: E402
 import run_ssp  # noqa: E402
@@ -304,12 +302,12 @@ def test_table2_differs_from_default(libcosim_runs):
 
 
 def test_quadsim_jacobi_agrees_if_available(own_runs_scenario_clock, libcosim_runs):
-    """The project's fmpy master (scripts/quadsim) in Jacobi mode flies our loop's flight
+    """The project's fmpy master (python/quadsim) in Jacobi mode flies our loop's flight
     (same clock: t_k = k h) and so libcosim's within the clock sensitivity."""
     try:
         from quadsim import run_scenario
     except Exception as e:  # being written in parallel
-        pytest.skip(f"scripts/quadsim not importable: {e}")
+        pytest.skip(f"python/quadsim not importable: {e}")
     scenario = {"name": "ssp_check", "duration": DURATION, "step": STEP, "algorithm": "jacobi",
                 "plant": {"parameters": {"x0": 0.0, "y0": 2.0, "z0": 0.0, "disturbances": True}},
                 "controller": {"preset": "default"}}
@@ -326,7 +324,7 @@ def test_quadsim_jacobi_agrees_if_available(own_runs_scenario_clock, libcosim_ru
 
 @pytest.mark.parametrize("preset", ["default", "table2"])
 def test_our_master_in_libcosims_clock_agrees_with_libcosim(libcosim_runs, preset):
-    """Issue 4's criterion: libcosim and our master (scripts/quadsim) in the same algorithm
+    """Issue 4's criterion: libcosim and our master (python/quadsim) in the same algorithm
     (Jacobi) and on the same communication points (clock "nanoseconds") agree to 1e-6 on the
     final state of a 20 s run."""
     from quadsim import run_scenario

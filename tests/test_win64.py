@@ -5,7 +5,7 @@ for Windows (it loads binaries/win64/*.dll with LoadLibrary and runs under Debia
 and with gcc for Linux (binaries/linux64/*.so with dlopen). Both fly the first 20 s of the
 paper mission at 1 ms through the closed loop of docs/scenario-format.md and write every
 output of both FMUs at every step as raw doubles; the two files must be equal byte for byte,
-and the linux64 run must equal the fmpy master's (scripts/quadsim) to the last bit too. The
+and the linux64 run must equal the fmpy master's (python/quadsim) to the last bit too. The
 same program runs the state machine and misuse essentials (wrong GUID, calls in the wrong
 state, FMU state get/set and serialize/deserialize round trips) on each DLL and each .so.
 
@@ -23,7 +23,6 @@ import os
 import shutil
 import struct
 import subprocess
-import sys
 import zipfile
 from pathlib import Path
 
@@ -31,7 +30,6 @@ import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT / "scripts"))
 
 import quadsim.scenario as sc  # noqa: E402
 from quadsim.master import run_scenario  # noqa: E402

@@ -2,7 +2,7 @@
 //!
 //! Loads `QuadrotorPlant.fmu` and `QuadrotorController.fmu` through the `fmi` crate and runs the
 //! loop of `docs/scenario-format.md` (the contract shared with the fmpy master in
-//! `scripts/quadsim/`) with the `cosim` crate's stepping function: initialization,
+//! `python/quadsim/`) with the `cosim` crate's stepping function: initialization,
 //! Gauss-Seidel (plant first) or Jacobi stepping with `t_k = start_time + k * step`, rows
 //! recorded into a preallocated buffer, and `out/<name>/trajectory.csv` + `summary.json`
 //! written at the end.

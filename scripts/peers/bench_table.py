@@ -7,7 +7,6 @@ import os
 import subprocess
 import sys
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import timing  # noqa: E402
 
 MISSION, MEM = timing.MISSION, os.path.join(timing.ROOT, "target", "release", "mem")

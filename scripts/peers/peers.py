@@ -22,7 +22,6 @@ import time
 import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, HERE)
 import quad_plant  # noqa: E402
 import timing  # noqa: E402
 

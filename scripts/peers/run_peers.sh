@@ -33,6 +33,12 @@ if [ ! -f "$STAMP" ] || [ "$(cat "$STAMP")" != "$want" ]; then
     "$VENV/bin/python" -c 'import rotorpy, pythonfmu, numpy, fmpy'
     echo "$want" > "$STAMP"
 fi
+# our fmpy master (the quadsim package, pyproject.toml) for the timing table; its own
+# dependencies are in the peers' requirements, so --no-deps
+if ! "$VENV/bin/python" -c 'import quadsim' 2>/dev/null; then
+    log "installing the quadsim package (editable) into $VENV"
+    "$VENV/bin/python" -m pip install -q --disable-pip-version-check --no-deps -e "$HERE/../.."
+fi
 
 for f in dist/QuadrotorPlant.fmu dist/QuadrotorController.fmu; do
     [ -f "$f" ] || { log "$f is missing: building the FMUs"; bash scripts/build_fmus.sh; break; }

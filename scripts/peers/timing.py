@@ -1,5 +1,5 @@
 """Timing helpers shared by scripts/bench.sh and scripts/peers/run_peers.sh: our closed loop
-under the native master (`quadsim`), under the fmpy master (`scripts/quadsim`,
+under the native master (`quadsim`), under the fmpy master (`python/quadsim`,
 `run_scenario`), and in process (`target/release/mission`), and a plant FMU alone under a
 plain fmpy loop.
 
@@ -92,7 +92,6 @@ def quadsim_us_per_step(duration=120.0, short=1.0, repeat=3, output_interval=Non
 def fmpy_master_us_per_step(duration=20.0, short=1.0, repeat=2, csv=False):
     """Microseconds per communication step of the fmpy master (`run_scenario`, in memory,
     no figures), or None if it cannot be imported or fails."""
-    sys.path.insert(0, os.path.join(ROOT, "scripts"))
     try:
         from quadsim import run_scenario  # noqa: PLC0415
     except Exception as e:  # noqa: BLE001

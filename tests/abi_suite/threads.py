@@ -18,7 +18,6 @@ import sys
 import threading
 import time
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import fmi2  # noqa: E402
 
 

@@ -15,7 +15,7 @@ from .engine import campaign_dir, run_campaign
 
 def parser():
     p = argparse.ArgumentParser(
-        prog="scripts/campaign.py",
+        prog="quadsim-campaign",
         description="Run a Monte Carlo campaign of the quadrotor closed loop on Dask "
                     "(docs/campaigns.md). Rerunning an interrupted campaign runs only its "
                     "missing chunks.")

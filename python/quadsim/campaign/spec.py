@@ -13,18 +13,17 @@ import copy
 import hashlib
 import json
 import math
-import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from .. import scenario as _sc
 from . import grid as gridmod
 from . import rng
 
-ROOT = Path(__file__).resolve().parents[2]
-SCRIPTS = ROOT / "scripts"
-PLANT_FMU = ROOT / "dist" / "QuadrotorPlant.fmu"
-CONTROLLER_FMU = ROOT / "dist" / "QuadrotorController.fmu"
-PRESETS = ROOT / "fmu-controller" / "presets"
+ROOT = _sc.ROOT
+PLANT_FMU = _sc.PLANT_FMU
+CONTROLLER_FMU = _sc.CONTROLLER_FMU
+PRESETS = _sc.PRESETS
 FORMAT = 2   # of the chunk files; a change makes old chunks stale
 
 TOP_KEYS = {"name", "description", "scenario", "flights", "seed", "chunk_size", "duration",
@@ -49,8 +48,6 @@ class CampaignError(ValueError):
 
 
 def _quadsim():
-    if str(SCRIPTS) not in sys.path:
-        sys.path.insert(0, str(SCRIPTS))
     import quadsim
     return quadsim
 

@@ -53,7 +53,7 @@ def summary_table(results) -> str:
     return "\n".join(lines)
 
 
-def parser(prog="quadsim"):
+def parser(prog="quadsim-fly"):
     p = argparse.ArgumentParser(prog=prog, description=__doc__)
     p.add_argument("scenarios", nargs="*", type=Path,
                    help=f"scenario JSON files (default: {DEFAULT_SCENARIO.relative_to(sc.ROOT)})")
@@ -65,7 +65,7 @@ def parser(prog="quadsim"):
     return p
 
 
-def main(argv=None, prog="quadsim") -> int:
+def main(argv=None, prog="quadsim-fly") -> int:
     args = parser(prog).parse_args(argv)
     paths = args.scenarios or [DEFAULT_SCENARIO]
     for f in (args.plant, args.controller):

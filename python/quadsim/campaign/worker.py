@@ -19,19 +19,14 @@ import atexit
 import hashlib
 import os
 import shutil
-import sys
 import tempfile
 import threading
 import time
 from dataclasses import dataclass
 
-# the loop and the metrics are the quadsim master's (scripts/quadsim), which sits next to this
-# package
-_SCRIPTS = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-if _SCRIPTS not in sys.path:
-    sys.path.insert(0, _SCRIPTS)
-from quadsim.master import Session  # noqa: E402
-from quadsim.metrics import FLIGHT_COLUMNS, flight_row  # noqa: E402
+# the loop and the metrics are the quadsim master's
+from ..master import Session
+from ..metrics import FLIGHT_COLUMNS, flight_row
 
 
 @dataclass

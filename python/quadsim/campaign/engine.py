@@ -103,20 +103,14 @@ def read_chunk(d: Path, i: int, key: str, expected: range):
 
 
 # ---- running -------------------------------------------------------------------------------
-def _export_path():
-    """Worker processes import this package: put scripts/ on their path."""
-    parts = [str(sp.SCRIPTS)] + [x for x in os.environ.get("PYTHONPATH", "").split(os.pathsep) if x]
-    os.environ["PYTHONPATH"] = os.pathsep.join(dict.fromkeys(parts))
-
-
 def _ship_package(client):
-    """An existing cluster whose workers cannot import this package and quadsim (whose loop
-    the workers fly) gets both as a zip, with the repository's wiring.json inside quadsim."""
+    """An existing cluster whose workers cannot import the quadsim package (whose loop and
+    campaign worker they run) gets it as a zip, with the repository's wiring.json inside."""
     def _can_import():   # defined here: pickled by value (the workers may not have the package)
         import importlib.util
         try:
             return all(importlib.util.find_spec(m) is not None
-                       for m in ("campaign.worker", "quadsim.master", "fmpy"))
+                       for m in ("quadsim.campaign.worker", "quadsim.master", "fmpy"))
         except ImportError:
             return False
 
@@ -140,12 +134,13 @@ def _ship_package(client):
 
 
 def write_package_zip(path):
-    """campaign/ and quadsim/ as an importable zip (what :func:`_ship_package` uploads)."""
+    """The quadsim package (with quadsim.campaign) as an importable zip (what
+    :func:`_ship_package` uploads)."""
     import zipfile
+    pkg = Path(__file__).resolve().parents[1]
     with zipfile.ZipFile(path, "w") as f:
-        for pkg in ("campaign", "quadsim"):
-            for p in sorted((sp.SCRIPTS / pkg).glob("*.py")):
-                f.write(p, f"{pkg}/{p.name}")
+        for p in sorted(pkg.rglob("*.py")):
+            f.write(p, f"quadsim/{p.relative_to(pkg).as_posix()}")
         f.write(sp.ROOT / "wiring.json", "quadsim/wiring.json")
 
 
@@ -159,12 +154,12 @@ def start_client(scheduler=None, workers=None):
             client.wait_for_workers(workers, timeout=120)
         _ship_package(client)
         return client, None
-    _export_path()
     n = workers or os.cpu_count() or 1
     cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
                            dashboard_address=None, silence_logs=logging.ERROR,
                            env={"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1",
-                                "MKL_NUM_THREADS": "1", "PYTHONPATH": os.environ["PYTHONPATH"]})
+                                "MKL_NUM_THREADS": "1",
+                                "PYTHONPATH": os.environ.get("PYTHONPATH", "")})
     return Client(cluster), cluster
 
 

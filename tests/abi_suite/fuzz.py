@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Longer fuzzing of the FMI boundary of dist/*.fmu than CI runs (tests/abi_suite/).
 
-    .venv/bin/python scripts/abi_fuzz.py [--examples N] [--steps K] [--states M] [--seed S]
+    .venv/bin/python tests/abi_suite/fuzz.py [--examples N] [--steps K] [--states M] [--seed S]
 
 1. random FMI call sequences (tests/abi_suite/random_sequences.py, hypothesis) with N
    examples per FMU (default 5000) of up to K calls (default 80);
@@ -21,9 +21,7 @@ import random
 import subprocess
 import sys
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-SUITE = os.path.join(ROOT, "tests", "abi_suite")
-sys.path.insert(0, SUITE)
+SUITE = os.path.dirname(os.path.abspath(__file__))
 
 
 def state_fuzz(fid: str, n: int, seed: int) -> dict:
