@@ -12,10 +12,18 @@ presets (fmu-controller/presets/*.json) and writes a zip with
                                      (h = 1 ms)
     resources/QuadrotorPlant.fmu
     resources/QuadrotorController.fmu
-    resources/mission.ssv            the plant's start values of the paper's mission (bound)
-    resources/default.ssv            controller preset `default` (bound)
-    resources/table2.ssv             controller preset `table2` (shipped, not bound)
-    resources/authors_code.ssv       controller preset `authors_code` (shipped, not bound)
+    resources/<set>.ssv              the controller's values of parameter set <set>: its preset
+                                     of that name (default, table2, authors_code)
+    resources/plant/<set>.ssv        the plant's values of parameter set <set>: the start of the
+                                     paper's mission (the same for every set)
+    resources/mission.ssv            the plant's mission start again, as set `mission` (not
+                                     bound: for tools that read it by name)
+
+Parameter sets: every set is bound on both components, under the same name (the `name` of
+each .ssv). Ecos applies one set name per run to every component bound to it. The bindings run
+default, table2, authors_code, default: a tool that applies only the first binding (libcosim)
+and one that applies every binding in order, a later one winning (SSP 1.0), both fly `default`
+(every set names the same parameters). run_ssp.py keeps the chosen set's bindings only.
 
 Every name written is checked against the FMUs' modelDescription.xml (causality, type, unit).
 The SSD and every SSV are validated against the SSP 1.0 schemas vendored in ssp/schema/ before
@@ -80,8 +88,14 @@ MISSION = {"x0": 0.0, "y0": 2.0, "z0": 0.0, "phi0": 0.0, "theta0": 0.0, "psi0": 
            "phi_dot0": 0.0, "theta_dot0": 0.0, "psi_dot0": 0.0,
            "disturbances": True}
 
+# The parameter sets: one per controller preset, each bound on both components under the
+# preset's name (the plant's half is the mission start). The first is what a tool that applies
+# the first binding (libcosim) flies.
 PRESETS = ["default", "table2", "authors_code"]
-BOUND_PRESET = "default"
+PLANT_SET_DIR = "plant"   # resources/plant/<set>.ssv
+# Binding order on each component: `default` first (libcosim applies the first binding only)
+# and last (SSP 1.0 applies all in order, a later binding winning).
+BINDING_ORDER = PRESETS + PRESETS[:1]
 
 FIXED_DATE = (1980, 1, 1, 0, 0, 0)
 BASE_UNIT_ATTRS = ["kg", "m", "s", "A", "K", "mol", "cd", "rad", "factor", "offset"]
@@ -197,7 +211,15 @@ def parameter_set(name: str, values: dict, model: ModelInfo, description: str):
     return root
 
 
-def component(name: str, fmu_name: str, model: ModelInfo, connectors, ssv_name: str):
+def plant_ssv(set_name: str) -> str:
+    return f"resources/{PLANT_SET_DIR}/{set_name}.ssv"
+
+
+def controller_ssv(set_name: str) -> str:
+    return f"resources/{set_name}.ssv"
+
+
+def component(name: str, fmu_name: str, model: ModelInfo, connectors, ssv_sources: list[str]):
     c = etree.Element(q("ssd", "Component"), name=name,
                       type="application/x-fmu-sharedlibrary",
                       source=f"resources/{fmu_name}", implementation="CoSimulation")
@@ -213,9 +235,9 @@ def component(name: str, fmu_name: str, model: ModelInfo, connectors, ssv_name: 
                 r.set("unit", v["unit"])
                 used_units.append(v["unit"])
     pbs = etree.SubElement(c, q("ssd", "ParameterBindings"))
-    etree.SubElement(pbs, q("ssd", "ParameterBinding"),
-                     type="application/x-ssp-parameter-set",
-                     source=f"resources/{ssv_name}.ssv")
+    for source in ssv_sources:
+        etree.SubElement(pbs, q("ssd", "ParameterBinding"),
+                         type="application/x-ssp-parameter-set", source=source)
     return c, used_units
 
 
@@ -230,10 +252,11 @@ def system_structure(plant: ModelInfo, controller: ModelInfo):
                "omega1..4 -> plant")
     elements = etree.SubElement(system, q("ssd", "Elements"))
     units = []
-    for name, fmu_name, model, connectors, ssv in [
-            (PLANT, PLANT_FMU, plant, PLANT_CONNECTORS, "mission"),
-            (CONTROLLER, CONTROLLER_FMU, controller, CONTROLLER_CONNECTORS, BOUND_PRESET)]:
-        c, used = component(name, fmu_name, model, connectors, ssv)
+    for name, fmu_name, model, connectors, sources in [
+            (PLANT, PLANT_FMU, plant, PLANT_CONNECTORS, [plant_ssv(p) for p in BINDING_ORDER]),
+            (CONTROLLER, CONTROLLER_FMU, controller, CONTROLLER_CONNECTORS,
+             [controller_ssv(p) for p in BINDING_ORDER])]:
+        c, used = component(name, fmu_name, model, connectors, sources)
         elements.append(c)
         units += [u for u in used if u not in units]
     connections = etree.SubElement(system, q("ssd", "Connections"))
@@ -320,21 +343,32 @@ def build(dist: Path, out: Path, check: bool = True) -> Path:
     files: list[tuple[str, bytes]] = []
     ssd = system_structure(plant, controller)
     files.append(("SystemStructure.ssd", xml_bytes(ssd)))
-    ssvs = [("mission", parameter_set("mission", MISSION, plant,
-                                      "Plant start values of the paper's mission: at rest on "
-                                      "the ground at (0, 2, 0), disturbances on"))]
+    mission_text = ("Plant start values of the paper's mission: at rest on the ground at "
+                    "(0, 2, 0), disturbances on")
+    # (entry, root): the controller's and the plant's half of every set, then `mission`
+    ssvs = []
+    presets = {p: load_preset(p) for p in PRESETS}
+    for p, values in presets.items():
+        if set(values) != set(presets[PRESETS[0]]):
+            raise BuildError(f"presets/{p}.json names other parameters than presets/{PRESETS[0]}.json "
+                             "(a later binding must override every value of the first)")
     for p in PRESETS:
-        ssvs.append((p, parameter_set(p, load_preset(p), controller,
-                                      f"Controller preset {p} (fmu-controller/presets/{p}.json)")))
+        ssvs.append((controller_ssv(p), parameter_set(
+            p, presets[p], controller,
+            f"Parameter set {p}, controller: preset {p} (fmu-controller/presets/{p}.json)")))
+    for p in PRESETS:
+        ssvs.append((plant_ssv(p), parameter_set(p, MISSION, plant,
+                                                 f"Parameter set {p}, plant: {mission_text}")))
+    ssvs.append(("resources/mission.ssv", parameter_set("mission", MISSION, plant, mission_text)))
     for name, root in ssvs:
-        files.append((f"resources/{name}.ssv", xml_bytes(root)))
+        files.append((name, xml_bytes(root)))
     files.append((f"resources/{PLANT_FMU}", plant_fmu.read_bytes()))
     files.append((f"resources/{CONTROLLER_FMU}", controller_fmu.read_bytes()))
 
     if check:
         errors = validate(ssd, "SystemStructureDescription.xsd", "SystemStructure.ssd")
         for name, root in ssvs:
-            errors += validate(root, "SystemStructureParameterValues.xsd", f"{name}.ssv")
+            errors += validate(root, "SystemStructureParameterValues.xsd", name)
         if errors:
             raise BuildError("schema validation failed:\n  " + "\n  ".join(errors))
 

@@ -218,16 +218,23 @@ def test_contents(ssp):
         ssd = etree.fromstring(zf.read("SystemStructure.ssd"))
         for fmu in ("QuadrotorPlant.fmu", "QuadrotorController.fmu"):
             assert zf.read(f"resources/{fmu}") == (ROOT / "dist" / fmu).read_bytes()
-    assert names == {"SystemStructure.ssd", "resources/QuadrotorPlant.fmu",
-                     "resources/QuadrotorController.fmu", "resources/mission.ssv",
-                     "resources/default.ssv", "resources/table2.ssv", "resources/authors_code.ssv"}
+    sets = build_ssp.PRESETS
+    assert names == ({"SystemStructure.ssd", "resources/QuadrotorPlant.fmu",
+                      "resources/QuadrotorController.fmu", "resources/mission.ssv"}
+                     | {f"resources/{p}.ssv" for p in sets} | {f"resources/plant/{p}.ssv" for p in sets})
     ns = run_ssp.NS
     comps = {c.get("name"): c for c in ssd.iterfind(".//ssd:Component", ns)}
     assert set(comps) == {"plant", "controller"}
     assert comps["plant"].get("source") == "resources/QuadrotorPlant.fmu"
     binding = {n: [b.get("source") for b in c.iterfind("ssd:ParameterBindings/ssd:ParameterBinding", ns)]
                for n, c in comps.items()}
-    assert binding == {"plant": ["resources/mission.ssv"], "controller": ["resources/default.ssv"]}
+    # every set bound on both components; `default` first (libcosim) and last (SSP 1.0: all
+    # bindings apply in order, a later one wins)
+    order = sets + sets[:1]
+    assert binding == {"plant": [f"resources/plant/{p}.ssv" for p in order],
+                       "controller": [f"resources/{p}.ssv" for p in order]}
+    assert run_ssp.parameter_sets(ssp) == {p: {"plant": f"resources/plant/{p}.ssv",
+                                               "controller": f"resources/{p}.ssv"} for p in sets}
     conns = {(c.get("startElement"), c.get("startConnector"), c.get("endElement"), c.get("endConnector"))
              for c in ssd.iterfind(".//ssd:Connection", ns)}
     want = ({("plant", a, "controller", b) for a, b in WIRING.plant_to_controller}
@@ -246,6 +253,8 @@ def test_parameter_sets_equal_presets(extracted):
     for p in ("default", "table2", "authors_code"):
         preset = json.loads((ROOT / "fmu-controller" / "presets" / f"{p}.json").read_text())
         assert ssv(extracted, p) == preset["parameters"], p
+    for p in ("default", "table2", "authors_code"):
+        assert ssv(extracted, f"plant/{p}") == ssv(extracted, "mission"), p
     mission = ssv(extracted, "mission")
     assert (mission["x0"], mission["y0"], mission["z0"]) == (0.0, 2.0, 0.0)
     assert mission["disturbances"] is True
@@ -425,3 +434,37 @@ def test_fmpy_zero_start_with_table2_gains(fmpy_runs, extracted, libcosim_runs):
     d = max(abs(lc[f"plant.{a}"] - ref[k]) for k, a in enumerate("xyz"))
     print(f"libcosim table2 at 20 s: {d:.3e} m from the reference")
     assert d < 0.2
+
+
+# --- scripts/run_ssp.py as a user runs it ---------------------------------------------------
+
+def _cli(*args, timeout=300):
+    import subprocess
+    return subprocess.run([sys.executable, str(ROOT / "scripts" / "run_ssp.py"), *args],
+                          capture_output=True, text=True, timeout=timeout)
+
+
+@pytest.mark.parametrize("preset", ["default", "table2", "authors_code"])
+def test_run_ssp_fmpy_report_for_every_set(ssp, tmp_path, preset):
+    """`run_ssp.py --fmpy --parameter-set <set>` ends with its report for every set of the SSP,
+    never a traceback: with table2 fmpy's zero start tumbles the flight (fmi2Discard), which is
+    reported as a line of the report."""
+    r = _cli("--ssp", str(ssp), "--fmpy", "--parameter-set", preset, "--duration", "2",
+             "--csv", str(tmp_path / "t.csv"))
+    assert r.returncode == 0, r.stderr
+    assert "Traceback" not in r.stderr + r.stdout
+    assert "final state at t = 2 s" in r.stdout
+    assert "parameter_set with 'controller.'/'plant.' names" in r.stdout
+    if preset == "table2":
+        assert "simulate_ssp stopped: fmi2DoStep failed with status 2 (discard)" in r.stdout
+
+
+def test_run_ssp_unknown_set_lists_the_sets(ssp):
+    r = _cli("--ssp", str(ssp), "--fmpy", "--parameter-set", "nope", timeout=60)
+    assert r.returncode == 2
+    assert "Traceback" not in r.stderr
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and "no parameter set 'nope'" in lines[0]
+    assert "its sets: default, table2, authors_code" in lines[0]
+    r = _cli("--ssp", str(ssp), "--parameter-set", str(ssp.parent / "missing.ssv"), timeout=60)
+    assert r.returncode == 2 and "no such .ssv file" in r.stderr and "Traceback" not in r.stderr
