@@ -4,7 +4,6 @@ re-simulation fmpy's cross-check runs (simulate_fmu with _in.csv, then validate_
 
 from __future__ import annotations
 
-import sys
 import tomllib
 from pathlib import Path
 
@@ -12,9 +11,8 @@ import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT / "scripts"))
 
-import cross_check  # noqa: E402
+from quadsim import cross_check  # noqa: E402
 
 MODELS = list(cross_check.REF_OUTPUTS)
 

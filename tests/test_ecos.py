@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import json
 import os
-import sys
 import time
 from pathlib import Path
 
@@ -24,10 +23,9 @@ import numpy as np
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(ROOT / "scripts"))
 
-import build_ssp  # noqa: E402
-import run_ssp  # noqa: E402
+from quadsim.ssp import build as build_ssp  # noqa: E402
+from quadsim.ssp import run as run_ssp  # noqa: E402
 
 SETTLE = 10.0
 

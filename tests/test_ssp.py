@@ -16,6 +16,7 @@ from __future__ import annotations
 import json
 import math
 import shutil
+import sys
 import tempfile
 import zipfile
 from pathlib import Path
@@ -26,8 +27,8 @@ from lxml import etree
 
 ROOT = Path(__file__).resolve().parent.parent
 
-import build_ssp  # noqa: E402
-import run_ssp  # noqa: E402
+from quadsim.ssp import build as build_ssp  # noqa: E402
+from quadsim.ssp import run as run_ssp  # noqa: E402
 from quadsim.master import Session  # noqa: E402
 from quadsim.wiring import WIRING  # noqa: E402
 
