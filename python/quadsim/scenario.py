@@ -214,16 +214,27 @@ def _validate_limits(raw, where="limits"):
     return out
 
 
+def find_file(path, what) -> Path:
+    """``path`` as given, or (relative and not in the working folder) in the repository."""
+    p = Path(path)
+    if p.is_file():
+        return p
+    if not p.is_absolute() and (ROOT / p).is_file():
+        return ROOT / p
+    where = f" (nor {ROOT / p})" if not p.is_absolute() else ""
+    raise ScenarioError(f"{what} {p} does not exist{where}")
+
+
 def load_scenario(path_or_dict, plant_fmu=PLANT_FMU, controller_fmu=CONTROLLER_FMU) -> dict:
     """Read and validate a scenario (a path to a JSON file or a dict); return it normalized,
     every default filled in. Parameter names are checked against the FMUs' modelDescription.xml
-    (pass ``plant_fmu=None, controller_fmu=None`` to skip that check)."""
+    (pass ``plant_fmu=None, controller_fmu=None`` to skip that check). A relative path is
+    looked up in the working folder, then in the repository (``scenarios/paper_mission.json``
+    works from any folder)."""
     if isinstance(path_or_dict, dict):
         raw, src, stem = copy.deepcopy(path_or_dict), "scenario", None
     else:
-        p = Path(path_or_dict)
-        if not p.is_file():
-            raise ScenarioError(f"scenario file {p} does not exist")
+        p = find_file(path_or_dict, "scenario file")
         try:
             raw = json.loads(p.read_text())
         except json.JSONDecodeError as e:
