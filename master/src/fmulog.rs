@@ -1,23 +1,58 @@
 //! The FMUs' log lines. The fmi crate's C logger forwards every FMU message to the `log` facade
 //! (target = instance name, module path "logger"); this module installs a `log::Log` that keeps
-//! the last lines of each instance, so a failed call can be reported with its messages, and
-//! counts each instance's `fmi2Warning` messages (the crate logs them at level Warn).
+//! the last messages of each instance (with their level: the crate maps fmi2OK to Info,
+//! fmi2Warning to Warn, fmi2Discard to Trace, fmi2Error and fmi2Fatal to Error), so a failed
+//! call can be reported with its messages, counts each instance's `fmi2Warning` messages and
+//! keeps its first ones. Everything is keyed by instance name: each session names its
+//! instances apart.
 
 use std::collections::{HashMap, VecDeque};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Mutex, Once};
 
 const KEEP: usize = 200;
+/// The first warnings kept per instance (the fmpy master's logger keeps as many).
+const FIRST_WARNINGS: usize = 10;
+
+/// One FMU message as the fmi crate delivered it.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Message {
+    pub level: log::Level,
+    pub text: String,
+}
+
+impl Message {
+    /// `[LEVEL] text`: the native master's line.
+    pub fn line(&self) -> String {
+        format!("[{}] {}", self.level, self.text)
+    }
+}
+
+/// What one instance logged since the last [`take`].
+#[derive(Clone, Debug, Default)]
+pub struct Captured {
+    /// The last messages (at most 200).
+    pub messages: Vec<Message>,
+    /// `fmi2Warning` messages.
+    pub warnings: usize,
+    /// The first `fmi2Warning` messages' texts (at most 10).
+    pub first_warnings: Vec<String>,
+}
+
+#[derive(Default)]
+struct Entry {
+    messages: VecDeque<Message>,
+    warnings: usize,
+    first_warnings: Vec<String>,
+}
 
 struct Capture {
-    lines: Mutex<HashMap<String, VecDeque<String>>>,
-    warnings: Mutex<HashMap<String, usize>>,
+    entries: Mutex<HashMap<String, Entry>>,
     echo: AtomicBool,
 }
 
 static CAPTURE: std::sync::LazyLock<Capture> = std::sync::LazyLock::new(|| Capture {
-    lines: Mutex::new(HashMap::new()),
-    warnings: Mutex::new(HashMap::new()),
+    entries: Mutex::new(HashMap::new()),
     echo: AtomicBool::new(false),
 });
 
@@ -32,21 +67,25 @@ impl log::Log for Forward {
         if record.module_path() != Some("logger") {
             return; // the fmi crate's own trace messages
         }
-        let line = format!("[{}] {}", record.level(), record.args());
+        let msg = Message {
+            level: record.level(),
+            text: record.args().to_string(),
+        };
         if CAPTURE.echo.load(Ordering::Relaxed) {
-            eprintln!("{}: {line}", record.target());
+            eprintln!("{}: {}", record.target(), msg.line());
         }
-        if record.level() == log::Level::Warn {
-            if let Ok(mut map) = CAPTURE.warnings.lock() {
-                *map.entry(record.target().to_string()).or_default() += 1;
+        if let Ok(mut map) = CAPTURE.entries.lock() {
+            let e = map.entry(record.target().to_string()).or_default();
+            if msg.level == log::Level::Warn {
+                e.warnings += 1;
+                if e.first_warnings.len() < FIRST_WARNINGS {
+                    e.first_warnings.push(msg.text.clone());
+                }
             }
-        }
-        if let Ok(mut map) = CAPTURE.lines.lock() {
-            let q = map.entry(record.target().to_string()).or_default();
-            if q.len() == KEEP {
-                q.pop_front();
+            if e.messages.len() == KEEP {
+                e.messages.pop_front();
             }
-            q.push_back(line);
+            e.messages.push_back(msg);
         }
     }
 
@@ -70,23 +109,17 @@ pub fn set_echo(on: bool) {
     CAPTURE.echo.store(on, Ordering::Relaxed);
 }
 
-/// Take (and forget) the lines logged by the instance `name`.
-pub fn take(name: &str) -> Vec<String> {
+/// Take (and forget) what the instance `name` logged.
+pub fn take(name: &str) -> Captured {
     CAPTURE
-        .lines
+        .entries
         .lock()
         .ok()
         .and_then(|mut m| m.remove(name))
-        .map(Vec::from)
+        .map(|e| Captured {
+            messages: Vec::from(e.messages),
+            warnings: e.warnings,
+            first_warnings: e.first_warnings,
+        })
         .unwrap_or_default()
-}
-
-/// Take (and forget) the number of `fmi2Warning` messages of the instance `name`.
-pub fn take_warnings(name: &str) -> usize {
-    CAPTURE
-        .warnings
-        .lock()
-        .ok()
-        .and_then(|mut m| m.remove(name))
-        .unwrap_or(0)
 }

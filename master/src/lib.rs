@@ -20,7 +20,7 @@
 
 mod error;
 mod fmu;
-mod fmulog;
+pub mod fmulog;
 pub mod g17;
 mod output;
 mod plan;
@@ -31,8 +31,9 @@ mod tracking;
 pub use cosim::Typed;
 pub use error::Error;
 pub use fmu::{Fmu, Kind, Var};
+pub use fmulog::Message;
 pub use output::{summary_json, verdict_json, verdict_line, write_csv, write_outputs};
 pub use plan::{repo_root, Options};
 pub use scenario::{Algorithm, Clock, Limits, Reference, Scenario};
-pub use stepping::{run, Failure, Run};
+pub use stepping::{run, Failure, Run, Session};
 pub use tracking::{tracking_from, Check, Tracking, Verdict, TRACKING_FROM};

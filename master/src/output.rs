@@ -9,7 +9,7 @@ use cosim::{fmi_status, Exchange, Failure, Flow, Observer, Side};
 use fmi::fmi2::instance::{Common, InstanceCS};
 use serde_json::{json, Value};
 
-use crate::{g17, tracking_from, Error, Fmu, Kind, Reference, Run};
+use crate::{g17, tracking_from, Error, Kind, Reference, Run, Var};
 
 /// The outputs of one FMU as CSV columns, read with one Get call per type.
 pub(crate) struct OutSet {
@@ -24,7 +24,12 @@ pub(crate) struct OutSet {
 }
 
 impl OutSet {
-    pub fn new(f: &Fmu, header: &mut Vec<String>) -> OutSet {
+    /// Columns `<role>.<name>` of `vars` (outputs of the FMU `role`), appended to `header`.
+    pub fn new<'v>(
+        role: &str,
+        vars: impl IntoIterator<Item = &'v Var>,
+        header: &mut Vec<String>,
+    ) -> OutSet {
         let mut s = OutSet {
             real_vrs: vec![],
             int_vrs: vec![],
@@ -34,7 +39,7 @@ impl OutSet {
             bbuf: vec![],
             cols: vec![],
         };
-        for v in f.outputs() {
+        for v in vars {
             let col = match v.kind {
                 Kind::Real => {
                     s.real_vrs.push(v.vr);
@@ -51,7 +56,7 @@ impl OutSet {
                 Kind::String => continue, // not a number: no column
             };
             s.cols.push(col);
-            header.push(format!("{}.{}", f.role, v.name));
+            header.push(format!("{role}.{}", v.name));
         }
         s.rbuf = vec![0.0; s.real_vrs.len()];
         s.ibuf = vec![0; s.int_vrs.len()];
@@ -104,6 +109,8 @@ pub(crate) struct Recorder<'a> {
     pub data: Vec<f64>,
     pub header: &'a [String],
     pub every: u64,
+    /// The observation (`steps`) whose row could not be recorded, if one could not.
+    pub failed_at: Option<u64>,
 }
 
 impl Recorder<'_> {
@@ -170,7 +177,10 @@ impl Observer<InstanceCS, InstanceCS> for Recorder<'_> {
         #[allow(clippy::manual_is_multiple_of)]
         // u64::is_multiple_of is newer than rust-version 1.85
         if steps % self.every == 0 {
-            self.record(t, p, c)?;
+            if let Err(f) = self.record(t, p, c) {
+                self.failed_at = Some(steps);
+                return Err(f);
+            }
         }
         Ok(Flow::Continue)
     }

@@ -116,6 +116,9 @@ pub(crate) struct Plan {
     pub sc: Scenario,
     pub plant_start: Vec<(u32, Typed)>,
     pub controller_start: Vec<(u32, Typed)>,
+    /// The variable names of `plant_start` and `controller_start`, in the same order.
+    pub plant_names: Vec<String>,
+    pub controller_names: Vec<String>,
     pub ports: Ports,
 }
 
@@ -155,8 +158,11 @@ impl Plan {
             Ok(())
         };
         let mut plant_start = Vec::new();
+        let mut plant_names = Vec::new();
+        let mut controller_names = Vec::new();
         for (name, v) in &sc.plant_parameters {
             plant_start.push(plant.typed(name, v, "plant.parameters")?);
+            plant_names.push(name.clone());
             driven("plant", name, "plant.parameters")?;
         }
         let mut controller_start = Vec::new();
@@ -165,6 +171,7 @@ impl Plan {
             let origin = format!("preset {}", path.display());
             for (name, v) in &list {
                 controller_start.push(ctrl.typed(name, v, &origin)?);
+                controller_names.push(name.clone());
                 driven("controller", name, &origin)?;
             }
         }
@@ -176,10 +183,12 @@ impl Plan {
         let want_ref = sc.reference.enum_value();
         for (name, v) in &sc.controller_parameters {
             controller_start.push(ctrl.typed(name, v, "controller.parameters")?);
+            controller_names.push(name.clone());
             driven("controller", name, "controller.parameters")?;
         }
         // the reference kind decides the controller's `reference` enumeration
         controller_start.push((ref_vr, Typed::Integer(want_ref)));
+        controller_names.push("reference".into());
 
         let dir = |out: bool| {
             if out {
@@ -197,6 +206,8 @@ impl Plan {
             sc,
             plant_start,
             controller_start,
+            plant_names,
+            controller_names,
             ports,
         })
     }

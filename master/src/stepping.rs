@@ -1,15 +1,19 @@
-//! Stepping: instantiate both FMUs through the `fmi` crate and run the shared loop of the
-//! `cosim` crate (docs/scenario-format.md "The loop") with the [`Recorder`] of the output
-//! rows; a non-OK status ends the run as a [`Failure`] with the FMU's log lines.
+//! Stepping: a [`Session`] loads both FMUs once through the `fmi` crate and flies any number
+//! of scenarios with the shared loop of the `cosim` crate (docs/scenario-format.md "The
+//! loop") and the [`Recorder`] of the output rows; a non-OK status ends the flight as a
+//! [`Failure`] with the FMU's log lines. [`run`] is one flight in a session of its own.
 
 use std::fmt;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
+use fmi::fmi2::instance::{Common, InstanceCS};
+
+use crate::fmulog::{self, Message};
 use crate::output::{OutSet, Recorder};
 use crate::plan::Plan;
-use crate::{fmulog, Error, Fmu, Options, Scenario};
+use crate::{Error, Fmu, Options, Scenario, Typed, Var};
 
 /// A non-OK status that ended the run.
 #[derive(Clone, Debug)]
@@ -60,8 +64,24 @@ pub struct Run {
     pub warnings: [usize; 2],
     /// Unzipping and parsing both FMUs.
     pub load_time: Duration,
-    /// Instantiation, initialization and the stepping loop.
+    /// Instantiation (or reset), initialization and the stepping loop.
     pub wall_time: Duration,
+    /// Both instances were reset (fmi2Reset) for this flight rather than made.
+    pub reused: bool,
+    /// The messages of the plant and of the controller during this flight (the last 200).
+    pub log: [Vec<Message>; 2],
+    /// The first `fmi2Warning` messages of the plant and of the controller (at most 10).
+    pub first_warnings: [Vec<String>; 2],
+    /// The loop got through initialization (the row at `start_time` was observed).
+    pub initialized: bool,
+    /// The observation (`steps`, 0 = after initialization) whose row could not be recorded.
+    pub record_failed_at: Option<u64>,
+    /// The values the loop moved last (the non-finite ones when that ended the flight).
+    pub exchange: cosim::Exchange,
+    /// The start values set, by name, of the plant and of the controller, in order.
+    pub start_values: [Vec<(String, Typed)>; 2],
+    /// The model identifiers of the plant and of the controller.
+    pub identifiers: [String; 2],
 }
 
 impl Run {
@@ -93,111 +113,274 @@ impl Run {
     }
 }
 
-/// Instances of this process so far: the second run's instances are "plant-2",
+/// Sessions of this process so far: the second session's instances are "plant-2",
 /// "controller-2", ... so that their log lines stay apart.
-static RUNS: AtomicUsize = AtomicUsize::new(0);
+static SESSIONS: AtomicUsize = AtomicUsize::new(0);
 
-/// Run a scenario. Setup problems are `Err`; a non-OK FMI status ends the run and is reported
-/// in [`Run::failure`], with the rows recorded until then.
-pub fn run(scenario: &Scenario, opts: &Options) -> Result<Run, Error> {
-    fmulog::install();
-    if opts.echo_fmu_log {
-        fmulog::set_echo(true);
+/// One side of the loop: the loaded FMU and its instance (made by the first flight).
+struct Slot {
+    /// Dropped (fmi2FreeInstance) before the FMU's unpacked folder.
+    inst: Option<InstanceCS>,
+    fmu: Fmu,
+    /// Instance name (the key of its log lines).
+    name: String,
+    /// The instance's last call returned fmi2Error or fmi2Fatal: free it and make a new one.
+    errored: bool,
+}
+
+impl Slot {
+    /// Ready for a flight: reset (`true`), or freed and made anew (`false`).
+    fn prepare(&mut self, logging: bool) -> Result<bool, Error> {
+        fmulog::take(&self.name); // nothing before this flight belongs to it
+        if let (Some(inst), false) = (self.inst.as_mut(), self.errored) {
+            if Common::reset(inst).is_ok() {
+                fmulog::take(&self.name);
+                return Ok(true);
+            }
+        }
+        self.inst = None; // fmi2FreeInstance
+        self.errored = false;
+        fmulog::take(&self.name);
+        match self.fmu.import.instantiate_cs(&self.name, false, logging) {
+            Ok(i) => {
+                self.inst = Some(i);
+                Ok(false)
+            }
+            Err(_) => {
+                self.errored = true;
+                Err(Error::Fmu {
+                    path: self.fmu.path.clone(),
+                    msg: format!(
+                        "fmi2Instantiate failed (returned NULL){}",
+                        fmulog::take(&self.name)
+                            .messages
+                            .iter()
+                            .map(|m| format!("\n  log: {}", m.line()))
+                            .collect::<String>()
+                    ),
+                })
+            }
+        }
     }
-    let sc = Plan::scenario(scenario, opts)?;
+}
 
-    let t_load = Instant::now();
-    let plant = Fmu::load("plant", &opts.plant)?;
-    let ctrl = Fmu::load("controller", &opts.controller)?;
-    let load_time = t_load.elapsed();
+/// The plant and the controller loaded once, flying any number of scenarios on the same two
+/// instances: the first flight instantiates both FMUs, each later one resets them
+/// (fmi2Reset), or frees and instantiates anew an instance whose last call returned
+/// fmi2Error or fmi2Fatal (or whose reset failed); the rule of the fmpy master's
+/// `quadsim.master.Session`.
+pub struct Session {
+    plant: Slot,
+    controller: Slot,
+    opts: Options,
+    flights: u64,
+    load_time: Duration,
+}
 
-    let plan = Plan::new(sc, opts, &plant, &ctrl)?;
-    let setup = plan.setup();
+impl Session {
+    /// Load (unzip, parse) the FMUs of `opts.plant` and `opts.controller`; nothing is
+    /// instantiated yet.
+    pub fn new(opts: &Options) -> Result<Session, Error> {
+        fmulog::install();
+        if opts.echo_fmu_log {
+            fmulog::set_echo(true);
+        }
+        let t_load = Instant::now();
+        let plant = Fmu::load("plant", &opts.plant)?;
+        let ctrl = Fmu::load("controller", &opts.controller)?;
+        let load_time = t_load.elapsed();
+        let id = SESSIONS.fetch_add(1, Ordering::Relaxed);
+        let suffix = if id == 0 {
+            String::new()
+        } else {
+            format!("-{}", id + 1)
+        };
+        let slot = |fmu: Fmu| Slot {
+            name: format!("{}{suffix}", fmu.role),
+            inst: None,
+            fmu,
+            errored: false,
+        };
+        Ok(Session {
+            plant: slot(plant),
+            controller: slot(ctrl),
+            opts: opts.clone(),
+            flights: 0,
+            load_time,
+        })
+    }
 
-    let mut header = vec!["time".to_string()];
-    let p_out = OutSet::new(&plant, &mut header);
-    let c_out = OutSet::new(&ctrl, &mut header);
-    let ncols = header.len();
-    let every = plan.sc.output_every();
-    let rows = 1 + setup.steps / every;
-    let mut rec = Recorder {
-        plant: p_out,
-        controller: c_out,
-        data: Vec::with_capacity(rows as usize * ncols),
-        header: &header,
-        every,
-    };
+    /// The loaded plant FMU.
+    pub fn plant(&self) -> &Fmu {
+        &self.plant.fmu
+    }
 
-    let id = RUNS.fetch_add(1, Ordering::Relaxed);
-    let suffix = if id == 0 {
-        String::new()
-    } else {
-        format!("-{}", id + 1)
-    };
-    let p_name = format!("plant{suffix}");
-    let c_name = format!("controller{suffix}");
+    /// The loaded controller FMU.
+    pub fn controller(&self) -> &Fmu {
+        &self.controller.fmu
+    }
 
-    let t_run = Instant::now();
-    let inst_err = |f: &Fmu| Error::Fmu {
-        path: f.path.clone(),
-        msg: format!(
-            "fmi2Instantiate failed (returned NULL){}",
-            fmulog::take(if f.role == "plant" { &p_name } else { &c_name })
+    /// Flights flown (or tried) so far.
+    pub fn flights(&self) -> u64 {
+        self.flights
+    }
+
+    /// Unzipping and parsing both FMUs.
+    pub fn load_time(&self) -> Duration {
+        self.load_time
+    }
+
+    /// The outputs a flight records: every output of both FMUs in modelDescription order
+    /// (`None`), or the columns `"plant.<output>"` / `"controller.<output>"` given, the
+    /// plant's first, each side in the order given.
+    pub fn recorded(&self, outputs: Option<&[String]>) -> Result<[Vec<&Var>; 2], Error> {
+        let (p, c) = (&self.plant.fmu, &self.controller.fmu);
+        let Some(cols) = outputs else {
+            return Ok([p.outputs().collect(), c.outputs().collect()]);
+        };
+        let mut out = [vec![], vec![]];
+        for col in cols {
+            let (role, name) = col.split_once('.').unwrap_or((col.as_str(), ""));
+            let (i, f) = match role {
+                "plant" => (0, p),
+                "controller" => (1, c),
+                _ => (2, p),
+            };
+            match f.var(name) {
+                Some(v) if i < 2 && v.causality == fmi::fmi2::schema::Causality::Output => {
+                    out[i].push(v)
+                }
+                _ => {
+                    return Err(Error::Scenario(format!(
+                        "cannot record {col:?}: not an output \"plant.<name>\" or \"controller.<name>\""
+                    )))
+                }
+            }
+        }
+        Ok(out)
+    }
+
+    /// The columns of a flight: `time`, then the recorded outputs ([`Session::recorded`]).
+    pub fn columns(&self, outputs: Option<&[String]>) -> Result<Vec<String>, Error> {
+        let [p, c] = self.recorded(outputs)?;
+        let mut header = vec!["time".to_string()];
+        OutSet::new("plant", p, &mut header);
+        OutSet::new("controller", c, &mut header);
+        Ok(header)
+    }
+
+    /// Fly a scenario (the command-line overrides of the session's options applied).
+    /// Setup problems (a bad scenario or parameter, an unknown output, a failed
+    /// instantiation) are `Err`; a non-OK FMI status ends the flight and is reported in
+    /// [`Run::failure`], with the rows recorded until then.
+    pub fn fly(&mut self, scenario: &Scenario, outputs: Option<&[String]>) -> Result<Run, Error> {
+        let sc = Plan::scenario(scenario, &self.opts)?;
+        let plan = Plan::new(sc, &self.opts, &self.plant.fmu, &self.controller.fmu)?;
+        let setup = plan.setup();
+
+        let [p_vars, c_vars] = self.recorded(outputs)?;
+        let mut header = vec!["time".to_string()];
+        let p_out = OutSet::new("plant", p_vars, &mut header);
+        let c_out = OutSet::new("controller", c_vars, &mut header);
+        let ncols = header.len();
+        let every = plan.sc.output_every();
+        let rows = 1 + setup.steps / every;
+        let mut rec = Recorder {
+            plant: p_out,
+            controller: c_out,
+            data: Vec::with_capacity(rows as usize * ncols),
+            header: &header,
+            every,
+            failed_at: None,
+        };
+
+        self.flights += 1;
+        let t_run = Instant::now();
+        let logging = self.opts.fmu_logging;
+        let reused_p = self.plant.prepare(logging)?;
+        let reused_c = self.controller.prepare(logging)?;
+        let (Some(p), Some(c)) = (self.plant.inst.as_mut(), self.controller.inst.as_mut()) else {
+            unreachable!("prepare made both instances");
+        };
+
+        let reference = &plan.sc.reference;
+        let external = |t: f64| reference.eval(t);
+        let outcome = cosim::run(
+            &setup,
+            p,
+            c,
+            reference.is_external().then_some(&external),
+            &mut rec,
+        );
+        let wall_time = t_run.elapsed();
+        let logs = [
+            fmulog::take(&self.plant.name),
+            fmulog::take(&self.controller.name),
+        ];
+        let failure = outcome.failure.map(|f| {
+            let side = match f.side {
+                cosim::Side::Plant => 0,
+                cosim::Side::Controller => 1,
+            };
+            if matches!(f.status, "fmi2Error" | "fmi2Fatal") {
+                [&mut self.plant, &mut self.controller][side].errored = true;
+            }
+            Failure {
+                fmu: f.side.as_str().into(),
+                call: f.call,
+                time: f.time,
+                status: f.status.into(),
+                log: logs[side].messages.iter().map(Message::line).collect(),
+            }
+        });
+        let initialized = !rec.data.is_empty();
+        let record_failed_at = rec.failed_at;
+        let mut data = rec.data;
+        data.truncate(data.len() - data.len() % ncols.max(1)); // a row cut short by a failed Get
+        let named = |names: &[String], vals: &[(u32, Typed)]| -> Vec<(String, Typed)> {
+            names
                 .iter()
-                .map(|l| format!("\n  log: {l}"))
-                .collect::<String>()
-        ),
-    };
-    let mut p = plant
-        .import
-        .instantiate_cs(&p_name, false, opts.fmu_logging)
-        .map_err(|_| inst_err(&plant))?;
-    let mut c = ctrl
-        .import
-        .instantiate_cs(&c_name, false, opts.fmu_logging)
-        .map_err(|_| inst_err(&ctrl))?;
+                .cloned()
+                .zip(vals.iter().map(|v| v.1))
+                .collect()
+        };
+        let start_values = [
+            named(&plan.plant_names, &plan.plant_start),
+            named(&plan.controller_names, &plan.controller_start),
+        ];
+        let [lp, lc] = logs;
 
-    let reference = &plan.sc.reference;
-    let external = |t: f64| reference.eval(t);
-    let outcome = cosim::run(
-        &setup,
-        &mut p,
-        &mut c,
-        reference.is_external().then_some(&external),
-        &mut rec,
-    );
-    let wall_time = t_run.elapsed();
-    drop(p);
-    drop(c);
-    let failure = outcome.failure.map(|f| Failure {
-        fmu: f.side.as_str().into(),
-        call: f.call,
-        time: f.time,
-        status: f.status.into(),
-        log: fmulog::take(match f.side {
-            cosim::Side::Plant => &p_name,
-            cosim::Side::Controller => &c_name,
-        }),
-    });
-    let _ = fmulog::take(&p_name);
-    let _ = fmulog::take(&c_name);
-    let warnings = [
-        fmulog::take_warnings(&p_name),
-        fmulog::take_warnings(&c_name),
-    ];
-    let data = rec.data;
+        Ok(Run {
+            steps_planned: setup.steps,
+            scenario: plan.sc,
+            plant_path: self.plant.fmu.path.clone(),
+            controller_path: self.controller.fmu.path.clone(),
+            header,
+            data,
+            steps: outcome.steps,
+            failure,
+            warnings: [lp.warnings, lc.warnings],
+            load_time: self.load_time,
+            wall_time,
+            reused: reused_p && reused_c,
+            log: [lp.messages, lc.messages],
+            first_warnings: [lp.first_warnings, lc.first_warnings],
+            initialized,
+            record_failed_at,
+            exchange: outcome.exchange,
+            start_values,
+            identifiers: [
+                self.plant.fmu.model_identifier().to_string(),
+                self.controller.fmu.model_identifier().to_string(),
+            ],
+        })
+    }
+}
 
-    Ok(Run {
-        steps_planned: setup.steps,
-        scenario: plan.sc,
-        plant_path: plant.path.clone(),
-        controller_path: ctrl.path.clone(),
-        header,
-        data,
-        steps: outcome.steps,
-        failure,
-        warnings,
-        load_time,
-        wall_time,
-    })
+/// Run a scenario in a session of its own. Setup problems are `Err`; a non-OK FMI status
+/// ends the run and is reported in [`Run::failure`], with the rows recorded until then.
+pub fn run(scenario: &Scenario, opts: &Options) -> Result<Run, Error> {
+    Plan::scenario(scenario, opts)?; // a bad scenario is reported before the FMUs load
+    let mut session = Session::new(opts)?;
+    session.fly(scenario, None)
 }
