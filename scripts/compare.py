@@ -2,7 +2,7 @@
 """Fly the paper mission with the full controller, each ablation, the PID baseline and both
 gain presets; write out/comparison/comparison.csv, comparison.md and rmse_bars.png.
 
-    .venv/bin/python scripts/compare.py [--out out] [--no-progress]
+    .venv/bin/python scripts/compare.py [--out out] [--no-progress] [--engine native|fmpy]
 
 The runs are the scenario files below (scenarios/); their trajectories are not written (pass
 --write-runs to also get out/<name>/ for each).
@@ -132,7 +132,16 @@ def main(argv=None) -> int:
     p.add_argument("--no-progress", action="store_true")
     p.add_argument("--write-runs", action="store_true",
                    help="also write out/<name>/ (CSV, summary, figures) of every run")
+    p.add_argument("--engine", choices=("native", "fmpy"), default=None,
+                   help="the loop: native (the Rust master's; the default when quadsim_native is "
+                        "installed) or fmpy; same results")
     args = p.parse_args(argv)
+    from quadsim.native import NativeUnavailable, resolve_engine
+    try:
+        args.engine = resolve_engine(args.engine, note=lambda m: print(m, file=sys.stderr))
+    except NativeUnavailable as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
     try:
         scenarios = [(label, load_scenario(sc.SCENARIOS / f)) for label, f in RUNS]
     except ScenarioError as e:
@@ -143,7 +152,7 @@ def main(argv=None) -> int:
     rows, summaries = [], {}
     for label, s in scenarios:
         res = run_scenario(s, out_dir=args.out if args.write_runs else None,
-                           progress=not args.no_progress)
+                           progress=not args.no_progress, engine=args.engine)
         print(f"{label}: {'ok' if res.ok else 'FAILED'} "
               f"({res.summary['wall_time_s']:.1f} s wall)", file=sys.stderr)
         rows.append(row_of(label, res))

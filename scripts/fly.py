@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
-"""Fly scenarios through the fmpy master and print the summary table.
+"""Fly scenarios through quadsim (the native loop, or the fmpy master with --engine fmpy) and print the summary table.
 
     .venv/bin/python scripts/fly.py                          # the paper mission
     .venv/bin/python scripts/fly.py scenarios/pid.json scenarios/figure_eight.json
     .venv/bin/python scripts/fly.py --no-figures --out /tmp/out scenarios/*.json
+    .venv/bin/python scripts/fly.py --engine fmpy            # the fmpy loop (default: native)
 
 Each run writes out/<scenario name>/trajectory.csv, summary.json and the figures.
 Exit status (docs/scenario-format.md "Exit codes"): 0 every flight tracked; 1 a flight ended

@@ -11,6 +11,7 @@ from pathlib import Path
 
 from . import spec as sp
 from .engine import campaign_dir, run_campaign
+from quadsim.native import NativeUnavailable  # (importable: campaign.worker put scripts/ on the path)
 
 
 def parser():
@@ -40,6 +41,10 @@ def parser():
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument("--plant", type=Path, default=sp.PLANT_FMU, help="plant FMU")
     p.add_argument("--controller", type=Path, default=sp.CONTROLLER_FMU, help="controller FMU")
+    p.add_argument("--engine", choices=("native", "fmpy"), default=None,
+                   help="the loop each worker flies: native (the Rust master's, quadsim_native; "
+                        "the default when it is installed) or fmpy; the same table either way "
+                        "(the engine is no part of the campaign's key)")
     return p
 
 
@@ -67,14 +72,14 @@ def main(argv=None) -> int:
             extra.append(f"{opt} {val}")
     c.replay_args = " ".join(extra)
     if args.replay is not None:
-        return replay(c, args.replay, d)
+        return replay(c, args.replay, d, args.engine)
     signal.signal(signal.SIGTERM, _sigterm)   # close the LocalCluster on the way out
     signal.signal(signal.SIGHUP, _sigterm)
     try:
         s = run_campaign(c, d, scheduler=args.scheduler, workers=args.workers,
                          progress=not args.no_progress, restart=args.restart,
-                         log=lambda m: print(m, file=sys.stderr))
-    except sp.CampaignError as e:
+                         log=lambda m: print(m, file=sys.stderr), engine=args.engine)
+    except (sp.CampaignError, NativeUnavailable) as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
@@ -92,7 +97,7 @@ def main(argv=None) -> int:
     return 0
 
 
-def replay(c: sp.Campaign, k: int, d: Path) -> int:
+def replay(c: sp.Campaign, k: int, d: Path, engine=None) -> int:
     """Flight k alone through the normal master (quadsim), with its figures."""
     try:
         row, s = sp.flight_inputs(c, k)
@@ -109,7 +114,7 @@ def replay(c: sp.Campaign, k: int, d: Path) -> int:
     print(f"scenario: {scen_file} (the quadsim master flies it as it is: "
           f"cd scripts && ../.venv/bin/python -m quadsim {scen_file})", file=sys.stderr)
     res = qs.run_scenario(s, out_dir=out, progress=True, plant_fmu=c.models.paths["plant"],
-                          controller_fmu=c.models.paths["controller"])
+                          controller_fmu=c.models.paths["controller"], engine=engine)
     print(f"{'ok' if res.ok else 'FAILED: ' + str(res.error)} -> {res.out_dir}", file=sys.stderr)
     rm, mx = res.summary.get("rmse", {}), res.summary.get("max_error", {})
     print(f"replay (quadsim, window {res.summary.get('metric_window')}): RMSE x/y/z = "

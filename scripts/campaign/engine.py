@@ -193,9 +193,14 @@ def prepare_dir(c: sp.Campaign, d: Path, restart=False):
 
 
 def run_campaign(c: sp.Campaign, d: Path, scheduler=None, workers=None, progress=True,
-                 restart=False, log=print):
+                 restart=False, log=print, engine=None):
     """Run the missing chunks of campaign c into folder d; assemble the table, summary and
-    figures. Returns the summary dict."""
+    figures. Returns the summary dict. ``engine``: the loop the workers fly, "native" or
+    "fmpy" (None: native when quadsim_native is installed and the FMUs are ours, else fmpy);
+    not part of the campaign's key (both engines give the same table)."""
+    from quadsim.native import resolve_engine
+    engine = resolve_engine(engine, c.models.paths["plant"], c.models.paths["controller"],
+                            note=log)
     key = prepare_dir(c, d, restart=restart)
     rows_by_chunk, missing = {}, []
     for i in range(c.n_chunks):
@@ -218,12 +223,13 @@ def run_campaign(c: sp.Campaign, d: Path, scheduler=None, workers=None, progress
         specs = {k: sp.worker_spec(c, k) for k in todo}
         client, cluster = start_client(scheduler, workers)
         timing["startup_s"] = time.perf_counter() - wall0
+        timing["engine"] = engine
         try:
             n_workers = len(client.scheduler_info()["workers"])
             log(f"{c.name}: {len(todo)} flights of {c.base['duration']:g} s on "
                 f"{n_workers} worker(s) ({'scheduler ' + scheduler if scheduler else 'LocalCluster'})")
             rows_by_chunk.update(_run(client, c, d, key, specs, missing, done, progress, pause,
-                                      errors, timing))
+                                      errors, timing, engine))
         finally:
             try:
                 client.close()
@@ -237,7 +243,7 @@ def run_campaign(c: sp.Campaign, d: Path, scheduler=None, workers=None, progress
     return summary
 
 
-def _run(client, c, d, key, specs, missing, done, progress, pause, errors, timing):
+def _run(client, c, d, key, specs, missing, done, progress, pause, errors, timing, engine):
     from dask.distributed import as_completed
     from tqdm import tqdm
     setup = FlightSetup.from_files(c.models.paths["plant"], c.models.paths["controller"])
@@ -247,7 +253,7 @@ def _run(client, c, d, key, specs, missing, done, progress, pause, errors, timin
     futs = {}
     for k in sorted(specs):   # in flight order: chunks come back roughly in order
         f = client.submit(run_flight, setup_f, {kk: v for kk, v in specs[k].items() if kk != "inputs"},
-                          key=f"flight-{token}-{k}", pure=False, retries=0)
+                          engine, key=f"flight-{token}-{k}", pure=False, retries=0)
         futs[f] = k
     chunk_of = {k: i for i in missing for k in c.chunk_range(i)}
     pending = {i: set(c.chunk_range(i)) for i in missing}

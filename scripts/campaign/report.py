@@ -344,6 +344,7 @@ def assemble(c: sp.Campaign, d: Path, rows_by_chunk: dict, key: str, wall=None, 
         t = timing or {}
         fly = t.get("flying_s")
         s["run"] = {"flights_run": ran, "wall_s": wall, "workers": workers,
+                    "engine": t.get("engine"),
                     "cluster_startup_s": t.get("startup_s"), "flying_s": fly,
                     "flights_per_minute": 60.0 * ran / fly if fly else None,
                     "flights_per_minute_incl_startup": 60.0 * ran / wall if wall > 0 else None}

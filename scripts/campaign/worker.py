@@ -1,7 +1,8 @@
 """The flight runner that lives in each Dask worker.
 
-It flies quadsim's loop (``quadsim.master.Session``, docs/scenario-format.md) with FMUs that
-stay in the worker:
+It flies quadsim's loop (docs/scenario-format.md) with FMUs that stay in the worker, on the
+engine the campaign chose: ``native`` (``quadsim.native.NativeSession``, the Rust master's
+loop) or ``fmpy`` (``quadsim.master.Session``); both give the same rows, bit for bit:
 
 * the FMU files travel once per worker (as bytes in a :class:`FlightSetup` that the client
   scatters), are extracted once per worker process (into a folder of this process) and loaded
@@ -30,7 +31,7 @@ from dataclasses import dataclass
 _SCRIPTS = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 if _SCRIPTS not in sys.path:
     sys.path.insert(0, _SCRIPTS)
-from quadsim.master import Session  # noqa: E402
+from quadsim import native  # noqa: E402
 from quadsim.metrics import FLIGHT_COLUMNS, flight_row  # noqa: E402
 
 
@@ -50,10 +51,11 @@ class FlightSetup:
 
 
 class Pair:
-    """The plant and the controller of one worker: a quadsim session on this process's copy of
-    the FMUs."""
+    """The plant and the controller of one worker: a quadsim session (of ``engine``: "native",
+    "fmpy", or None for the default of :func:`quadsim.native.session`) on this process's copy
+    of the FMUs."""
 
-    def __init__(self, setup: FlightSetup):
+    def __init__(self, setup: FlightSetup, engine=None):
         self.key = setup.key
         _remove_stale_workdirs()
         self.workdir = tempfile.mkdtemp(prefix=f"{_WORKDIR_PREFIX}{os.getpid()}-")
@@ -63,7 +65,8 @@ class Pair:
                 paths[role] = os.path.join(self.workdir, f"{role}.fmu")
                 with open(paths[role], "wb") as f:
                     f.write(data)
-            self.session = Session(paths["plant"], paths["controller"], workdir=self.workdir)
+            self.session = native.session(engine, paths["plant"], paths["controller"],
+                                          workdir=self.workdir)
         except BaseException:
             shutil.rmtree(self.workdir, ignore_errors=True)
             raise
@@ -134,14 +137,16 @@ def _remove_stale_workdirs():
             pass
 
 
-def pair_for(setup: FlightSetup) -> Pair:
-    p = _PAIRS.get(setup.key)
+def pair_for(setup: FlightSetup, engine=None) -> Pair:
+    p = _PAIRS.get((setup.key, engine))
     if p is None:
-        p = _PAIRS[setup.key] = Pair(setup)
+        p = _PAIRS[(setup.key, engine)] = Pair(setup, engine)
     return p
 
 
-def run_flight(setup: FlightSetup, spec: dict) -> dict:
-    """The Dask task: fly one flight on this worker's FMU pair (made on first use)."""
+def run_flight(setup: FlightSetup, spec: dict, engine=None) -> dict:
+    """The Dask task: fly one flight on this worker's FMU pair (made on first use) with
+    ``engine`` ("native" or "fmpy"; it is no part of the flight's spec nor of the campaign's
+    key: both engines fly the same rows)."""
     with _LOCK:  # one flight at a time per process (the instances are not shared)
-        return pair_for(setup).fly(spec)
+        return pair_for(setup, engine).fly(spec)

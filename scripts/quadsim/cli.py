@@ -62,6 +62,9 @@ def parser(prog="quadsim"):
     p.add_argument("--controller", type=Path, default=sc.CONTROLLER_FMU, help="controller FMU")
     p.add_argument("--no-figures", action="store_true", help="write no PNG figures")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--engine", choices=("native", "fmpy"), default=None,
+                   help="the loop: native (the Rust master's, quadsim_native; the default when "
+                        "it is installed) or fmpy (scripts/quadsim/master.py); same results")
     return p
 
 
@@ -73,6 +76,13 @@ def main(argv=None, prog="quadsim") -> int:
             print(f"error: {f} does not exist: build the FMUs with `bash scripts/build_fmus.sh`",
                   file=sys.stderr)
             return 2
+    from .native import NativeUnavailable, resolve_engine
+    try:
+        args.engine = resolve_engine(args.engine, args.plant, args.controller,
+                                     note=lambda m: print(m, file=sys.stderr))
+    except NativeUnavailable as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
     try:  # validate all first: a typo in the third file should not wait for two flights
         scenarios = [sc.load_scenario(p, args.plant, args.controller) for p in paths]
     except ScenarioError as e:
@@ -82,7 +92,7 @@ def main(argv=None, prog="quadsim") -> int:
     for s in scenarios:
         r = run_scenario(s, out_dir=args.out, progress=not args.no_progress,
                          plant_fmu=args.plant, controller_fmu=args.controller,
-                         figures=not args.no_figures)
+                         figures=not args.no_figures, engine=args.engine)
         results.append(r)
         where = r.out_dir if r.out_dir else ""
         w = r.summary["warnings"]

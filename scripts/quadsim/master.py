@@ -375,49 +375,78 @@ class Session:
 
         logs = {"plant": list(plant.logger.lines), "controller": list(ctrl.logger.lines)}
         if error is not None:
-            tail = []
-            for role in ("plant", "controller"):
-                for line in logs[role][-10:]:
-                    tail.append(f"  {role}: {line}")
-            error += "\nFMU log:\n" + ("\n".join(tail) if tail else "  (no messages)")
             err_detail["log"] = {r: logs[r][-20:] for r in logs}
-            err_detail["message"] = error.split("\nFMU log:")[0]
+            err_detail["message"] = error
+            error = error_text(error, logs)
 
-        data = data[:rows]
-        res = Result(scenario=s, columns=columns, data=data, ok=error is None, error=error, log=logs,
-                     reused=reused)
-        if outputs is None:
-            from .metrics import summarize
-            res.summary = summarize(res, ctrl_values=ctrl_values)
-        res.summary.update({
-            "ok": res.ok,
-            "error": err_detail or None,
-            "steps_planned": N,
-            "steps_done": N if error is None else max(k, 0),
-            "rows": rows,
-            "wall_time_s": wall,
-            "warnings": {"plant": plant.logger.counts["warning"],
-                         "controller": ctrl.logger.counts["warning"]},
-            "first_warnings": plant.logger.first_warnings[:5] + ctrl.logger.first_warnings[:5],
-        })
-        if all(col in columns for col in VERDICT_COLUMNS):
-            res.summary["limits"] = dict(s["limits"])
-            res.summary["verdict"] = verdict(res, err_detail or None)
+        res = Result(scenario=s, columns=columns, data=data[:rows], ok=error is None, error=error,
+                     log=logs, reused=reused)
+        res.summary = flight_summary(
+            res, recorded_all=outputs is None, error=err_detail or None, steps_planned=N,
+            steps_done=N if error is None else max(k, 0), rows=rows, wall_time_s=wall,
+            warnings={"plant": plant.logger.counts["warning"],
+                      "controller": ctrl.logger.counts["warning"]},
+            first_warnings=plant.logger.first_warnings[:5] + ctrl.logger.first_warnings[:5],
+            ctrl_values=ctrl_values)
         return res
 
 
+def error_text(message: str, logs: dict) -> str:
+    """``Result.error``: the failure's one-line message, then the last lines of both FMUs'
+    logs."""
+    tail = []
+    for role in ("plant", "controller"):
+        for line in logs[role][-10:]:
+            tail.append(f"  {role}: {line}")
+    return message + "\nFMU log:\n" + ("\n".join(tail) if tail else "  (no messages)")
+
+
+def flight_summary(res: Result, *, recorded_all: bool, error, steps_planned: int, steps_done: int,
+                   rows: int, wall_time_s: float, warnings: dict, first_warnings: list,
+                   ctrl_values=()) -> dict:
+    """``Result.summary`` of a flight, whichever engine flew it (the fmpy :class:`Session` or
+    :class:`quadsim.native.NativeSession`): the figures of merit of quadsim.metrics when every
+    output was recorded, the run's facts, and the limits and the verdict when the columns of
+    :data:`quadsim.metrics.VERDICT_COLUMNS` were recorded."""
+    out = {}
+    if recorded_all:
+        from .metrics import summarize
+        out = summarize(res, ctrl_values=ctrl_values)
+    out.update({
+        "ok": res.ok,
+        "error": error,
+        "steps_planned": steps_planned,
+        "steps_done": steps_done,
+        "rows": rows,
+        "wall_time_s": wall_time_s,
+        "warnings": warnings,
+        "first_warnings": first_warnings,
+    })
+    if all(col in res.columns for col in VERDICT_COLUMNS):
+        out["limits"] = dict(res.scenario["limits"])
+        out["verdict"] = verdict(res, error)
+    return out
+
+
 def run_scenario(scenario, out_dir=None, progress=True, plant_fmu=sc.PLANT_FMU,
-                 controller_fmu=sc.CONTROLLER_FMU, figures=True, csv=True) -> Result:
+                 controller_fmu=sc.CONTROLLER_FMU, figures=True, csv=True, engine=None) -> Result:
     """Fly a scenario (path, dict or the result of :func:`load_scenario`) in a session of its own.
 
     ``out_dir``: None keeps the run in memory; otherwise the files go to
     ``<out_dir>/<scenario name>/`` (trajectory.csv, summary.json, PNG figures).
+    ``engine``: "native" (the Rust loop, :class:`quadsim.native.NativeSession`), "fmpy" (this
+    module's :class:`Session`) or None: native when the extension is installed and the FMUs
+    are this repository's, else fmpy (with a one-line note on stderr); both give the same
+    result. engine="native" when it cannot be used raises
+    :class:`quadsim.native.NativeUnavailable`.
     Raises :class:`ScenarioError` for a bad scenario; an FMU failure during the run does not
     raise: it ends the run, ``ok`` is False and ``error`` says which call failed, when, and what
     the FMU logged."""
+    from . import native
     s = sc.load_scenario(scenario, plant_fmu=None, controller_fmu=None)
     sc.resolve(s, plant_fmu, controller_fmu)   # a bad scenario raises before anything is loaded
-    with Session(plant_fmu, controller_fmu) as session:
+    with native.session(engine, plant_fmu, controller_fmu,
+                        note=lambda m: print(m, file=sys.stderr)) as session:
         res = session.fly(s, progress=progress)
     if out_dir is not None:
         write_outputs(res, Path(out_dir) / s["name"], figures=figures, csv=csv)

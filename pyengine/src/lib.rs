@@ -1,0 +1,179 @@
+//! `quadsim_native`: the native Rust master's loop (crate `master`: [`master::Session`],
+//! `cosim::run`) as a Python extension module.
+//!
+//! ```python
+//! from quadsim_native import NativeSession
+//! with NativeSession("dist/QuadrotorPlant.fmu", "dist/QuadrotorController.fmu") as s:
+//!     r = s.fly(scenario_dict)          # a normalized quadsim scenario (or its JSON text)
+//!     r["columns"], r["data"], r["ok"], r["error"], r["log"], r["warnings"], r["reused"]
+//! ```
+//!
+//! The FMUs live on a thread of the session (FMU instances are not `Send`: each instance
+//! stays on the thread that made it, and every call to it comes from there). A flight
+//! releases the GIL while it waits for that thread. The flight's result is the dict of
+//! [`NativeSession::fly`]; its `error` and `log` are written as the fmpy master
+//! (`quadsim.master.Session`) writes them, so both engines give equal results.
+
+mod convert;
+mod engine;
+
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyString};
+
+use engine::{Engine, EngineError};
+
+fn py_err(e: EngineError) -> PyErr {
+    match e {
+        EngineError::Input(m) => PyValueError::new_err(m),
+        EngineError::Runtime(m) => PyRuntimeError::new_err(m),
+    }
+}
+
+/// Run `f`, turning a panic into a RuntimeError (a panic must not unwind into Python).
+fn guarded<T>(what: &str, f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
+    match std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)) {
+        Ok(r) => r,
+        Err(p) => Err(PyRuntimeError::new_err(format!(
+            "quadsim_native: internal error in {what}: {}",
+            engine::panic_message(&*p)
+        ))),
+    }
+}
+
+/// The plant and the controller FMUs loaded once, flying any number of scenarios on the same
+/// two instances (the first flight makes them, each later one resets them with fmi2Reset;
+/// an instance whose last call returned fmi2Error or fmi2Fatal, or whose reset failed, is
+/// freed and made anew).
+///
+/// `NativeSession(plant_fmu, controller_fmu, presets_dir=None)`: `presets_dir` is the folder
+/// of the controller presets `<name>.json` (default: the repository's
+/// `fmu-controller/presets`). A missing file or a file that is not the plant or the
+/// controller FMU raises ValueError.
+#[pyclass(module = "quadsim_native")]
+struct NativeSession {
+    engine: Option<Engine>,
+    flights: u64,
+}
+
+impl NativeSession {
+    fn engine(&self) -> PyResult<&Engine> {
+        self.engine
+            .as_ref()
+            .ok_or_else(|| PyRuntimeError::new_err("the session is closed"))
+    }
+}
+
+#[pymethods]
+impl NativeSession {
+    #[new]
+    #[pyo3(signature = (plant_fmu, controller_fmu, presets_dir=None))]
+    fn new(
+        py: Python<'_>,
+        plant_fmu: std::path::PathBuf,
+        controller_fmu: std::path::PathBuf,
+        presets_dir: Option<std::path::PathBuf>,
+    ) -> PyResult<Self> {
+        guarded("NativeSession()", || {
+            let engine = py
+                .allow_threads(|| Engine::start(plant_fmu, controller_fmu, presets_dir))
+                .map_err(py_err)?;
+            Ok(NativeSession {
+                engine: Some(engine),
+                flights: 0,
+            })
+        })
+    }
+
+    /// Fly a scenario: the normalized scenario dict of `quadsim.scenario.load_scenario` (or
+    /// its JSON text). `outputs`: the columns to record (`["plant.x", "controller.omega1",
+    /// ...]`), default every output of both FMUs.
+    ///
+    /// Returns a dict: `columns` (`time`, then the outputs), `data` (float64 array, rows x
+    /// columns), `ok`, `error` (None or a dict: fmu, call, status, phase, time, log,
+    /// message), `log` (role -> the FMU's messages of this flight), `warnings` (role ->
+    /// count), `first_warnings` (role -> the first warning lines), `steps` (steps
+    /// completed), `steps_done` (as the fmpy master counts it), `steps_planned`, `rows`,
+    /// `reused`, `wall_time_s`. A bad scenario or output raises ValueError; an FMU failure
+    /// during the flight does not raise: `ok` is False and `error` says which call failed.
+    #[pyo3(signature = (scenario, outputs=None))]
+    fn fly<'py>(
+        &mut self,
+        py: Python<'py>,
+        scenario: &Bound<'py, PyAny>,
+        outputs: Option<Vec<String>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        guarded("NativeSession.fly", || {
+            let engine = self.engine()?;
+            let sc = if let Ok(text) = scenario.downcast::<PyString>() {
+                master::Scenario::from_json_str(text.to_str()?, "scenario")
+            } else {
+                let v = convert::to_json(scenario, "scenario")?;
+                master::Scenario::from_json(&v, "scenario")
+            }
+            .map_err(|e| PyValueError::new_err(format!("bad scenario: {e}")))?;
+            let flight = py
+                .allow_threads(|| engine.fly(sc, outputs))
+                .map_err(py_err)?;
+            self.flights += 1;
+            convert::flight_dict(py, flight)
+        })
+    }
+
+    /// The columns of a flight that records `outputs` (default: every output): `time`, the
+    /// plant's, then the controller's (as `quadsim.master.Session.columns`).
+    #[pyo3(signature = (outputs=None))]
+    fn columns(&self, py: Python<'_>, outputs: Option<Vec<String>>) -> PyResult<Vec<String>> {
+        guarded("NativeSession.columns", || {
+            let engine = self.engine()?;
+            py.allow_threads(|| engine.columns(outputs)).map_err(py_err)
+        })
+    }
+
+    /// The model identifiers of the plant and of the controller.
+    #[getter]
+    fn identifiers(&self) -> PyResult<(String, String)> {
+        let e = self.engine()?;
+        Ok((e.identifiers[0].clone(), e.identifiers[1].clone()))
+    }
+
+    /// Flights flown (or tried) in this session.
+    #[getter]
+    fn flights(&self) -> u64 {
+        self.flights
+    }
+
+    /// Whether the session was closed.
+    #[getter]
+    fn closed(&self) -> bool {
+        self.engine.is_none()
+    }
+
+    /// Free both instances and unload the FMUs (a second close does nothing).
+    fn close(&mut self, py: Python<'_>) -> PyResult<()> {
+        guarded("NativeSession.close", || {
+            if let Some(e) = self.engine.take() {
+                py.allow_threads(|| e.stop());
+            }
+            Ok(())
+        })
+    }
+
+    fn __enter__(slf: PyRef<'_, Self>) -> PyRef<'_, Self> {
+        slf
+    }
+
+    #[pyo3(signature = (*_args))]
+    fn __exit__(&mut self, py: Python<'_>, _args: &Bound<'_, pyo3::types::PyTuple>) -> PyResult<bool> {
+        self.close(py)?;
+        Ok(false)
+    }
+}
+
+/// The native master's loop for Python (see the crate's documentation).
+#[pymodule]
+fn quadsim_native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<NativeSession>()?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}

@@ -1,0 +1,171 @@
+"""The native engine: the Rust master's loop (crate ``master``, the ``quadsim`` binary's) flown
+from Python through the extension module ``quadsim_native`` (crate ``pyengine/``, installed by
+``scripts/setup.sh`` with ``pip install ./pyengine``).
+
+:class:`NativeSession` has the interface of :class:`quadsim.master.Session` and returns the same
+:class:`quadsim.master.Result`: the same columns and the same numbers, bit for bit (the same FMI
+calls with the same values in the same order), the summary computed by the same Python code
+(:func:`quadsim.master.flight_summary`), the error and the FMU log lines written the same way.
+
+    from quadsim.native import NativeSession
+    with NativeSession() as s:
+        res = s.fly("scenarios/paper_mission.json")     # ~20x faster than the fmpy Session
+
+:func:`available` tells whether the extension imports; :func:`ours` whether an FMU pair is the
+repository's (the native engine's log lines rely on how our FMUs log, see pyengine/src/convert.rs).
+"""
+
+from __future__ import annotations
+
+import re
+import zipfile
+from pathlib import Path
+
+from . import scenario as sc
+from .master import Result, error_text, flight_summary
+
+IDENTIFIERS = ("QuadrotorPlant", "QuadrotorController")
+
+try:
+    import quadsim_native as _ext
+    IMPORT_ERROR = None
+except ImportError as e:   # not installed: scripts/setup.sh installs it (pip install ./pyengine)
+    _ext = None
+    IMPORT_ERROR = e
+
+
+class NativeUnavailable(RuntimeError):
+    """engine="native" was asked for and cannot be used (the message says why)."""
+
+
+def available() -> bool:
+    """Whether the extension module quadsim_native imports."""
+    return _ext is not None
+
+
+def require():
+    if _ext is None:
+        raise NativeUnavailable(
+            f"the native engine is not installed (import quadsim_native: {IMPORT_ERROR}); "
+            "install it with `bash scripts/setup.sh` (or `.venv/bin/pip install ./pyengine`), "
+            "or use engine=\"fmpy\"")
+    return _ext
+
+
+def _identifier(path) -> str | None:
+    try:
+        with zipfile.ZipFile(path) as z:
+            xml = z.read("modelDescription.xml").decode("utf-8", "replace")
+    except (OSError, KeyError, zipfile.BadZipFile):
+        return None
+    m = re.search(r'<CoSimulation[^>]*\smodelIdentifier\s*=\s*"([^"]*)"', xml)
+    return m.group(1) if m else None
+
+
+def ours(plant_fmu, controller_fmu) -> bool:
+    """Whether the two files are this repository's plant and controller FMUs."""
+    return (_identifier(plant_fmu), _identifier(controller_fmu)) == IDENTIFIERS
+
+
+class NativeSession:
+    """:class:`quadsim.master.Session` on the native loop: the FMUs loaded once, both instances
+    made by the first flight and reset (fmi2Reset) for each later one, or freed and made anew
+    after fmi2Error / fmi2Fatal or a failed reset. Raises :class:`NativeUnavailable` when the
+    extension is not installed, :class:`ScenarioError` for a file that is not the plant or the
+    controller FMU."""
+
+    def __init__(self, plant_fmu=sc.PLANT_FMU, controller_fmu=sc.CONTROLLER_FMU, workdir=None):
+        ext = require()
+        # (workdir: the fmpy Session's extraction folder; the native import unzips the FMUs
+        # into a temporary folder of its own, removed by close())
+        try:
+            self._s = ext.NativeSession(str(plant_fmu), str(controller_fmu), str(sc.PRESETS))
+        except ValueError as e:
+            raise sc.ScenarioError(str(e)) from None
+        self.flights = 0
+        self.closed = False
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def close(self):
+        """Free both instances; unload the FMUs."""
+        if not self.closed:
+            self.closed = True
+            self._s.close()
+
+    def columns(self, outputs=None) -> list:
+        """The columns of a flight: ``time``, then the recorded outputs (default: every output,
+        plant then controller, in modelDescription order)."""
+        if self.closed:
+            raise RuntimeError("the session is closed")
+        try:
+            return self._s.columns(None if outputs is None else list(outputs))
+        except ValueError as e:
+            raise sc.ScenarioError(str(e)) from None
+
+    def fly(self, scenario, progress=False, outputs=None) -> Result:
+        """Fly a scenario (path, dict or the result of :func:`quadsim.load_scenario`), as
+        :meth:`quadsim.master.Session.fly` does (``progress`` is accepted and ignored: a flight
+        takes a fraction of a second)."""
+        if self.closed:
+            raise RuntimeError("the session is closed")
+        s = sc.load_scenario(scenario, plant_fmu=None, controller_fmu=None)
+        self.flights += 1
+        try:
+            r = self._s.fly(s, None if outputs is None else list(outputs))
+        except ValueError as e:
+            raise sc.ScenarioError(str(e)) from None
+        err = r["error"]
+        if err is not None:
+            err = {k: v for k, v in err.items() if k != "native_call"}
+        logs = r["log"]
+        res = Result(scenario=s, columns=r["columns"], data=r["data"], ok=r["ok"],
+                     error=None if err is None else error_text(err["message"], logs),
+                     log=logs, reused=r["reused"])
+        fw = r["first_warnings"]
+        res.summary = flight_summary(
+            res, recorded_all=outputs is None, error=err, steps_planned=r["steps_planned"],
+            steps_done=r["steps_done"], rows=r["rows"], wall_time_s=r["wall_time_s"],
+            warnings=dict(r["warnings"]), first_warnings=fw["plant"][:5] + fw["controller"][:5])
+        return res
+
+
+def session(engine, plant_fmu=sc.PLANT_FMU, controller_fmu=sc.CONTROLLER_FMU, workdir=None,
+            note=None):
+    """A session of ``engine``: "native", "fmpy", or None (native when the extension imports
+    and the FMUs are ours, else fmpy, with a one-line ``note``). engine="native" when it cannot
+    be used raises :class:`NativeUnavailable`."""
+    from .master import Session
+    name = resolve_engine(engine, plant_fmu, controller_fmu, note)
+    if name == "native":
+        return NativeSession(plant_fmu, controller_fmu, workdir)
+    return Session(plant_fmu, controller_fmu, workdir)
+
+
+def resolve_engine(engine, plant_fmu=sc.PLANT_FMU, controller_fmu=sc.CONTROLLER_FMU, note=None):
+    """"native" or "fmpy" for the engine asked for (None: the default, see :func:`session`)."""
+    if engine not in (None, "native", "fmpy"):
+        raise ValueError(f"engine must be \"native\" or \"fmpy\", got {engine!r}")
+    if engine == "fmpy":
+        return "fmpy"
+    if engine == "native":
+        require()
+        if Path(plant_fmu).is_file() and Path(controller_fmu).is_file() \
+                and not ours(plant_fmu, controller_fmu):
+            raise NativeUnavailable(
+                f"the native engine flies this repository's FMUs ({', '.join(IDENTIFIERS)}); "
+                f"{plant_fmu} / {controller_fmu} are not: use engine=\"fmpy\"")
+        return "native"
+    if _ext is None:
+        why = f"the native engine is not installed ({IMPORT_ERROR})"
+    elif not ours(plant_fmu, controller_fmu):
+        why = "the FMUs are not this repository's plant and controller"
+    else:
+        return "native"
+    if note is not None:
+        note(f"quadsim: {why}: flying with the fmpy engine")
+    return "fmpy"
