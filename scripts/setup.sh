@@ -6,7 +6,8 @@
 #    a Rust compiler + std source from Debian (bookworm-security's rustc-web 1.96, pinned
 #    below) fetched with `apt-get download` and unpacked into .toolchains/rust-win64 (they
 #    conflict with Debian's rustc, so they are not installed); skipped with FMU_SKIP_WIN64=1;
-#  - .venv at the repository root with the pinned requirements.txt (Python 3.11).
+#  - .venv at the repository root with the pinned requirements.txt (Python 3.11);
+#  - the native engine quadsim_native (pip install ./pyengine: PyO3 + maturin) into .venv.
 #
 # The venv is reinstalled only when requirements.txt changed: its sha256 is kept in
 # .venv/.requirements.sha256 after a successful install.
@@ -126,6 +127,29 @@ else
     "$VENV/bin/python" -m pip install -q --disable-pip-version-check -r requirements.txt
     "$VENV/bin/python" -c 'import fmpy, numpy, scipy, matplotlib, pytest, lxml'
     echo "$want" > "$STAMP"
+fi
+
+# --- the native engine (quadsim_native, crate pyengine/) -----------------------------------
+# Built by maturin (pinned in pyengine/pyproject.toml) from the Rust master's loop; rebuilt
+# only when its sources changed: the sha256 of every file it is built from is kept in
+# .venv/.pyengine.sha256 after a successful install. QUADSIM_SKIP_NATIVE=1 skips it.
+NSTAMP="$VENV/.pyengine.sha256"
+if [ "${QUADSIM_SKIP_NATIVE:-0}" = 1 ]; then
+    log "native engine: skipped (QUADSIM_SKIP_NATIVE=1)"
+else
+    nwant="$( { find pyengine master cosim -type f \( -name '*.rs' -o -name '*.toml' \) \
+                   -not -path '*/target/*' | LC_ALL=C sort | xargs sha256sum;
+               sha256sum Cargo.toml Cargo.lock wiring.json; } | sha256sum | cut -d' ' -f1)"
+    if [ -f "$NSTAMP" ] && [ "$(cat "$NSTAMP")" = "$nwant" ] \
+            && "$VENV/bin/python" -c 'import quadsim_native' 2>/dev/null; then
+        log "native engine: up to date (quadsim_native in .venv)"
+    else
+        log "native engine: building and installing ./pyengine into .venv (maturin, cargo --release)"
+        "$VENV/bin/python" -m pip install -q --disable-pip-version-check --force-reinstall \
+            --no-deps ./pyengine
+        "$VENV/bin/python" -c 'import quadsim_native; quadsim_native.NativeSession'
+        echo "$nwant" > "$NSTAMP"
+    fi
 fi
 
 log "done"

@@ -40,7 +40,12 @@ pub fn to_json(obj: &Bound<'_, PyAny>, at: &str) -> PyResult<Value> {
         for (k, v) in d.iter() {
             let key = k
                 .downcast::<PyString>()
-                .map_err(|_| bad(format!("a key {} is not a string", k.repr().map(|r| r.to_string()).unwrap_or_default())))?
+                .map_err(|_| {
+                    bad(format!(
+                        "a key {} is not a string",
+                        k.repr().map(|r| r.to_string()).unwrap_or_default()
+                    ))
+                })?
                 .to_str()?
                 .to_string();
             let val = to_json(&v, &format!("{at}.{key}"))?;
@@ -59,7 +64,11 @@ pub fn to_json(obj: &Bound<'_, PyAny>, at: &str) -> PyResult<Value> {
             .map(Value::Number)
             .ok_or_else(|| bad(format!("{x} is not a finite number")))
     } else {
-        let t = obj.get_type().name().map(|n| n.to_string()).unwrap_or_default();
+        let t = obj
+            .get_type()
+            .name()
+            .map(|n| n.to_string())
+            .unwrap_or_default();
         Err(bad(format!("a value of type {t} is not JSON")))
     }
 }
@@ -134,7 +143,13 @@ fn typed_kind(t: &Typed) -> &'static str {
 }
 
 /// The failed call as the fmpy master names it: `(call, detail)`.
-fn py_call(py: Python<'_>, run: &Run, side: usize, call: &str, stop: &Stop) -> PyResult<(String, String)> {
+fn py_call(
+    py: Python<'_>,
+    run: &Run,
+    side: usize,
+    call: &str,
+    stop: &Stop,
+) -> PyResult<(String, String)> {
     let sc = &run.scenario;
     let name: String = call
         .chars()
@@ -170,9 +185,7 @@ fn py_call(py: Python<'_>, run: &Run, side: usize, call: &str, stop: &Stop) -> P
             let k = stop.k.unwrap_or(0);
             let h = match sc.clock {
                 Clock::Exact => sc.step,
-                Clock::Nanoseconds => {
-                    sc.clock.point(sc.start_time, sc.step, k + 1) - stop.t_now
-                }
+                Clock::Nanoseconds => sc.clock.point(sc.start_time, sc.step, k + 1) - stop.t_now,
             };
             (
                 name,
@@ -210,9 +223,9 @@ fn non_finite(py: Python<'_>, run: &Run, side: usize, t: f64) -> PyResult<String
         ));
     }
     let (names, vals): (&[&str], &[f64]) = if side == 0 {
-        (cosim::wiring::PLANT_OUTPUTS, &run.exchange.to_controller)
+        (&cosim::wiring::PLANT_OUTPUTS, &run.exchange.to_controller)
     } else {
-        (cosim::wiring::CONTROLLER_OUTPUTS, &run.exchange.to_plant)
+        (&cosim::wiring::CONTROLLER_OUTPUTS, &run.exchange.to_plant)
     };
     let mut parts = vec![];
     for (n, x) in names.iter().zip(vals) {

@@ -67,7 +67,9 @@ fn caught<T>(what: &str, f: impl FnOnce() -> Result<T, EngineError>) -> Result<T
 }
 
 fn gone() -> EngineError {
-    EngineError::Runtime("quadsim_native: the session's thread has ended (an earlier internal error)".into())
+    EngineError::Runtime(
+        "quadsim_native: the session's thread has ended (an earlier internal error)".into(),
+    )
 }
 
 impl Engine {
@@ -119,7 +121,11 @@ impl Engine {
         rx.recv().unwrap_or_else(|_| Err(gone()))
     }
 
-    pub fn fly(&self, scenario: Scenario, outputs: Option<Vec<String>>) -> Result<Flight, EngineError> {
+    pub fn fly(
+        &self,
+        scenario: Scenario,
+        outputs: Option<Vec<String>>,
+    ) -> Result<Flight, EngineError> {
         self.call(|reply| Job::Fly {
             scenario: Box::new(scenario),
             outputs,
@@ -154,14 +160,16 @@ impl Drop for Engine {
 fn check_pair(s: &Session) -> Result<(), EngineError> {
     let has = |f: &master::Fmu, names: &[&str]| names.iter().all(|n| f.var(n).is_some());
     let (p, c) = (s.plant(), s.controller());
-    if !has(p, cosim::wiring::PLANT_OUTPUTS) || !has(p, &["x", "y", "z"]) {
+    if !has(p, &cosim::wiring::PLANT_OUTPUTS) || !has(p, &["x", "y", "z"]) {
         return Err(EngineError::Input(format!(
             "{}: the plant FMU ({}) lacks the variables the loop wires: is it the plant?",
             p.path.display(),
             p.model_identifier()
         )));
     }
-    if !has(c, cosim::wiring::CONTROLLER_OUTPUTS) || !has(c, &["ref_x", "ref_y", "ref_z", "reference"]) {
+    if !has(c, &cosim::wiring::CONTROLLER_OUTPUTS)
+        || !has(c, &["ref_x", "ref_y", "ref_z", "reference"])
+    {
         return Err(EngineError::Input(format!(
             "{}: the controller FMU ({}) lacks the variables the loop wires: is it the controller?",
             c.path.display(),
@@ -171,7 +179,11 @@ fn check_pair(s: &Session) -> Result<(), EngineError> {
     Ok(())
 }
 
-fn serve(opts: Options, ready: mpsc::Sender<Result<[String; 2], EngineError>>, jobs: mpsc::Receiver<Job>) {
+fn serve(
+    opts: Options,
+    ready: mpsc::Sender<Result<[String; 2], EngineError>>,
+    jobs: mpsc::Receiver<Job>,
+) {
     let loaded = caught("loading the FMUs", || {
         let s = Session::new(&opts).map_err(|e| EngineError::Input(e.to_string()))?;
         check_pair(&s)?;
@@ -206,7 +218,8 @@ fn serve(opts: Options, ready: mpsc::Sender<Result<[String; 2], EngineError>>, j
                         run: session.fly(&scenario, outputs.as_deref())?,
                     })
                 });
-                panicked = matches!(&r, Err(EngineError::Runtime(m)) if m.contains("internal error"));
+                panicked =
+                    matches!(&r, Err(EngineError::Runtime(m)) if m.contains("internal error"));
                 let _ = reply.send(r);
             }
             Job::Columns { outputs, reply } => {

@@ -145,7 +145,8 @@ def summary_markdown(s: dict) -> str:
          + "; an FMU error or a non-finite value always fails).", ""]
     if "run" in s and s["run"].get("flights_per_minute"):
         r = s["run"]
-        L += [f"This run: {r['flights_run']} flights on {r['workers']} worker(s) in "
+        eng = f" ({r['engine']} engine)" if r.get("engine") else ""
+        L += [f"This run: {r['flights_run']} flights on {r['workers']} worker(s){eng} in "
               f"{r['wall_s']:.1f} s ({r['cluster_startup_s']:.1f} s of it starting the cluster): "
               f"{r['flights_per_minute']:.1f} flights/min once started.", ""]
     L += ["| metric | unit | p5 | p25 | p50 | p75 | p95 | p99 | max | mean |",
