@@ -300,7 +300,7 @@ def test_another_definition_in_the_same_folder_is_refused(two_workers):
 
 
 def test_replay_flies_one_flight_through_quadsim(two_workers, work, capsys):
-    from campaign.cli import main
+    from quadsim.campaign.cli import main
     _, d, _ = two_workers
     f = _write(work, SMALL)
     assert main([str(f), "--out", str(d.parent), "--replay", "3"]) in (0, 1)

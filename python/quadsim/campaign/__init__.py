@@ -1,6 +1,6 @@
 """campaign: Monte Carlo campaigns of the quadrotor closed loop on Dask (docs/campaigns.md).
 
-    from campaign import load_campaign, run_campaign, campaign_dir
+    from quadsim.campaign import load_campaign, run_campaign, campaign_dir
     c = load_campaign("campaigns/paper_mission_200.json")
     summary = run_campaign(c, campaign_dir(c), workers=2)
 
