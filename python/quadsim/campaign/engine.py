@@ -97,6 +97,12 @@ def read_chunk(d: Path, i: int, key: str, expected: range):
     if meta.get(b"campaign_key", b"").decode() != key:
         return None
     rows = t.to_pylist()
+    # a float column's null is a NaN of the flight that wrote it (as a fresh row has it)
+    floats = [f.name for f in t.schema if str(f.type) == "double"]
+    for r in rows:
+        for col in floats:
+            if r[col] is None:
+                r[col] = math.nan
     if [r["flight"] for r in rows] != list(expected):
         return None
     return rows

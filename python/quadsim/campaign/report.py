@@ -254,46 +254,59 @@ def figures(c: sp.Campaign, rows: list, d: Path) -> list:
 
 
 def grid_figures(c: sp.Campaign, rows: list, d: Path, plt) -> list:
-    """envelope_rmse.png and envelope_failure.png: a heat map per pair of grid axes."""
+    """envelope_rmse.png and envelope_failure.png: a heat map per pair of grid axes (the other
+    axes at their nominal levels)."""
+    import copy as _copy
     from matplotlib.colors import LogNorm
     g = c.grid
     pairs = g.pairs()
     if not pairs:
         return []
     made = []
-    ncol = min(len(pairs), 5 if len(pairs) > 6 else 3)
+    ncol = min(len(pairs), 4)
     nrow = -(-len(pairs) // ncol)
-    lim = c.failure
-    limits = ", ".join(f"{k} {v:g}" for k, v in lim.items() if v is not None)
+    limits = ", ".join(f"{k} {v:g}" for k, v in c.failure.items() if v is not None)
+    tables = [gridmod.cell_table(g, rows, a, b, "rmse_pos") for a, b in pairs]
+    # the colour scale spans the cells that did not fail throughout (failed ones are grey)
+    ok_vals = np.concatenate([(m * 1000.0)[(f < 1) & np.isfinite(m) & (m > 0)] for m, f in tables])
     for kind in ("rmse", "failure"):
-        fig, axs = plt.subplots(nrow, ncol, figsize=(4.3 * ncol, 3.9 * nrow), squeeze=False)
+        fig, axs = plt.subplots(nrow, ncol, figsize=(4.8 * ncol, 4.1 * nrow), squeeze=False,
+                                layout="constrained")
         for ax in axs.flat[len(pairs):]:
             ax.set_visible(False)
-        vals = []
-        for a, b in pairs:
-            med, fail = gridmod.cell_table(g, rows, a, b, "rmse_pos")
-            vals.append((med * 1000.0, fail))
-        finite = np.concatenate([m[np.isfinite(m) & (m > 0)] for m, _ in vals]) \
-            if vals else np.array([])
-        norm = (LogNorm(vmin=max(finite.min(), 1e-3), vmax=max(finite.max(), finite.min() * 1.01))
-                if kind == "rmse" and finite.size else None)
+        if kind == "rmse":
+            cmap = _copy.copy(plt.get_cmap("viridis"))
+            cmap.set_bad("0.78")
+            norm = (LogNorm(vmin=ok_vals.min(), vmax=max(ok_vals.max(), ok_vals.min() * 1.01))
+                    if ok_vals.size else None)
+        else:
+            cmap = _copy.copy(plt.get_cmap("Reds"))
+            cmap.set_bad("white")
         im = None
-        for ax, (a, b), (med, fail) in zip(axs.flat, pairs, vals):
+        for ax, (a, b), (med, fail) in zip(axs.flat, pairs, tables):
             A, B = g.axis(a), g.axis(b)
             if kind == "rmse":
-                im = ax.imshow(med, origin="lower", aspect="auto", cmap="viridis", norm=norm)
+                shown = np.where(fail < 1, med * 1000.0, np.nan)
+                im = ax.imshow(shown, origin="lower", aspect="auto", cmap=cmap, norm=norm)
             else:
-                im = ax.imshow(fail, origin="lower", aspect="auto", cmap="Reds", vmin=0, vmax=1)
+                im = ax.imshow(fail, origin="lower", aspect="auto", cmap=cmap, vmin=0, vmax=1)
             for i in range(med.shape[0]):
                 for j in range(med.shape[1]):
-                    if kind == "rmse":
-                        txt = "-" if not np.isfinite(med[i, j]) else f"{med[i, j]:.3g}"
-                        if np.isfinite(fail[i, j]) and fail[i, j] > 0:
-                            txt += "\n×" if fail[i, j] == 1 else f"\n{100 * fail[i, j]:.0f}%×"
-                        color = "w"
+                    f = fail[i, j]
+                    if not np.isfinite(f):
+                        txt, color = "", "k"
+                    elif kind == "rmse":
+                        if f >= 1:
+                            txt, color = "×", "k"
+                        else:
+                            v = med[i, j] * 1000.0
+                            txt = f"{v:.3g}" if np.isfinite(v) else "-"
+                            if f > 0:
+                                txt += f"\n{100 * f:.0f}% ×"
+                            color = "w"
                     else:
-                        txt = "-" if not np.isfinite(fail[i, j]) else f"{100 * fail[i, j]:.0f}%"
-                        color = "k" if not np.isfinite(fail[i, j]) or fail[i, j] < 0.5 else "w"
+                        txt = f"{100 * f:.0f}%"
+                        color = "k" if f < 0.5 else "w"
                     ax.text(j, i, txt, ha="center", va="center", fontsize=7, color=color)
             ax.set_xticks(range(len(B.labels)), B.labels, fontsize=7, rotation=30)
             ax.set_yticks(range(len(A.labels)), A.labels, fontsize=7)
@@ -304,16 +317,17 @@ def grid_figures(c: sp.Campaign, rows: list, d: Path, plt) -> list:
             ax.set_title(f"others: {nominal}" if nominal and g.design != "full" else "",
                          fontsize=7)
         if im is not None:
-            cb = fig.colorbar(im, ax=axs.ravel().tolist(), shrink=0.8)
-            cb.set_label("median 3-D position RMSE [mm]" if kind == "rmse"
-                         else "flights failed [fraction]")
-        what = ("median 3-D position RMSE [mm] per cell (×: failed)" if kind == "rmse"
+            cb = fig.colorbar(im, ax=axs.ravel().tolist(), shrink=0.6)
+            cb.set_label("median 3-D position RMSE [mm] (grey ×: every flight of the cell failed)"
+                         if kind == "rmse" else "flights of the cell that failed [fraction]",
+                         fontsize=8)
+        what = ("median 3-D position RMSE [mm] per cell" if kind == "rmse"
                 else "failed flights per cell")
         fig.suptitle(f"{c.name}: {what}; {len(rows)} flights of {c.base['duration']:g} s, "
                      f"{g.repeats} per cell, metrics over {summarize_window(c)}; "
-                     f"failure: {limits}", fontsize=9)
+                     f"failure: {limits}, or an FMU error / non-finite value", fontsize=9)
         p = d / f"envelope_{kind}.png"
-        fig.savefig(p, dpi=110)
+        fig.savefig(p, dpi=100)
         plt.close(fig)
         made.append(p.name)
     return made
