@@ -214,3 +214,24 @@ def test_a_grid_campaign_writes_the_envelope(tmp_path):
         len(ok))
     assert u["nominal"] == (ok[first_fail - 1] if first_fail else None)
     assert "Largest usable communication step" in (out / "summary.md").read_text()
+
+
+def test_a_rerun_of_a_finished_campaign_with_a_diverged_flight_gives_the_same_table(tmp_path):
+    """A flight that tumbles has NaN metrics; its chunk stores them as nulls. A rerun (every
+    chunk there, nothing flown) reassembles the same table and summary."""
+    d = copy.deepcopy(GRID)
+    d["inputs"] = {}
+    d["grid"] = {"axes": [{"name": "dist_gain_theta", "levels": [1.0, 1e4]}]}
+    c = _campaign(d)
+    out = tmp_path / "kick"
+    engine.run_campaign(c, out, workers=1, progress=False, log=lambda m: None)
+    first = {f: (out / f).read_bytes() for f in ("flights.csv", "summary.md")}
+    import pyarrow.parquet as pq
+    rows = pq.read_table(out / "flights.parquet").to_pylist()
+    assert [r["failure_kind"] for r in rows] == ["", "diverged"]
+    s = engine.run_campaign(_campaign(d), out, workers=1, progress=False, log=lambda m: None)
+    assert s["flights_done"] == 2
+    assert (out / "flights.csv").read_bytes() == first["flights.csv"]
+    def strip(b):   # without the run's timing paragraph (only a run that flew has it)
+        return [ln for ln in b.decode().split("\n\n") if not ln.startswith("This run:")]
+    assert strip((out / "summary.md").read_bytes()) == strip(first["summary.md"])
