@@ -328,3 +328,46 @@ def test_a_tumbling_flight_is_diverged_with_the_plants_message(work):
     assert "max_pitch" in r["failure_reason"]
     assert 0.0 < r["failure_time"] < SMALL["duration"]
     assert math.isfinite(r["max_abs_pitch"]) and r["max_abs_pitch"] < math.pi / 2
+
+
+def test_a_killed_worker_does_not_change_the_table(work):
+    """SIGKILL one Dask worker process in the middle of a campaign: the nanny starts a new
+    worker, the scheduler reruns the flights the dead one held, and the campaign completes (exit
+    0, no flight lost) with the table of an undisturbed run, byte for byte. The flights fly the
+    fmpy engine (slow enough to kill one in flight); the undisturbed run the native engine where
+    it is installed (the engines give the same table: tests/test_native.py)."""
+    import pyarrow.parquet as pq
+    camp = {**SMALL, "name": "workerkill", "flights": 16, "duration": 12.0, "chunk_size": 2}
+    f = _write(work, camp, "workerkill.json")
+    out = work / "workerkill"
+    d = out / "workerkill"
+    p = _cli(f, "--workers", "2", "--out", out, "--engine", "fmpy", start_new_session=True)
+    killed = None
+    try:
+        t0 = time.monotonic()
+        while killed is None:
+            assert p.poll() is None, p.communicate()
+            assert time.monotonic() - t0 < 120, "no chunk file after 120 s"
+            chunks = sorted((d / "chunks").glob("chunk-*.parquet"))
+            if chunks:
+                killed = pq.read_table(chunks[0]).to_pylist()[0]["_pid"]
+                before = len(chunks)
+                os.kill(killed, signal.SIGKILL)
+            time.sleep(0.02)
+        so, se = p.communicate(timeout=300)
+    finally:
+        if p.poll() is None:
+            os.killpg(p.pid, signal.SIGKILL)
+            p.communicate()
+    assert before < 8, "the campaign was over before the kill"
+    assert p.returncode == 0, se
+    summ = json.loads((d / "summary.json").read_text())
+    assert summ["flights_done"] == 16 and not summ.get("errors") and not summ["missing_chunks"]
+    pids = {int(r.split(",")[2].split()[-1]) for r in
+            (d / "timing.csv").read_text().splitlines()[1:]}
+    assert killed in pids and len(pids) >= 3, pids      # the replacement worker flew too
+    ref = out / "undisturbed"
+    e = engine.run_campaign(spec.load_campaign(f), ref / "workerkill", workers=2, progress=False,
+                            log=lambda m: None)
+    assert e["flights_done"] == 16
+    assert (d / "flights.csv").read_bytes() == (ref / "workerkill" / "flights.csv").read_bytes()
