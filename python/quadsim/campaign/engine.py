@@ -153,6 +153,7 @@ def write_package_zip(path):
 def start_client(scheduler=None, workers=None):
     """(client, cluster): a LocalCluster of ``workers`` processes (default: every core), one
     thread each, or a Client of the scheduler at ``scheduler``."""
+    import dask
     from dask.distributed import Client, LocalCluster
     if scheduler:
         client = Client(scheduler, timeout="30s")
@@ -161,11 +162,16 @@ def start_client(scheduler=None, workers=None):
         _ship_package(client)
         return client, None
     n = workers or os.cpu_count() or 1
-    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                           dashboard_address=None, silence_logs=logging.ERROR,
-                           env={"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1",
-                                "MKL_NUM_THREADS": "1",
-                                "PYTHONPATH": os.environ.get("PYTHONPATH", "")})
+    # Dask's statistical profiler samples every worker thread 100 times a second: a native
+    # flight takes about 20 % longer with it on (0.52 against 0.42 s median, 60 flights of the
+    # paper mission); nothing of the campaign uses the profiles. The nannies hand this config
+    # to their worker processes.
+    with dask.config.set({"distributed.worker.profile.enabled": False}):
+        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                               dashboard_address=None, silence_logs=logging.ERROR,
+                               env={"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1",
+                                    "MKL_NUM_THREADS": "1",
+                                    "PYTHONPATH": os.environ.get("PYTHONPATH", "")})
     return Client(cluster), cluster
 
 
