@@ -9,6 +9,15 @@ use std::time::Instant;
 
 use bench::mission::{Level, Mission};
 
+const USAGE: &str =
+    "usage: mission [models|instance|abi ...] [--t-end S] [--h S] [--max-internal-step S] [--repeat N]";
+
+/// A command-line mistake: the reason and the usage on stderr, exit status 2.
+fn usage_error(why: &str) -> ! {
+    eprintln!("mission: {why}\n{USAGE}");
+    std::process::exit(2)
+}
+
 fn main() {
     let mut m = Mission::default();
     let mut repeat = 5usize;
@@ -16,16 +25,23 @@ fn main() {
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         let mut num = |what: &str| -> f64 {
-            args.next()
-                .and_then(|x| x.parse().ok())
-                .unwrap_or_else(|| panic!("{what} needs a number"))
+            match args.next().map(|x| x.parse::<f64>()) {
+                Some(Ok(x)) if x.is_finite() && x > 0.0 => x,
+                _ => usage_error(&format!("{what} needs a number > 0")),
+            }
         };
         match a.as_str() {
+            "-h" | "--help" => {
+                println!("{USAGE}");
+                return;
+            }
             "--t-end" => m.t_end = num("--t-end"),
             "--h" => m.h = num("--h"),
             "--max-internal-step" => m.max_internal_step = Some(num("--max-internal-step")),
             "--repeat" => repeat = num("--repeat") as usize,
-            l => levels.push(Level::parse(l).unwrap_or_else(|| panic!("unknown level {l}"))),
+            l => levels.push(
+                Level::parse(l).unwrap_or_else(|| usage_error(&format!("unknown level {l:?}"))),
+            ),
         }
     }
     if levels.is_empty() {
