@@ -9,8 +9,8 @@
 #
 # Rows (microseconds per 1 ms communication step of the paper mission, plant + controller):
 #   (a0) models    the two model crates' Model methods, no FMI layer        target/release/mission
-#   (a)  instance  through fmi2_cs::Instance, no FFI (tests/common wiring)  target/release/mission
-#   (a') abi       through the C entry points fmi2_cs::abi, in process      target/release/mission
+#   (a)  instance  through fmi_cs::Instance, no FFI (tests/common wiring)  target/release/mission
+#   (a') abi       through the C entry points fmi_cs::abi, in process      target/release/mission
 #   (b)  quadsim   the native Rust master (fmi crate, dlopen of dist/*.fmu), CSV off / every step
 #   (c)  fmpy      the fmpy master python/quadsim run_scenario (in memory, no CSV, no figures)
 # Masters: (T(mission) - T(1 s mission)) / steps, so loading the FMUs cancels out.

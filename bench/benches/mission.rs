@@ -1,5 +1,5 @@
 //! The paper mission (120 s at a 1 ms communication step, Gauss-Seidel) at three levels of
-//! the stack (`bench::mission`): the model crates alone, through `fmi2_cs::Instance`, and
+//! the stack (`bench::mission`): the model crates alone, through `fmi_cs::Instance`, and
 //! through the C entry points; then how the cost grows with the internal step count
 //! (`max_internal_step` of both FMUs) and with the mission length.
 //!

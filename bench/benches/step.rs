@@ -1,5 +1,5 @@
 //! Nanoseconds per `fmi2DoStep` of each FMU at default settings, through the C entry points
-//! (`fmi2_cs::abi`, in process, no dlopen), on the paper mission's own trajectory: each FMU
+//! (`fmi_cs::abi`, in process, no dlopen), on the paper mission's own trajectory: each FMU
 //! is stepped alone with the inputs it received at that step of a recorded closed-loop
 //! flight (120 s at 1 ms), so every branch it takes in the mission is exercised.
 //!

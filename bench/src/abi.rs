@@ -1,14 +1,14 @@
-//! One FMU instance driven through the FMI 2.0 C entry points of `fmi2_cs::abi`, in process.
+//! One FMU instance driven through the FMI 2.0 C entry points of `fmi_cs::abi`, in process.
 //!
 //! The exported `fmi2*` symbols of a packed FMU are one-line calls of these generic functions
-//! (`fmi2_cs::export_fmi2!`), so this measures the same code path as a master that `dlopen`s
+//! (`fmi_cs::export_fmi2!`), so this measures the same code path as a master that `dlopen`s
 //! the `.so`, minus the indirect call through the symbol table.
 
 use std::ffi::{c_char, c_void, CString};
 use std::marker::PhantomData;
 
-use fmi2_cs::sys::*;
-use fmi2_cs::{abi, Model, VarType};
+use fmi_cs::sys::*;
+use fmi_cs::{abi, Model, VarType};
 
 extern "C" fn quiet_logger_impl(
     _env: *mut c_void,
@@ -40,9 +40,9 @@ pub fn quiet_logger() -> fmi2CallbackLogger {
     })
 }
 
-/// The GUID of model `M` as a C string (`fmi2_cs::xml::guid` computes it once per process).
+/// The GUID of model `M` as a C string (`fmi_cs::xml::guid` computes it once per process).
 pub fn guid<M: Model>() -> CString {
-    CString::new(fmi2_cs::xml::guid::<M>()).expect("a GUID has no NUL byte")
+    CString::new(fmi_cs::xml::guid::<M>()).expect("a GUID has no NUL byte")
 }
 
 /// An instance of model `M` behind its C entry points. Freed on drop.
@@ -86,7 +86,7 @@ impl<M: Model> Fmu<M> {
         Fmu { c, _m: PhantomData }
     }
 
-    /// The raw component (for benchmarks that call `fmi2_cs::abi` themselves).
+    /// The raw component (for benchmarks that call `fmi_cs::abi` themselves).
     pub fn component(&self) -> fmi2Component {
         self.c
     }
@@ -125,7 +125,7 @@ impl<M: Model> Fmu<M> {
 
     /// Set a variable by name with the setter of its type.
     pub fn set_by_name(&mut self, name: &str, x: f64) {
-        let v = fmi2_cs::find_var(M::VARIABLES, name).unwrap_or_else(|| panic!("no {name}"));
+        let v = fmi_cs::find_var(M::VARIABLES, name).unwrap_or_else(|| panic!("no {name}"));
         let vr = [v.vr];
         // SAFETY: live component, one-element arrays.
         let s = unsafe {
@@ -185,7 +185,7 @@ impl<M: Model> Drop for Fmu<M> {
     }
 }
 
-/// `fmi2_cs::sys::fmi2Status_fmi2OK`, re-exported for the benches.
+/// `fmi_cs::sys::fmi2Status_fmi2OK`, re-exported for the benches.
 pub const OK: fmi2Status = fmi2Status_fmi2OK;
 
 /// The loop's calls through the C entry points (`cosim::run` drives this as any slave).

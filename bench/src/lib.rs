@@ -1,10 +1,10 @@
 //! Shared code of the benchmarks: an in-process driver of the FMI 2.0 C entry points
-//! ([`abi::Fmu`], calling the generic `fmi2_cs::abi` functions exactly as the exported
+//! ([`abi::Fmu`], calling the generic `fmi_cs::abi` functions exactly as the exported
 //! `fmi2*` symbols do, without `dlopen`), and the paper mission's closed loop at three levels:
 //!
 //! - [`mission::run_models`]: the two model crates' `Model` methods on their `Values`, no
 //!   FMI layer at all (the floor of the floor);
-//! - [`mission::run_instance`]: through `fmi2_cs::Instance` (state machine, checks,
+//! - [`mission::run_instance`]: through `fmi_cs::Instance` (state machine, checks,
 //!   rollback), no FFI: the shared loop `cosim::run`, as the controller's closed-loop tests
 //!   fly it, without their figures;
 //! - [`mission::run_abi`]: the same loop through the C entry points (pointer checks,
@@ -22,9 +22,9 @@ pub mod mission;
 pub const PLANT_MISSION: [(&str, f64); 3] = [("x0", 0.0), ("y0", 2.0), ("z0", 0.0)];
 
 /// Value references of `names` in model `M`'s table (panics on an unknown name).
-pub fn vrs<M: fmi2_cs::Model, const N: usize>(names: &[&str; N]) -> [u32; N] {
+pub fn vrs<M: fmi_cs::Model, const N: usize>(names: &[&str; N]) -> [u32; N] {
     std::array::from_fn(|i| {
-        fmi2_cs::find_var(M::VARIABLES, names[i])
+        fmi_cs::find_var(M::VARIABLES, names[i])
             .unwrap_or_else(|| panic!("no variable {}", names[i]))
             .vr
     })

@@ -1,11 +1,11 @@
 //! The paper mission's closed loop (Gauss-Seidel, `docs/scenario-format.md` "The loop") at
 //! three levels of the stack: the bare models (their own loop: they are no slaves), and the
-//! shared loop `cosim::run` over `fmi2_cs::Instance` and over the C entry points. Each returns what the flight ended with, so that the three can
+//! shared loop `cosim::run` over `fmi_cs::Instance` and over the C entry points. Each returns what the flight ended with, so that the three can
 //! be checked against each other and the optimizer cannot drop the work.
 
 use cosim::wiring::{CONTROLLER_INPUTS, CONTROLLER_OUTPUTS, NREF, PLANT_INPUTS, PLANT_OUTPUTS};
 use cosim::{typed_by_name, Algorithm, Clock, Exchange, Failure, Flow, Observer, Setup, Slave};
-use fmi2_cs::{Instance, Log, Model, Values};
+use fmi_cs::{Instance, Log, Model, Values};
 use fmu_controller::Controller;
 use fmu_plant::Plant;
 
@@ -175,7 +175,7 @@ fn end_point(o: &cosim::Outcome) -> [f64; 3] {
     })
 }
 
-/// Through `fmi2_cs::Instance` (every FMI rule, rollback backups, finiteness checks), no
+/// Through `fmi_cs::Instance` (every FMI rule, rollback backups, finiteness checks), no
 /// FFI: the shared loop, as the controller's closed-loop tests fly it, without the figures.
 pub fn run_instance(m: &Mission) -> Outcome {
     let mut plant = Instance::<Plant>::new("plant", Log::silent(Plant::INFO.log_categories), false);
@@ -191,7 +191,7 @@ pub fn run_instance(m: &Mission) -> Outcome {
     }
 }
 
-/// Through the FMI 2.0 C entry points (`fmi2_cs::abi`), in process: what a native master
+/// Through the FMI 2.0 C entry points (`fmi_cs::abi`), in process: what a native master
 /// does with the packed `.so`s, without `dlopen`; the shared loop.
 pub fn run_abi(m: &Mission) -> Outcome {
     let mut plant = Fmu::<Plant>::instantiate("plant");

@@ -1,5 +1,5 @@
 //! No heap allocation in `fmi2DoStep`, `fmi2SetReal` and `fmi2GetReal` of either FMU after
-//! initialization, through the C entry points (`fmi2_cs::abi`, the functions the exported
+//! initialization, through the C entry points (`fmi_cs::abi`, the functions the exported
 //! `fmi2*` symbols call), in the paper mission's closed loop (Gauss-Seidel) with a C logger
 //! installed. Counted with a global allocator counting the current thread's allocations.
 //!
@@ -8,14 +8,14 @@
 //! allocate either.
 
 use cosim::{Exchange, Failure, Flow, Observer, Slave, Status, Typed};
-use fmi2_cs::sys::*;
+use fmi_cs::sys::*;
 use fmu_controller::Controller;
 use fmu_plant::Plant;
 
 #[global_allocator]
-static GLOBAL: fmi2_cs::testing::CountingAlloc = fmi2_cs::testing::CountingAlloc;
+static GLOBAL: fmi_cs::testing::CountingAlloc = fmi_cs::testing::CountingAlloc;
 
-use fmi2_cs::testing::allocs;
+use fmi_cs::testing::allocs;
 
 // The C-side driver is the benchmark crate's (bench::abi): the same entry points, a quiet logger.
 use bench::abi::{Fmu, OK};
@@ -249,7 +249,7 @@ fn get_boolean_does_not_allocate() {
     for _ in 0..100 {
         // SAFETY: live component, one-element arrays.
         let s = unsafe {
-            fmi2_cs::abi::get_boolean::<Controller>(ctrl.component(), vr.as_ptr(), 1, &mut b)
+            fmi_cs::abi::get_boolean::<Controller>(ctrl.component(), vr.as_ptr(), 1, &mut b)
         };
         assert_eq!(s, OK);
     }
@@ -270,8 +270,8 @@ fn set_boolean_and_set_integer_do_not_allocate() {
         // SAFETY: live component, one-element arrays.
         let (sb, si) = unsafe {
             (
-                fmi2_cs::abi::set_boolean::<Plant>(plant.component(), vb.as_ptr(), 1, &b),
-                fmi2_cs::abi::set_integer::<Plant>(plant.component(), vi.as_ptr(), 1, &i),
+                fmi_cs::abi::set_boolean::<Plant>(plant.component(), vb.as_ptr(), 1, &b),
+                fmi_cs::abi::set_integer::<Plant>(plant.component(), vi.as_ptr(), 1, &i),
             )
         };
         assert_eq!((sb, si), (OK, OK));

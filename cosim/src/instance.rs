@@ -1,20 +1,20 @@
-//! [`Slave`] for the in-process `fmi2_cs::Instance<M>`, and value references from a model's
+//! [`Slave`] for the in-process `fmi_cs::Instance<M>`, and value references from a model's
 //! variable table.
 
-use fmi2_cs::{find_var, Causality, Instance, Model, VarType};
+use fmi_cs::{find_var, Causality, Instance, Model, VarType};
 
 use crate::wiring::Ports;
 use crate::{Slave, Status, Typed};
 
 #[inline]
-fn status(s: fmi2_cs::Status) -> Status {
+fn status(s: fmi_cs::Status) -> Status {
     match s {
-        fmi2_cs::Status::Ok => Status::Ok,
-        fmi2_cs::Status::Warning => Status::Warning,
-        fmi2_cs::Status::Discard => Status::Discard,
-        fmi2_cs::Status::Error => Status::Error,
-        fmi2_cs::Status::Fatal => Status::Fatal,
-        fmi2_cs::Status::Pending => Status::Pending,
+        fmi_cs::Status::Ok => Status::Ok,
+        fmi_cs::Status::Warning => Status::Warning,
+        fmi_cs::Status::Discard => Status::Discard,
+        fmi_cs::Status::Error => Status::Error,
+        fmi_cs::Status::Fatal => Status::Fatal,
+        fmi_cs::Status::Pending => Status::Pending,
     }
 }
 

@@ -9,7 +9,7 @@
 //! - [`variables`]: every variable declared once (the table and the value references [`vr`]);
 //! - [`params`]: the parameters as read and checked at initialization ([`Params`]);
 //! - [`sampled`]: the sampled-data loop, what `do_step` does ([`Controller`]; its timing);
-//! - [`model`]: the [`fmi2_cs::Model`] implementation;
+//! - [`model`]: the [`fmi_cs::Model`] implementation;
 //! - [`channel`]: the channel indices `PHI THETA PSI X Y Z` (the paper's pairs `x1..x12`)
 //!   and the state of one channel;
 //! - the blocks: [`reference`], [`levant`] (command filter), [`backstepping`], [`dsc`],
@@ -50,4 +50,4 @@ pub use variables::{vr, VARIABLES};
 
 // The FMI 2.0 C entry points (only in the packaged shared library, see Cargo.toml).
 #[cfg(feature = "export")]
-fmi2_cs::export_fmi2!(Controller);
+fmi_cs::export_fmi2!(Controller);

@@ -21,7 +21,7 @@
 //! active the controller warns through the log, at most once per `WARN_INTERVAL` of simulated
 //! time (with the number of saturated steps since the last warning).
 
-use fmi2_cs::Log;
+use fmi_cs::Log;
 use serde::{Deserialize, Serialize};
 
 /// The four inputs of the plant's rotor model.

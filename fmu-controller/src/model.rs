@@ -1,8 +1,8 @@
-//! The controller as an FMI model: [`Controller`] implements [`fmi2_cs::Model`] (its
+//! The controller as an FMI model: [`Controller`] implements [`fmi_cs::Model`] (its
 //! description, the enumeration types, and initialization and step delegated to
 //! [`crate::params`] and [`crate::sampled`]).
 
-use fmi2_cs::{EnumType, Log, Model, ModelError, ModelInfo, Parameters, Values, Var};
+use fmi_cs::{EnumType, Log, Model, ModelError, ModelInfo, Parameters, Values, Var};
 
 use crate::params::Params;
 use crate::sampled::Controller;
@@ -26,8 +26,8 @@ impl Model for Controller {
     };
     const VARIABLES: &'static [Var] = VARIABLES;
 
-    fn guid_cell() -> &'static std::sync::OnceLock<[u8; fmi2_cs::xml::GUID_LEN]> {
-        fmi2_cs::guid_cell!()
+    fn guid_cell() -> &'static std::sync::OnceLock<[u8; fmi_cs::xml::GUID_LEN]> {
+        fmi_cs::guid_cell!()
     }
 
     fn new() -> Self {

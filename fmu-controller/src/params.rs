@@ -2,8 +2,8 @@
 //! [`crate::variables`] (bounds, strict ones included, and defaults are declared there; the
 //! checks between parameters are here).
 
-use fmi2_cs::declare::not_an_item;
-use fmi2_cs::{FromSlot, ModelError, Var};
+use fmi_cs::declare::not_an_item;
+use fmi_cs::{FromSlot, ModelError, Var};
 use serde::{Deserialize, Serialize};
 
 use crate::channel::X;
@@ -37,7 +37,7 @@ impl FromSlot for ReferenceKind {
     }
 }
 
-fmi2_cs::parameters! {
+fmi_cs::parameters! {
     table: VARIABLES, vr: vr, wording: Words;
 
     /// The parameters, read and validated at initialization (all are `fixed`), each field
@@ -90,7 +90,7 @@ fmi2_cs::parameters! {
 }
 
 impl Params {
-    /// The checks between parameters, after [`fmi2_cs::Parameters::read`] checked each one
+    /// The checks between parameters, after [`fmi_cs::Parameters::read`] checked each one
     /// against its declaration; the error names the parameters.
     pub fn check_limits(&self) -> Result<(), ModelError> {
         if self.omega_max <= self.omega_min {
@@ -146,7 +146,7 @@ impl Params {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use fmi2_cs::{Parameters, Values};
+    use fmi_cs::{Parameters, Values};
 
     fn error(set: &[(u32, f64)]) -> String {
         let mut v = Values::from_start(VARIABLES);

@@ -150,7 +150,7 @@ pub fn to_json(name: &str) -> Option<String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use fmi2_cs::find_var;
+    use fmi_cs::find_var;
 
     #[test]
     fn every_override_names_a_parameter_in_range() {
@@ -160,7 +160,7 @@ mod tests {
             for (k, v) in set {
                 let var =
                     find_var(VARIABLES, k).unwrap_or_else(|| panic!("{name}: no variable {k}"));
-                assert_eq!(var.causality, fmi2_cs::Causality::Parameter, "{k}");
+                assert_eq!(var.causality, fmi_cs::Causality::Parameter, "{k}");
                 assert!(
                     var.min.is_none_or(|m| *v >= m) && var.max.is_none_or(|m| *v <= m),
                     "{k}"

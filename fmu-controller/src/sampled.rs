@@ -17,7 +17,7 @@
 //! initialization, or at the first `do_step` when initialization saw only the start values
 //! (startup.rs).
 
-use fmi2_cs::{Log, Model, ModelError, Values};
+use fmi_cs::{Log, Model, ModelError, Values};
 use serde::{Deserialize, Serialize};
 
 use crate::adaptive_eps::{NoiseEps, PhiCache};

@@ -1,14 +1,14 @@
 //! The controller's variables, each declared once (name, causality, variability, type, unit,
-//! start, bounds, description) with [`fmi2_cs::variables!`]: the value references `vr::*`,
+//! start, bounds, description) with [`fmi_cs::variables!`]: the value references `vr::*`,
 //! one constant per variable named exactly like the variable and numbered in declaration
 //! order, and the table [`VARIABLES`] (the XML, the documentation, the set checks and the
 //! parameter checks at initialization come from it). How to add a variable:
-//! [`fmi2_cs::declare`]; the parameters are read by [`crate::params::Params`].
+//! [`fmi_cs::declare`]; the parameters are read by [`crate::params::Params`].
 //!
 //! Per-channel gains are laid out in channel order `_phi _theta _psi _x _y _z`, so
 //! `vr::p_phi + i` is the gain of channel `i` (checked by a test).
 
-fmi2_cs::variables! {
+fmi_cs::variables! {
     /// Value references: `VARIABLES[vr::name as usize].name == "name"`.
     pub mod vr {}
 
@@ -204,7 +204,7 @@ mod tests {
         for (i, v) in VARIABLES.iter().enumerate() {
             assert_eq!(v.vr as usize, i, "{}", v.name);
             assert_eq!(v.name, vr::NAMES[i]);
-            if v.causality == fmi2_cs::Causality::Output {
+            if v.causality == fmi_cs::Causality::Output {
                 assert!(v.depends_on.is_empty(), "{} has direct feedthrough", v.name);
             }
         }
@@ -226,7 +226,7 @@ mod tests {
             "eps_hat",
             "sigma_hat",
         ] {
-            let base = fmi2_cs::find_var(VARIABLES, &format!("{first}_phi"))
+            let base = fmi_cs::find_var(VARIABLES, &format!("{first}_phi"))
                 .unwrap()
                 .vr;
             for (i, c) in CHANNELS.iter().enumerate() {
@@ -251,11 +251,11 @@ mod tests {
             Ax Ay Az g omega_min omega_max use_disturbance_observer use_state_observer control_law \
             reference model_drag psi_helix max_internal_step tilt_max";
         for n in names.split_whitespace() {
-            assert!(fmi2_cs::find_var(VARIABLES, n).is_some(), "missing {n}");
+            assert!(fmi_cs::find_var(VARIABLES, n).is_some(), "missing {n}");
         }
         for g in ["p", "k", "beta1", "beta2", "eps", "m1", "m2", "lambda"] {
             for c in CHANNELS {
-                assert!(fmi2_cs::find_var(VARIABLES, &format!("{g}_{c}")).is_some());
+                assert!(fmi_cs::find_var(VARIABLES, &format!("{g}_{c}")).is_some());
             }
         }
     }

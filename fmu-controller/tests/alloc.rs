@@ -4,14 +4,14 @@
 //! default law and its variants (DO off, state feedback, PID baseline, `hgo_uses_d_hat`,
 //! several internal steps per communication step).
 
-use fmi2_cs::{find_var, Log, Model, Values};
+use fmi_cs::{find_var, Log, Model, Values};
 use fmu_controller::Controller;
 use fmu_plant::Plant;
 
 #[global_allocator]
-static GLOBAL: fmi2_cs::testing::CountingAlloc = fmi2_cs::testing::CountingAlloc;
+static GLOBAL: fmi_cs::testing::CountingAlloc = fmi_cs::testing::CountingAlloc;
 
-use fmi2_cs::testing::allocs;
+use fmi_cs::testing::allocs;
 
 use cosim::wiring::{CONTROLLER_INPUTS, CONTROLLER_OUTPUTS, PLANT_INPUTS, PLANT_OUTPUTS};
 

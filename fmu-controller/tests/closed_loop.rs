@@ -214,7 +214,7 @@ fn the_wiring_names_match_both_tables() {
     use cosim::wiring::{
         CONTROLLER_INPUTS, CONTROLLER_OUTPUTS, PLANT_INPUTS, PLANT_OUTPUTS, REFERENCE_INPUTS,
     };
-    use fmi2_cs::{find_var, Causality, Model};
+    use fmi_cs::{find_var, Causality, Model};
     use fmu_controller::Controller;
     use fmu_plant::Plant;
     let from = PLANT_OUTPUTS

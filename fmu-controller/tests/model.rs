@@ -1,10 +1,10 @@
-//! The controller as an FMU instance (through `fmi2_cs::Instance`): sampled-data timing,
+//! The controller as an FMU instance (through `fmi_cs::Instance`): sampled-data timing,
 //! parameter validation, mixing against the plant, FMU state.
 
 mod common;
 
 use common::*;
-use fmi2_cs::{Instance, Log, LogStatus, Model, Status};
+use fmi_cs::{Instance, Log, LogStatus, Model, Status};
 use fmu_controller::{vr, Controller};
 use fmu_plant::Plant;
 
@@ -19,7 +19,7 @@ fn controller() -> Instance<Controller> {
 fn outputs(c: &mut Instance<Controller>) -> Vec<f64> {
     let vrs: Vec<u32> = Controller::VARIABLES
         .iter()
-        .filter(|v| v.causality == fmi2_cs::Causality::Output && v.ty == fmi2_cs::VarType::Real)
+        .filter(|v| v.causality == fmi_cs::Causality::Output && v.ty == fmi_cs::VarType::Real)
         .map(|v| v.vr)
         .collect();
     let mut out = vec![0.0; vrs.len()];
@@ -252,10 +252,10 @@ fn coarse_communication_steps_still_fly() {
 fn model_description_generates_with_every_unit() {
     for v in Controller::VARIABLES {
         if let Some(u) = v.unit {
-            fmi2_cs::xml::base_units(u).unwrap_or_else(|e| panic!("{}: {e}", v.name));
+            fmi_cs::xml::base_units(u).unwrap_or_else(|e| panic!("{}: {e}", v.name));
         }
     }
-    let xml = fmi2_cs::xml::model_description::<Controller>();
+    let xml = fmi_cs::xml::model_description::<Controller>();
     assert!(xml.contains("modelIdentifier=\"QuadrotorController\""));
     assert!(xml.contains("name=\"omega1\""));
 }

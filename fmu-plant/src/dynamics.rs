@@ -55,7 +55,7 @@ pub const STATE_NAMES: [&str; 12] = [
 /// The rate components (velocities and Euler-angle rates), zeroed by an inelastic landing.
 pub const RATES: [usize; 6] = [PHI_DOT, THETA_DOT, PSI_DOT, VX, VY, VZ];
 
-fmi2_cs::parameters! {
+fmi_cs::parameters! {
     table: VARIABLES, vr: vr, wording: Relations;
 
     /// Physical parameters (Table 1 names of docs/model.md), each read from the variable it
@@ -255,7 +255,7 @@ pub fn substeps(len: f64, max_step: f64) -> u64 {
 mod tests {
     use super::*;
 
-    use fmi2_cs::Parameters;
+    use fmi_cs::Parameters;
     use std::sync::LazyLock;
 
     /// Table 1: the declared start values.

@@ -9,7 +9,7 @@
 //!   [`vr`] and the parameter reader [`PlantParameters`].
 //! - [`plant`]: [`Plant`], its state and step (RK4 between disturbance jumps, validity checks,
 //!   ground contact).
-//! - [`model`]: [`Plant`] implements [`fmi2_cs::Model`].
+//! - [`model`]: [`Plant`] implements [`fmi_cs::Model`].
 //! - [`dynamics`]: mixing, the derivative function, RK4.
 //! - [`disturbance`]: built-in profiles, random held samples, jump instants.
 //! - [`rotor`]: the rotor lag and the clamp warning.
@@ -35,4 +35,4 @@ pub use variables::{vr, PlantParameters, HOVER_OMEGA, MAX_SENSOR_DELAY_SAMPLES, 
 
 // The FMI 2.0 C entry points (only in the packaged shared library, see Cargo.toml).
 #[cfg(feature = "export")]
-fmi2_cs::export_fmi2!(Plant);
+fmi_cs::export_fmi2!(Plant);

@@ -1,7 +1,7 @@
-//! The plant as an FMI model: [`Plant`] implements [`fmi2_cs::Model`] (its description and
+//! The plant as an FMI model: [`Plant`] implements [`fmi_cs::Model`] (its description and
 //! log categories; initialization and step are in [`crate::plant`]).
 
-use fmi2_cs::{Log, LogCategory, Model, ModelError, ModelInfo, Values, Var};
+use fmi_cs::{Log, LogCategory, Model, ModelError, ModelInfo, Values, Var};
 
 use crate::plant::Plant;
 use crate::variables::VARIABLES;
@@ -30,8 +30,8 @@ impl Model for Plant {
     };
     const VARIABLES: &'static [Var] = VARIABLES;
 
-    fn guid_cell() -> &'static std::sync::OnceLock<[u8; fmi2_cs::xml::GUID_LEN]> {
-        fmi2_cs::guid_cell!()
+    fn guid_cell() -> &'static std::sync::OnceLock<[u8; fmi_cs::xml::GUID_LEN]> {
+        fmi_cs::guid_cell!()
     }
 
     fn new() -> Self {

@@ -1,7 +1,7 @@
 //! The plant's state and step: [`Plant`] (inputs, outputs, RK4 over segments between the
 //! disturbance jumps, validity checks, ground contact).
 
-use fmi2_cs::{Log, ModelError, Parameters, Values};
+use fmi_cs::{Log, ModelError, Parameters, Values};
 use serde::{Deserialize, Serialize};
 
 use crate::disturbance::{time_tol, Profiles, Segment};
@@ -52,7 +52,7 @@ fn finite_input(v: &Values, r: u32) -> Result<f64, ModelError> {
 }
 
 /// The (tunable) scales of the built-in profiles. They are declared without bounds, so the
-/// check of initialization (`fmi2_cs::declare::check_parameter`) is finiteness only: done
+/// check of initialization (`fmi_cs::declare::check_parameter`) is finiteness only: done
 /// here inline, at every step (a test keeps the gains unbounded).
 fn read_gains(v: &Values) -> Result<[f64; 6], ModelError> {
     let mut g = [0.0; 6];

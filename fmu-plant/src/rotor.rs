@@ -1,7 +1,7 @@
 //! The rotors as actuators (docs/model.md "Rotor dynamics"): the first-order lag of the
 //! applied speeds, and the rate-limited warning about commands beyond `[0, omega_max]`.
 
-use fmi2_cs::Log;
+use fmi_cs::Log;
 use serde::{Deserialize, Serialize};
 
 /// Simulated time between two clamp warnings [s] (the first clamp warns at once).

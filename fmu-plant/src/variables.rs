@@ -1,12 +1,12 @@
 //! The plant's variables, each declared once (name, causality, variability, type, unit,
-//! start, bounds, description, direct dependencies) with [`fmi2_cs::variables!`]: the value
+//! start, bounds, description, direct dependencies) with [`fmi_cs::variables!`]: the value
 //! references [`vr`] (numbered in declaration order), the table [`VARIABLES`], and from it the
 //! XML, the documentation, the set checks and the parameter checks at initialization. How to
-//! add a variable: [`fmi2_cs::declare`].
+//! add a variable: [`fmi_cs::declare`].
 //!
 //! Names are the contract of `docs/interface.md`. The defaults are Table 1 of the paper.
 
-use fmi2_cs::{Causality, Var, Variability};
+use fmi_cs::{Causality, Var, Variability};
 
 use crate::dynamics::{Params, State};
 
@@ -32,8 +32,8 @@ const fn gain(description: &'static str) -> Var {
     }
 }
 
-fmi2_cs::variables! {
-    /// Value references, one per variable, in table order (numbered by [`fmi2_cs::variables!`]).
+fmi_cs::variables! {
+    /// Value references, one per variable, in table order (numbered by [`fmi_cs::variables!`]).
     pub mod vr {
         /// The rotor-speed inputs.
         pub const OMEGAS: [u32; 4] = [OMEGA1, OMEGA2, OMEGA3, OMEGA4];
@@ -179,10 +179,10 @@ fmi2_cs::variables! {
     ];
 }
 
-fmi2_cs::parameters! {
+fmi_cs::parameters! {
     table: VARIABLES, vr: vr, wording: Relations;
 
-    /// The parameters the plant reads at initialization ([`fmi2_cs::Parameters::read`]
+    /// The parameters the plant reads at initialization ([`fmi_cs::Parameters::read`]
     /// checks every parameter of the table first). The tunable `dist_gain_*` are read at every
     /// step instead.
     #[derive(Clone, Copy, Debug, PartialEq)]

@@ -4,7 +4,7 @@
 
 #![allow(clippy::disallowed_methods)] // std's functions as independent references
 
-use fmi2_cs::{find_var, Log, LogStatus, Model, ModelError, Values};
+use fmi_cs::{find_var, Log, LogStatus, Model, ModelError, Values};
 use fmu_plant::{Plant, HOVER_OMEGA};
 
 // Table 1, written out independently of the table's start values.

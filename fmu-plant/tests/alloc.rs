@@ -1,13 +1,13 @@
 //! `do_step` (and `update_outputs`) allocate nothing after `initialize`: counted with a
 //! global allocator that counts the allocations of the current thread.
 
-use fmi2_cs::{find_var, Log, Model, Values};
+use fmi_cs::{find_var, Log, Model, Values};
 use fmu_plant::{Plant, HOVER_OMEGA};
 
 #[global_allocator]
-static GLOBAL: fmi2_cs::testing::CountingAlloc = fmi2_cs::testing::CountingAlloc;
+static GLOBAL: fmi_cs::testing::CountingAlloc = fmi_cs::testing::CountingAlloc;
 
-use fmi2_cs::testing::allocs;
+use fmi_cs::testing::allocs;
 
 #[test]
 fn do_step_does_not_allocate() {

@@ -1,8 +1,8 @@
-//! The plant inside the `fmi2-cs` layer (as a master sees it, minus the C ABI): the table
+//! The plant inside the `fmi-cs` layer (as a master sees it, minus the C ABI): the table
 //! passes the layer's checks, the XML and documentation generate, and a run, a parameter
 //! error, a diverging step and the FMU state behave as the layer promises.
 
-use fmi2_cs::{xml, Instance, Log, LogStatus, Model, Phase, Status};
+use fmi_cs::{xml, Instance, Log, LogStatus, Model, Phase, Status};
 use fmu_plant::Plant;
 
 fn instance() -> Instance<Plant> {
@@ -36,7 +36,7 @@ fn table_passes_the_layer_checks_and_generates() {
     assert!(md.contains(r#"name="omega1""#) && md.contains(r#"name="on_ground""#));
     assert!(md.contains(r#"<Unit name="N.m.s2">"#));
     assert!(md.contains(r#"name="logEvents""#));
-    let doc = fmi2_cs::html::documentation::<Plant>();
+    let doc = fmi_cs::html::documentation::<Plant>();
     assert!(doc.contains("Ground contact") && doc.contains("dist_gain_psi"));
 }
 

@@ -2,7 +2,7 @@
 
 #![allow(clippy::disallowed_methods)] // std's functions as independent references
 
-use fmi2_cs::{
+use fmi_cs::{
     find_var, Causality, Log, LogStatus, Model, ModelError, Values, VarType, Variability,
 };
 use fmu_plant::{vr, Plant, HOVER_OMEGA};
@@ -343,7 +343,7 @@ fn start_values() {
 
 #[test]
 fn parameter_reader_reads_the_declared_defaults() {
-    use fmi2_cs::Parameters;
+    use fmi_cs::Parameters;
     use fmu_plant::PlantParameters;
     let s = PlantParameters::start();
     assert_eq!(

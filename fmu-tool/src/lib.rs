@@ -3,13 +3,13 @@
 //! `scripts/build_fmus.sh` through `fmu-tool list`, and by the drift test).
 //!
 //! Adding a model: its crate (a `cdylib` with an `export` feature, implementing
-//! `fmi2_cs::Model`), its member line in the workspace `Cargo.toml`, a dependency here and one
+//! `fmi_cs::Model`), its member line in the workspace `Cargo.toml`, a dependency here and one
 //! line in [`fmus`].
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use fmi2_cs::Model;
+use fmi_cs::Model;
 
 /// One FMU of the workspace: identifier, crate, XML and documentation generators.
 pub struct Fmu {
@@ -25,8 +25,8 @@ fn fmu<M: Model>(crate_name: &'static str) -> Fmu {
     Fmu {
         id: M::INFO.model_identifier,
         crate_name,
-        xml: fmi2_cs::xml::model_description::<M>,
-        html: fmi2_cs::html::documentation::<M>,
+        xml: fmi_cs::xml::model_description::<M>,
+        html: fmi_cs::html::documentation::<M>,
     }
 }
 

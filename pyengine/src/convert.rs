@@ -81,7 +81,7 @@ fn repr(py: Python<'_>, x: f64) -> PyResult<String> {
 
 /// A message as `quadsim.fmu.Logger` writes it: `[status] category: message`. The fmi
 /// crate hands over the level, not the status nor the category: with logging off our FMUs
-/// (crate fmi2-cs) deliver warnings, discards and errors, each in its status's category.
+/// (crate fmi-cs) deliver warnings, discards and errors, each in its status's category.
 fn py_line(m: &Message) -> String {
     let (status, category) = match m.level {
         log::Level::Warn => ("fmi2Warning", "logStatusWarning"),

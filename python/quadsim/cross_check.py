@@ -13,7 +13,7 @@ writes, for every platform whose binaries the FMU holds (linux64, win64):
         ReadMe.txt          what the FMU is, where the input comes from, how the results were made
         LICENSE.txt         the licence (the workspace Cargo.toml's)
 
-<tool> is the FMUs' generationTool (its first word, "fmi2-cs"), <version> the workspace
+<tool> is the FMUs' generationTool (its first word, "fmi-cs"), <version> the workspace
 Cargo.toml's version. The inputs are recorded from our own closed loop (quadsim, Jacobi, the
 paper mission's first `duration` seconds): the controller gets the plant's measurements and
 rates, the plant the controller's rotor speeds; inputs that the loop does not drive keep the

@@ -81,8 +81,8 @@ def main():
     print("| row | what | us per step |")
     print("|---|---|---|")
     names = {"models": "(a0) model crates only, no FMI layer",
-             "instance": "(a) through fmi2_cs::Instance, no FFI",
-             "abi": "(a') through the C entry points fmi2_cs::abi, in process"}
+             "instance": "(a) through fmi_cs::Instance, no FFI",
+             "abi": "(a') through the C entry points fmi_cs::abi, in process"}
     # (a) and (b) interleaved, round by round, so both see the same load; best of the rounds
     best, q_off = {}, None
     for _ in range(ROUNDS):

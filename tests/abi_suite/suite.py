@@ -173,7 +173,7 @@ def _main(a) -> int:
         # no component, no logger: the reason must be on stderr (docs/fmi2-layer.md)
         parts = r["id"].split("/")
         if parts[0] == "component" and parts[3] != "fmi2FreeInstance" and r["result"] == "pass" \
-                and f"[fmi2-cs] {parts[3]}:" not in r["stderr"]:
+                and f"[fmi-cs] {parts[3]}:" not in r["stderr"]:
             r["result"] = "fail"
             r["error"] = f"fmi2Error for a {parts[2]} component without a reason on stderr"
         if r["id"] in KNOWN:

@@ -12,7 +12,7 @@ use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
 
 use bench::abi::Fmu;
 use bench::{ports, PLANT_MISSION};
-use fmi2_cs::Model;
+use fmi_cs::Model;
 use fmu_controller::Controller;
 use fmu_plant::Plant;
 

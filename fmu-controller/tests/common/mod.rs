@@ -1,13 +1,13 @@
 //! In-process closed loop of the two model crates (no FFI): the shared loop `cosim::run`
 //! (docs/scenario-format.md "The loop", the wiring of the repository's `wiring.json`) over
-//! `fmi2_cs::Instance`, as a co-simulation master drives them, and the figures of a flight
+//! `fmi_cs::Instance`, as a co-simulation master drives them, and the figures of a flight
 //! (an observer of the loop).
 
 #![allow(clippy::disallowed_methods)] // std's functions as independent references
 #![allow(dead_code)]
 
 use cosim::{Exchange, Failure, Flow, Observer, Setup};
-use fmi2_cs::{Instance, Log, Model, Status};
+use fmi_cs::{Instance, Log, Model, Status};
 use fmu_controller::Controller;
 use fmu_plant::Plant;
 
@@ -312,7 +312,7 @@ pub fn fly(cfg: &Config) -> Figures {
         .log()
         .captured()
         .iter()
-        .filter(|m| m.0 == fmi2_cs::LogStatus::Warning)
+        .filter(|m| m.0 == fmi_cs::LogStatus::Warning)
         .count();
     fig
 }

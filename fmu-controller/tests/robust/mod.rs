@@ -7,7 +7,7 @@
 #![allow(dead_code)]
 
 use cosim::{Exchange, Failure, Flow, Observer, Setup, Slave, Typed};
-use fmi2_cs::{Instance, Log, Model, Status};
+use fmi_cs::{Instance, Log, Model, Status};
 use fmu_controller::Controller;
 use fmu_plant::Plant;
 

@@ -247,7 +247,7 @@ pub trait Parameters: Sized {
 /// Declare a model's variables: the value-reference module and the table. See [`crate::declare`].
 ///
 /// ```
-/// fmi2_cs::variables! {
+/// fmi_cs::variables! {
 ///     /// Value references.
 ///     pub mod vr {
 ///         /// Extra items of the module, e.g. groups of value references.
@@ -315,7 +315,7 @@ macro_rules! variables {
 /// model's enumerations).
 ///
 /// ```
-/// fmi2_cs::variables! {
+/// fmi_cs::variables! {
 ///     pub mod vr {}
 ///     pub const VARIABLES = [
 ///         k: param(2.0, "1", "a gain (> 0)").gt(0.0),
@@ -324,7 +324,7 @@ macro_rules! variables {
 ///         b: param(2.0, "m", "second"),
 ///     ];
 /// }
-/// fmi2_cs::parameters! {
+/// fmi_cs::parameters! {
 ///     table: VARIABLES, vr: vr, wording: Relations;
 ///     /// What the model reads.
 ///     #[derive(Debug, PartialEq)]
@@ -334,9 +334,9 @@ macro_rules! variables {
 ///         pub ab: [f64; 2] = [a, b],
 ///     }
 /// }
-/// use fmi2_cs::Parameters;
+/// use fmi_cs::Parameters;
 /// assert_eq!(Params::start(), Params { k: 2.0, on: true, ab: [1.0, 2.0] });
-/// let mut v = fmi2_cs::Values::from_start(VARIABLES);
+/// let mut v = fmi_cs::Values::from_start(VARIABLES);
 /// v.set_real(vr::k, 0.0);
 /// assert_eq!(Params::read(&v).unwrap_err().message, "k = 0 must be > 0");
 /// ```

@@ -6,8 +6,8 @@ mod common;
 use std::ptr::{null, null_mut};
 
 use common::*;
-use fmi2_cs::abi;
-use fmi2_cs::sys::*;
+use fmi_cs::abi;
+use fmi_cs::sys::*;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum S {
@@ -619,8 +619,8 @@ fn reset_restores_every_start_value() {
             if let Some(start) = v.start {
                 let mut x = f64::NAN;
                 let st = match v.ty {
-                    fmi2_cs::VarType::Real => abi::get_real::<Toy>(c, &v.vr, 1, &mut x),
-                    fmi2_cs::VarType::Boolean => {
+                    fmi_cs::VarType::Real => abi::get_real::<Toy>(c, &v.vr, 1, &mut x),
+                    fmi_cs::VarType::Boolean => {
                         let mut b = 0;
                         let s = abi::get_boolean::<Toy>(c, &v.vr, 1, &mut b);
                         x = b as f64;

@@ -4,10 +4,10 @@
 //!
 //! ```ignore
 //! #[global_allocator]
-//! static GLOBAL: fmi2_cs::testing::CountingAlloc = fmi2_cs::testing::CountingAlloc;
-//! let before = fmi2_cs::testing::allocs();
+//! static GLOBAL: fmi_cs::testing::CountingAlloc = fmi_cs::testing::CountingAlloc;
+//! let before = fmi_cs::testing::allocs();
 //! // ... the code under test ...
-//! assert_eq!(fmi2_cs::testing::allocs() - before, 0);
+//! assert_eq!(fmi_cs::testing::allocs() - before, 0);
 //! ```
 
 use std::alloc::{GlobalAlloc, Layout, System};

@@ -6,7 +6,7 @@
 mod common;
 
 use common::*;
-use fmi2_cs::abi::{self, component::CAPACITY, component::REGISTRY};
+use fmi_cs::abi::{self, component::CAPACITY, component::REGISTRY};
 
 #[test]
 fn instantiate_up_to_the_capacity_then_null_with_a_message() {

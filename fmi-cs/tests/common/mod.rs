@@ -6,8 +6,8 @@
 use std::ffi::{c_char, c_void, CStr, CString};
 use std::sync::Mutex;
 
-use fmi2_cs::sys::*;
-use fmi2_cs::{EnumType, LogCategory, Model, ModelError, ModelInfo, Values, Var};
+use fmi_cs::sys::*;
+use fmi_cs::{EnumType, LogCategory, Model, ModelError, ModelInfo, Values, Var};
 use serde::{Deserialize, Serialize};
 
 pub mod vr {
@@ -101,8 +101,8 @@ impl Model for Toy {
     const INFO: ModelInfo = INFO;
     const VARIABLES: &'static [Var] = VARS;
 
-    fn guid_cell() -> &'static std::sync::OnceLock<[u8; fmi2_cs::xml::GUID_LEN]> {
-        fmi2_cs::guid_cell!()
+    fn guid_cell() -> &'static std::sync::OnceLock<[u8; fmi_cs::xml::GUID_LEN]> {
+        fmi_cs::guid_cell!()
     }
 
     fn new() -> Self {
@@ -113,7 +113,7 @@ impl Model for Toy {
         &mut self,
         v: &mut Values,
         _t0: f64,
-        _log: &mut fmi2_cs::Log,
+        _log: &mut fmi_cs::Log,
     ) -> Result<(), ModelError> {
         if v.real(vr::K) <= 0.0 {
             return Err(ModelError::error(format!(
@@ -130,7 +130,7 @@ impl Model for Toy {
         &mut self,
         v: &mut Values,
         _t: f64,
-        _log: &mut fmi2_cs::Log,
+        _log: &mut fmi_cs::Log,
     ) -> Result<(), ModelError> {
         outputs(v, self.x);
         Ok(())
@@ -141,7 +141,7 @@ impl Model for Toy {
         v: &mut Values,
         t: f64,
         h: f64,
-        log: &mut fmi2_cs::Log,
+        log: &mut fmi_cs::Log,
     ) -> Result<(), ModelError> {
         let end = t + h;
         self.x += v.real(vr::K) * v.real(vr::U) * h;
@@ -177,8 +177,8 @@ impl Model for Other {
         ..INFO
     };
     const VARIABLES: &'static [Var] = VARS;
-    fn guid_cell() -> &'static std::sync::OnceLock<[u8; fmi2_cs::xml::GUID_LEN]> {
-        fmi2_cs::guid_cell!()
+    fn guid_cell() -> &'static std::sync::OnceLock<[u8; fmi_cs::xml::GUID_LEN]> {
+        fmi_cs::guid_cell!()
     }
 
     fn new() -> Self {
@@ -188,7 +188,7 @@ impl Model for Other {
         &mut self,
         v: &mut Values,
         t0: f64,
-        log: &mut fmi2_cs::Log,
+        log: &mut fmi_cs::Log,
     ) -> Result<(), ModelError> {
         self.0.initialize(v, t0, log)
     }
@@ -197,7 +197,7 @@ impl Model for Other {
         v: &mut Values,
         t: f64,
         h: f64,
-        log: &mut fmi2_cs::Log,
+        log: &mut fmi_cs::Log,
     ) -> Result<(), ModelError> {
         self.0.do_step(v, t, h, log)
     }
@@ -275,7 +275,7 @@ pub fn cstr(s: &str) -> CString {
 }
 
 pub fn guid<M: Model>() -> CString {
-    cstr(fmi2_cs::xml::guid::<M>())
+    cstr(fmi_cs::xml::guid::<M>())
 }
 
 /// Instantiate a Toy through the C ABI.
@@ -291,7 +291,7 @@ pub fn instantiate_model<M: Model>(msgs: &Messages) -> fmi2Component {
     let res = cstr("file:///tmp/resources");
     // SAFETY: valid arguments.
     unsafe {
-        fmi2_cs::abi::instantiate::<M>(
+        fmi_cs::abi::instantiate::<M>(
             name.as_ptr(),
             fmi2Type_fmi2CoSimulation,
             g.as_ptr(),

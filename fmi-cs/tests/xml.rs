@@ -39,12 +39,12 @@ fn attr<'a>(a: &'a [(String, String)], k: &str) -> Option<&'a str> {
 
 #[test]
 fn model_description_follows_the_table() {
-    let xml = fmi2_cs::xml::model_description::<Toy>();
+    let xml = fmi_cs::xml::model_description::<Toy>();
     let els = elements(&xml);
     let root = &els[0];
     assert_eq!(root.0, "fmiModelDescription");
     assert_eq!(attr(&root.1, "fmiVersion"), Some("2.0"));
-    assert_eq!(attr(&root.1, "guid").unwrap(), fmi2_cs::xml::guid::<Toy>());
+    assert_eq!(attr(&root.1, "guid").unwrap(), fmi_cs::xml::guid::<Toy>());
     let cs = els.iter().find(|e| e.0 == "CoSimulation").unwrap();
     assert_eq!(attr(&cs.1, "modelIdentifier"), Some("Toy"));
     assert_eq!(attr(&cs.1, "canGetAndSetFMUstate"), Some("true"));
@@ -92,13 +92,13 @@ fn model_description_follows_the_table() {
     let outs: Vec<_> = els[o + 1..iu].iter().filter(|e| e.0 == "Unknown").collect();
     let n_out = VARS
         .iter()
-        .filter(|v| v.causality == fmi2_cs::Causality::Output)
+        .filter(|v| v.causality == fmi_cs::Causality::Output)
         .count();
     assert_eq!(outs.len(), n_out);
     for u in outs {
         let idx: usize = attr(&u.1, "index").unwrap().parse().unwrap();
         let v = &VARS[idx - 1];
-        assert_eq!(v.causality, fmi2_cs::Causality::Output);
+        assert_eq!(v.causality, fmi_cs::Causality::Output);
         let deps: Vec<u32> = attr(&u.1, "dependencies")
             .unwrap()
             .split_whitespace()
@@ -112,7 +112,7 @@ fn model_description_follows_the_table() {
 
 #[test]
 fn base_units_of_unit_strings() {
-    use fmi2_cs::xml::base_units;
+    use fmi_cs::xml::base_units;
     assert_eq!(base_units("m/s2").unwrap(), Some([0, 1, -2, 0, 0, 0, 0, 0]));
     assert_eq!(
         base_units("N.m.s2").unwrap(),
@@ -132,22 +132,22 @@ fn base_units_of_unit_strings() {
 
 #[test]
 fn guid_depends_on_the_interface() {
-    assert_eq!(fmi2_cs::xml::guid::<Toy>(), fmi2_cs::xml::guid::<Toy>());
-    assert_ne!(fmi2_cs::xml::guid::<Toy>(), fmi2_cs::xml::guid::<Other>());
-    let g = fmi2_cs::xml::guid::<Toy>();
+    assert_eq!(fmi_cs::xml::guid::<Toy>(), fmi_cs::xml::guid::<Toy>());
+    assert_ne!(fmi_cs::xml::guid::<Toy>(), fmi_cs::xml::guid::<Other>());
+    let g = fmi_cs::xml::guid::<Toy>();
     assert_eq!(g.len(), 38);
     assert!(g.starts_with('{') && g.ends_with('}'));
     // the per-process cache holds what a fresh computation gives, per model type
-    assert_eq!(g, fmi2_cs::xml::compute_guid::<Toy>());
+    assert_eq!(g, fmi_cs::xml::compute_guid::<Toy>());
     assert_eq!(
-        fmi2_cs::xml::guid::<Other>(),
-        fmi2_cs::xml::compute_guid::<Other>()
+        fmi_cs::xml::guid::<Other>(),
+        fmi_cs::xml::compute_guid::<Other>()
     );
 }
 
 #[test]
 fn documentation_lists_every_variable() {
-    let html = fmi2_cs::html::documentation::<Toy>();
+    let html = fmi_cs::html::documentation::<Toy>();
     for v in VARS {
         assert!(
             html.contains(&format!("<code>{}</code>", v.name)),
@@ -156,5 +156,5 @@ fn documentation_lists_every_variable() {
         );
     }
     assert!(html.contains("<p>toy</p>"));
-    assert!(fmi2_cs::Instance::<Toy>::check_table().is_ok());
+    assert!(fmi_cs::Instance::<Toy>::check_table().is_ok());
 }

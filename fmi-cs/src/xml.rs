@@ -178,7 +178,7 @@ fn write_md<M: Model>(guid: &str) -> io::Result<Vec<u8>> {
         ("description", info.description.into()),
         ("author", info.author.into()),
         ("version", info.version.into()),
-        ("generationTool", "fmi2-cs (quadrotor FMUs, Rust)".into()),
+        ("generationTool", "fmi-cs (quadrotor FMUs, Rust)".into()),
         ("variableNamingConvention", "flat".into()),
         ("numberOfEventIndicators", "0".into()),
     ];

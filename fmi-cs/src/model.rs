@@ -372,7 +372,7 @@ pub fn find_var<'a>(vars: &'a [Var], name: &str) -> Option<&'a Var> {
 }
 
 /// The body of [`Model::guid_cell`]:
-/// `fn guid_cell() -> &'static OnceLock<[u8; GUID_LEN]> { fmi2_cs::guid_cell!() }`.
+/// `fn guid_cell() -> &'static OnceLock<[u8; GUID_LEN]> { fmi_cs::guid_cell!() }`.
 #[macro_export]
 macro_rules! guid_cell {
     () => {{

@@ -70,7 +70,7 @@ pub(crate) const ERROR: fmi2Status = fmi2Status_fmi2Error;
 
 /// Messages that cannot reach a logger (no component, no callbacks) go to stderr.
 pub(crate) fn orphan(function: &str, msg: &str) {
-    eprintln!("[fmi2-cs] {function}: {msg}");
+    eprintln!("[fmi-cs] {function}: {msg}");
 }
 
 /// The text of a caught panic.
