@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="QuadrotorController" guid="{2458fa67-5967-04ce-218b-4f4e1b4a5c99}" description="Command-filtered backstepping quadrotor controller with a disturbance observer and a high-gain observer (Mustafa 2025), sampled-data, with a cascaded PID baseline" author="fmu-controller" version="0.1.0" generationTool="fmi-cs (quadrotor FMUs, Rust)" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="QuadrotorController" guid="{400c742f-9ba3-b3c0-8795-ea14879bdeda}" description="Command-filtered backstepping quadrotor controller with a disturbance observer and a high-gain observer (Mustafa 2025), sampled-data, with a cascaded PID baseline" author="fmu-controller" version="0.1.0" generationTool="fmi-cs (quadrotor FMUs, Rust)" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="QuadrotorController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">

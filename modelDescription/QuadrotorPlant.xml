@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="QuadrotorPlant" guid="{15680e00-422e-a438-4dcd-81bce7bcaf7e}" description="6-DOF quadrotor (paper eq. 1, Table 1): plus-configuration rotor mixing, gyroscopic term, linear drag, built-in and external disturbances, seeded sensor noise, ground contact; fixed-step RK4" author="" version="0.1.0" generationTool="fmi-cs (quadrotor FMUs, Rust)" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="QuadrotorPlant" guid="{67454cac-0fd0-074e-049a-a4134bb1c594}" description="6-DOF quadrotor (paper eq. 1, Table 1): plus-configuration rotor mixing, gyroscopic term, linear drag, built-in and external disturbances, seeded sensor noise, ground contact; fixed-step RK4" author="" version="0.1.0" generationTool="fmi-cs (quadrotor FMUs, Rust)" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="QuadrotorPlant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="rad/s">
