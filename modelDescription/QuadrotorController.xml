@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="QuadrotorController" guid="{400c742f-9ba3-b3c0-8795-ea14879bdeda}" description="Command-filtered backstepping quadrotor controller with a disturbance observer and a high-gain observer (Mustafa 2025), sampled-data, with a cascaded PID baseline" author="fmu-controller" version="0.1.0" generationTool="fmi-cs (quadrotor FMUs, Rust)" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="QuadrotorController" guid="{15df40d6-4901-8dcf-086e-4b017c14a698}" description="Command-filtered backstepping quadrotor controller with a disturbance observer and a high-gain observer (Mustafa 2025), sampled-data, with a cascaded PID baseline" author="fmu-controller" version="0.1.0" generationTool="fmi-cs (quadrotor FMUs, Rust)" variableNamingConvention="flat" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="QuadrotorController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -77,9 +77,9 @@
     </SimpleType>
   </TypeDefinitions>
   <LogCategories>
-    <Category name="logStatusWarning" description="Messages with status fmi2Warning"/>
-    <Category name="logStatusDiscard" description="Messages with status fmi2Discard"/>
-    <Category name="logStatusError" description="Messages with status fmi2Error"/>
+    <Category name="logStatusWarning" description="Messages with status Warning (fmi2Warning, fmi3Warning)"/>
+    <Category name="logStatusDiscard" description="Messages with status Discard (fmi2Discard, fmi3Discard)"/>
+    <Category name="logStatusError" description="Messages with status Error (fmi2Error, fmi3Error)"/>
     <Category name="logFmiCalls" description="Every FMI function call with its arguments"/>
     <Category name="logAll" description="All messages of every category"/>
   </LogCategories>

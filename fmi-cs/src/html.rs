@@ -2,6 +2,7 @@
 
 use quick_xml::escape::escape;
 
+use crate::face::Face;
 use crate::log::STANDARD_CATEGORIES;
 use crate::model::{Causality, Model, Var, VarType, Variability};
 use crate::xml::real_str;
@@ -19,12 +20,14 @@ fn value(v: &Var, x: Option<f64>) -> String {
     }
 }
 
-fn type_name<M: Model>(v: &Var) -> String {
-    match v.ty {
-        VarType::Real => "Real".into(),
-        VarType::Integer => "Integer".into(),
-        VarType::Boolean => "Boolean".into(),
-        VarType::Enumeration(t) => {
+fn type_name<M: Model>(face: Face, v: &Var) -> String {
+    match (v.ty, face) {
+        (VarType::Real, Face::Fmi2) => "Real".into(),
+        (VarType::Real, Face::Fmi3) => "Float64".into(),
+        (VarType::Integer, Face::Fmi2) => "Integer".into(),
+        (VarType::Integer, Face::Fmi3) => "Int32".into(),
+        (VarType::Boolean, _) => "Boolean".into(),
+        (VarType::Enumeration(t), _) => {
             let e = &M::INFO.enum_types[t];
             let items: Vec<String> = e
                 .items
@@ -36,7 +39,7 @@ fn type_name<M: Model>(v: &Var) -> String {
     }
 }
 
-fn table<M: Model>(title: &str, vars: &[&Var]) -> String {
+fn table<M: Model>(face: Face, title: &str, vars: &[&Var]) -> String {
     if vars.is_empty() {
         return String::new();
     }
@@ -62,7 +65,7 @@ fn table<M: Model>(title: &str, vars: &[&Var]) -> String {
             "<tr><td><code>{}</code></td>{}{}{}{}{}{}{}{}{}</tr>\n",
             escape(v.name),
             cell(&v.vr.to_string()),
-            cell(&type_name::<M>(v)),
+            cell(&type_name::<M>(face, v)),
             cell(variability),
             cell(&value(v, v.start)),
             cell(v.unit.unwrap_or("")),
@@ -75,9 +78,29 @@ fn table<M: Model>(title: &str, vars: &[&Var]) -> String {
     s + "</table>\n"
 }
 
-/// The complete `documentation/index.html` of model `M`.
+/// The complete `documentation/index.html` of model `M`'s FMI 2.0 FMU.
 pub fn documentation<M: Model>() -> String {
+    documentation_for::<M>(Face::Fmi2)
+}
+
+/// The complete `documentation/index.html` of model `M`'s FMU for FMI version `face`.
+pub fn documentation_for<M: Model>(face: Face) -> String {
     let info = M::INFO;
+    let (version, token) = match face {
+        Face::Fmi2 => (
+            "2.0",
+            format!("GUID <code>{}</code>", escape(crate::xml::guid::<M>())),
+        ),
+        Face::Fmi3 => (
+            "3.0",
+            format!(
+                "instantiation token <code>{}</code>; the independent variable <code>time</code> \
+                 has value reference {}",
+                escape(crate::xml3::instantiation_token::<M>()),
+                crate::model::time_vr::<M>()
+            ),
+        ),
+    };
     let by =
         |c: Causality| -> Vec<&Var> { M::VARIABLES.iter().filter(|v| v.causality == c).collect() };
     let mut cats = String::from("<ul>\n");
@@ -109,7 +132,7 @@ pre {{ background: #f6f6f6; padding: 0.5em; overflow-x: auto; }}
 <body>
 <h1>{name}</h1>
 <p>{desc}</p>
-<p>FMI 2.0 co-simulation FMU, model identifier <code>{id}</code>, version {version}, GUID <code>{guid}</code>.
+<p>FMI {fmi} co-simulation FMU, model identifier <code>{id}</code>, version {version}, {token}.
 Default experiment: start {t0} s, stop {t1} s, step {h} s.
 Capabilities: variable communication step size; get, set and serialize FMU state; no directional derivatives,
 no input interpolation, no asynchronous steps. It may be instantiated several times per process and the instances
@@ -119,7 +142,7 @@ may run in different threads.</p>
 <p>Generated from the model's variable table, like <code>modelDescription.xml</code>.</p>
 {params}{inputs}{outputs}{calc}{locals}
 <h2>Log categories</h2>
-<p>Warnings and errors are delivered unless switched off with <code>fmi2SetDebugLogging</code>;
+<p>Warnings and errors are delivered unless switched off with <code>{debug}</code>;
 <code>loggingOn</code> at instantiation enables every category.</p>
 {cats}
 </body>
@@ -129,16 +152,22 @@ may run in different threads.</p>
         desc = escape(info.description),
         id = escape(info.model_identifier),
         version = escape(info.version),
-        guid = escape(crate::xml::guid::<M>()),
+        fmi = version,
+        token = token,
+        debug = face.names().set_debug_logging,
         t0 = real_str(info.default_start_time),
         t1 = real_str(info.default_stop_time),
         h = real_str(info.default_step_size),
         model_doc = info.documentation_html,
-        params = table::<M>("Parameters", &by(Causality::Parameter)),
-        inputs = table::<M>("Inputs", &by(Causality::Input)),
-        outputs = table::<M>("Outputs", &by(Causality::Output)),
-        calc = table::<M>("Calculated parameters", &by(Causality::CalculatedParameter)),
-        locals = table::<M>("Local variables", &by(Causality::Local)),
+        params = table::<M>(face, "Parameters", &by(Causality::Parameter)),
+        inputs = table::<M>(face, "Inputs", &by(Causality::Input)),
+        outputs = table::<M>(face, "Outputs", &by(Causality::Output)),
+        calc = table::<M>(
+            face,
+            "Calculated parameters",
+            &by(Causality::CalculatedParameter)
+        ),
+        locals = table::<M>(face, "Local variables", &by(Causality::Local)),
         cats = cats,
     )
 }

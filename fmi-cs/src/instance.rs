@@ -7,6 +7,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use serde::{Deserialize, Serialize};
 
+use crate::face::Face;
 use crate::log::Log;
 use crate::model::{Causality, Model, ModelError, Var, VarType, Variability};
 use crate::values::{check_value, Values};
@@ -94,6 +95,9 @@ const TIME_RTOL: f64 = 1e-9;
 /// An instance of model `M` behind the FMI 2.0 co-simulation rules.
 pub struct Instance<M: Model> {
     pub(crate) name: String,
+    /// The FMI version the instance was created through (names in messages, which entry
+    /// points may address it).
+    pub(crate) face: Face,
     pub(crate) phase: Phase,
     pub(crate) model: M,
     backup: M,
@@ -123,7 +127,12 @@ fn kind(ty: VarType) -> &'static str {
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
 pub(crate) enum Access {
     Real,
+    /// FMI 2.0 `fmi2{Get,Set}Integer`: Integer and Enumeration variables.
     Integer,
+    /// FMI 3.0 `fmi3{Get,Set}Int32`: Integer (Int32) variables.
+    Int32,
+    /// FMI 3.0 `fmi3{Get,Set}Int64`: Enumeration variables.
+    Int64,
     Boolean,
 }
 
@@ -134,6 +143,8 @@ impl Access {
             (Access::Real, VarType::Real)
                 | (Access::Integer, VarType::Integer)
                 | (Access::Integer, VarType::Enumeration(_))
+                | (Access::Int32, VarType::Integer)
+                | (Access::Int64, VarType::Enumeration(_))
                 | (Access::Boolean, VarType::Boolean)
         )
     }
@@ -141,6 +152,8 @@ impl Access {
         match self {
             Access::Real => "Real",
             Access::Integer => "Integer",
+            Access::Int32 => "Int32",
+            Access::Int64 => "Int64 (Enumeration)",
             Access::Boolean => "Boolean",
         }
     }
@@ -149,7 +162,14 @@ impl Access {
 impl<M: Model> Instance<M> {
     /// A freshly instantiated model (phase `Instantiated`), logging to `log`.
     /// `logging_on` enables every category (as `fmi2Instantiate`'s `loggingOn`).
-    pub fn new(name: &str, mut log: Log, logging_on: bool) -> Self {
+    pub fn new(name: &str, log: Log, logging_on: bool) -> Self {
+        Self::new_in(Face::Fmi2, name, log, logging_on)
+    }
+
+    /// A freshly instantiated model speaking FMI version `face` (its messages name that
+    /// standard's functions; under FMI 3.0 the independent variable `time` is readable at
+    /// value reference [`crate::model::time_vr`]).
+    pub fn new_in(face: Face, name: &str, mut log: Log, logging_on: bool) -> Self {
         if logging_on {
             log.set_all(true);
         }
@@ -157,6 +177,7 @@ impl<M: Model> Instance<M> {
         let values = Values::from_start(M::VARIABLES);
         Instance {
             name: name.to_string(),
+            face,
             phase: Phase::Instantiated,
             backup: model.clone(),
             model,
@@ -230,6 +251,11 @@ impl<M: Model> Instance<M> {
         &self.name
     }
 
+    /// The FMI version this instance speaks.
+    pub fn face(&self) -> Face {
+        self.face
+    }
+
     /// The current phase of the state machine.
     pub fn phase(&self) -> Phase {
         self.phase
@@ -292,28 +318,27 @@ impl<M: Model> Instance<M> {
         start: f64,
         stop: Option<f64>,
     ) -> Status {
+        let f = self.face.names().setup_experiment;
         self.trace(format_args!(
-            "fmi2SetupExperiment(tolerance={tolerance:?}, startTime={start}, stopTime={stop:?})"
+            "{f}(tolerance={tolerance:?}, startTime={start}, stopTime={stop:?})"
         ));
-        if let Err(s) = self.allowed("fmi2SetupExperiment", allowed::SETUP) {
+        if let Err(s) = self.allowed(f, allowed::SETUP) {
             return s;
         }
         if !start.is_finite() {
-            return self.fail(format_args!(
-                "fmi2SetupExperiment: startTime = {start} is not finite"
-            ));
+            return self.fail(format_args!("{f}: startTime = {start} is not finite"));
         }
         if let Some(tol) = tolerance {
             if !tol.is_finite() || tol <= 0.0 {
                 return self.fail(format_args!(
-                    "fmi2SetupExperiment: tolerance = {tol} must be finite and > 0"
+                    "{f}: tolerance = {tol} must be finite and > 0"
                 ));
             }
         }
         if let Some(stop) = stop {
             if !stop.is_finite() || stop < start {
                 return self.fail(format_args!(
-                    "fmi2SetupExperiment: stopTime = {stop} must be finite and >= startTime = {start}"
+                    "{f}: stopTime = {stop} must be finite and >= startTime = {start}"
                 ));
             }
         }
@@ -327,13 +352,32 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2EnterInitializationMode`.
     pub fn enter_initialization_mode(&mut self) -> Status {
-        self.trace(format_args!("fmi2EnterInitializationMode()"));
-        if let Err(s) = self.allowed("fmi2EnterInitializationMode", allowed::SETUP) {
+        let f = self.face.names().enter_initialization_mode;
+        self.trace(format_args!("{f}()"));
+        if let Err(s) = self.allowed(f, allowed::SETUP) {
             return s;
         }
         self.phase = Phase::InitializationMode;
         self.dirty = true;
         Status::Ok
+    }
+
+    /// `fmi3EnterInitializationMode`: the experiment (checked as by
+    /// [`Instance::setup_experiment`]) and the change to initialization mode in one call.
+    pub fn enter_initialization_mode_with(
+        &mut self,
+        tolerance: Option<f64>,
+        start: f64,
+        stop: Option<f64>,
+    ) -> Status {
+        match self.setup_experiment(tolerance, start, stop) {
+            Status::Ok => {
+                self.phase = Phase::InitializationMode;
+                self.dirty = true;
+                Status::Ok
+            }
+            s => s,
+        }
     }
 
     /// Run `f` on the model, catching panics (a panic is a bug: reported as an error).
@@ -428,8 +472,9 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2ExitInitializationMode`: validates the parameters and computes the outputs.
     pub fn exit_initialization_mode(&mut self) -> Status {
-        self.trace(format_args!("fmi2ExitInitializationMode()"));
-        if let Err(s) = self.allowed("fmi2ExitInitializationMode", allowed::EXIT_INIT) {
+        let f = self.face.names().exit_initialization_mode;
+        self.trace(format_args!("{f}()"));
+        if let Err(s) = self.allowed(f, allowed::EXIT_INIT) {
             return s;
         }
         match self.run_initialize() {
@@ -441,15 +486,16 @@ impl<M: Model> Instance<M> {
             }
             Err(e) => {
                 self.phase = Phase::Error;
-                self.fail(format_args!("fmi2ExitInitializationMode: {}", e.message))
+                self.fail(format_args!("{f}: {}", e.message))
             }
         }
     }
 
     /// `fmi2Terminate`.
     pub fn terminate(&mut self) -> Status {
-        self.trace(format_args!("fmi2Terminate()"));
-        if let Err(s) = self.allowed("fmi2Terminate", allowed::TERMINATE) {
+        let f = self.face.names().terminate;
+        self.trace(format_args!("{f}()"));
+        if let Err(s) = self.allowed(f, allowed::TERMINATE) {
             return s;
         }
         self.phase = Phase::Terminated;
@@ -459,8 +505,9 @@ impl<M: Model> Instance<M> {
     /// `fmi2Reset`: back to the condition right after `fmi2Instantiate`, every start value
     /// restored.
     pub fn reset(&mut self) -> Status {
-        self.trace(format_args!("fmi2Reset()"));
-        if let Err(s) = self.allowed("fmi2Reset", allowed::ANY) {
+        let f = self.face.names().reset;
+        self.trace(format_args!("{f}()"));
+        if let Err(s) = self.allowed(f, allowed::ANY) {
             return s;
         }
         self.model = M::new();
@@ -485,10 +532,11 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2SetDebugLogging`.
     pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Status {
+        let f = self.face.names().set_debug_logging;
         self.trace(format_args!(
-            "fmi2SetDebugLogging(loggingOn={on}, categories={categories:?})"
+            "{f}(loggingOn={on}, categories={categories:?})"
         ));
-        if let Err(s) = self.allowed("fmi2SetDebugLogging", allowed::ANY) {
+        if let Err(s) = self.allowed(f, allowed::ANY) {
             return s;
         }
         if categories.is_empty() {
@@ -499,7 +547,7 @@ impl<M: Model> Instance<M> {
         if let Some(bad) = categories.iter().find(|c| !self.log.names.contains(c)) {
             let known = self.log.names.join(", ");
             return self.fail(format_args!(
-                "fmi2SetDebugLogging: unknown log category \"{bad}\" (known: {known})"
+                "{f}: unknown log category \"{bad}\" (known: {known})"
             ));
         }
         for c in categories {
@@ -539,6 +587,15 @@ impl<M: Model> Instance<M> {
 
     /// Look up `vr` for the access family, with an error naming the problem.
     fn var_for(&mut self, function: &str, vr: u32, access: Access) -> Result<&'static Var, Status> {
+        if self.face == Face::Fmi3 && vr == crate::model::time_vr::<M>() {
+            return match access {
+                Access::Real => Ok(&crate::model::TIME),
+                _ => Err(self.fail(format_args!(
+                    "{function}: time (value reference {vr}) is of type Float64, not {}",
+                    access.name()
+                ))),
+            };
+        }
         let Some(var) = M::VARIABLES.get(vr as usize) else {
             return Err(self.fail(format_args!("{function}: unknown value reference {vr}")));
         };
@@ -602,14 +659,21 @@ impl<M: Model> Instance<M> {
         if let Err(s) = self.refresh(function) {
             return s;
         }
+        let n = M::VARIABLES.len();
         for (o, &vr) in out.iter_mut().zip(vrs) {
-            *o = conv(self.values.raw(vr));
+            // a value reference past the table is the FMI 3.0 `time` (checked above)
+            *o = conv(if (vr as usize) < n {
+                self.values.raw(vr)
+            } else {
+                self.time
+            });
         }
         Status::Ok
     }
 
     /// Whether `var` may be set now; `Err` holds the reason.
     fn settable(&self, var: &Var) -> Result<(), String> {
+        let f = self.face.names().exit_initialization_mode;
         let phase = self.phase;
         let before_init = matches!(phase, Phase::Instantiated | Phase::InitializationMode);
         let ok = match (var.causality, var.variability) {
@@ -627,7 +691,7 @@ impl<M: Model> Instance<M> {
         let what = match (var.causality, var.variability) {
             (_, Variability::Constant) => "a constant".to_string(),
             (Causality::Parameter, Variability::Fixed) => {
-                "a fixed parameter (settable only before fmi2ExitInitializationMode)".to_string()
+                format!("a fixed parameter (settable only before {f})")
             }
             (Causality::Output, _) => "an output".to_string(),
             (Causality::CalculatedParameter, _) => "a calculated parameter".to_string(),
@@ -688,63 +752,102 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2GetReal`.
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Status {
-        self.get_raw("fmi2GetReal", Access::Real, vrs, out)
+        let f = self.face.names().get_real;
+        self.get_raw(f, Access::Real, vrs, out)
     }
 
     /// `fmi2SetReal`.
     pub fn set_real(&mut self, vrs: &[u32], vals: &[f64]) -> Status {
+        let f = self.face.names().set_real;
         if self.log.calls_enabled() {
-            self.trace(format_args!("fmi2SetReal(vr={vrs:?}, value={vals:?})"));
+            self.trace(format_args!("{f}(vr={vrs:?}, value={vals:?})"));
         }
-        self.set_raw("fmi2SetReal", Access::Real, vrs, vals)
+        self.set_raw(f, Access::Real, vrs, vals)
     }
 
     /// `fmi2GetInteger` (Integer and Enumeration variables).
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Status {
-        self.get_typed("fmi2GetInteger", Access::Integer, vrs, out, |x| x as i32)
+        let f = self.face.names().get_integer;
+        self.get_typed(f, Access::Integer, vrs, out, |x| x as i32)
     }
 
     /// `fmi2SetInteger` (Integer and Enumeration variables).
     pub fn set_integer(&mut self, vrs: &[u32], vals: &[i32]) -> Status {
-        self.trace(format_args!("fmi2SetInteger(vr={vrs:?}, value={vals:?})"));
-        self.set_typed("fmi2SetInteger", Access::Integer, vrs, vals, f64::from)
+        let f = self.face.names().set_integer;
+        self.trace(format_args!("{f}(vr={vrs:?}, value={vals:?})"));
+        self.set_typed(f, Access::Integer, vrs, vals, f64::from)
+    }
+
+    /// `fmi3GetInt32` (Integer variables).
+    pub fn get_int32(&mut self, vrs: &[u32], out: &mut [i32]) -> Status {
+        let f = self.face.names().get_integer;
+        self.get_typed(f, Access::Int32, vrs, out, |x| x as i32)
+    }
+
+    /// `fmi3SetInt32` (Integer variables).
+    pub fn set_int32(&mut self, vrs: &[u32], vals: &[i32]) -> Status {
+        let f = self.face.names().set_integer;
+        self.trace(format_args!("{f}(vr={vrs:?}, value={vals:?})"));
+        self.set_typed(f, Access::Int32, vrs, vals, f64::from)
+    }
+
+    /// `fmi3GetInt64` (Enumeration variables, as FMI 3.0 reads them).
+    pub fn get_int64(&mut self, vrs: &[u32], out: &mut [i64]) -> Status {
+        let f = self.face.names().get_enumeration;
+        self.get_typed(f, Access::Int64, vrs, out, |x| x as i64)
+    }
+
+    /// `fmi3SetInt64` (Enumeration variables). A value beyond the 32-bit items is refused
+    /// by the item check (no item has it).
+    pub fn set_int64(&mut self, vrs: &[u32], vals: &[i64]) -> Status {
+        let f = self.face.names().set_enumeration;
+        self.trace(format_args!("{f}(vr={vrs:?}, value={vals:?})"));
+        self.set_typed(f, Access::Int64, vrs, vals, |x| x as f64)
+    }
+
+    /// After `fmi3DoStep`: whether the FMU asks the master to end the simulation (a step was
+    /// discarded: the instance is back at the last good point, see [`Instance::terminated`]),
+    /// and the time of the last successful step.
+    pub fn step_outcome(&self) -> (bool, f64) {
+        (self.phase == Phase::StepFailed, self.last_successful_time)
     }
 
     /// `fmi2GetBoolean`.
     pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> Status {
-        self.get_typed("fmi2GetBoolean", Access::Boolean, vrs, out, |x| x != 0.0)
+        let f = self.face.names().get_boolean;
+        self.get_typed(f, Access::Boolean, vrs, out, |x| x != 0.0)
     }
 
     /// `fmi2SetBoolean`.
     pub fn set_boolean(&mut self, vrs: &[u32], vals: &[bool]) -> Status {
-        self.trace(format_args!("fmi2SetBoolean(vr={vrs:?}, value={vals:?})"));
-        self.set_typed("fmi2SetBoolean", Access::Boolean, vrs, vals, |b| {
-            f64::from(u8::from(b))
-        })
+        let f = self.face.names().set_boolean;
+        self.trace(format_args!("{f}(vr={vrs:?}, value={vals:?})"));
+        self.set_typed(f, Access::Boolean, vrs, vals, |b| f64::from(u8::from(b)))
     }
 
     /// `fmi2GetString`: this layer's models have no String variables, so any value
     /// reference is unknown.
     pub fn get_string(&mut self, vrs: &[u32]) -> Status {
-        if let Err(s) = self.allowed("fmi2GetString", allowed::GET) {
-            return s;
-        }
-        match vrs.first() {
-            Some(vr) => self.fail(format_args!(
-                "fmi2GetString: unknown value reference {vr} (the model has no String variables)"
-            )),
-            None => Status::Ok,
-        }
+        let f = self.face.names().get_string;
+        self.no_variables_of(f, true, vrs, "String")
     }
 
     /// `fmi2SetString`: see [`Instance::get_string`].
     pub fn set_string(&mut self, vrs: &[u32]) -> Status {
-        if let Err(s) = self.allowed("fmi2SetString", allowed::SET) {
+        let f = self.face.names().set_string;
+        self.no_variables_of(f, false, vrs, "String")
+    }
+
+    /// A getter (`get`) or setter of a type the model has no variables of: allowed where
+    /// every getter (setter) is, `Ok` for no value references, else an unknown one.
+    pub fn no_variables_of(&mut self, function: &str, get: bool, vrs: &[u32], ty: &str) -> Status {
+        let states = if get { allowed::GET } else { allowed::SET };
+        if let Err(s) = self.allowed(function, states) {
             return s;
         }
         match vrs.first() {
             Some(vr) => self.fail(format_args!(
-                "fmi2SetString: unknown value reference {vr} (the model has no String variables)"
+                "{function}: unknown value reference {vr} (the model has no {ty} variables)"
             )),
             None => Status::Ok,
         }
@@ -785,39 +888,39 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2DoStep`: advance from `t` to `t + h`.
     pub fn do_step(&mut self, t: f64, h: f64) -> Status {
+        let f = self.face.names().do_step;
+        let g = self.face.names().setup_experiment;
         self.trace(format_args!(
-            "fmi2DoStep(currentCommunicationPoint={t}, communicationStepSize={h})"
+            "{f}(currentCommunicationPoint={t}, communicationStepSize={h})"
         ));
-        if let Err(s) = self.allowed("fmi2DoStep", allowed::DO_STEP) {
+        if let Err(s) = self.allowed(f, allowed::DO_STEP) {
             return s;
         }
         if !t.is_finite() || !h.is_finite() {
             return self.fail(format_args!(
-                "fmi2DoStep: currentCommunicationPoint = {t} and communicationStepSize = {h} must be finite"
+                "{f}: currentCommunicationPoint = {t} and communicationStepSize = {h} must be finite"
             ));
         }
         if h <= 0.0 {
-            return self.fail(format_args!(
-                "fmi2DoStep: communicationStepSize = {h} must be > 0"
-            ));
+            return self.fail(format_args!("{f}: communicationStepSize = {h} must be > 0"));
         }
         let tol = TIME_RTOL * self.time.abs().max(1.0);
         if (t - self.time).abs() > tol {
             let now = self.time;
             return self.fail(format_args!(
-                "fmi2DoStep: currentCommunicationPoint = {t} does not match the end of the last step (t = {now})"
+                "{f}: currentCommunicationPoint = {t} does not match the end of the last step (t = {now})"
             ));
         }
         let t_end = t + h;
         if t_end <= t {
             return self.fail(format_args!(
-                "fmi2DoStep: communicationStepSize = {h} is too small to advance from t = {t}"
+                "{f}: communicationStepSize = {h} is too small to advance from t = {t}"
             ));
         }
         if let Some(stop) = self.stop_time {
             if t_end > stop + TIME_RTOL * stop.abs().max(1.0) {
                 return self.fail(format_args!(
-                    "fmi2DoStep: the step to t = {t_end} goes beyond the stop time {stop} set in fmi2SetupExperiment"
+                    "{f}: the step to t = {t_end} goes beyond the stop time {stop} set in {g}"
                 ));
             }
         }
@@ -846,11 +949,11 @@ impl<M: Model> Instance<M> {
                 self.last_successful_time = self.time;
                 if e.discard {
                     self.phase = Phase::StepFailed;
-                    self.log.discard(format_args!("fmi2DoStep: {}", e.message));
+                    self.log.discard(format_args!("{f}: {}", e.message));
                     Status::Discard
                 } else {
                     self.phase = Phase::Error;
-                    self.fail(format_args!("fmi2DoStep: {}", e.message))
+                    self.fail(format_args!("{f}: {}", e.message))
                 }
             }
         }
@@ -880,8 +983,9 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2GetFMUstate`: a copy of everything.
     pub fn snapshot(&mut self) -> Result<Snapshot<M>, Status> {
-        self.trace(format_args!("fmi2GetFMUstate()"));
-        self.allowed("fmi2GetFMUstate", allowed::ANY)?;
+        let f = self.face.names().get_fmu_state;
+        self.trace(format_args!("{f}()"));
+        self.allowed(f, allowed::ANY)?;
         Ok(Snapshot {
             phase: self.phase,
             model: self.model.clone(),
@@ -897,8 +1001,9 @@ impl<M: Model> Instance<M> {
 
     /// Update an existing snapshot in place (`fmi2GetFMUstate` with a non-NULL state).
     pub fn snapshot_into(&mut self, s: &mut Snapshot<M>) -> Status {
-        self.trace(format_args!("fmi2GetFMUstate(existing)"));
-        if let Err(st) = self.allowed("fmi2GetFMUstate", allowed::ANY) {
+        let f = self.face.names().get_fmu_state;
+        self.trace(format_args!("{f}(existing)"));
+        if let Err(st) = self.allowed(f, allowed::ANY) {
             return st;
         }
         s.phase = self.phase;
@@ -916,13 +1021,14 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2SetFMUstate`.
     pub fn restore(&mut self, s: &Snapshot<M>) -> Status {
-        self.trace(format_args!("fmi2SetFMUstate()"));
-        if let Err(st) = self.allowed("fmi2SetFMUstate", allowed::ANY) {
+        let f = self.face.names().set_fmu_state;
+        self.trace(format_args!("{f}()"));
+        if let Err(st) = self.allowed(f, allowed::ANY) {
             return st;
         }
         if !self.values.replace(&s.values) {
             return self.fail(format_args!(
-                "fmi2SetFMUstate: the state holds {} values, the model has {}",
+                "{f}: the state holds {} values, the model has {}",
                 s.values.len(),
                 self.values.len()
             ));
@@ -940,22 +1046,21 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2SerializeFMUstate`'s bytes for a snapshot.
     pub fn serialize(&mut self, s: &Snapshot<M>) -> Result<Vec<u8>, Status> {
+        let f = self.face.names().serialize_fmu_state;
         match crate::state::encode::<M>(s) {
             Ok(b) => Ok(b),
-            Err(e) => Err(self.fail(format_args!("fmi2SerializeFMUstate: {e}"))),
+            Err(e) => Err(self.fail(format_args!("{f}: {e}"))),
         }
     }
 
     /// `fmi2DeSerializeFMUstate`: check and decode bytes into a snapshot.
     pub fn deserialize(&mut self, bytes: &[u8]) -> Result<Snapshot<M>, Status> {
-        self.trace(format_args!(
-            "fmi2DeSerializeFMUstate({} bytes)",
-            bytes.len()
-        ));
-        self.allowed("fmi2DeSerializeFMUstate", allowed::ANY)?;
+        let f = self.face.names().deserialize_fmu_state;
+        self.trace(format_args!("{f}({} bytes)", bytes.len()));
+        self.allowed(f, allowed::ANY)?;
         match crate::state::decode::<M>(bytes) {
             Ok(s) => Ok(s),
-            Err(e) => Err(self.fail(format_args!("fmi2DeSerializeFMUstate: {e}"))),
+            Err(e) => Err(self.fail(format_args!("{f}: {e}"))),
         }
     }
 }

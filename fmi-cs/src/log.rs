@@ -14,9 +14,18 @@ pub enum LogStatus {
 
 /// Categories every FMU of this layer declares, in this order, before its model categories.
 pub const STANDARD_CATEGORIES: &[(&str, &str)] = &[
-    ("logStatusWarning", "Messages with status fmi2Warning"),
-    ("logStatusDiscard", "Messages with status fmi2Discard"),
-    ("logStatusError", "Messages with status fmi2Error"),
+    (
+        "logStatusWarning",
+        "Messages with status Warning (fmi2Warning, fmi3Warning)",
+    ),
+    (
+        "logStatusDiscard",
+        "Messages with status Discard (fmi2Discard, fmi3Discard)",
+    ),
+    (
+        "logStatusError",
+        "Messages with status Error (fmi2Error, fmi3Error)",
+    ),
     ("logFmiCalls", "Every FMI function call with its arguments"),
     ("logAll", "All messages of every category"),
 ];

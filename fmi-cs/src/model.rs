@@ -341,12 +341,13 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
     /// A model in its initial (not yet initialized) condition.
     fn new() -> Self;
 
-    /// Where this model's GUID is kept once computed: a write-once `static` owned by the
-    /// model type, so [`crate::xml::guid`] writes and hashes the modelDescription once per
-    /// process instead of at every `fmi2Instantiate` and FMU-state (de)serialization. The
-    /// bytes are inline (no heap): nothing is left behind when the library is unloaded.
+    /// Where this model's GUID (FMI 2.0) and instantiation token (FMI 3.0) are kept once
+    /// computed: a write-once `static` owned by the model type, so [`crate::xml::guid`] and
+    /// [`crate::xml3::instantiation_token`] write and hash the modelDescription once per
+    /// process instead of at every instantiation and FMU-state (de)serialization. The bytes
+    /// are inline (no heap): nothing is left behind when the library is unloaded.
     /// Implement it as [`crate::guid_cell!`]`()`.
-    fn guid_cell() -> &'static std::sync::OnceLock<[u8; crate::xml::GUID_LEN]>;
+    fn guid_cell() -> &'static crate::xml::GuidCells;
 
     /// Validate the parameters, set the internal state from the parameters and start values,
     /// and compute every output at the start time `t0`. Called at
@@ -372,12 +373,26 @@ pub fn find_var<'a>(vars: &'a [Var], name: &str) -> Option<&'a Var> {
 }
 
 /// The body of [`Model::guid_cell`]:
-/// `fn guid_cell() -> &'static OnceLock<[u8; GUID_LEN]> { fmi_cs::guid_cell!() }`.
+/// `fn guid_cell() -> &'static fmi_cs::xml::GuidCells { fmi_cs::guid_cell!() }`.
 #[macro_export]
 macro_rules! guid_cell {
     () => {{
-        static GUID: ::std::sync::OnceLock<[u8; $crate::xml::GUID_LEN]> =
-            ::std::sync::OnceLock::new();
-        &GUID
+        static GUIDS: $crate::xml::GuidCells = $crate::xml::GuidCells::new();
+        &GUIDS
     }};
+}
+
+/// The independent variable every FMI 3.0 model description lists (FMI 3.0 requires exactly
+/// one): the instance's current time, read-only, added by the layer after the model's table.
+pub const TIME: Var = Var {
+    name: "time",
+    causality: Causality::Independent,
+    unit: Some("s"),
+    description: "Simulation time (the end of the last completed step)",
+    ..Var::REAL
+};
+
+/// The value reference of [`TIME`] in FMI 3.0: the first one after the model's table.
+pub fn time_vr<M: Model>() -> u32 {
+    M::VARIABLES.len() as u32
 }

@@ -8,9 +8,9 @@ use sha2::{Digest, Sha256};
 use crate::log::STANDARD_CATEGORIES;
 use crate::model::{Causality, Initial, Model, Var, VarType, Variability};
 
-type W = Writer<Vec<u8>>;
-type Attrs = Vec<(&'static str, String)>;
-type Inner<'a> = &'a dyn Fn(&mut W) -> io::Result<()>;
+pub(crate) type W = Writer<Vec<u8>>;
+pub(crate) type Attrs = Vec<(&'static str, String)>;
+pub(crate) type Inner<'a> = &'a dyn Fn(&mut W) -> io::Result<()>;
 
 /// Format a Real the way the XML carries it (shortest representation that round-trips).
 pub fn real_str(x: f64) -> String {
@@ -18,7 +18,7 @@ pub fn real_str(x: f64) -> String {
     s.strip_suffix(".0").map(str::to_string).unwrap_or(s)
 }
 
-fn causality_str(c: Causality) -> &'static str {
+pub(crate) fn causality_str(c: Causality) -> &'static str {
     match c {
         Causality::Parameter => "parameter",
         Causality::CalculatedParameter => "calculatedParameter",
@@ -29,7 +29,7 @@ fn causality_str(c: Causality) -> &'static str {
     }
 }
 
-fn variability_str(v: Variability) -> &'static str {
+pub(crate) fn variability_str(v: Variability) -> &'static str {
     match v {
         Variability::Constant => "constant",
         Variability::Fixed => "fixed",
@@ -39,7 +39,7 @@ fn variability_str(v: Variability) -> &'static str {
     }
 }
 
-fn initial_str(i: Initial) -> &'static str {
+pub(crate) fn initial_str(i: Initial) -> &'static str {
     match i {
         Initial::Exact => "exact",
         Initial::Approx => "approx",
@@ -106,7 +106,12 @@ fn integer_base_units(unit: &str) -> Result<[i32; 8], String> {
     Ok(exps)
 }
 
-fn elem(w: &mut W, name: &str, attrs: &Attrs, inner: Option<Inner<'_>>) -> io::Result<()> {
+pub(crate) fn elem(
+    w: &mut W,
+    name: &str,
+    attrs: &Attrs,
+    inner: Option<Inner<'_>>,
+) -> io::Result<()> {
     let mut e = w.create_element(name);
     for (k, v) in attrs {
         e = e.with_attribute((*k, v.as_str()));
@@ -117,7 +122,7 @@ fn elem(w: &mut W, name: &str, attrs: &Attrs, inner: Option<Inner<'_>>) -> io::R
     }
 }
 
-fn start_str(v: &Var, x: f64) -> String {
+pub(crate) fn start_str(v: &Var, x: f64) -> String {
     match v.ty {
         VarType::Real => real_str(x),
         VarType::Integer | VarType::Enumeration(_) => format!("{}", x as i64),
@@ -165,6 +170,92 @@ fn write_variable<M: Model>(w: &mut W, v: &Var) -> io::Result<()> {
     elem(w, "ScalarVariable", &attrs, Some(&inner))
 }
 
+/// Display units the FMUs offer for a unit (FMI 3.0 `DisplayUnit`): `(name, factor)`, the
+/// displayed value being `factor * value`.
+pub(crate) fn display_units(unit: &str) -> &'static [(&'static str, f64)] {
+    const DEG: f64 = 180.0 / std::f64::consts::PI;
+    match unit {
+        "rad" => &[("deg", DEG)],
+        "rad/s" => &[("deg/s", DEG), ("rpm", 30.0 / std::f64::consts::PI)],
+        "rad/s2" => &[("deg/s2", DEG)],
+        "m" => &[("mm", 1000.0)],
+        "s" => &[("ms", 1000.0)],
+        _ => &[],
+    }
+}
+
+/// `UnitDefinitions`: every unit of `vars` and `extra` (Float64 / Real variables), once, in
+/// first-use order, with its SI base units and (if `display`) its display units.
+pub(crate) fn write_unit_definitions(
+    w: &mut W,
+    vars: &[Var],
+    extra: &[Var],
+    display: bool,
+) -> io::Result<()> {
+    let mut units: Vec<&str> = Vec::new();
+    for v in extra.iter().chain(vars) {
+        if let (VarType::Real, Some(u)) = (v.ty, v.unit) {
+            if !units.contains(&u) {
+                units.push(u);
+            }
+        }
+    }
+    if units.is_empty() {
+        return Ok(());
+    }
+    let defs = |w: &mut W| -> io::Result<()> {
+        for u in &units {
+            let e = base_units(u).map_err(io::Error::other)?;
+            let shown: &[(&str, f64)] = if display { display_units(u) } else { &[] };
+            let inner = |w: &mut W| -> io::Result<()> {
+                // half-integer exponents (e.g. Levant gains) have no BaseUnit
+                if let Some(e) = e {
+                    let names = ["kg", "m", "s", "A", "K", "mol", "cd", "rad"];
+                    let bu: Attrs = names
+                        .iter()
+                        .zip(e)
+                        .filter(|(_, x)| *x != 0)
+                        .map(|(n, x)| (*n, x.to_string()))
+                        .collect();
+                    elem(w, "BaseUnit", &bu, None)?;
+                }
+                for (name, factor) in shown {
+                    let a: Attrs = vec![("name", name.to_string()), ("factor", real_str(*factor))];
+                    elem(w, "DisplayUnit", &a, None)?;
+                }
+                Ok(())
+            };
+            let a: Attrs = vec![("name", u.to_string())];
+            if e.is_none() && shown.is_empty() {
+                elem(w, "Unit", &a, None)?;
+            } else {
+                elem(w, "Unit", &a, Some(&inner))?;
+            }
+        }
+        Ok(())
+    };
+    elem(w, "UnitDefinitions", &vec![], Some(&defs))
+}
+
+/// `LogCategories`: the layer's standard categories, then the model's.
+pub(crate) fn write_log_categories<M: Model>(w: &mut W) -> io::Result<()> {
+    let cats = |w: &mut W| -> io::Result<()> {
+        let model = M::INFO
+            .log_categories
+            .iter()
+            .map(|c| (c.name, c.description));
+        for (name, desc) in STANDARD_CATEGORIES.iter().copied().chain(model) {
+            let a: Attrs = vec![
+                ("name", name.to_string()),
+                ("description", desc.to_string()),
+            ];
+            elem(w, "Category", &a, None)?;
+        }
+        Ok(())
+    };
+    elem(w, "LogCategories", &vec![], Some(&cats))
+}
+
 fn write_md<M: Model>(guid: &str) -> io::Result<Vec<u8>> {
     let info = M::INFO;
     let vars = M::VARIABLES;
@@ -198,37 +289,7 @@ fn write_md<M: Model>(guid: &str) -> io::Result<Vec<u8>> {
         ];
         elem(w, "CoSimulation", &cs, None)?;
 
-        // UnitDefinitions: every unit used, once, in first-use order
-        let mut units: Vec<&str> = Vec::new();
-        for v in vars {
-            if let (VarType::Real, Some(u)) = (v.ty, v.unit) {
-                if !units.contains(&u) {
-                    units.push(u);
-                }
-            }
-        }
-        if !units.is_empty() {
-            let defs = |w: &mut W| -> io::Result<()> {
-                for u in &units {
-                    let Some(e) = base_units(u).map_err(io::Error::other)? else {
-                        // half-integer exponents (e.g. Levant gains) have no BaseUnit in FMI 2.0
-                        elem(w, "Unit", &vec![("name", u.to_string())], None)?;
-                        continue;
-                    };
-                    let names = ["kg", "m", "s", "A", "K", "mol", "cd", "rad"];
-                    let bu: Attrs = names
-                        .iter()
-                        .zip(e)
-                        .filter(|(_, x)| *x != 0)
-                        .map(|(n, x)| (*n, x.to_string()))
-                        .collect();
-                    let inner = |w: &mut W| elem(w, "BaseUnit", &bu, None);
-                    elem(w, "Unit", &vec![("name", u.to_string())], Some(&inner))?;
-                }
-                Ok(())
-            };
-            elem(w, "UnitDefinitions", &vec![], Some(&defs))?;
-        }
+        write_unit_definitions(w, vars, &[], false)?;
 
         if !info.enum_types.is_empty() {
             let types = |w: &mut W| -> io::Result<()> {
@@ -258,32 +319,7 @@ fn write_md<M: Model>(guid: &str) -> io::Result<Vec<u8>> {
             elem(w, "TypeDefinitions", &vec![], Some(&types))?;
         }
 
-        let cats = |w: &mut W| -> io::Result<()> {
-            for (name, desc) in STANDARD_CATEGORIES {
-                elem(
-                    w,
-                    "Category",
-                    &vec![
-                        ("name", name.to_string()),
-                        ("description", desc.to_string()),
-                    ],
-                    None,
-                )?;
-            }
-            for c in info.log_categories {
-                elem(
-                    w,
-                    "Category",
-                    &vec![
-                        ("name", c.name.to_string()),
-                        ("description", c.description.to_string()),
-                    ],
-                    None,
-                )?;
-            }
-            Ok(())
-        };
-        elem(w, "LogCategories", &vec![], Some(&cats))?;
+        write_log_categories::<M>(w)?;
 
         let de: Attrs = vec![
             ("startTime", real_str(info.default_start_time)),
@@ -357,23 +393,64 @@ fn write_md<M: Model>(guid: &str) -> io::Result<Vec<u8>> {
 ///
 /// Computed once per process and kept in [`Model::guid_cell`]; [`compute_guid`] computes it.
 pub fn guid<M: Model>() -> &'static str {
-    let bytes = M::guid_cell().get_or_init(|| {
-        let g = compute_guid::<M>();
-        let mut b = [0u8; GUID_LEN];
-        b.copy_from_slice(g.as_bytes());
-        b
-    });
-    std::str::from_utf8(bytes).expect("a GUID is ASCII")
+    M::guid_cell().fmi2.get(compute_guid::<M>)
 }
 
 /// Length of a GUID string: `{8-4-4-4-12}` hex digits.
 pub const GUID_LEN: usize = 38;
 
-/// Compute the GUID: write the modelDescription without it and hash that (SHA-256, the first
-/// 16 bytes as a braced UUID-style string).
-pub fn compute_guid<M: Model>() -> String {
-    let body = write_md::<M>("").expect("modelDescription generation failed");
-    let h = Sha256::digest(&body);
+/// A GUID computed once per process: a write-once cell of inline bytes (no heap, so nothing
+/// is left behind when the library is unloaded).
+pub struct GuidCell(std::sync::OnceLock<[u8; GUID_LEN]>);
+
+impl GuidCell {
+    pub const fn new() -> Self {
+        GuidCell(std::sync::OnceLock::new())
+    }
+
+    /// The GUID, computed by `f` on first use.
+    pub fn get(&'static self, f: impl FnOnce() -> String) -> &'static str {
+        let bytes = self.0.get_or_init(|| {
+            let g = f();
+            let mut b = [0u8; GUID_LEN];
+            b.copy_from_slice(g.as_bytes());
+            b
+        });
+        std::str::from_utf8(bytes).expect("a GUID is ASCII")
+    }
+}
+
+impl Default for GuidCell {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// Where a model keeps its FMI 2.0 GUID and its FMI 3.0 instantiation token
+/// ([`Model::guid_cell`]).
+pub struct GuidCells {
+    pub fmi2: GuidCell,
+    pub fmi3: GuidCell,
+}
+
+impl GuidCells {
+    pub const fn new() -> Self {
+        GuidCells {
+            fmi2: GuidCell::new(),
+            fmi3: GuidCell::new(),
+        }
+    }
+}
+
+impl Default for GuidCells {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// A braced UUID-style string of the first 16 bytes of the SHA-256 of `body`.
+pub(crate) fn hash_guid(body: &[u8]) -> String {
+    let h = Sha256::digest(body);
     let hex: String = h.iter().take(16).map(|b| format!("{b:02x}")).collect();
     format!(
         "{{{}-{}-{}-{}-{}}}",
@@ -383,6 +460,12 @@ pub fn compute_guid<M: Model>() -> String {
         &hex[16..20],
         &hex[20..32]
     )
+}
+
+/// Compute the GUID: write the modelDescription without it and hash that (SHA-256, the first
+/// 16 bytes as a braced UUID-style string).
+pub fn compute_guid<M: Model>() -> String {
+    hash_guid(&write_md::<M>("").expect("modelDescription generation failed"))
 }
 
 /// The complete `modelDescription.xml` of model `M`.

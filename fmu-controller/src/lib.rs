@@ -18,7 +18,7 @@
 //! - [`startup`]: the start on the first measurement received (initialization or the first
 //!   `do_step`).
 
-// No unsafe code in the model, in any module. The FMI entry points that `export_fmi2!` emits
+// No unsafe code in the model, in any module. The FMI entry points that `export_fmi2!` and `export_fmi3!` emit
 // (`#[no_mangle]`, raw pointers) are the layer's code: rustc does not report lints inside the
 // expansion of another crate's macro, so they compile under this `forbid` (docs/fmi2-layer.md).
 #![forbid(unsafe_code)]
@@ -48,6 +48,9 @@ pub use presets::preset;
 pub use sampled::{Controller, MAX_INTERNAL_STEPS};
 pub use variables::{vr, VARIABLES};
 
-// The FMI 2.0 C entry points (only in the packaged shared library, see Cargo.toml).
+// The FMI 2.0 and FMI 3.0 C entry points (only in the packaged shared library, see
+// Cargo.toml): one binary serves both FMUs.
 #[cfg(feature = "export")]
 fmi_cs::export_fmi2!(Controller);
+#[cfg(feature = "export")]
+fmi_cs::export_fmi3!(Controller);

@@ -26,7 +26,7 @@ impl Model for Controller {
     };
     const VARIABLES: &'static [Var] = VARIABLES;
 
-    fn guid_cell() -> &'static std::sync::OnceLock<[u8; fmi_cs::xml::GUID_LEN]> {
+    fn guid_cell() -> &'static fmi_cs::xml::GuidCells {
         fmi_cs::guid_cell!()
     }
 

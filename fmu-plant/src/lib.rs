@@ -15,7 +15,7 @@
 //! - [`rotor`]: the rotor lag and the clamp warning.
 //! - [`sensor`]: seeded measurement noise and the delay line.
 
-// No unsafe code in the model, in any module. The FMI entry points that `export_fmi2!` emits
+// No unsafe code in the model, in any module. The FMI entry points that `export_fmi2!` and `export_fmi3!` emit
 // (`#[no_mangle]`, raw pointers) are the layer's code: rustc does not report lints inside the
 // expansion of another crate's macro, so they compile under this `forbid` (docs/fmi2-layer.md).
 #![forbid(unsafe_code)]
@@ -33,6 +33,9 @@ pub use model::LOG_CATEGORIES;
 pub use plant::{Plant, MAX_INTERNAL_STEPS, POSITION_BOUND, RATE_BOUND, VELOCITY_BOUND};
 pub use variables::{vr, PlantParameters, HOVER_OMEGA, MAX_SENSOR_DELAY_SAMPLES, VARIABLES};
 
-// The FMI 2.0 C entry points (only in the packaged shared library, see Cargo.toml).
+// The FMI 2.0 and FMI 3.0 C entry points (only in the packaged shared library, see
+// Cargo.toml): one binary serves both FMUs.
 #[cfg(feature = "export")]
 fmi_cs::export_fmi2!(Plant);
+#[cfg(feature = "export")]
+fmi_cs::export_fmi3!(Plant);

@@ -9,9 +9,10 @@
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use fmi_cs::Model;
+use fmi_cs::{Face, Model};
 
 /// One FMU of the workspace: identifier, crate, XML and documentation generators.
+#[derive(Clone)]
 pub struct Fmu {
     /// The FMI model identifier (the archive's and the binary's name).
     pub id: &'static str,
@@ -19,7 +20,31 @@ pub struct Fmu {
     pub crate_name: &'static str,
     pub xml: fn() -> String,
     pub html: fn() -> String,
+    /// The FMI 3.0 modelDescription.xml and documentation, from the same table.
+    pub xml3: fn() -> String,
+    pub html3: fn() -> String,
 }
+
+impl Fmu {
+    /// The modelDescription.xml of this FMU for FMI version `face`.
+    pub fn xml_for(&self, face: Face) -> String {
+        match face {
+            Face::Fmi2 => (self.xml)(),
+            Face::Fmi3 => (self.xml3)(),
+        }
+    }
+
+    /// The documentation/index.html of this FMU for FMI version `face`.
+    pub fn html_for(&self, face: Face) -> String {
+        match face {
+            Face::Fmi2 => (self.html)(),
+            Face::Fmi3 => (self.html3)(),
+        }
+    }
+}
+
+/// The FMI versions every FMU is packed for.
+pub const FACES: [Face; 2] = [Face::Fmi2, Face::Fmi3];
 
 fn fmu<M: Model>(crate_name: &'static str) -> Fmu {
     Fmu {
@@ -27,6 +52,8 @@ fn fmu<M: Model>(crate_name: &'static str) -> Fmu {
         crate_name,
         xml: fmi_cs::xml::model_description::<M>,
         html: fmi_cs::html::documentation::<M>,
+        xml3: fmi_cs::xml3::model_description::<M>,
+        html3: || fmi_cs::html::documentation_for::<M>(Face::Fmi3),
     }
 }
 
@@ -46,9 +73,28 @@ pub fn root() -> PathBuf {
         .to_path_buf()
 }
 
-/// Where the checked-in modelDescription of `id` lives.
+/// Where the checked-in FMI 2.0 modelDescription of `id` lives.
 pub fn xml_path(id: &str) -> PathBuf {
-    root().join("modelDescription").join(format!("{id}.xml"))
+    xml_path_for(Face::Fmi2, id)
+}
+
+/// Where the checked-in modelDescription of `id` for FMI version `face` lives:
+/// `modelDescription/<id>.xml` (2.0), `modelDescription/fmi3/<id>.xml` (3.0).
+pub fn xml_path_for(face: Face, id: &str) -> PathBuf {
+    let dir = root().join("modelDescription");
+    match face {
+        Face::Fmi2 => dir.join(format!("{id}.xml")),
+        Face::Fmi3 => dir.join("fmi3").join(format!("{id}.xml")),
+    }
+}
+
+/// Where `fmu-tool pack --out DIR` writes the FMU of version `face`: `DIR` (2.0),
+/// `DIR/fmi3` (3.0).
+pub fn out_dir_for(face: Face, out: &Path) -> PathBuf {
+    match face {
+        Face::Fmi2 => out.to_path_buf(),
+        Face::Fmi3 => out.join("fmi3"),
+    }
 }
 
 /// A platform an FMU can carry a binary for (FMI 2.0 section 2.3: `binaries/<platform>/`).
@@ -62,7 +108,24 @@ pub enum Platform {
 impl Platform {
     pub const ALL: [Platform; 3] = [Platform::Linux64, Platform::Win64, Platform::Darwin64];
 
-    /// The folder name under `binaries/`.
+    /// The folder name under `binaries/` of an FMI 3.0 FMU (FMI 3.0 section 2.5.1.1).
+    pub fn fmi3_name(self) -> &'static str {
+        match self {
+            Platform::Linux64 => "x86_64-linux",
+            Platform::Win64 => "x86_64-windows",
+            Platform::Darwin64 => "x86_64-darwin",
+        }
+    }
+
+    /// The folder name under `binaries/` for FMI version `face`.
+    pub fn dir_for(self, face: Face) -> &'static str {
+        match face {
+            Face::Fmi2 => self.name(),
+            Face::Fmi3 => self.fmi3_name(),
+        }
+    }
+
+    /// The folder name under `binaries/` (FMI 2.0; the name `fmu-tool pack` takes).
     pub fn name(self) -> &'static str {
         match self {
             Platform::Linux64 => "linux64",
@@ -142,8 +205,97 @@ pub const FMI2_CS_FUNCTIONS: [&str; 34] = [
     "fmi2GetStringStatus",
 ];
 
+/// Every function of `fmi3Functions.h` (FMI 3.0.x): an FMI 3.0 binary exports them all (the
+/// ones of interfaces it does not support refuse with a message).
+pub const FMI3_FUNCTIONS: [&str; 75] = [
+    "fmi3GetVersion",
+    "fmi3SetDebugLogging",
+    "fmi3InstantiateModelExchange",
+    "fmi3InstantiateCoSimulation",
+    "fmi3InstantiateScheduledExecution",
+    "fmi3FreeInstance",
+    "fmi3EnterInitializationMode",
+    "fmi3ExitInitializationMode",
+    "fmi3EnterEventMode",
+    "fmi3Terminate",
+    "fmi3Reset",
+    "fmi3GetFloat32",
+    "fmi3GetFloat64",
+    "fmi3GetInt8",
+    "fmi3GetUInt8",
+    "fmi3GetInt16",
+    "fmi3GetUInt16",
+    "fmi3GetInt32",
+    "fmi3GetUInt32",
+    "fmi3GetInt64",
+    "fmi3GetUInt64",
+    "fmi3GetBoolean",
+    "fmi3GetString",
+    "fmi3GetBinary",
+    "fmi3GetClock",
+    "fmi3SetFloat32",
+    "fmi3SetFloat64",
+    "fmi3SetInt8",
+    "fmi3SetUInt8",
+    "fmi3SetInt16",
+    "fmi3SetUInt16",
+    "fmi3SetInt32",
+    "fmi3SetUInt32",
+    "fmi3SetInt64",
+    "fmi3SetUInt64",
+    "fmi3SetBoolean",
+    "fmi3SetString",
+    "fmi3SetBinary",
+    "fmi3SetClock",
+    "fmi3GetNumberOfVariableDependencies",
+    "fmi3GetVariableDependencies",
+    "fmi3GetFMUState",
+    "fmi3SetFMUState",
+    "fmi3FreeFMUState",
+    "fmi3SerializedFMUStateSize",
+    "fmi3SerializeFMUState",
+    "fmi3DeserializeFMUState",
+    "fmi3GetDirectionalDerivative",
+    "fmi3GetAdjointDerivative",
+    "fmi3EnterConfigurationMode",
+    "fmi3ExitConfigurationMode",
+    "fmi3GetIntervalDecimal",
+    "fmi3GetIntervalFraction",
+    "fmi3GetShiftDecimal",
+    "fmi3GetShiftFraction",
+    "fmi3SetIntervalDecimal",
+    "fmi3SetIntervalFraction",
+    "fmi3SetShiftDecimal",
+    "fmi3SetShiftFraction",
+    "fmi3EvaluateDiscreteStates",
+    "fmi3UpdateDiscreteStates",
+    "fmi3EnterContinuousTimeMode",
+    "fmi3CompletedIntegratorStep",
+    "fmi3SetTime",
+    "fmi3SetContinuousStates",
+    "fmi3GetContinuousStateDerivatives",
+    "fmi3GetEventIndicators",
+    "fmi3GetContinuousStates",
+    "fmi3GetNominalsOfContinuousStates",
+    "fmi3GetNumberOfEventIndicators",
+    "fmi3GetNumberOfContinuousStates",
+    "fmi3EnterStepMode",
+    "fmi3GetOutputDerivatives",
+    "fmi3DoStep",
+    "fmi3ActivateModelPartition",
+];
+
+/// The functions an FMU of version `face` must export.
+pub fn functions_for(face: Face) -> &'static [&'static str] {
+    match face {
+        Face::Fmi2 => &FMI2_CS_FUNCTIONS,
+        Face::Fmi3 => &FMI3_FUNCTIONS,
+    }
+}
+
 /// Check that `bytes` is a 64-bit x86 shared library of `platform`'s format that exports all
-/// [`FMI2_CS_FUNCTIONS`]; the error names what is wrong.
+/// [`FMI2_CS_FUNCTIONS`] and all [`FMI3_FUNCTIONS`] (one binary serves both FMUs); the error
+/// names what is wrong.
 pub fn check_binary(platform: Platform, bytes: &[u8]) -> Result<(), String> {
     use object::{Object, ObjectSymbol};
     let file = object::File::parse(bytes).map_err(|e| format!("not a shared library: {e}"))?;
@@ -174,45 +326,58 @@ pub fn check_binary(platform: Platform, bytes: &[u8]) -> Result<(), String> {
             .collect(),
     };
     names.sort();
-    let missing: Vec<&str> = FMI2_CS_FUNCTIONS
-        .iter()
-        .copied()
-        .filter(|f| names.binary_search_by(|n| n.as_str().cmp(f)).is_err())
-        .collect();
-    if missing.is_empty() {
-        Ok(())
-    } else {
-        Err(format!(
-            "does not export {} of the {} FMI 2.0 functions ({}{}): build it with the crate's \
-             `export` feature",
-            missing.len(),
-            FMI2_CS_FUNCTIONS.len(),
-            missing[..missing.len().min(4)].join(", "),
-            if missing.len() > 4 { ", ..." } else { "" }
-        ))
+    for face in FACES {
+        let wanted = functions_for(face);
+        let missing: Vec<&str> = wanted
+            .iter()
+            .copied()
+            .filter(|f| names.binary_search_by(|n| n.as_str().cmp(f)).is_err())
+            .collect();
+        if !missing.is_empty() {
+            return Err(format!(
+                "does not export {} of the {} FMI {} functions ({}{}): build it with the \
+                 crate's `export` feature",
+                missing.len(),
+                wanted.len(),
+                face.version(),
+                missing[..missing.len().min(4)].join(", "),
+                if missing.len() > 4 { ", ..." } else { "" }
+            ));
+        }
     }
+    Ok(())
 }
 
-/// Write `<out>/<id>.fmu` with `modelDescription.xml`, `documentation/index.html` and one
-/// binary per `(platform, bytes)`. The archive is deterministic: entries sorted by name, the
+/// Write `<out>/<id>.fmu` (FMI version `face`) with `modelDescription.xml`,
+/// `documentation/index.html` and one binary per `(platform, bytes)` under
+/// `binaries/<platform>/` (`linux64` / `x86_64-linux` ...). The archive is deterministic: entries sorted by name, the
 /// DOS epoch 1980-01-01 as every timestamp, fixed permissions, deflate level 9 (the same
 /// inputs give the same bytes). The binaries are checked with [`check_binary`] first; the
 /// file is written to a temporary name and renamed, so a failed pack leaves no archive.
-pub fn pack(f: &Fmu, binaries: &[(Platform, Vec<u8>)], out: &Path) -> Result<PathBuf, String> {
+pub fn pack(
+    f: &Fmu,
+    face: Face,
+    binaries: &[(Platform, Vec<u8>)],
+    out: &Path,
+) -> Result<PathBuf, String> {
     if binaries.is_empty() {
         return Err(format!("{}: no binary to pack", f.id));
     }
     let mut entries: Vec<(String, Vec<u8>, u32)> = vec![
-        ("modelDescription.xml".into(), (f.xml)().into_bytes(), 0o644),
+        (
+            "modelDescription.xml".into(),
+            f.xml_for(face).into_bytes(),
+            0o644,
+        ),
         (
             "documentation/index.html".into(),
-            (f.html)().into_bytes(),
+            f.html_for(face).into_bytes(),
             0o644,
         ),
     ];
     for (p, bytes) in binaries {
         check_binary(*p, bytes).map_err(|e| format!("{} {}: {e}", f.id, p.name()))?;
-        let name = format!("binaries/{}/{}", p.name(), p.fmu_lib_name(f.id));
+        let name = format!("binaries/{}/{}", p.dir_for(face), p.fmu_lib_name(f.id));
         if entries.iter().any(|e| e.0 == name) {
             return Err(format!("{}: {} given twice", f.id, p.name()));
         }

@@ -1,21 +1,25 @@
 //! `fmu-tool`: the workspace's FMUs (the registry in lib.rs) and their generated files.
 //!
 //! ```text
-//! fmu-tool gen            write modelDescription/<id>.xml and target/fmu-docs/<id>/index.html
-//! fmu-tool check          exit 1 when a checked-in modelDescription/<id>.xml differs from the code
-//! fmu-tool docs           write target/fmu-docs/<id>/index.html only
+//! fmu-tool gen            write modelDescription/<id>.xml, modelDescription/fmi3/<id>.xml and
+//!                         target/fmu-docs/<id>/index.html (+ target/fmu-docs/fmi3/<id>/)
+//! fmu-tool check          exit 1 when a checked-in modelDescription (2.0 or 3.0) differs from
+//!                         the code
+//! fmu-tool docs           write the documentation only
 //! fmu-tool list           print "<model identifier> <crate>" per FMU
 //! fmu-tool pack --out DIR PLATFORM=LIBDIR...
-//!                         write DIR/<id>.fmu for every FMU with binaries/<PLATFORM>/<id>.<ext>
+//!                         write DIR/<id>.fmu (FMI 2.0, binaries/<PLATFORM>/<id>.<ext>) and
+//!                         DIR/fmi3/<id>.fmu (FMI 3.0, binaries/x86_64-linux/...) for every FMU
 //!                         from LIBDIR/<cargo's name of the crate's cdylib> (PLATFORM: linux64,
 //!                         win64, darwin64); checks the XML against the checked-in one and each
-//!                         binary's format and its 34 FMI 2.0 exports first
+//!                         binary's format and its 34 FMI 2.0 and 75 FMI 3.0 exports first
 //! ```
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use fmu_tool::{fmus, pack, root, xml_path, Fmu, Platform};
+use fmi_cs::Face;
+use fmu_tool::{fmus, out_dir_for, pack, root, xml_path_for, Fmu, Platform, FACES};
 
 const USAGE: &str = "usage: fmu-tool gen|check|docs|list\n       fmu-tool pack --out DIR PLATFORM=LIBDIR... (PLATFORM: linux64, win64, darwin64)";
 
@@ -26,19 +30,21 @@ fn write(path: &Path, text: &str) -> std::io::Result<()> {
     std::fs::write(path, text)
 }
 
-fn doc_path(f: &Fmu) -> PathBuf {
-    root()
-        .join("target")
-        .join("fmu-docs")
-        .join(f.id)
-        .join("index.html")
+fn doc_path(face: Face, f: &Fmu) -> PathBuf {
+    let dir = root().join("target").join("fmu-docs");
+    let dir = match face {
+        Face::Fmi2 => dir,
+        Face::Fmi3 => dir.join("fmi3"),
+    };
+    dir.join(f.id).join("index.html")
 }
 
-/// Whether the checked-in XML of `f` is what the code generates (explains when not).
-fn up_to_date(f: &Fmu) -> bool {
-    let xml_path = xml_path(f.id);
+/// Whether the checked-in XML of `f` for `face` is what the code generates (explains when
+/// not).
+fn up_to_date(face: Face, f: &Fmu) -> bool {
+    let xml_path = xml_path_for(face, f.id);
     match std::fs::read_to_string(&xml_path) {
-        Ok(s) if s == (f.xml)() => true,
+        Ok(s) if s == f.xml_for(face) => true,
         Ok(_) => {
             eprintln!(
                 "{} is out of date with the variable table: run scripts/gen_model_description.sh",
@@ -79,7 +85,9 @@ fn pack_all(args: &[String]) -> Result<(), String> {
     }
     let mut stale = false;
     for f in fmus() {
-        stale |= !up_to_date(&f);
+        for face in FACES {
+            stale |= !up_to_date(face, &f);
+        }
     }
     if stale {
         return Err("not packing: a modelDescription/<id>.xml is out of date".into());
@@ -97,15 +105,18 @@ fn pack_all(args: &[String]) -> Result<(), String> {
             })?;
             bins.push((*p, bytes));
         }
-        let fmu = pack(&f, &bins, &out)?;
-        let size = std::fs::metadata(&fmu).map(|m| m.len()).unwrap_or(0);
-        let plats: Vec<&str> = bins.iter().map(|(p, _)| p.name()).collect();
-        println!(
-            "wrote {} ({} KiB; {})",
-            fmu.display(),
-            size / 1024,
-            plats.join(", ")
-        );
+        for face in FACES {
+            let fmu = pack(&f, face, &bins, &out_dir_for(face, &out))?;
+            let size = std::fs::metadata(&fmu).map(|m| m.len()).unwrap_or(0);
+            let plats: Vec<&str> = bins.iter().map(|(p, _)| p.dir_for(face)).collect();
+            println!(
+                "wrote {} (FMI {}, {} KiB; {})",
+                fmu.display(),
+                face.version(),
+                size / 1024,
+                plats.join(", ")
+            );
+        }
     }
     Ok(())
 }
@@ -134,31 +145,32 @@ fn main() -> ExitCode {
         }
     }
     for f in fmus() {
-        let xml_path = xml_path(f.id);
-        let doc_path = doc_path(&f);
-        let r = match cmd {
-            "gen" => write(&xml_path, &(f.xml)())
-                .and_then(|_| write(&doc_path, &(f.html)()))
-                .map(|_| println!("wrote {} and {}", xml_path.display(), doc_path.display())),
-            "docs" => {
-                write(&doc_path, &(f.html)()).map(|_| println!("wrote {}", doc_path.display()))
-            }
-            "check" => {
-                if up_to_date(&f) {
-                    println!("{}: up to date", xml_path.display());
-                } else {
-                    failed = true;
+        if cmd == "list" {
+            println!("{} {}", f.id, f.crate_name);
+            continue;
+        }
+        for face in FACES {
+            let xml_path = xml_path_for(face, f.id);
+            let doc_path = doc_path(face, &f);
+            let r = match cmd {
+                "gen" => write(&xml_path, &f.xml_for(face))
+                    .and_then(|_| write(&doc_path, &f.html_for(face)))
+                    .map(|_| println!("wrote {} and {}", xml_path.display(), doc_path.display())),
+                "docs" => write(&doc_path, &f.html_for(face))
+                    .map(|_| println!("wrote {}", doc_path.display())),
+                _ => {
+                    if up_to_date(face, &f) {
+                        println!("{}: up to date", xml_path.display());
+                    } else {
+                        failed = true;
+                    }
+                    Ok(())
                 }
-                Ok(())
+            };
+            if let Err(e) = r {
+                eprintln!("{}: {e}", f.id);
+                failed = true;
             }
-            _ => {
-                println!("{} {}", f.id, f.crate_name);
-                Ok(())
-            }
-        };
-        if let Err(e) = r {
-            eprintln!("{}: {e}", f.id);
-            failed = true;
         }
     }
     if failed {

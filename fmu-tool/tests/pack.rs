@@ -2,7 +2,8 @@
 //!
 //! - every registry entry is a workspace member with a `cdylib` and an `export` feature, and
 //!   no model identifier or crate appears twice;
-//! - repacking the binaries of the packed `dist/<id>.fmu` (made by `scripts/build_fmus.sh`,
+//! - repacking the binaries of the packed `dist/<id>.fmu` and `dist/fmi3/<id>.fmu` (made by
+//!   `scripts/build_fmus.sh`,
 //!   which scripts/test.sh runs before this test; a missing FMU fails it) gives the same
 //!   archive byte for byte: the layout, the order, the timestamps and the modes are fixed;
 //! - a binary of the wrong format, without the FMI 2.0 exports, or not a binary at all is
@@ -11,7 +12,10 @@
 use std::io::Read;
 use std::path::{Path, PathBuf};
 
-use fmu_tool::{check_binary, fmus, pack, root, Platform, FMI2_CS_FUNCTIONS};
+use fmi_cs::Face;
+use fmu_tool::{
+    check_binary, fmus, out_dir_for, pack, root, Platform, FACES, FMI2_CS_FUNCTIONS, FMI3_FUNCTIONS,
+};
 
 fn scratch(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("fmu-tool-{name}-{}", std::process::id()));
@@ -69,8 +73,11 @@ fn every_registry_entry_is_a_workspace_member_with_an_export_feature() {
 #[test]
 fn repacking_the_packed_binaries_gives_the_same_archive_byte_for_byte() {
     let out = scratch("repack");
-    for f in fmus() {
-        let packed = root().join("dist").join(format!("{}.fmu", f.id));
+    for (f, face) in fmus()
+        .into_iter()
+        .flat_map(|f| FACES.map(|face| (f.clone(), face)))
+    {
+        let packed = out_dir_for(face, &root().join("dist")).join(format!("{}.fmu", f.id));
         let es = entries(&packed);
         let names: Vec<&str> = es.iter().map(|e| e.0.as_str()).collect();
         let mut sorted = names.clone();
@@ -84,7 +91,10 @@ fn repacking_the_packed_binaries_gives_the_same_archive_byte_for_byte() {
             assert_eq!(*modified, zip::DateTime::default(), "{name}: timestamp");
             if let Some(rest) = name.strip_prefix("binaries/") {
                 let (plat, file) = rest.split_once('/').unwrap();
-                let p = Platform::from_name(plat).unwrap_or_else(|| panic!("platform {plat}"));
+                let p = Platform::ALL
+                    .into_iter()
+                    .find(|p| p.dir_for(face) == plat)
+                    .unwrap_or_else(|| panic!("platform {plat} in an FMI {} FMU", face.version()));
                 assert_eq!(file, p.fmu_lib_name(f.id));
                 assert_eq!(mode.map(|m| m & 0o777), Some(0o755), "{name}: mode");
                 bins.push((p, bytes.clone()));
@@ -97,7 +107,7 @@ fn repacking_the_packed_binaries_gives_the_same_archive_byte_for_byte() {
             "{}: no linux64 binary",
             f.id
         );
-        let again = pack(&f, &bins, &out).unwrap();
+        let again = pack(&f, face, &bins, &out_dir_for(face, &out)).unwrap();
         assert_eq!(
             std::fs::read(&again).unwrap(),
             std::fs::read(&packed).unwrap(),
@@ -132,6 +142,8 @@ fn a_binary_of_the_wrong_kind_is_refused_and_no_archive_is_left() {
         )),
         "{e}"
     );
+    // a library with the FMI 2.0 exports only is not enough: one binary serves both FMUs
+    assert!(FMI3_FUNCTIONS.iter().all(|f| f.starts_with("fmi3")));
     // not a binary
     let e = check_binary(Platform::Linux64, b"not a library").unwrap_err();
     assert!(e.starts_with("not a shared library"), "{e}");
@@ -139,12 +151,13 @@ fn a_binary_of_the_wrong_kind_is_refused_and_no_archive_is_left() {
     let out = scratch("refused");
     let e = pack(
         f,
+        Face::Fmi2,
         &[(Platform::Linux64, so.clone()), (Platform::Win64, so)],
         &out,
     )
     .unwrap_err();
     assert!(e.contains("win64"), "{e}");
-    let e = pack(f, &[], &out).unwrap_err();
+    let e = pack(f, Face::Fmi3, &[], &out).unwrap_err();
     assert!(e.contains("no binary"), "{e}");
     let left: Vec<_> = std::fs::read_dir(&out).unwrap().collect();
     assert!(left.is_empty(), "a refused pack left {left:?}");

@@ -10,7 +10,8 @@
 use fmi_sys::fmi2::*;
 
 use super::component::Component;
-use super::{slice, slice_mut, status, with, ERROR};
+use super::{slice, slice_mut, status, with_face, ERROR};
+use crate::face::Face;
 use crate::instance::{Snapshot, Status};
 use crate::model::Model;
 
@@ -30,19 +31,23 @@ impl<M: Model> Component<M> {
 ///
 /// # Safety
 /// `c` may be any value (checked, see [`crate::abi::component`]); `state` is NULL or points to an `fmi2FMUstate`.
-pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    const F: &str = "fmi2GetFMUstate";
+pub(crate) unsafe fn get_fmu_state_in<M: Model>(
+    face: Face,
+    c: fmi2Component,
+    state: *mut fmi2FMUstate,
+) -> fmi2Status {
+    let f = face.names().get_fmu_state;
     // SAFETY: forwarded contract.
     unsafe {
-        with::<M>(c, F, |comp| {
+        with_face::<M>(face, c, f, |comp| {
             if state.is_null() {
-                return status(comp.inst.fail(format_args!("{F}: FMUstate is NULL")));
+                return status(comp.inst.fail(format_args!("{f}: FMUstate is NULL")));
             }
             let existing = *state as *mut Snapshot<M>;
             if existing.is_null() {
                 match comp.inst.snapshot() {
                     Ok(s) => {
-                        *state = comp.register(s) as fmi2FMUstate;
+                        *state = comp.register(s) as *mut std::ffi::c_void;
                         status(Status::Ok)
                     }
                     Err(s) => status(s),
@@ -51,7 +56,7 @@ pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate
                 status(comp.inst.snapshot_into(&mut *existing))
             } else {
                 status(comp.inst.fail(format_args!(
-                    "{F}: *FMUstate is not an FMU state of this instance"
+                    "{f}: *FMUstate is not an FMU state of this instance"
                 )))
             }
         })
@@ -62,15 +67,19 @@ pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate
 ///
 /// # Safety
 /// `c` may be any value (checked, see [`crate::abi::component`]).
-pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
-    const F: &str = "fmi2SetFMUstate";
+pub(crate) unsafe fn set_fmu_state_in<M: Model>(
+    face: Face,
+    c: fmi2Component,
+    state: fmi2FMUstate,
+) -> fmi2Status {
+    let f = face.names().set_fmu_state;
     // SAFETY: forwarded contract.
     unsafe {
-        with::<M>(c, F, |comp| {
+        with_face::<M>(face, c, f, |comp| {
             let s = state as *mut Snapshot<M>;
             if !comp.owns(s) {
                 return status(comp.inst.fail(format_args!(
-                    "{F}: FMUstate is NULL or not an FMU state of this instance"
+                    "{f}: FMUstate is NULL or not an FMU state of this instance"
                 )));
             }
             status(comp.inst.restore(&*s))
@@ -82,12 +91,16 @@ pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> 
 ///
 /// # Safety
 /// `c` may be any value (checked, see [`crate::abi::component`]); `state` is NULL or points to an `fmi2FMUstate`.
-pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
-    const F: &str = "fmi2FreeFMUstate";
+pub(crate) unsafe fn free_fmu_state_in<M: Model>(
+    face: Face,
+    c: fmi2Component,
+    state: *mut fmi2FMUstate,
+) -> fmi2Status {
+    let f = face.names().free_fmu_state;
     // SAFETY: forwarded contract.
     unsafe {
-        with::<M>(c, F, |comp| {
-            if let Err(s) = comp.inst.allowed(F, crate::instance::allowed::ANY) {
+        with_face::<M>(face, c, f, |comp| {
+            if let Err(s) = comp.inst.allowed(f, crate::instance::allowed::ANY) {
                 return status(s);
             }
             if state.is_null() || (*state).is_null() {
@@ -96,7 +109,7 @@ pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstat
             let s = *state as *mut Snapshot<M>;
             if !comp.owns(s) {
                 return status(comp.inst.fail(format_args!(
-                    "{F}: *FMUstate is not an FMU state of this instance"
+                    "{f}: *FMUstate is not an FMU state of this instance"
                 )));
             }
             comp.snapshots.retain(|p| *p != s);
@@ -111,25 +124,27 @@ pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstat
 ///
 /// # Safety
 /// `c` may be any value (checked, see [`crate::abi::component`]); `size` is NULL or writable.
-pub unsafe fn serialized_fmu_state_size<M: Model>(
+pub(crate) unsafe fn serialized_fmu_state_size_in<M: Model>(
+    face: Face,
+
     c: fmi2Component,
     state: fmi2FMUstate,
     size: *mut usize,
 ) -> fmi2Status {
-    const F: &str = "fmi2SerializedFMUstateSize";
+    let f = face.names().serialized_fmu_state_size;
     // SAFETY: forwarded contract.
     unsafe {
-        with::<M>(c, F, |comp| {
-            if let Err(s) = comp.inst.allowed(F, crate::instance::allowed::ANY) {
+        with_face::<M>(face, c, f, |comp| {
+            if let Err(s) = comp.inst.allowed(f, crate::instance::allowed::ANY) {
                 return status(s);
             }
             let s = state as *mut Snapshot<M>;
             if size.is_null() {
-                return status(comp.inst.fail(format_args!("{F}: size is NULL")));
+                return status(comp.inst.fail(format_args!("{f}: size is NULL")));
             }
             if !comp.owns(s) {
                 return status(comp.inst.fail(format_args!(
-                    "{F}: FMUstate is NULL or not an FMU state of this instance"
+                    "{f}: FMUstate is NULL or not an FMU state of this instance"
                 )));
             }
             match comp.inst.serialize(&*s) {
@@ -147,23 +162,25 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(
 ///
 /// # Safety
 /// `c` may be any value (checked, see [`crate::abi::component`]); `bytes` is NULL or holds `size` writable bytes.
-pub unsafe fn serialize_fmu_state<M: Model>(
+pub(crate) unsafe fn serialize_fmu_state_in<M: Model>(
+    face: Face,
+
     c: fmi2Component,
     state: fmi2FMUstate,
-    bytes: *mut fmi2Byte,
+    bytes: *mut u8,
     size: usize,
 ) -> fmi2Status {
-    const F: &str = "fmi2SerializeFMUstate";
+    let f = face.names().serialize_fmu_state;
     // SAFETY: forwarded contract.
     unsafe {
-        with::<M>(c, F, |comp| {
-            if let Err(s) = comp.inst.allowed(F, crate::instance::allowed::ANY) {
+        with_face::<M>(face, c, f, |comp| {
+            if let Err(s) = comp.inst.allowed(f, crate::instance::allowed::ANY) {
                 return status(s);
             }
             let s = state as *mut Snapshot<M>;
             if !comp.owns(s) {
                 return status(comp.inst.fail(format_args!(
-                    "{F}: FMUstate is NULL or not an FMU state of this instance"
+                    "{f}: FMUstate is NULL or not an FMU state of this instance"
                 )));
             }
             let b = match comp.inst.serialize(&*s) {
@@ -172,12 +189,12 @@ pub unsafe fn serialize_fmu_state<M: Model>(
             };
             if size != b.len() {
                 return status(comp.inst.fail(format_args!(
-                    "{F}: size = {size} but the state needs exactly {} bytes (see fmi2SerializedFMUstateSize)",
-                    b.len()
+                    "{f}: size = {size} but the state needs exactly {} bytes (see {})",
+                    b.len(),
+                    face.names().serialized_fmu_state_size
                 )));
             }
-            let Some(out) = slice_mut(&mut comp.inst, F, "serializedState", bytes as *mut u8, size)
-            else {
+            let Some(out) = slice_mut(&mut comp.inst, f, "serializedState", bytes, size) else {
                 return ERROR;
             };
             out.copy_from_slice(&b);
@@ -191,29 +208,25 @@ pub unsafe fn serialize_fmu_state<M: Model>(
 /// # Safety
 /// `c` may be any value (checked, see [`crate::abi::component`]); `bytes` is NULL or holds `size` bytes; `state` is NULL or points to an
 /// `fmi2FMUstate`.
-pub unsafe fn deserialize_fmu_state<M: Model>(
+pub(crate) unsafe fn deserialize_fmu_state_in<M: Model>(
+    face: Face,
+
     c: fmi2Component,
-    bytes: *const fmi2Byte,
+    bytes: *const u8,
     size: usize,
     state: *mut fmi2FMUstate,
 ) -> fmi2Status {
-    const F: &str = "fmi2DeSerializeFMUstate";
+    let f = face.names().deserialize_fmu_state;
     // SAFETY: forwarded contract.
     unsafe {
-        with::<M>(c, F, |comp| {
+        with_face::<M>(face, c, f, |comp| {
             if state.is_null() {
-                return status(comp.inst.fail(format_args!("{F}: FMUstate is NULL")));
+                return status(comp.inst.fail(format_args!("{f}: FMUstate is NULL")));
             }
             if bytes.is_null() {
-                return status(comp.inst.fail(format_args!("{F}: serializedState is NULL")));
+                return status(comp.inst.fail(format_args!("{f}: serializedState is NULL")));
             }
-            let Some(b) = slice(
-                &mut comp.inst,
-                F,
-                "serializedState",
-                bytes as *const u8,
-                size,
-            ) else {
+            let Some(b) = slice(&mut comp.inst, f, "serializedState", bytes, size) else {
                 return ERROR;
             };
             let snap = match comp.inst.deserialize(b) {
@@ -222,15 +235,83 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
             };
             let existing = *state as *mut Snapshot<M>;
             if existing.is_null() {
-                *state = comp.register(snap) as fmi2FMUstate;
+                *state = comp.register(snap) as *mut std::ffi::c_void;
             } else if comp.owns(existing) {
                 *existing = snap;
             } else {
                 return status(comp.inst.fail(format_args!(
-                    "{F}: *FMUstate is not an FMU state of this instance"
+                    "{f}: *FMUstate is not an FMU state of this instance"
                 )));
             }
             status(Status::Ok)
         })
     }
+}
+
+/// The FMI 2.0 entry point of [`get_fmu_state_in`].
+///
+/// # Safety
+/// As [`get_fmu_state_in`].
+pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe { get_fmu_state_in::<M>(Face::Fmi2, c, state) }
+}
+
+/// The FMI 2.0 entry point of [`set_fmu_state_in`].
+///
+/// # Safety
+/// As [`set_fmu_state_in`].
+pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe { set_fmu_state_in::<M>(Face::Fmi2, c, state) }
+}
+
+/// The FMI 2.0 entry point of [`free_fmu_state_in`].
+///
+/// # Safety
+/// As [`free_fmu_state_in`].
+pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe { free_fmu_state_in::<M>(Face::Fmi2, c, state) }
+}
+
+/// The FMI 2.0 entry point of [`serialized_fmu_state_size_in`].
+///
+/// # Safety
+/// As [`serialized_fmu_state_size_in`].
+pub unsafe fn serialized_fmu_state_size<M: Model>(
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    size: *mut usize,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe { serialized_fmu_state_size_in::<M>(Face::Fmi2, c, state, size) }
+}
+
+/// The FMI 2.0 entry point of [`serialize_fmu_state_in`].
+///
+/// # Safety
+/// As [`serialize_fmu_state_in`].
+pub unsafe fn serialize_fmu_state<M: Model>(
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    bytes: *mut fmi2Byte,
+    size: usize,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe { serialize_fmu_state_in::<M>(Face::Fmi2, c, state, bytes as *mut u8, size) }
+}
+
+/// The FMI 2.0 entry point of [`deserialize_fmu_state_in`].
+///
+/// # Safety
+/// As [`deserialize_fmu_state_in`].
+pub unsafe fn deserialize_fmu_state<M: Model>(
+    c: fmi2Component,
+    bytes: *const fmi2Byte,
+    size: usize,
+    state: *mut fmi2FMUstate,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe { deserialize_fmu_state_in::<M>(Face::Fmi2, c, bytes as *const u8, size, state) }
 }

@@ -8,7 +8,8 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use fmi_sys::fmi2::*;
 
 use super::component::{Component, CAPACITY, REGISTRY};
-use super::{c_str, orphan, panic_message, slice, status, with, ERROR};
+use super::{c_str, orphan, panic_message, slice, status, with, with_face, ERROR};
+use crate::face::Face;
 use crate::instance::Instance;
 use crate::log::{c_string, Log, LogStatus};
 use crate::model::Model;
@@ -130,21 +131,29 @@ pub unsafe fn instantiate<M: Model>(
             return reject(format!("the model's variable table is inconsistent: {e}"));
         }
         let inst = Instance::<M>::new(name, log, logging_on != 0);
-        match REGISTRY.insert(Box::new(Component::new(inst))) {
-            Ok(c) => c,
-            Err(mut comp) => {
-                comp.inst.log.error(format_args!(
-                    "{F}: {CAPACITY} instances are alive, the most this FMU holds at once \
-                     (free one with fmi2FreeInstance); no instance created"
-                ));
-                std::ptr::null_mut()
-            }
-        }
+        register(inst)
     }));
     r.unwrap_or_else(|p| {
         orphan(F, &format!("internal error: {}", panic_message(&*p)));
         std::ptr::null_mut()
     })
+}
+
+/// Put a new instance in the registry and return its handle; NULL (and the reason through
+/// its logger) when every slot is taken.
+pub(crate) fn register<M: Model>(inst: Instance<M>) -> *mut c_void {
+    let f = inst.face.names();
+    match REGISTRY.insert(Box::new(Component::new(inst))) {
+        Ok(c) => c,
+        Err(mut comp) => {
+            comp.inst.log.error(format_args!(
+                "{}: {CAPACITY} instances are alive, the most this FMU holds at once \
+                 (free one with {}); no instance created",
+                f.instantiate, f.free_instance
+            ));
+            std::ptr::null_mut()
+        }
+    }
 }
 
 /// `fmi2FreeInstance`: unregisters the instance, then frees it and every FMU state it still
@@ -154,17 +163,41 @@ pub unsafe fn instantiate<M: Model>(
 /// None for `c` (any value is checked against the registry, see [`super::component`]); the
 /// master does not use the instance from another thread during the call.
 pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
-    const F: &str = "fmi2FreeInstance";
+    // SAFETY: forwarded contract.
+    unsafe { free_instance_in::<M>(Face::Fmi2, c) }
+}
+
+/// `fmi2FreeInstance` / `fmi3FreeInstance`; an instance of the other face is left alone.
+///
+/// # Safety
+/// As [`free_instance`].
+pub(crate) unsafe fn free_instance_in<M: Model>(face: Face, c: fmi2Component) {
+    let f = face.names().free_instance;
+    // SAFETY: forwarded contract; the slot is checked before anything is read.
+    match unsafe { REGISTRY.get::<M>(c) } {
+        Ok(comp) if comp.inst.face != face => {
+            let theirs = comp.inst.face.names().free_instance;
+            let _ = catch_unwind(AssertUnwindSafe(|| {
+                comp.inst.log.error(format_args!(
+                    "{f}: the instance was created through the FMI {} functions: free it with {theirs}",
+                    comp.inst.face.version()
+                ))
+            }));
+            return;
+        }
+        Ok(_) => {}
+        Err(why) => return orphan(f, why.reason()),
+    }
     // SAFETY: forwarded contract.
     let mut comp = match unsafe { REGISTRY.remove::<M>(c) } {
         Ok(comp) => comp,
-        Err(why) => return orphan(F, why.reason()),
+        Err(why) => return orphan(f, why.reason()),
     };
     let _ = catch_unwind(AssertUnwindSafe(|| {
-        comp.inst.trace(format_args!("{F}()"));
+        comp.inst.trace(format_args!("{f}()"));
         for s in comp.snapshots.drain(..) {
             // SAFETY: registered pointers come from Box::into_raw and are freed only here or in
-            // fmi2FreeFMUstate (which unregisters them).
+            // the FMU-state free function (which unregisters them).
             drop(unsafe { Box::from_raw(s) });
         }
         drop(comp);
@@ -181,11 +214,26 @@ pub unsafe fn set_debug_logging<M: Model>(
     n: usize,
     categories: *const fmi2String,
 ) -> fmi2Status {
-    const F: &str = "fmi2SetDebugLogging";
+    // SAFETY: forwarded contract.
+    unsafe { set_debug_logging_in::<M>(Face::Fmi2, c, on != 0, n, categories) }
+}
+
+/// `fmi2SetDebugLogging` / `fmi3SetDebugLogging`.
+///
+/// # Safety
+/// As [`set_debug_logging`].
+pub(crate) unsafe fn set_debug_logging_in<M: Model>(
+    face: Face,
+    c: fmi2Component,
+    on: bool,
+    n: usize,
+    categories: *const fmi2String,
+) -> fmi2Status {
+    let f = face.names().set_debug_logging;
     // SAFETY: forwarded contract.
     unsafe {
-        with::<M>(c, F, |comp| {
-            let Some(cats) = slice(&mut comp.inst, F, "categories", categories, n) else {
+        with_face::<M>(face, c, f, |comp| {
+            let Some(cats) = slice(&mut comp.inst, f, "categories", categories, n) else {
                 return ERROR;
             };
             let mut names: Vec<&str> = Vec::with_capacity(n);
@@ -193,11 +241,11 @@ pub unsafe fn set_debug_logging<M: Model>(
                 match c_str(*p) {
                     Ok(s) => names.push(s),
                     Err(e) => {
-                        return status(comp.inst.fail(format_args!("{F}: categories[{i}] {e}")))
+                        return status(comp.inst.fail(format_args!("{f}: categories[{i}] {e}")))
                     }
                 }
             }
-            status(comp.inst.set_debug_logging(on != 0, &names))
+            status(comp.inst.set_debug_logging(on, &names))
         })
     }
 }

@@ -18,6 +18,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use fmi_sys::fmi2::*;
 
+use crate::face::Face;
 use crate::instance::{Instance, Phase, Status};
 use crate::model::Model;
 
@@ -46,6 +47,10 @@ pub use component::Component;
 pub use fmu_state::{
     deserialize_fmu_state, free_fmu_state, get_fmu_state, serialize_fmu_state,
     serialized_fmu_state_size, set_fmu_state,
+};
+pub(crate) use fmu_state::{
+    deserialize_fmu_state_in, free_fmu_state_in, get_fmu_state_in, serialize_fmu_state_in,
+    serialized_fmu_state_size_in, set_fmu_state_in,
 };
 pub use lifecycle::{
     enter_initialization_mode, exit_initialization_mode, free_instance, get_types_platform,
@@ -81,12 +86,27 @@ pub(crate) fn panic_message(p: &(dyn std::any::Any + Send)) -> String {
         .unwrap_or_else(|| "unknown panic".into())
 }
 
-/// Run `f` on the component, catching panics.
+/// Run `f` on an FMI 2.0 component, catching panics ([`with_face`]).
+///
+/// # Safety
+/// As [`with_face`].
+pub(crate) unsafe fn with<M: Model>(
+    c: fmi2Component,
+    function: &str,
+    f: impl FnOnce(&mut Component<M>) -> fmi2Status,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe { with_face::<M>(Face::Fmi2, c, function, f) }
+}
+
+/// Run `f` on the component, catching panics; a component created through the other FMI
+/// version's functions is refused (and told why through its logger).
 ///
 /// # Safety
 /// `c` may be any value (checked, see [`crate::abi::component`]); the master does not call
-/// into the same instance from another thread meanwhile (FMI 2.0).
-pub(crate) unsafe fn with<M: Model>(
+/// into the same instance from another thread meanwhile (FMI 2.0, FMI 3.0).
+pub(crate) unsafe fn with_face<M: Model>(
+    face: Face,
     c: fmi2Component,
     function: &str,
     f: impl FnOnce(&mut Component<M>) -> fmi2Status,
@@ -95,6 +115,17 @@ pub(crate) unsafe fn with<M: Model>(
     let Some(comp) = (unsafe { component::component::<M>(c, function) }) else {
         return ERROR;
     };
+    if comp.inst.face != face {
+        let (theirs, ours) = (comp.inst.face.version(), face.version());
+        let msg = format!(
+            "{function}: the instance was created through the FMI {theirs} functions; \
+             an FMI {ours} function cannot address it"
+        );
+        let _ = catch_unwind(AssertUnwindSafe(|| {
+            comp.inst.log.error(format_args!("{msg}"))
+        }));
+        return ERROR;
+    }
     let comp_ptr: *mut Component<M> = comp;
     match catch_unwind(AssertUnwindSafe(|| f(comp))) {
         Ok(s) => s,
@@ -118,6 +149,8 @@ fn count_name(what: &str) -> &'static str {
     match what {
         "categories" => "nCategories",
         "serializedState" | "FMUstate" => "size",
+        "valueReferences" => "nValueReferences",
+        "values" => "nValues",
         _ => "nvr",
     }
 }

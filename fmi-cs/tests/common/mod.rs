@@ -101,7 +101,7 @@ impl Model for Toy {
     const INFO: ModelInfo = INFO;
     const VARIABLES: &'static [Var] = VARS;
 
-    fn guid_cell() -> &'static std::sync::OnceLock<[u8; fmi_cs::xml::GUID_LEN]> {
+    fn guid_cell() -> &'static fmi_cs::xml::GuidCells {
         fmi_cs::guid_cell!()
     }
 
@@ -177,7 +177,7 @@ impl Model for Other {
         ..INFO
     };
     const VARIABLES: &'static [Var] = VARS;
-    fn guid_cell() -> &'static std::sync::OnceLock<[u8; fmi_cs::xml::GUID_LEN]> {
+    fn guid_cell() -> &'static fmi_cs::xml::GuidCells {
         fmi_cs::guid_cell!()
     }
 

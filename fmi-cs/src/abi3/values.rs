@@ -1,0 +1,192 @@
+//! FMI 3.0 values: `fmi3{Get,Set}Float64` (Real variables and `time`), `Int32` (Integer
+//! variables), `Int64` (Enumeration variables, as FMI 3.0 accesses them), `Boolean`; every
+//! other type has no variables in these models ([`no_variables`]).
+
+use fmi_sys::fmi3::*;
+
+use super::{get_array, set_array, with3};
+use crate::abi::{slice, status, ERROR};
+use crate::instance::Access;
+use crate::model::Model;
+
+/// `fmi3GetFloat64`.
+///
+/// # Safety
+/// `c` may be any value; `vr` holds `nvr` elements and `value` `nv`, or they are NULL.
+pub unsafe fn get_float64<M: Model>(
+    c: fmi3Instance,
+    vr: *const fmi3ValueReference,
+    nvr: usize,
+    value: *mut f64,
+    nv: usize,
+) -> fmi3Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        get_array::<M, _>(c, "fmi3GetFloat64", vr, nvr, value, nv, |i, v, o| {
+            i.get_real(v, o)
+        })
+    }
+}
+
+/// `fmi3SetFloat64`.
+///
+/// # Safety
+/// As [`get_float64`].
+pub unsafe fn set_float64<M: Model>(
+    c: fmi3Instance,
+    vr: *const fmi3ValueReference,
+    nvr: usize,
+    value: *const f64,
+    nv: usize,
+) -> fmi3Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        set_array::<M, _>(c, "fmi3SetFloat64", vr, nvr, value, nv, |i, v, x| {
+            i.set_real(v, x)
+        })
+    }
+}
+
+/// `fmi3GetInt32`.
+///
+/// # Safety
+/// As [`get_float64`].
+pub unsafe fn get_int32<M: Model>(
+    c: fmi3Instance,
+    vr: *const fmi3ValueReference,
+    nvr: usize,
+    value: *mut i32,
+    nv: usize,
+) -> fmi3Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        get_array::<M, _>(c, "fmi3GetInt32", vr, nvr, value, nv, |i, v, o| {
+            i.get_int32(v, o)
+        })
+    }
+}
+
+/// `fmi3SetInt32`.
+///
+/// # Safety
+/// As [`get_float64`].
+pub unsafe fn set_int32<M: Model>(
+    c: fmi3Instance,
+    vr: *const fmi3ValueReference,
+    nvr: usize,
+    value: *const i32,
+    nv: usize,
+) -> fmi3Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        set_array::<M, _>(c, "fmi3SetInt32", vr, nvr, value, nv, |i, v, x| {
+            i.set_int32(v, x)
+        })
+    }
+}
+
+/// `fmi3GetInt64` (Enumeration variables).
+///
+/// # Safety
+/// As [`get_float64`].
+pub unsafe fn get_int64<M: Model>(
+    c: fmi3Instance,
+    vr: *const fmi3ValueReference,
+    nvr: usize,
+    value: *mut i64,
+    nv: usize,
+) -> fmi3Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        get_array::<M, _>(c, "fmi3GetInt64", vr, nvr, value, nv, |i, v, o| {
+            i.get_int64(v, o)
+        })
+    }
+}
+
+/// `fmi3SetInt64` (Enumeration variables).
+///
+/// # Safety
+/// As [`get_float64`].
+pub unsafe fn set_int64<M: Model>(
+    c: fmi3Instance,
+    vr: *const fmi3ValueReference,
+    nvr: usize,
+    value: *const i64,
+    nv: usize,
+) -> fmi3Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        set_array::<M, _>(c, "fmi3SetInt64", vr, nvr, value, nv, |i, v, x| {
+            i.set_int64(v, x)
+        })
+    }
+}
+
+/// `fmi3GetBoolean` (written as bytes 0 / 1).
+///
+/// # Safety
+/// As [`get_float64`].
+pub unsafe fn get_boolean<M: Model>(
+    c: fmi3Instance,
+    vr: *const fmi3ValueReference,
+    nvr: usize,
+    value: *mut u8,
+    nv: usize,
+) -> fmi3Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        get_array::<M, _>(c, "fmi3GetBoolean", vr, nvr, value, nv, |i, v, o| {
+            i.get_typed("fmi3GetBoolean", Access::Boolean, v, o, |x| {
+                u8::from(x != 0.0)
+            })
+        })
+    }
+}
+
+/// `fmi3SetBoolean` (any non-zero byte is true).
+///
+/// # Safety
+/// As [`get_float64`].
+pub unsafe fn set_boolean<M: Model>(
+    c: fmi3Instance,
+    vr: *const fmi3ValueReference,
+    nvr: usize,
+    value: *const u8,
+    nv: usize,
+) -> fmi3Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        set_array::<M, _>(c, "fmi3SetBoolean", vr, nvr, value, nv, |i, v, x| {
+            i.trace(format_args!("fmi3SetBoolean(vr={v:?}, value={x:?})"));
+            i.set_typed("fmi3SetBoolean", Access::Boolean, v, x, |b| {
+                f64::from(u8::from(b != 0))
+            })
+        })
+    }
+}
+
+/// A getter (`get`) or setter of a type the models have no variables of (`Float32`, the
+/// 8/16-bit and unsigned integers, `String`, `Binary`, `Clock`): `fmi3OK` for no value
+/// references where the state allows the call, else `fmi3Error` naming the first one.
+///
+/// # Safety
+/// `c` may be any value; `vr` is NULL or holds `nvr` elements.
+pub unsafe fn no_variables<M: Model>(
+    c: fmi3Instance,
+    function: &'static str,
+    get: bool,
+    vr: *const fmi3ValueReference,
+    nvr: usize,
+    ty: &'static str,
+) -> fmi3Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        with3::<M>(c, function, |comp| {
+            let Some(vrs) = slice(&mut comp.inst, function, "valueReferences", vr, nvr) else {
+                return ERROR;
+            };
+            status(comp.inst.no_variables_of(function, get, vrs, ty))
+        })
+    }
+}
