@@ -1,11 +1,16 @@
-"""The two FMUs seen through fmpy's low-level ``FMU2Slave``.
+"""The two FMUs seen through fmpy's low-level ``FMU2Slave`` (FMI 2.0) or ``FMU3Slave`` (FMI 3.0).
 
 * :func:`fmu_info` reads a modelDescription.xml once and extracts the FMU once per process
   (cached by path and modification time; the folders are removed at exit), or into a folder the
   caller owns.
 * :class:`Slave` is one instance: a logger callback that keeps the FMU's log lines, status-aware
-  wrappers of the FMI calls (any status other than fmi2OK is reported, not hidden), and
+  wrappers of the FMI calls (any status other than OK is reported, not hidden), and
   preallocated ctypes buffers so the stepping loop never looks a name up.
+* The few calls that differ between FMI 2.0 and FMI 3.0 (instantiation and the logger, the
+  experiment's times, the get/set function of each type, fmi3DoStep's out-arguments) are behind
+  a small per-version adapter, :class:`Fmi2Api` or :class:`Fmi3Api`, chosen from the FMU's
+  modelDescription (``fmiVersion``); the loop of :class:`quadsim.master.Session` is written once
+  over it.
 """
 
 from __future__ import annotations
@@ -28,21 +33,35 @@ from fmpy.fmi2 import (
     fmi2CallbackFunctions,
     fmi2CallbackLoggerTYPE,
 )
+from fmpy.fmi3 import FMU3Slave
 from fmpy.logging import addLoggerProxy
 
-STATUS_NAMES = ["fmi2OK", "fmi2Warning", "fmi2Discard", "fmi2Error", "fmi2Fatal", "fmi2Pending"]
+STATUS_SUFFIXES = ["OK", "Warning", "Discard", "Error", "Fatal", "Pending"]
+STATUS_NAMES = [f"fmi2{s}" for s in STATUS_SUFFIXES]
+# the FMI versions a Slave speaks (modelDescription fmiVersion, as fmpy reads it)
+FMI_VERSIONS = ("2.0", "3.0")
+# what an FMI 3.0 fmi3DoStep that returned fmi3OK but set terminateSimulation is reported as
+# (it ends the flight as a status other than OK does)
+TERMINATED = -1
 
 
-def status_name(status: int) -> str:
-    return STATUS_NAMES[status] if 0 <= status < len(STATUS_NAMES) else f"status {status}"
+def status_name(status: int, prefix: str = "fmi2") -> str:
+    """The name of an FMI status (``fmi2Discard``; ``prefix="fmi3"``: ``fmi3Discard``)."""
+    if status == TERMINATED:
+        return f"{prefix}OK with terminateSimulation"
+    return f"{prefix}{STATUS_SUFFIXES[status]}" if 0 <= status < len(STATUS_SUFFIXES) \
+        else f"status {status}"
 
 
 class FMUCallError(Exception):
-    """An FMI call returned a status other than fmi2OK."""
+    """An FMI call returned a status other than OK (``status_text``: its name, e.g.
+    ``fmi2Discard`` or ``fmi3Discard``)."""
 
-    def __init__(self, fmu: str, call: str, status: int, detail: str = ""):
+    def __init__(self, fmu: str, call: str, status: int, detail: str = "",
+                 status_text: str | None = None):
         self.fmu, self.call, self.status, self.detail = fmu, call, status, detail
-        super().__init__(f"{fmu}: {call}{detail} returned {status_name(status)}")
+        self.status_text = status_text or status_name(status)
+        super().__init__(f"{fmu}: {call}{detail} returned {self.status_text}")
 
 
 @dataclass
@@ -57,6 +76,23 @@ class FMUInfo:
     def identifier(self) -> str:
         return self.model_description.coSimulation.modelIdentifier
 
+    @property
+    def fmi_version(self) -> str:
+        """"2.0" or "3.0" (the modelDescription's fmiVersion)."""
+        return self.model_description.fmiVersion
+
+
+# FMI 3.0 type names as the FMI 2.0 kinds the scenarios and the loop speak of
+_KINDS = {"Float64": "Real", "Float32": "Real", "Int32": "Integer", "Int64": "Integer",
+          "Int16": "Integer", "Int8": "Integer", "UInt32": "Integer", "UInt64": "Integer",
+          "UInt16": "Integer", "UInt8": "Integer"}
+
+
+def value_kind(var) -> str:
+    """A variable's type as FMI 2.0 names it: Real, Integer, Boolean, Enumeration (FMI 3.0's
+    Float64 is Real, Int32 is Integer; String, Binary ... keep their names)."""
+    return _KINDS.get(var.type, var.type)
+
 
 _CACHE: dict = {}
 _TMPDIRS: list = []
@@ -68,10 +104,17 @@ def _cleanup():
         shutil.rmtree(d, ignore_errors=True)
 
 
+def fmi_version(path) -> str:
+    """The FMI version of an FMU file, as its modelDescription says ("2.0", "3.0", ...)."""
+    return read_model_description(str(path), validate=False).fmiVersion
+
+
 def fmu_info(path, unzipdir=None) -> FMUInfo:
     """The FMU's model description and its extracted folder (each done once per process).
 
-    ``unzipdir``: extract into this folder instead (the caller owns and removes it; no cache)."""
+    ``unzipdir``: extract into this folder instead (the caller owns and removes it; no cache).
+    Raises ValueError for an FMU that is not co-simulation or of an FMI version other than
+    2.0 and 3.0."""
     path = Path(path).resolve()
     if not path.is_file():
         raise FileNotFoundError(f"{path} does not exist: build it with `bash scripts/build_fmus.sh`")
@@ -79,6 +122,9 @@ def fmu_info(path, unzipdir=None) -> FMUInfo:
     info = _CACHE.get(key) if unzipdir is None else None
     if info is None:
         md = read_model_description(str(path), validate=False)
+        if md.fmiVersion not in FMI_VERSIONS:
+            raise ValueError(f"{path} is an FMI {md.fmiVersion} FMU: quadsim flies FMI "
+                             f"{' and '.join(FMI_VERSIONS)}")
         if md.coSimulation is None:
             raise ValueError(f"{path} is not a co-simulation FMU")
         if unzipdir is None:
@@ -96,10 +142,12 @@ def fmu_info(path, unzipdir=None) -> FMUInfo:
 
 
 class Logger:
-    """Keeps one instance's log messages (the last ``keep`` lines, counts, first warnings)."""
+    """Keeps one instance's log messages (the last ``keep`` lines, counts, first warnings);
+    ``prefix`` names the statuses (``fmi2`` or ``fmi3``)."""
 
-    def __init__(self, keep: int = 200):
+    def __init__(self, keep: int = 200, prefix: str = "fmi2"):
         self.lines: deque = deque(maxlen=keep)
+        self.prefix = prefix
         self.counts = {"warning": 0, "error": 0}
         self.first_warnings: list = []
 
@@ -110,7 +158,8 @@ class Logger:
         self.first_warnings = []
 
     def add(self, status, category, message):
-        line = f"[{status_name(status)}] {category}: {message}"
+        """One message: ``[<status>] <category>: <message>``, counted by status."""
+        line = f"[{status_name(status, self.prefix)}] {category}: {message}"
         self.lines.append(line)
         if status == 1:
             self.counts["warning"] += 1
@@ -120,18 +169,22 @@ class Logger:
             self.counts["error"] += 1
 
 
+def _dec(b) -> str:
+    return b.decode("utf-8", "replace") if b else ""
+
+
 # fmpy's native logger proxy (it formats the variadic message) keeps ONE Python logger in a
-# process-wide global: the last addLoggerProxy wins. So all instances share one callback that
-# dispatches on the instance name, and it is registered again before every instantiation.
+# process-wide global: the last addLoggerProxy wins. So all FMI 2.0 instances share one callback
+# that dispatches on the instance name, and it is registered again before every instantiation.
+# (FMI 3.0's logMessage gets a formatted message and no instance name: one callback per instance.)
 _SINKS: dict = {}
 _COUNTER = [0]
 
 
 def _dispatch(_env, instance, status, category, message):
-    dec = lambda b: b.decode("utf-8", "replace") if b else ""  # noqa: E731
-    sink = _SINKS.get(dec(instance))
+    sink = _SINKS.get(_dec(instance))
     if sink is not None:
-        sink.add(status, dec(category), dec(message))
+        sink.add(status, _dec(category), _dec(message))
 
 
 _LOGGER_FN = fmi2CallbackLoggerTYPE(_dispatch)
@@ -152,32 +205,171 @@ def vr_array(vrs):
     return (ctypes.c_uint32 * len(vrs))(*vrs)
 
 
-class Slave:
-    """One instance of a co-simulation FMU. Every call raises :class:`FMUCallError` on a
-    status other than fmi2OK (fmpy's own wrappers let fmi2Warning pass silently).
+class Fmi2Api:
+    """The FMI 2.0 calls of one instance, in the shapes :class:`Slave` and the loop use:
+    getters/setters ``f(c, vrs, n, buf) -> status`` per kind (Real, Integer, Enumeration,
+    Boolean), ``do_step(c, t, h, noSetFMUStatePriorToCurrentPoint) -> status`` (the raw
+    functions themselves: no extra Python call per FMI call)."""
 
-    The instance can fly several times: :meth:`reset` (fmi2Reset) when it is healthy, else
-    :meth:`free_instance` and :meth:`instantiate` again; :meth:`terminate_and_free` at the end.
-    The stepping loop calls the raw functions ``f_*`` (status as int) itself."""
+    version, prefix, slave_class = "2.0", "fmi2", FMU2Slave
+    # kind -> (the type's name in the call, the C element type)
+    TYPES = {"Real": ("Real", ctypes.c_double), "Integer": ("Integer", ctypes.c_int),
+             "Enumeration": ("Integer", ctypes.c_int), "Boolean": ("Boolean", ctypes.c_int)}
+
+    def __init__(self, fmu, logger: Logger, instance_name: str):
+        self.fmu, self.logger, self.instance_name = fmu, logger, instance_name
+        d = fmu.dll
+        self.do_step = d.fmi2DoStep
+        self.do_step_name = "fmi2DoStep"
+        self.reset, self.terminate = d.fmi2Reset, fmu.fmi2Terminate
+
+    def getter(self, kind):
+        """(call name, f(c, vrs, n, buf) -> status, C element type) for a kind of variable."""
+        name, ctype = self.TYPES[kind]
+        return f"fmi2Get{name}", getattr(self.fmu.dll, f"fmi2Get{name}"), ctype
+
+    def setter(self, kind):
+        """(call name, f(c, vrs, n, buf) -> status, C element type) for a kind of variable."""
+        name, ctype = self.TYPES[kind]
+        return f"fmi2Set{name}", getattr(self.fmu.dll, f"fmi2Set{name}"), ctype
+
+    def instantiate(self):
+        """fmi2Instantiate with the shared logger (raises when it returns NULL)."""
+        _SINKS[self.instance_name] = self.logger
+        self._cb = _callbacks()  # kept alive as long as the instance
+        self.fmu.instantiate(callbacks=self._cb, loggingOn=False)
+        return "fmi2Instantiate"
+
+    def setup_experiment(self, c, start_time, stop_time):
+        """fmi2SetupExperiment(tolerance undefined, start, stop) -> (call name, detail, status)."""
+        return ("fmi2SetupExperiment", f"(start={start_time!r}, stop={stop_time!r})",
+                self.fmu.fmi2SetupExperiment(c, 0, 0.0, start_time, 1, stop_time))
+
+    def enter_initialization_mode(self, c):
+        """fmi2EnterInitializationMode -> (call name, detail, status)."""
+        return "fmi2EnterInitializationMode", "()", self.fmu.fmi2EnterInitializationMode(c)
+
+    def exit_initialization_mode(self, c):
+        return "fmi2ExitInitializationMode", "()", self.fmu.fmi2ExitInitializationMode(c)
+
+    def free_instance(self, c):
+        self.fmu.fmi2FreeInstance(c)
+
+    def forget(self):
+        """The instance is done: no more log messages for it."""
+        _SINKS.pop(self.instance_name, None)
+
+
+class Fmi3Api(Fmi2Api):
+    """The FMI 3.0 calls of one instance, in the shapes of :class:`Fmi2Api`: Real is Float64,
+    Integer Int32, Enumeration Int64 (fmi3Get/SetInt64), Boolean fmi3Boolean (one byte); the
+    start and stop time go with fmi3EnterInitializationMode (fmi2SetupExperiment's place does
+    nothing); fmi3DoStep's terminateSimulation ends the flight like a status other than OK
+    (reported as its status, or :data:`TERMINATED` after fmi3OK). Instantiated with
+    eventModeUsed and earlyReturnAllowed false."""
+
+    version, prefix, slave_class = "3.0", "fmi3", FMU3Slave
+    TYPES = {"Real": ("Float64", ctypes.c_double), "Integer": ("Int32", ctypes.c_int32),
+             "Enumeration": ("Int64", ctypes.c_int64), "Boolean": ("Boolean", ctypes.c_bool)}
+
+    def __init__(self, fmu, logger: Logger, instance_name: str):
+        self.fmu, self.logger, self.instance_name = fmu, logger, instance_name
+        d = fmu.dll
+        self.reset, self.terminate = d.fmi3Reset, fmu.fmi3Terminate
+        self.do_step_name = "fmi3DoStep"
+        self._times = (0.0, None)
+        raw_step = d.fmi3DoStep
+        event, terminate, early = ctypes.c_bool(), ctypes.c_bool(), ctypes.c_bool()
+        last = ctypes.c_double()
+        outs = (ctypes.byref(event), ctypes.byref(terminate), ctypes.byref(early),
+                ctypes.byref(last))
+
+        def do_step(c, t, h, no_set_prior):
+            st = raw_step(c, t, h, no_set_prior, *outs)
+            if st == 0 and terminate.value:
+                return TERMINATED
+            return st
+        self.do_step = do_step
+
+    def _raw(self, call):
+        f = getattr(self.fmu.dll, call)
+        return lambda c, vrs, n, buf: f(c, vrs, n, buf, n)   # nValues = nValueReferences
+
+    def getter(self, kind):
+        name, ctype = self.TYPES[kind]
+        return f"fmi3Get{name}", self._raw(f"fmi3Get{name}"), ctype
+
+    def setter(self, kind):
+        name, ctype = self.TYPES[kind]
+        return f"fmi3Set{name}", self._raw(f"fmi3Set{name}"), ctype
+
+    def instantiate(self):
+        """fmi3InstantiateCoSimulation with this instance's logMessage callback."""
+        logger = self.logger
+        self.fmu.instantiate(visible=False, loggingOn=False, eventModeUsed=False,
+                             earlyReturnAllowed=False,
+                             logMessage=lambda _env, status, category, message: logger.add(
+                                 status, _dec(category), _dec(message)))
+        return "fmi3InstantiateCoSimulation"
+
+    def setup_experiment(self, c, start_time, stop_time):
+        """No call: keeps the times for fmi3EnterInitializationMode."""
+        self._times = (start_time, stop_time)
+        return "", "", 0
+
+    def enter_initialization_mode(self, c):
+        """fmi3EnterInitializationMode(tolerance undefined, start, stop)."""
+        t0, t1 = self._times
+        return ("fmi3EnterInitializationMode", f"(startTime={t0!r}, stopTime={t1!r})",
+                self.fmu.fmi3EnterInitializationMode(c, False, 0.0, t0, t1 is not None,
+                                                     0.0 if t1 is None else t1))
+
+    def exit_initialization_mode(self, c):
+        return "fmi3ExitInitializationMode", "()", self.fmu.fmi3ExitInitializationMode(c)
+
+    def free_instance(self, c):
+        self.fmu.fmi3FreeInstance(c)
+
+    def forget(self):
+        pass
+
+
+class Slave:
+    """One instance of a co-simulation FMU, FMI 2.0 or 3.0 (``api``: :class:`Fmi2Api` or
+    :class:`Fmi3Api`, from the modelDescription). Every call raises :class:`FMUCallError` on a
+    status other than OK (fmpy's own wrappers let a warning pass silently).
+
+    The instance can fly several times: :meth:`reset` (fmi2Reset / fmi3Reset) when it is
+    healthy, else :meth:`free_instance` and :meth:`instantiate` again; :meth:`terminate_and_free`
+    at the end. The stepping loop calls the raw functions ``f_*`` (status as int) itself:
+    ``f_get_real(c, vrs, n, buf)``, ``f_set_real(c, vrs, n, buf)``, ``f_do_step(c, t, h, 1)``,
+    named ``n_get_real``, ``n_set_real``, ``n_do_step`` in error messages."""
 
     def __init__(self, info: FMUInfo, role: str, instance_name: str | None = None):
         self.info, self.role = info, role
         md = info.model_description
-        self.logger = Logger()
+        api_class = Fmi3Api if md.fmiVersion == "3.0" else Fmi2Api
+        self.logger = Logger(prefix=api_class.prefix)
         _COUNTER[0] += 1
         self.instance_name = instance_name or f"{role}-{_COUNTER[0]}"
-        self.fmu = FMU2Slave(guid=md.guid, unzipDirectory=info.unzipdir,
-                             modelIdentifier=md.coSimulation.modelIdentifier,
-                             instanceName=self.instance_name)
+        self.fmu = api_class.slave_class(guid=md.guid, unzipDirectory=info.unzipdir,
+                                         modelIdentifier=md.coSimulation.modelIdentifier,
+                                         instanceName=self.instance_name)
+        self.api = api_class(self.fmu, self.logger, self.instance_name)
         self.instantiated = False
         self.initialized = False
-        self.failed = False     # a call returned fmi2Discard or worse: no fmi2Terminate at the end
-        self.errored = False    # ... fmi2Error or fmi2Fatal: freed and made anew, not reset
+        self.failed = False     # a call returned Discard or worse: no fmi2Terminate at the end
+        self.errored = False    # ... Error or Fatal: freed and made anew, not reset
         self.c = None
-        d = self.fmu.dll        # the raw functions (fmpy set their argtypes): status as int
-        self.f_get_real, self.f_set_real, self.f_do_step = d.fmi2GetReal, d.fmi2SetReal, d.fmi2DoStep
-        self._get_real, self._set_real, self._do_step = self.f_get_real, self.f_set_real, self.f_do_step
-        self._reset = d.fmi2Reset
+        # the raw functions (fmpy set their argtypes): status as int
+        self.n_get_real, self.f_get_real, _ = self.api.getter("Real")
+        self.n_set_real, self.f_set_real, _ = self.api.setter("Real")
+        self.n_do_step, self.f_do_step = self.api.do_step_name, self.api.do_step
+
+    @property
+    def fmi_version(self) -> str:
+        """"2.0" or "3.0"."""
+        return self.api.version
 
     # ---- status handling --------------------------------------------------------------------
     def _check(self, call, detail, fn, *args):
@@ -188,80 +380,85 @@ class Slave:
         if status != 0:
             self.fail(call, status, detail)
 
+    def _check_named(self, fn, *args):
+        """A call of the api that returns (call name, detail, status)."""
+        try:
+            call, detail, status = fn(*args)
+        except FMICallException as e:
+            call, detail, status = e.function, "", e.status
+        if status != 0:
+            self.fail(call, status, detail)
+
     def fail(self, call, status, detail=""):
-        """Raise :class:`FMUCallError` for a status other than fmi2OK (and mark the instance)."""
-        if status >= 2:
+        """Raise :class:`FMUCallError` for a status other than OK (and mark the instance)."""
+        if status >= 2 or status == TERMINATED:
             self.failed = True
         if status >= 3:
             self.errored = True
-        raise FMUCallError(self.role, call, status, detail)
+        raise FMUCallError(self.role, call, status, detail, status_name(status, self.api.prefix))
 
     # ---- life cycle -------------------------------------------------------------------------
     def instantiate(self):
-        _SINKS[self.instance_name] = self.logger
-        self._cb = _callbacks()  # kept alive as long as the instance
+        call = f"{self.api.prefix}Instantiate"
         try:
-            self.fmu.instantiate(callbacks=self._cb, loggingOn=False)
-        except Exception as e:  # fmpy raises a bare Exception when fmi2Instantiate returns NULL
+            call = self.api.instantiate()
+        except Exception as e:  # fmpy raises a bare Exception when instantiation returns NULL
             self.failed = True
-            raise FMUCallError(self.role, "fmi2Instantiate", 3, f" ({e})") from None
+            raise FMUCallError(self.role, call, 3, f" ({e})",
+                               status_name(3, self.api.prefix)) from None
         self.instantiated = True
         self.failed = self.errored = False
         self.c = self.fmu.component
 
     def reset(self) -> bool:
-        """fmi2Reset for another flight; False (nothing done) when the instance must be made
-        anew instead: there is none, a call returned fmi2Error or fmi2Fatal, or the reset fails."""
+        """fmi2Reset / fmi3Reset for another flight; False (nothing done) when the instance must
+        be made anew instead: there is none, a call returned Error or Fatal, or the reset
+        fails."""
         if not self.instantiated or self.errored:
             return False
-        if self._reset(self.c) != 0:
+        if self.api.reset(self.c) != 0:
             self.failed = self.errored = True
             return False
         self.initialized = self.failed = False
         return True
 
     def setup_experiment(self, start_time: float, stop_time: float):
-        self._check("fmi2SetupExperiment", f"(start={start_time!r}, stop={stop_time!r})",
-                    self.fmu.fmi2SetupExperiment, self.c, 0, 0.0, start_time, 1, stop_time)
+        """fmi2SetupExperiment; under FMI 3.0 the times wait for fmi3EnterInitializationMode."""
+        self._check_named(self.api.setup_experiment, self.c, start_time, stop_time)
 
     def enter_initialization_mode(self):
-        self._check("fmi2EnterInitializationMode", "()", self.fmu.fmi2EnterInitializationMode, self.c)
+        self._check_named(self.api.enter_initialization_mode, self.c)
 
     def exit_initialization_mode(self):
-        self._check("fmi2ExitInitializationMode", "()", self.fmu.fmi2ExitInitializationMode, self.c)
+        self._check_named(self.api.exit_initialization_mode, self.c)
         self.initialized = True
 
     def set_start_values(self, values):
-        """values: list of (ScalarVariable, python value), set batched per type."""
-        groups = {"Real": ([], []), "Integer": ([], []), "Boolean": ([], [])}
-        for v, x in values:
-            t = "Integer" if v.type == "Enumeration" else v.type
-            groups[t][0].append(v.valueReference)
-            groups[t][1].append(x)
-        for t, (vrs, xs) in groups.items():
-            if not vrs:
-                continue
-            n = len(vrs)
-            names = ", ".join(v.name for v, _ in values
-                              if ("Integer" if v.type == "Enumeration" else v.type) == t)
-            if t == "Real":
-                arr, fn = (ctypes.c_double * n)(*[float(x) for x in xs]), self.fmu.fmi2SetReal
-            elif t == "Integer":
-                arr, fn = (ctypes.c_int * n)(*[int(x) for x in xs]), self.fmu.fmi2SetInteger
-            else:
-                arr, fn = (ctypes.c_int * n)(*[1 if x else 0 for x in xs]), self.fmu.fmi2SetBoolean
-            self._check(f"fmi2Set{t}", f"({names})", fn, self.c, vr_array(vrs), n, arr)
+        """values: list of (ScalarVariable, python value), set batched per set function, Real
+        first, then Integer, Enumeration (FMI 2.0: with the Integers) and Boolean."""
+        groups = {}   # call name -> (f, C element type, [(variable, value)])
+        for kind in ("Real", "Integer", "Enumeration", "Boolean"):
+            for v, x in values:
+                if value_kind(v) == kind:
+                    x = float(x) if kind == "Real" else bool(x) if kind == "Boolean" else int(x)
+                    call, fn, ctype = self.api.setter(kind)
+                    groups.setdefault(call, (fn, ctype, []))[2].append((v, x))
+        for call, (fn, ctype, items) in groups.items():
+            n = len(items)
+            names = ", ".join(v.name for v, _ in items)
+            self._check(call, f"({names})", fn, self.c, vr_array([v.valueReference for v, _ in items]),
+                        n, (ctype * n)(*[x for _, x in items]))
 
     def free_instance(self):
-        """Best effort: fmi2Terminate when the instance is healthy, then fmi2FreeInstance."""
+        """Best effort: terminate when the instance is healthy, then free it."""
         if self.instantiated:
             if self.initialized and not self.failed:
                 try:
-                    self.fmu.fmi2Terminate(self.c)
+                    self.api.terminate(self.c)
                 except Exception:
                     pass
             try:
-                self.fmu.fmi2FreeInstance(self.c)
+                self.api.free_instance(self.c)
             except Exception:
                 pass
             self.instantiated = self.initialized = False
@@ -270,7 +467,7 @@ class Slave:
     def terminate_and_free(self):
         """:meth:`free_instance`, then unload the FMU's library (the Slave is done)."""
         self.free_instance()
-        _SINKS.pop(self.instance_name, None)
+        self.api.forget()
         try:
             self.fmu.freeLibrary()
         except Exception:
@@ -278,15 +475,11 @@ class Slave:
 
     # ---- fast access (the stepping loop) ----------------------------------------------------
     def get_real_into(self, vrs, buf):
-        self._check("fmi2GetReal", "", self._get_real, self.c, vrs, len(vrs), buf)
+        self._check(self.n_get_real, "", self.f_get_real, self.c, vrs, len(vrs), buf)
 
     def set_real_from(self, vrs, buf):
-        self._check("fmi2SetReal", "", self._set_real, self.c, vrs, len(vrs), buf)
-
-    def get_int_into(self, vrs, buf, boolean: bool):
-        fn = self.fmu.fmi2GetBoolean if boolean else self.fmu.fmi2GetInteger
-        self._check("fmi2GetBoolean" if boolean else "fmi2GetInteger", "", fn, self.c, vrs, len(vrs), buf)
+        self._check(self.n_set_real, "", self.f_set_real, self.c, vrs, len(vrs), buf)
 
     def do_step(self, t: float, h: float):
-        self._check("fmi2DoStep", f"(currentCommunicationPoint={t!r}, communicationStepSize={h!r})",
-                    self._do_step, self.c, t, h, 1)
+        self._check(self.n_do_step, f"(currentCommunicationPoint={t!r}, communicationStepSize={h!r})",
+                    self.f_do_step, self.c, t, h, 1)

@@ -1,7 +1,9 @@
-"""The closed loop of docs/scenario-format.md on fmpy's FMU2Slave, written once: a
-:class:`Session` holds the two FMU instances and flies any number of scenarios (initialization,
-Gauss-Seidel (plant first) or Jacobi stepping, recording); :func:`run_scenario` flies one in a
-session of its own and writes the outputs of a run (CSV, summary, figures)."""
+"""The closed loop of docs/scenario-format.md on fmpy's FMU2Slave or FMU3Slave (FMI 2.0 or
+3.0, each FMU as its modelDescription says; the calls that differ are behind
+:class:`quadsim.fmu.Fmi2Api` / :class:`quadsim.fmu.Fmi3Api`), written once: a :class:`Session`
+holds the two FMU instances and flies any number of scenarios (initialization, Gauss-Seidel
+(plant first) or Jacobi stepping, recording); :func:`run_scenario` flies one in a session of its
+own and writes the outputs of a run (CSV, summary, figures)."""
 
 from __future__ import annotations
 
@@ -16,7 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from . import scenario as sc
-from .fmu import FMUCallError, Slave, status_name, vr_array
+from .fmu import FMUCallError, Slave, value_kind, vr_array
 from .metrics import VERDICT_COLUMNS, verdict
 from .wiring import WIRING
 
@@ -48,17 +50,17 @@ class Result:
 
 class _Recorder:
     """Reads outputs of one FMU into a slice of a row, with buffers made once (one raw Get call
-    per type)."""
+    per kind of variable: Real, Integer, Enumeration, Boolean, as the FMU's FMI version gets
+    them)."""
 
     def __init__(self, slave: Slave, variables: list, first_col: int):
         self.slave = slave
         self.names = [v.name for v in variables]
-        groups = {"Real": [], "Integer": [], "Boolean": []}
+        groups = {"Real": [], "Integer": [], "Enumeration": [], "Boolean": []}
         for i, v in enumerate(variables):
-            t = "Integer" if v.type == "Enumeration" else v.type
+            t = value_kind(v)
             if t in groups:
                 groups[t].append((first_col + i, v.valueReference))
-        d = slave.fmu.dll
         self.parts = []
         for t, items in groups.items():
             if not items:
@@ -69,9 +71,9 @@ class _Recorder:
             else:
                 cols = np.array(cols)
             vrs = vr_array([r for _, r in items])
-            buf = ((ctypes.c_double if t == "Real" else ctypes.c_int) * len(items))()
-            self.parts.append((f"fmi2Get{t}", getattr(d, f"fmi2Get{t}"), cols, vrs, len(items), buf,
-                               np.ctypeslib.as_array(buf)))
+            call, fn, ctype = slave.api.getter(t)
+            buf = (ctype * len(items))()
+            self.parts.append((call, fn, cols, vrs, len(items), buf, np.ctypeslib.as_array(buf)))
 
     def read(self, row: np.ndarray):
         c = self.slave.c
@@ -106,8 +108,11 @@ class Session:
             a = s.fly("scenarios/paper_mission.json")
             b = s.fly({"duration": 3.0, "algorithm": "jacobi"})
 
-    The first flight instantiates both FMUs; each later one resets them (fmi2Reset), or frees
-    and instantiates anew an instance whose last call returned fmi2Error or fmi2Fatal (or whose
+    Each FMU is FMI 2.0 or 3.0, as its modelDescription says (a 2.0 plant with a 3.0 controller
+    flies too); a scenario's ``fmi_version`` does not change the session's FMUs (it only picks
+    the default pair of :func:`run_scenario` and ``quadsim-fly``). The first flight
+    instantiates both FMUs; each later one resets them (fmi2Reset / fmi3Reset), or frees and
+    instantiates anew an instance whose last call returned an Error or Fatal status (or whose
     reset failed). ``workdir``: extract the FMUs into ``<workdir>/plant`` and
     ``<workdir>/controller`` (a folder the caller owns) instead of quadsim's per-process cache.
     A file that is not an FMU, or not the plant and the controller, raises :class:`ScenarioError`."""
@@ -279,6 +284,8 @@ class Session:
             p_get, p_set = plant.f_get_real, plant.f_set_real
             c_get, c_set = ctrl.f_get_real, ctrl.f_set_real
             p_fail, c_fail = plant.fail, ctrl.fail
+            n_pget, n_pset, n_pstep = plant.n_get_real, plant.n_set_real, plant.n_do_step
+            n_cget, n_cset, n_cstep = ctrl.n_get_real, ctrl.n_set_real, ctrl.n_do_step
             isfinite = math.isfinite
             ref_table = None
             exact_clock = s.get("clock", "exact") == "exact"
@@ -299,57 +306,57 @@ class Session:
                 if jacobi:
                     st = p_get(pc, p_out_vr, n_meas, meas)
                     if st:
-                        p_fail("fmi2GetReal", st)
+                        p_fail(n_pget, st)
                     st = c_get(cc, c_out_vr, n_omega, omega)
                     if st:
-                        c_fail("fmi2GetReal", st)
+                        c_fail(n_cget, st)
                     if not isfinite(sum(meas)):
                         _finite(meas, p_names, "plant", t_now)
                     if not isfinite(sum(omega)):
                         _finite(omega, c_names, "controller", t_now)
                     st = c_set(cc, c_in_vr, n_meas, meas)
                     if st:
-                        c_fail("fmi2SetReal", st)
+                        c_fail(n_cset, st)
                     st = p_set(pc, p_in_vr, n_omega, omega)
                     if st:
-                        p_fail("fmi2SetReal", st)
+                        p_fail(n_pset, st)
                     if ref_f is not None:
                         refbuf[:] = ref_table[k - ref_base]
                         _finite(refbuf, r_names, "reference", t_now)
                         ctrl.set_real_from(c_ref_vr, refbuf)
                     st = p_step(pc, t_now, hk, 1)
                     if st:
-                        p_fail("fmi2DoStep", st, _step_detail(t_now, hk))
+                        p_fail(n_pstep, st, _step_detail(t_now, hk))
                     st = c_step(cc, t_now, hk, 1)
                     if st:
-                        c_fail("fmi2DoStep", st, _step_detail(t_now, hk))
+                        c_fail(n_cstep, st, _step_detail(t_now, hk))
                 else:
                     st = p_step(pc, t_now, hk, 1)
                     if st:
-                        p_fail("fmi2DoStep", st, _step_detail(t_now, hk))
+                        p_fail(n_pstep, st, _step_detail(t_now, hk))
                     st = p_get(pc, p_out_vr, n_meas, meas)
                     if st:
-                        p_fail("fmi2GetReal", st)
+                        p_fail(n_pget, st)
                     if not isfinite(sum(meas)):
                         _finite(meas, p_names, "plant", t_next)
                     st = c_set(cc, c_in_vr, n_meas, meas)
                     if st:
-                        c_fail("fmi2SetReal", st)
+                        c_fail(n_cset, st)
                     if ref_f is not None:
                         refbuf[:] = ref_table[k - ref_base]
                         _finite(refbuf, r_names, "reference", t_next)
                         ctrl.set_real_from(c_ref_vr, refbuf)
                     st = c_step(cc, t_now, hk, 1)
                     if st:
-                        c_fail("fmi2DoStep", st, _step_detail(t_now, hk))
+                        c_fail(n_cstep, st, _step_detail(t_now, hk))
                     st = c_get(cc, c_out_vr, n_omega, omega)
                     if st:
-                        c_fail("fmi2GetReal", st)
+                        c_fail(n_cget, st)
                     if not isfinite(sum(omega)):
                         _finite(omega, c_names, "controller", t_next)
                     st = p_set(pc, p_in_vr, n_omega, omega)
                     if st:
-                        p_fail("fmi2SetReal", st)
+                        p_fail(n_pset, st)
                 if (k + 1) % every == 0:
                     record(t_next)
                     if not np.isfinite(data[rows - 1]).all():
@@ -361,8 +368,8 @@ class Session:
         except FMUCallError as e:
             who = plant if e.fmu == "plant" else ctrl
             error = (f"{e.fmu} ({who.info.identifier}): {e.call}{e.detail} returned "
-                     f"{status_name(e.status)} during {phase} at t = {t_now!r} s")
-            err_detail = {"fmu": e.fmu, "call": e.call + e.detail, "status": status_name(e.status),
+                     f"{e.status_text} during {phase} at t = {t_now!r} s")
+            err_detail = {"fmu": e.fmu, "call": e.call + e.detail, "status": e.status_text,
                           "phase": phase, "time": t_now}
         except _NonFinite as e:
             error = f"non-finite value during {phase}: {e}"
@@ -428,22 +435,25 @@ def flight_summary(res: Result, *, recorded_all: bool, error, steps_planned: int
     return out
 
 
-def run_scenario(scenario, out_dir=None, progress=True, plant_fmu=sc.PLANT_FMU,
-                 controller_fmu=sc.CONTROLLER_FMU, figures=True, csv=True, engine=None) -> Result:
+def run_scenario(scenario, out_dir=None, progress=True, plant_fmu=None, controller_fmu=None,
+                 figures=True, csv=True, engine=None) -> Result:
     """Fly a scenario (path, dict or the result of :func:`load_scenario`) in a session of its own.
 
     ``out_dir``: None keeps the run in memory; otherwise the files go to
     ``<out_dir>/<scenario name>/`` (trajectory.csv, summary.json, PNG figures).
+    ``plant_fmu``, ``controller_fmu``: the FMU files; None (default) the pair the scenario's
+    ``fmi_version`` picks (dist/<id>.fmu, or dist/fmi3/<id>.fmu for "3.0").
     ``engine``: "native" (the Rust loop, :class:`quadsim.native.NativeSession`), "fmpy" (this
     module's :class:`Session`) or None: native when the extension is installed and the FMUs
-    are this repository's, else fmpy (with a one-line note on stderr); both give the same
-    result. engine="native" when it cannot be used raises
+    are this repository's, of an FMI version it flies (:func:`quadsim.native.fmi_versions`),
+    else fmpy (with a one-line note on stderr); both give the same result. engine="native" when it cannot be used raises
     :class:`quadsim.native.NativeUnavailable`.
     Raises :class:`ScenarioError` for a bad scenario; an FMU failure during the run does not
     raise: it ends the run, ``ok`` is False and ``error`` says which call failed, when, and what
     the FMU logged."""
     from . import native
     s = sc.load_scenario(scenario, plant_fmu=None, controller_fmu=None)
+    plant_fmu, controller_fmu = sc.fmu_pair(s, plant_fmu, controller_fmu)
     sc.resolve(s, plant_fmu, controller_fmu)   # a bad scenario raises before anything is loaded
     with native.session(engine, plant_fmu, controller_fmu,
                         note=lambda m: print(m, file=sys.stderr)) as session:

@@ -201,7 +201,7 @@ def failure_of(res):
     t = e.get("time", math.nan)
     if fmu is None:   # a non-finite value exchanged or recorded
         return "non_finite", e.get("message", "non-finite value"), t
-    kind = "diverged" if status == "fmi2Discard" and call == "fmi2DoStep" else "fmu_error"
+    kind = "diverged" if _discarded_step(status, call) else "fmu_error"
     tail = " | ".join(e.get("log", {}).get(fmu, [])[-3:])
     return kind, f"{fmu}: {call} returned {status} at t = {t!r} s" + (f" ({tail})" if tail else ""), t
 
@@ -214,11 +214,18 @@ LIMIT_MESSAGES = {"max_position_error": ("position error", "m"),
                   "max_saturation_fraction": ("saturated fraction of the rows", "")}
 
 
+def _discarded_step(status, call) -> bool:
+    """Whether a failed call is a step the FMU discarded (fmi2DoStep returned fmi2Discard, or
+    fmi3DoStep fmi3Discard): the plant refused a state it cannot integrate."""
+    return (status, call.split("(")[0]) in (("fmi2Discard", "fmi2DoStep"),
+                                            ("fmi3Discard", "fmi3DoStep"))
+
+
 def _early_reason(error: dict) -> dict:
     """The one reason of a run that ended early, from quadsim's structured error."""
     fmu, status = error.get("fmu"), error.get("status")
     call = error.get("call") or ""
-    if fmu is None or (status == "fmi2Discard" and call.startswith("fmi2DoStep")):
+    if fmu is None or _discarded_step(status, call):
         kind = "divergence"
     else:
         kind = "fmu_error"
