@@ -58,41 +58,61 @@ def parser(prog="quadsim-fly"):
     p.add_argument("scenarios", nargs="*", type=Path,
                    help=f"scenario JSON files (default: {DEFAULT_SCENARIO.relative_to(sc.ROOT)})")
     p.add_argument("--out", type=Path, default=sc.ROOT / "out", help="output folder (default: out/)")
-    p.add_argument("--plant", type=Path, default=sc.PLANT_FMU, help="plant FMU")
-    p.add_argument("--controller", type=Path, default=sc.CONTROLLER_FMU, help="controller FMU")
+    p.add_argument("--plant", type=Path, default=None,
+                   help="plant FMU (default: the scenario's fmi_version pair: "
+                        "dist/QuadrotorPlant.fmu, or dist/fmi3/QuadrotorPlant.fmu for 3.0)")
+    p.add_argument("--controller", type=Path, default=None,
+                   help="controller FMU (default: as --plant, dist/[fmi3/]QuadrotorController.fmu)")
+    p.add_argument("--fmi-version", choices=sc.FMI_VERSIONS, default=None,
+                   help="fly the FMI 2.0 or 3.0 pair (overrides the scenarios' \"fmi_version\"; "
+                        "--plant / --controller win over both)")
     p.add_argument("--no-figures", action="store_true", help="write no PNG figures")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument("--engine", choices=("native", "fmpy"), default=None,
                    help="the loop: native (the Rust master's, quadsim_native; the default when "
-                        "it is installed) or fmpy (quadsim.master); same results")
+                        "it is installed and flies the FMUs' FMI version) or fmpy "
+                        "(quadsim.master); same results")
     return p
 
 
 def main(argv=None, prog="quadsim-fly") -> int:
     args = parser(prog).parse_args(argv)
     paths = args.scenarios or [DEFAULT_SCENARIO]
-    for f in (args.plant, args.controller):
-        if not f.is_file():
-            print(f"error: {f} does not exist: build the FMUs with `bash scripts/build_fmus.sh`",
-                  file=sys.stderr)
-            return 2
     from .native import NativeUnavailable, resolve_engine
+    notes = []
+
+    def note(m):
+        if m not in notes:   # (once, not once per scenario)
+            notes.append(m)
+            print(m, file=sys.stderr)
+
+    # validate all first: a typo in the third file should not wait for two flights
+    flights = []   # (scenario, plant FMU, controller FMU, engine)
     try:
-        args.engine = resolve_engine(args.engine, args.plant, args.controller,
-                                     note=lambda m: print(m, file=sys.stderr))
-    except NativeUnavailable as e:
-        print(f"error: {e}", file=sys.stderr)
-        return 2
-    try:  # validate all first: a typo in the third file should not wait for two flights
-        scenarios = [sc.load_scenario(p, args.plant, args.controller) for p in paths]
-    except ScenarioError as e:
+        for p in paths:
+            s = sc.load_scenario(p, plant_fmu=None, controller_fmu=None)
+            if args.fmi_version is not None:
+                s["fmi_version"] = args.fmi_version
+            plant, controller = sc.fmu_pair(s, args.plant, args.controller)
+            for f in (plant, controller):
+                if not Path(f).is_file():
+                    print(f"error: {f} does not exist: build the FMUs with "
+                          "`bash scripts/build_fmus.sh`", file=sys.stderr)
+                    return 2
+            try:
+                sc.resolve(s, plant, controller)   # names, types, ranges against these FMUs
+            except ScenarioError as e:   # (named as load_scenario names a file)
+                raise ScenarioError(f"{sc.find_file(p, 'scenario file')}: {e}") from None
+            engine = resolve_engine(args.engine, plant, controller, note=note)
+            flights.append((s, plant, controller, engine))
+    except (ScenarioError, NativeUnavailable) as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
     results = []
-    for s in scenarios:
+    for s, plant, controller, engine in flights:
         r = run_scenario(s, out_dir=args.out, progress=not args.no_progress,
-                         plant_fmu=args.plant, controller_fmu=args.controller,
-                         figures=not args.no_figures, engine=args.engine)
+                         plant_fmu=plant, controller_fmu=controller,
+                         figures=not args.no_figures, engine=engine)
         results.append(r)
         where = r.out_dir if r.out_dir else ""
         w = r.summary["warnings"]

@@ -12,7 +12,9 @@ calls with the same values in the same order), the summary computed by the same 
         res = s.fly("scenarios/paper_mission.json")     # ~20x faster than the fmpy Session
 
 :func:`available` tells whether the extension imports; :func:`ours` whether an FMU pair is the
-repository's (the native engine's log lines rely on how our FMUs log, see pyengine/src/convert.rs).
+repository's (the native engine's log lines rely on how our FMUs log, see pyengine/src/convert.rs);
+:func:`fmi_versions` which FMI versions it flies (FMI 3.0 FMUs go to the fmpy engine until the
+extension says it flies them).
 """
 
 from __future__ import annotations
@@ -52,14 +54,39 @@ def require():
     return _ext
 
 
-def _identifier(path) -> str | None:
+def _model_description(path) -> str | None:
     try:
         with zipfile.ZipFile(path) as z:
-            xml = z.read("modelDescription.xml").decode("utf-8", "replace")
+            return z.read("modelDescription.xml").decode("utf-8", "replace")
     except (OSError, KeyError, zipfile.BadZipFile):
         return None
-    m = re.search(r'<CoSimulation[^>]*\smodelIdentifier\s*=\s*"([^"]*)"', xml)
+
+
+def _attribute(path, element, name) -> str | None:
+    xml = _model_description(path)
+    m = re.search(rf'<{element}[^>]*\s{name}\s*=\s*"([^"]*)"', xml) if xml else None
     return m.group(1) if m else None
+
+
+def _identifier(path) -> str | None:
+    return _attribute(path, "CoSimulation", "modelIdentifier")
+
+
+def fmi_versions() -> tuple:
+    """The FMI versions the native engine flies: the extension's ``FMI_VERSIONS`` when it has
+    one, else ("2.0",) (the Rust master imports FMI 2.0 FMUs)."""
+    return tuple(getattr(_ext, "FMI_VERSIONS", ("2.0",)))
+
+
+def _versions_flown(plant_fmu, controller_fmu) -> str | None:
+    """None when the native engine flies both FMUs' FMI versions, else why not (files that are
+    not FMUs are left to the session to report)."""
+    for role, path in (("plant", plant_fmu), ("controller", controller_fmu)):
+        v = _attribute(path, "fmiModelDescription", "fmiVersion")
+        if v is not None and v not in fmi_versions():
+            return (f"the {role} FMU {path} is FMI {v}: the native engine flies FMI "
+                    f"{', '.join(fmi_versions())}")
+    return None
 
 
 def ours(plant_fmu, controller_fmu) -> bool:
@@ -115,8 +142,10 @@ class NativeSession:
             raise RuntimeError("the session is closed")
         s = sc.load_scenario(scenario, plant_fmu=None, controller_fmu=None)
         self.flights += 1
+        # (fmi_version picks the FMU files; this session's are chosen: the loop needs no key)
+        plan = {k: v for k, v in s.items() if k != "fmi_version"}
         try:
-            r = self._s.fly(s, None if outputs is None else list(outputs))
+            r = self._s.fly(plan, None if outputs is None else list(outputs))
         except ValueError as e:
             raise sc.ScenarioError(str(e)) from None
         err = r["error"]
@@ -137,8 +166,8 @@ class NativeSession:
 def session(engine, plant_fmu=sc.PLANT_FMU, controller_fmu=sc.CONTROLLER_FMU, workdir=None,
             note=None):
     """A session of ``engine``: "native", "fmpy", or None (native when the extension imports
-    and the FMUs are ours, else fmpy, with a one-line ``note``). engine="native" when it cannot
-    be used raises :class:`NativeUnavailable`."""
+    and the FMUs are ours, of an FMI version it flies, else fmpy, with a one-line ``note``).
+    engine="native" when it cannot be used raises :class:`NativeUnavailable`."""
     from .master import Session
     name = resolve_engine(engine, plant_fmu, controller_fmu, note)
     if name == "native":
@@ -159,13 +188,18 @@ def resolve_engine(engine, plant_fmu=sc.PLANT_FMU, controller_fmu=sc.CONTROLLER_
             raise NativeUnavailable(
                 f"the native engine flies this repository's FMUs ({', '.join(IDENTIFIERS)}); "
                 f"{plant_fmu} / {controller_fmu} are not: use engine=\"fmpy\"")
+        why = _versions_flown(plant_fmu, controller_fmu)
+        if why is not None:
+            raise NativeUnavailable(f"{why}: use engine=\"fmpy\"")
         return "native"
     if _ext is None:
         why = f"the native engine is not installed ({IMPORT_ERROR})"
     elif not ours(plant_fmu, controller_fmu):
         why = "the FMUs are not this repository's plant and controller"
     else:
-        return "native"
+        why = _versions_flown(plant_fmu, controller_fmu)
+        if why is None:
+            return "native"
     if note is not None:
         note(f"quadsim: {why}: flying with the fmpy engine")
     return "fmpy"

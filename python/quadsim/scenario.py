@@ -19,11 +19,15 @@ ROOT = Path(__file__).resolve().parents[2]
 DIST = ROOT / "dist"
 PLANT_FMU = DIST / "QuadrotorPlant.fmu"
 CONTROLLER_FMU = DIST / "QuadrotorController.fmu"
+# the scenario key "fmi_version" picks the default pair: dist/<id>.fmu or dist/fmi3/<id>.fmu
+FMI_VERSIONS = ("2.0", "3.0")
+DEFAULT_FMUS = {"2.0": (PLANT_FMU, CONTROLLER_FMU),
+                "3.0": (DIST / "fmi3" / PLANT_FMU.name, DIST / "fmi3" / CONTROLLER_FMU.name)}
 PRESETS = ROOT / "fmu-controller" / "presets"
 SCENARIOS = ROOT / "scenarios"
 
 TOP_KEYS = {"name", "description", "duration", "start_time", "step", "algorithm", "clock",
-            "output_interval", "plant", "controller", "reference", "limits"}
+            "output_interval", "plant", "controller", "reference", "limits", "fmi_version"}
 ALGORITHMS = ("gauss-seidel", "jacobi")
 CLOCKS = ("exact", "nanoseconds")
 REFERENCE_KINDS = {"paper_helix": 1, "hover": 3, "figure_eight": 2, "table": 2}
@@ -91,7 +95,8 @@ def load_preset(name: str) -> dict:
 # ---- parameter values against the modelDescription ---------------------------------------
 def convert_value(role: str, var, value, where: str):
     """A JSON value as the start value of ``var`` (Real, Integer, Boolean, Enumeration)."""
-    t = var.type
+    from .fmu import value_kind
+    t = value_kind(var)   # (FMI 3.0's Float64 is Real, Int32 Integer)
     if t == "Real":
         x = _number(where, value)
     elif t == "Boolean":
@@ -225,10 +230,16 @@ def find_file(path, what) -> Path:
     raise ScenarioError(f"{what} {p} does not exist{where}")
 
 
-def load_scenario(path_or_dict, plant_fmu=PLANT_FMU, controller_fmu=CONTROLLER_FMU) -> dict:
+# load_scenario's default FMUs: the scenario's own pair (default_fmus)
+FROM_SCENARIO = "the scenario's FMUs"
+
+
+def load_scenario(path_or_dict, plant_fmu=FROM_SCENARIO, controller_fmu=FROM_SCENARIO) -> dict:
     """Read and validate a scenario (a path to a JSON file or a dict); return it normalized,
-    every default filled in. Parameter names are checked against the FMUs' modelDescription.xml
-    (pass ``plant_fmu=None, controller_fmu=None`` to skip that check). A relative path is
+    every default filled in (but ``fmi_version``, kept only when given). Parameter names are
+    checked against the FMUs' modelDescription.xml: by default the pair the scenario picks
+    (:func:`default_fmus`), else the files given (pass ``plant_fmu=None,
+    controller_fmu=None`` to skip that check). A relative path is
     looked up in the working folder, then in the repository (``scenarios/paper_mission.json``
     works from any folder)."""
     if isinstance(path_or_dict, dict):
@@ -271,6 +282,8 @@ def _normalize(raw, stem, plant_fmu, controller_fmu):
     if clock not in CLOCKS:
         raise ScenarioError(f"clock: {json.dumps(clock)} is not one of {', '.join(CLOCKS)}")
     s["clock"] = clock
+    if "fmi_version" in raw:   # kept only when given: it picks the FMU files, not the flight
+        s["fmi_version"] = check_fmi_version(raw["fmi_version"])
     s["output_interval"] = _number("output_interval", raw.get("output_interval", s["step"]),
                                    positive=True)
 
@@ -294,8 +307,33 @@ def _normalize(raw, stem, plant_fmu, controller_fmu):
     s["limits"] = _validate_limits(raw.get("limits"))
 
     if plant_fmu is not None and controller_fmu is not None:
-        resolve(s, plant_fmu, controller_fmu)  # names, types, ranges
+        dp, dc = default_fmus(s)
+        resolve(s, dp if plant_fmu is FROM_SCENARIO else plant_fmu,
+                dc if controller_fmu is FROM_SCENARIO else controller_fmu)  # names, types, ranges
     return s
+
+
+def check_fmi_version(value, where="fmi_version") -> str:
+    """``value`` when it is one of :data:`FMI_VERSIONS` (the strings "2.0", "3.0"), else
+    :class:`ScenarioError`."""
+    if not isinstance(value, str) or value not in FMI_VERSIONS:
+        hint = " (write it as a string)" if str(value) in FMI_VERSIONS else ""
+        raise ScenarioError(f"{where}: {json.dumps(value)} is not one of "
+                            f"{', '.join(json.dumps(v) for v in FMI_VERSIONS)}{hint}")
+    return value
+
+
+def default_fmus(s) -> tuple:
+    """(plant, controller) FMU paths a scenario flies when none are given: the FMI 2.0 pair
+    dist/<id>.fmu, or with ``"fmi_version": "3.0"`` the FMI 3.0 pair dist/fmi3/<id>.fmu."""
+    return DEFAULT_FMUS[s.get("fmi_version", "2.0")]
+
+
+def fmu_pair(s, plant_fmu=None, controller_fmu=None) -> tuple:
+    """(plant, controller) FMU paths of a flight: each one given wins, else the scenario's
+    default (:func:`default_fmus`)."""
+    dp, dc = default_fmus(s)
+    return (dp if plant_fmu is None else plant_fmu, dc if controller_fmu is None else controller_fmu)
 
 
 def output_every(s) -> int:
