@@ -96,84 +96,84 @@ macro_rules! export_fmi3 {
                 unsafe { abi3::values::set_boolean::<M>(c, vr, nvr, v, nv) }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetFloat32(c: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, _v: *mut f32, _nv: usize) -> fmi3Status {
-                unsafe { abi3::values::no_variables::<M>(c, "fmi3GetFloat32", true, vr, nvr, "Float32") }
+            pub unsafe extern "C" fn fmi3GetFloat32(c: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, _v: *mut f32, nv: usize) -> fmi3Status {
+                unsafe { abi3::values::no_variables::<M>(c, "fmi3GetFloat32", true, vr, nvr, Some(nv), "Float32") }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetFloat32(c: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, _v: *const f32, _nv: usize) -> fmi3Status {
-                unsafe { abi3::values::no_variables::<M>(c, "fmi3SetFloat32", false, vr, nvr, "Float32") }
+            pub unsafe extern "C" fn fmi3SetFloat32(c: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, _v: *const f32, nv: usize) -> fmi3Status {
+                unsafe { abi3::values::no_variables::<M>(c, "fmi3SetFloat32", false, vr, nvr, Some(nv), "Float32") }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetInt8(c: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, _v: *mut i8, _nv: usize) -> fmi3Status {
-                unsafe { abi3::values::no_variables::<M>(c, "fmi3GetInt8", true, vr, nvr, "Int8") }
+            pub unsafe extern "C" fn fmi3GetInt8(c: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, _v: *mut i8, nv: usize) -> fmi3Status {
+                unsafe { abi3::values::no_variables::<M>(c, "fmi3GetInt8", true, vr, nvr, Some(nv), "Int8") }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetInt8(c: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, _v: *const i8, _nv: usize) -> fmi3Status {
-                unsafe { abi3::values::no_variables::<M>(c, "fmi3SetInt8", false, vr, nvr, "Int8") }
+            pub unsafe extern "C" fn fmi3SetInt8(c: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, _v: *const i8, nv: usize) -> fmi3Status {
+                unsafe { abi3::values::no_variables::<M>(c, "fmi3SetInt8", false, vr, nvr, Some(nv), "Int8") }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetUInt8(c: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, _v: *mut u8, _nv: usize) -> fmi3Status {
-                unsafe { abi3::values::no_variables::<M>(c, "fmi3GetUInt8", true, vr, nvr, "UInt8") }
+            pub unsafe extern "C" fn fmi3GetUInt8(c: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, _v: *mut u8, nv: usize) -> fmi3Status {
+                unsafe { abi3::values::no_variables::<M>(c, "fmi3GetUInt8", true, vr, nvr, Some(nv), "UInt8") }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetUInt8(c: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, _v: *const u8, _nv: usize) -> fmi3Status {
-                unsafe { abi3::values::no_variables::<M>(c, "fmi3SetUInt8", false, vr, nvr, "UInt8") }
+            pub unsafe extern "C" fn fmi3SetUInt8(c: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, _v: *const u8, nv: usize) -> fmi3Status {
+                unsafe { abi3::values::no_variables::<M>(c, "fmi3SetUInt8", false, vr, nvr, Some(nv), "UInt8") }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetInt16(c: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, _v: *mut i16, _nv: usize) -> fmi3Status {
-                unsafe { abi3::values::no_variables::<M>(c, "fmi3GetInt16", true, vr, nvr, "Int16") }
+            pub unsafe extern "C" fn fmi3GetInt16(c: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, _v: *mut i16, nv: usize) -> fmi3Status {
+                unsafe { abi3::values::no_variables::<M>(c, "fmi3GetInt16", true, vr, nvr, Some(nv), "Int16") }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetInt16(c: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, _v: *const i16, _nv: usize) -> fmi3Status {
-                unsafe { abi3::values::no_variables::<M>(c, "fmi3SetInt16", false, vr, nvr, "Int16") }
+            pub unsafe extern "C" fn fmi3SetInt16(c: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, _v: *const i16, nv: usize) -> fmi3Status {
+                unsafe { abi3::values::no_variables::<M>(c, "fmi3SetInt16", false, vr, nvr, Some(nv), "Int16") }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetUInt16(c: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, _v: *mut u16, _nv: usize) -> fmi3Status {
-                unsafe { abi3::values::no_variables::<M>(c, "fmi3GetUInt16", true, vr, nvr, "UInt16") }
+            pub unsafe extern "C" fn fmi3GetUInt16(c: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, _v: *mut u16, nv: usize) -> fmi3Status {
+                unsafe { abi3::values::no_variables::<M>(c, "fmi3GetUInt16", true, vr, nvr, Some(nv), "UInt16") }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetUInt16(c: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, _v: *const u16, _nv: usize) -> fmi3Status {
-                unsafe { abi3::values::no_variables::<M>(c, "fmi3SetUInt16", false, vr, nvr, "UInt16") }
+            pub unsafe extern "C" fn fmi3SetUInt16(c: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, _v: *const u16, nv: usize) -> fmi3Status {
+                unsafe { abi3::values::no_variables::<M>(c, "fmi3SetUInt16", false, vr, nvr, Some(nv), "UInt16") }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetUInt32(c: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, _v: *mut u32, _nv: usize) -> fmi3Status {
-                unsafe { abi3::values::no_variables::<M>(c, "fmi3GetUInt32", true, vr, nvr, "UInt32") }
+            pub unsafe extern "C" fn fmi3GetUInt32(c: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, _v: *mut u32, nv: usize) -> fmi3Status {
+                unsafe { abi3::values::no_variables::<M>(c, "fmi3GetUInt32", true, vr, nvr, Some(nv), "UInt32") }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetUInt32(c: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, _v: *const u32, _nv: usize) -> fmi3Status {
-                unsafe { abi3::values::no_variables::<M>(c, "fmi3SetUInt32", false, vr, nvr, "UInt32") }
+            pub unsafe extern "C" fn fmi3SetUInt32(c: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, _v: *const u32, nv: usize) -> fmi3Status {
+                unsafe { abi3::values::no_variables::<M>(c, "fmi3SetUInt32", false, vr, nvr, Some(nv), "UInt32") }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetUInt64(c: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, _v: *mut u64, _nv: usize) -> fmi3Status {
-                unsafe { abi3::values::no_variables::<M>(c, "fmi3GetUInt64", true, vr, nvr, "UInt64") }
+            pub unsafe extern "C" fn fmi3GetUInt64(c: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, _v: *mut u64, nv: usize) -> fmi3Status {
+                unsafe { abi3::values::no_variables::<M>(c, "fmi3GetUInt64", true, vr, nvr, Some(nv), "UInt64") }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetUInt64(c: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, _v: *const u64, _nv: usize) -> fmi3Status {
-                unsafe { abi3::values::no_variables::<M>(c, "fmi3SetUInt64", false, vr, nvr, "UInt64") }
+            pub unsafe extern "C" fn fmi3SetUInt64(c: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, _v: *const u64, nv: usize) -> fmi3Status {
+                unsafe { abi3::values::no_variables::<M>(c, "fmi3SetUInt64", false, vr, nvr, Some(nv), "UInt64") }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetString(c: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, _v: *mut fmi3String, _nv: usize) -> fmi3Status {
-                unsafe { abi3::values::no_variables::<M>(c, "fmi3GetString", true, vr, nvr, "String") }
+            pub unsafe extern "C" fn fmi3GetString(c: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, _v: *mut fmi3String, nv: usize) -> fmi3Status {
+                unsafe { abi3::values::no_variables::<M>(c, "fmi3GetString", true, vr, nvr, Some(nv), "String") }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetString(c: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, _v: *const fmi3String, _nv: usize) -> fmi3Status {
-                unsafe { abi3::values::no_variables::<M>(c, "fmi3SetString", false, vr, nvr, "String") }
+            pub unsafe extern "C" fn fmi3SetString(c: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, _v: *const fmi3String, nv: usize) -> fmi3Status {
+                unsafe { abi3::values::no_variables::<M>(c, "fmi3SetString", false, vr, nvr, Some(nv), "String") }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetBinary(c: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, _sizes: *mut usize, _v: *mut fmi3Binary, _nv: usize) -> fmi3Status {
-                unsafe { abi3::values::no_variables::<M>(c, "fmi3GetBinary", true, vr, nvr, "Binary") }
+            pub unsafe extern "C" fn fmi3GetBinary(c: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, _sizes: *mut usize, _v: *mut fmi3Binary, nv: usize) -> fmi3Status {
+                unsafe { abi3::values::no_variables::<M>(c, "fmi3GetBinary", true, vr, nvr, Some(nv), "Binary") }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetBinary(c: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, _sizes: *const usize, _v: *const fmi3Binary, _nv: usize) -> fmi3Status {
-                unsafe { abi3::values::no_variables::<M>(c, "fmi3SetBinary", false, vr, nvr, "Binary") }
+            pub unsafe extern "C" fn fmi3SetBinary(c: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, _sizes: *const usize, _v: *const fmi3Binary, nv: usize) -> fmi3Status {
+                unsafe { abi3::values::no_variables::<M>(c, "fmi3SetBinary", false, vr, nvr, Some(nv), "Binary") }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetClock(c: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, _v: *mut u8) -> fmi3Status {
-                unsafe { abi3::values::no_variables::<M>(c, "fmi3GetClock", true, vr, nvr, "Clock") }
+                unsafe { abi3::values::no_variables::<M>(c, "fmi3GetClock", true, vr, nvr, None, "Clock") }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3SetClock(c: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, _v: *const u8) -> fmi3Status {
-                unsafe { abi3::values::no_variables::<M>(c, "fmi3SetClock", false, vr, nvr, "Clock") }
+                unsafe { abi3::values::no_variables::<M>(c, "fmi3SetClock", false, vr, nvr, None, "Clock") }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetNumberOfVariableDependencies(c: fmi3Instance, _vr: fmi3ValueReference, _n: *mut usize) -> fmi3Status {
@@ -228,7 +228,7 @@ macro_rules! export_fmi3 {
                 unsafe { abi3::unsupported::unsupported::<M>(c, "fmi3GetIntervalDecimal", "the model has no clocks") }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetIntervalFraction(c: fmi3Instance, _vr: *const fmi3ValueReference, _n: usize, _c: *mut u64, _r: *mut u64, _q: *mut fmi3IntervalQualifier) -> fmi3Status {
+            pub unsafe extern "C" fn fmi3GetIntervalFraction(c: fmi3Instance, _vr: *const fmi3ValueReference, _n: usize, _counters: *mut u64, _r: *mut u64, _q: *mut fmi3IntervalQualifier) -> fmi3Status {
                 unsafe { abi3::unsupported::unsupported::<M>(c, "fmi3GetIntervalFraction", "the model has no clocks") }
             }
             #[no_mangle]
@@ -236,7 +236,7 @@ macro_rules! export_fmi3 {
                 unsafe { abi3::unsupported::unsupported::<M>(c, "fmi3GetShiftDecimal", "the model has no clocks") }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetShiftFraction(c: fmi3Instance, _vr: *const fmi3ValueReference, _n: usize, _c: *mut u64, _r: *mut u64) -> fmi3Status {
+            pub unsafe extern "C" fn fmi3GetShiftFraction(c: fmi3Instance, _vr: *const fmi3ValueReference, _n: usize, _counters: *mut u64, _r: *mut u64) -> fmi3Status {
                 unsafe { abi3::unsupported::unsupported::<M>(c, "fmi3GetShiftFraction", "the model has no clocks") }
             }
             #[no_mangle]
@@ -244,7 +244,7 @@ macro_rules! export_fmi3 {
                 unsafe { abi3::unsupported::unsupported::<M>(c, "fmi3SetIntervalDecimal", "the model has no clocks") }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetIntervalFraction(c: fmi3Instance, _vr: *const fmi3ValueReference, _n: usize, _c: *const u64, _r: *const u64) -> fmi3Status {
+            pub unsafe extern "C" fn fmi3SetIntervalFraction(c: fmi3Instance, _vr: *const fmi3ValueReference, _n: usize, _counters: *const u64, _r: *const u64) -> fmi3Status {
                 unsafe { abi3::unsupported::unsupported::<M>(c, "fmi3SetIntervalFraction", "the model has no clocks") }
             }
             #[no_mangle]
@@ -252,7 +252,7 @@ macro_rules! export_fmi3 {
                 unsafe { abi3::unsupported::unsupported::<M>(c, "fmi3SetShiftDecimal", "the model has no clocks") }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetShiftFraction(c: fmi3Instance, _vr: *const fmi3ValueReference, _n: usize, _c: *const u64, _r: *const u64) -> fmi3Status {
+            pub unsafe extern "C" fn fmi3SetShiftFraction(c: fmi3Instance, _vr: *const fmi3ValueReference, _n: usize, _counters: *const u64, _r: *const u64) -> fmi3Status {
                 unsafe { abi3::unsupported::unsupported::<M>(c, "fmi3SetShiftFraction", "the model has no clocks") }
             }
             #[no_mangle]
@@ -260,7 +260,7 @@ macro_rules! export_fmi3 {
                 unsafe { abi3::unsupported::unsupported::<M>(c, "fmi3EvaluateDiscreteStates", "providesEvaluateDiscreteStates = false") }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3UpdateDiscreteStates(c: fmi3Instance, _a: *mut u8, _b: *mut u8, _c: *mut u8, _d: *mut u8, _e: *mut u8, _t: *mut f64) -> fmi3Status {
+            pub unsafe extern "C" fn fmi3UpdateDiscreteStates(c: fmi3Instance, _need_update: *mut u8, _terminate: *mut u8, _nominals_changed: *mut u8, _values_changed: *mut u8, _next_defined: *mut u8, _next_time: *mut f64) -> fmi3Status {
                 unsafe { abi3::unsupported::unsupported::<M>(c, "fmi3UpdateDiscreteStates", "hasEventMode = false") }
             }
             #[no_mangle]

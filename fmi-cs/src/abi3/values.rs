@@ -6,7 +6,7 @@ use fmi_sys::fmi3::*;
 
 use super::{get_array, set_array, with3};
 use crate::abi::{slice, status, ERROR};
-use crate::instance::Access;
+use crate::instance::{allowed, Access};
 use crate::model::Model;
 
 /// `fmi3GetFloat64`.
@@ -169,6 +169,8 @@ pub unsafe fn set_boolean<M: Model>(
 /// A getter (`get`) or setter of a type the models have no variables of (`Float32`, the
 /// 8/16-bit and unsigned integers, `String`, `Binary`, `Clock`): `fmi3OK` for no value
 /// references where the state allows the call, else `fmi3Error` naming the first one.
+/// `n_values` (`None` for the clock functions, which have no `nValues`) must equal `nvr`, as
+/// for every other getter and setter.
 ///
 /// # Safety
 /// `c` may be any value; `vr` is NULL or holds `nvr` elements.
@@ -178,11 +180,21 @@ pub unsafe fn no_variables<M: Model>(
     get: bool,
     vr: *const fmi3ValueReference,
     nvr: usize,
+    n_values: Option<usize>,
     ty: &'static str,
 ) -> fmi3Status {
     // SAFETY: forwarded contract.
     unsafe {
         with3::<M>(c, function, |comp| {
+            let states = if get { allowed::GET } else { allowed::SET };
+            if let Err(s) = comp.inst.allowed(function, states) {
+                return status(s);
+            }
+            if let Some(nv) = n_values.filter(|&nv| nv != nvr) {
+                return status(comp.inst.fail(format_args!(
+                    "{function}: {nvr} value references but {nv} values"
+                )));
+            }
             let Some(vrs) = slice(&mut comp.inst, function, "valueReferences", vr, nvr) else {
                 return ERROR;
             };
