@@ -1,4 +1,5 @@
-//! The FMI 2.0 co-simulation calls the loop makes, as a trait.
+//! The co-simulation calls the loop makes, as a trait (FMI 2.0 names; an FMI 3.0 slave sets
+//! [`Slave::FMI3`] and a failure is then reported with FMI 3.0 names, [`fmi3_names`]).
 
 /// The status of an FMI call (`fmi2Status`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -36,6 +37,8 @@ pub enum Typed {
 /// One FMU instance as the loop drives it. Every call returns its status; the loop goes on
 /// only on [`Status::Ok`] (docs/scenario-format.md: any other status ends the run).
 pub trait Slave {
+    /// The slave speaks FMI 3.0 (failures are reported with FMI 3.0 names).
+    const FMI3: bool = false;
     /// `fmi2SetupExperiment(toleranceDefined = false, start, stopTimeDefined = true, stop)`.
     fn setup_experiment(&mut self, start: f64, stop: f64) -> Status;
     /// `fmi2SetReal`, `fmi2SetInteger` or `fmi2SetBoolean` of one value.
@@ -52,4 +55,26 @@ pub trait Slave {
     fn do_step(&mut self, t: f64, h: f64) -> Status;
     /// `fmi2Terminate`.
     fn terminate(&mut self) -> Status;
+}
+
+/// A failed call's description and status in FMI 3.0 names: `fmi2GetReal` is
+/// `fmi3GetFloat64`, `fmi2SetReal` `fmi3SetFloat64`, `fmi2SetupExperiment` (whose times
+/// FMI 3.0 passes to it) `fmi3EnterInitializationMode`, every other `fmi2X` `fmi3X`; the
+/// statuses `fmi3OK` ... `fmi3Fatal`.
+pub fn fmi3_names(call: &str, status: &'static str) -> (String, &'static str) {
+    let call = call
+        .replace("fmi2GetReal", "fmi3GetFloat64")
+        .replace("fmi2SetReal", "fmi3SetFloat64")
+        .replace("fmi2GetInteger", "fmi3GetInt32")
+        .replace("fmi2SetupExperiment", "fmi3EnterInitializationMode")
+        .replace("fmi2", "fmi3");
+    let status = match status {
+        "fmi2OK" => "fmi3OK",
+        "fmi2Warning" => "fmi3Warning",
+        "fmi2Discard" => "fmi3Discard",
+        "fmi2Error" => "fmi3Error",
+        "fmi2Fatal" => "fmi3Fatal",
+        s => s,
+    };
+    (call, status)
 }

@@ -205,6 +205,17 @@ where
         }
         Err(f) => Some(f),
     };
+    // an FMI 3.0 side's failure in its own standard's names (the loop writes FMI 2.0 ones)
+    let failure = failure.map(|mut f| {
+        let fmi3 = match f.side {
+            Side::Plant => P::FMI3,
+            Side::Controller => C::FMI3,
+        };
+        if fmi3 {
+            (f.call, f.status) = crate::fmi3_names(&f.call, f.status);
+        }
+        f
+    });
     Outcome {
         steps,
         failure,

@@ -30,14 +30,18 @@ fn write_variable<M: Model>(w: &mut W, v: &Var, vr: u32) -> io::Result<()> {
     }
     a.push(("causality", causality_str(v.causality).into()));
     a.push(("variability", variability_str(v.variability).into()));
+    // a Float64's unit comes with its declared type (one Float64Type per unit, named by it):
+    // the form every FMI 3.0 importer reads, including those that do not accept a `unit`
+    // attribute on the variable itself (the `fmi` crate's schema)
+    let declared = match (v.ty, v.unit) {
+        (VarType::Real, Some(u)) => Some(u),
+        _ => declared,
+    };
     if let Some(t) = declared {
         a.push(("declaredType", t.to_string()));
     }
     if let Some(i) = v.initial {
         a.push(("initial", initial_str(i).into()));
-    }
-    if let (VarType::Real, Some(u)) = (v.ty, v.unit) {
-        a.push(("unit", u.to_string()));
     }
     if !matches!(v.ty, VarType::Boolean) {
         if let Some(m) = v.min {
@@ -95,8 +99,20 @@ fn write_md<M: Model>(token: &str) -> io::Result<Vec<u8>> {
 
         write_unit_definitions(w, vars, &[TIME], true)?;
 
-        if !info.enum_types.is_empty() {
+        let mut units: Vec<&str> = Vec::new();
+        for v in std::iter::once(&TIME).chain(vars) {
+            if let (VarType::Real, Some(u)) = (v.ty, v.unit) {
+                if !units.contains(&u) {
+                    units.push(u);
+                }
+            }
+        }
+        if !info.enum_types.is_empty() || !units.is_empty() {
             let types = |w: &mut W| -> io::Result<()> {
+                for u in &units {
+                    let a: Attrs = vec![("name", u.to_string()), ("unit", u.to_string())];
+                    elem(w, "Float64Type", &a, None)?;
+                }
                 for t in info.enum_types {
                     let items = |w: &mut W| -> io::Result<()> {
                         for (name, value, desc) in t.items {

@@ -1,11 +1,15 @@
-//! One loaded FMU: the fmi crate's import, its variables by name (from the crate's
-//! modelDescription schema) and typed parameter setting.
+//! One loaded FMU: the fmi crate's import (FMI 2.0 or FMI 3.0, told by the archive's
+//! modelDescription.xml), its variables by name and typed parameter setting. FMI 2.0
+//! variables come from the crate's schema; FMI 3.0 ones are read from the XML text here (the
+//! same facts: name, value reference, type, causality, variability, range, enumeration items),
+//! so the rest of the master sees one [`Var`] whatever the version.
 
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 use fmi::fmi2::import::Fmi2Import;
 use fmi::fmi2::schema::{Causality, ScalarVariableElement, Variability};
+use fmi::fmi3::import::Fmi3Import;
 use fmi::traits::FmiImport;
 use serde_json::Value;
 
@@ -46,14 +50,21 @@ pub struct Var {
     pub range: (Option<f64>, Option<f64>),
 }
 
+/// The fmi crate's import of an FMU of either version.
+pub enum Import {
+    V2(Fmi2Import),
+    V3(Fmi3Import),
+}
+
 /// A loaded (unzipped, parsed) FMU.
 pub struct Fmu {
     /// Which side of the loop: "plant" or "controller" (messages, column prefixes).
     pub role: &'static str,
     pub path: PathBuf,
-    pub import: Fmi2Import,
+    pub import: Import,
     pub vars: Vec<Var>,
     by_name: HashMap<String, usize>,
+    model_identifier: String,
 }
 
 /// Variable name -> declaredType of its `<Enumeration>`.
@@ -86,7 +97,22 @@ fn enumerations(xml: &str) -> Result<(VarTypes, TypeItems, Ranges), String> {
         match ev {
             Event::Start(ref e) | Event::Empty(ref e) => match e.local_name().as_ref() {
                 b"ScalarVariable" => cur_var = attr(e, "name")?,
-                b"SimpleType" => cur_type = attr(e, "name")?,
+                b"SimpleType" | b"EnumerationType" => cur_type = attr(e, "name")?,
+                b"Enumeration" if cur_var.is_none() => {
+                    // FMI 3.0: <Enumeration name=... declaredType=...> is the variable
+                    if let (Some(v), Some(t)) = (attr(e, "name")?, attr(e, "declaredType")?) {
+                        var_types.insert(v, t);
+                    }
+                }
+                b"Float64" | b"Int32" => {
+                    if let Some(v) = attr(e, "name")? {
+                        let num = |a: Option<String>| a.and_then(|x| x.trim().parse::<f64>().ok());
+                        let (lo, hi) = (num(attr(e, "min")?), num(attr(e, "max")?));
+                        if lo.is_some() || hi.is_some() {
+                            ranges.insert(v, (lo, hi));
+                        }
+                    }
+                }
                 b"Enumeration" => {
                     if let (Some(v), Some(t)) = (&cur_var, attr(e, "declaredType")?) {
                         var_types.insert(v.clone(), t);
@@ -118,7 +144,7 @@ fn enumerations(xml: &str) -> Result<(VarTypes, TypeItems, Ranges), String> {
             },
             Event::End(ref e) => match e.local_name().as_ref() {
                 b"ScalarVariable" => cur_var = None,
-                b"SimpleType" => cur_type = None,
+                b"SimpleType" | b"EnumerationType" => cur_type = None,
                 _ => {}
             },
             Event::Eof => break,
@@ -128,8 +154,65 @@ fn enumerations(xml: &str) -> Result<(VarTypes, TypeItems, Ranges), String> {
     Ok((var_types, type_items, ranges))
 }
 
+/// The scalar variables of an FMI 3.0 modelDescription.xml, in document order: `(name,
+/// value reference, element, causality, variability)` of every `Float64`, `Int32`, `Boolean`,
+/// `String` and `Enumeration` under `ModelVariables` (other types would be refused by the
+/// loop's wiring and parameter checks), and the CoSimulation model identifier.
+type Fmi3Row = (String, u32, String, String, Option<String>);
+
+fn fmi3_variables(xml: &str) -> Result<(Vec<Fmi3Row>, String), String> {
+    use quick_xml::events::Event;
+    let mut reader = quick_xml::Reader::from_str(xml);
+    let mut rows = Vec::new();
+    let mut id = String::new();
+    let mut in_vars = false;
+    let attr = |e: &quick_xml::events::BytesStart, key: &str| -> Result<Option<String>, String> {
+        match e.try_get_attribute(key).map_err(|e| e.to_string())? {
+            Some(a) => Ok(Some(
+                a.unescape_value().map_err(|e| e.to_string())?.into_owned(),
+            )),
+            None => Ok(None),
+        }
+    };
+    loop {
+        match reader.read_event().map_err(|e| e.to_string())? {
+            Event::Start(ref e) | Event::Empty(ref e) => {
+                let tag = e.local_name();
+                let tag = std::str::from_utf8(tag.as_ref()).unwrap_or("");
+                match tag {
+                    "ModelVariables" => in_vars = true,
+                    "CoSimulation" => id = attr(e, "modelIdentifier")?.unwrap_or_default(),
+                    "Float32" | "Float64" | "Int8" | "UInt8" | "Int16" | "UInt16" | "Int32"
+                    | "UInt32" | "Int64" | "UInt64" | "Boolean" | "String" | "Binary" | "Clock"
+                    | "Enumeration"
+                        if in_vars =>
+                    {
+                        let name = attr(e, "name")?.ok_or("a variable has no name")?;
+                        let vr = attr(e, "valueReference")?
+                            .and_then(|v| v.trim().parse::<u32>().ok())
+                            .ok_or_else(|| format!("variable {name:?} has no valueReference"))?;
+                        let causality = attr(e, "causality")?.unwrap_or_else(|| "local".into());
+                        rows.push((
+                            name,
+                            vr,
+                            tag.to_string(),
+                            causality,
+                            attr(e, "variability")?,
+                        ));
+                    }
+                    _ => {}
+                }
+            }
+            Event::End(ref e) if e.local_name().as_ref() == b"ModelVariables" => in_vars = false,
+            Event::Eof => break,
+            _ => {}
+        }
+    }
+    Ok((rows, id))
+}
+
 impl Fmu {
-    /// Unzip and parse an FMU through the fmi crate.
+    /// Unzip and parse an FMU through the fmi crate (FMI 2.0 or FMI 3.0).
     pub fn load(role: &'static str, path: &Path) -> Result<Fmu, Error> {
         if !path.is_file() {
             return Err(Error::Fmu {
@@ -141,62 +224,142 @@ impl Fmu {
             path: path.to_path_buf(),
             msg,
         };
-        let import: Fmi2Import = fmi::import::from_path(path)
-            .map_err(|e| fail(format!("the fmi crate cannot import it: {e}")))?;
-        let md = import.model_description();
-        if md.co_simulation.is_none() {
-            return Err(fail("it has no CoSimulation interface".into()));
-        }
-        let xml_path = import.archive_path().join("modelDescription.xml");
+        let version = fmi::import::peek_descr_path(path)
+            .map_err(|e| fail(format!("cannot read its modelDescription.xml: {e}")))?
+            .fmi_version;
+        let (import, archive) = if version.starts_with("3.") {
+            let i: Fmi3Import = fmi::import::from_path(path)
+                .map_err(|e| fail(format!("the fmi crate cannot import it: {e}")))?;
+            let dir = i.archive_path().to_path_buf();
+            (Import::V3(i), dir)
+        } else {
+            let i: Fmi2Import = fmi::import::from_path(path)
+                .map_err(|e| fail(format!("the fmi crate cannot import it: {e}")))?;
+            if i.model_description().co_simulation.is_none() {
+                return Err(fail("it has no CoSimulation interface".into()));
+            }
+            let dir = i.archive_path().to_path_buf();
+            (Import::V2(i), dir)
+        };
+        let xml_path = archive.join("modelDescription.xml");
         let xml = std::fs::read_to_string(&xml_path)
             .map_err(|e| fail(format!("cannot read its modelDescription.xml: {e}")))?;
         let (var_types, type_items, ranges) =
             enumerations(&xml).map_err(|e| fail(format!("modelDescription.xml: {e}")))?;
+        let items_of = |name: &str| -> Vec<(String, i32)> {
+            var_types
+                .get(name)
+                .and_then(|t| type_items.get(t))
+                .cloned()
+                .unwrap_or_default()
+        };
 
-        let mut vars = Vec::with_capacity(md.model_variables.variables.len());
-        let mut by_name = HashMap::new();
-        for sv in &md.model_variables.variables {
-            let kind = match &sv.elem {
-                ScalarVariableElement::Real(_) => Kind::Real,
-                ScalarVariableElement::Integer(_) => Kind::Integer,
-                ScalarVariableElement::Boolean(_) => Kind::Boolean,
-                ScalarVariableElement::String => Kind::String,
-                ScalarVariableElement::Enumeration => {
-                    let items = var_types
-                        .get(&sv.name)
-                        .and_then(|t| type_items.get(t))
-                        .cloned()
-                        .unwrap_or_default();
-                    Kind::Enumeration(items)
+        let mut vars = Vec::new();
+        let model_identifier;
+        match &import {
+            Import::V2(i) => {
+                let md = i.model_description();
+                model_identifier = md
+                    .co_simulation
+                    .as_ref()
+                    .map(|c| c.model_identifier.clone())
+                    .unwrap_or_default();
+                for sv in &md.model_variables.variables {
+                    let kind = match &sv.elem {
+                        ScalarVariableElement::Real(_) => Kind::Real,
+                        ScalarVariableElement::Integer(_) => Kind::Integer,
+                        ScalarVariableElement::Boolean(_) => Kind::Boolean,
+                        ScalarVariableElement::String => Kind::String,
+                        ScalarVariableElement::Enumeration => Kind::Enumeration(items_of(&sv.name)),
+                    };
+                    vars.push(Var {
+                        name: sv.name.clone(),
+                        vr: sv.value_reference,
+                        kind,
+                        causality: sv.causality.clone(),
+                        variability: sv.variability,
+                        range: ranges.get(&sv.name).copied().unwrap_or((None, None)),
+                    });
                 }
-            };
-            by_name.insert(sv.name.clone(), vars.len());
-            vars.push(Var {
-                name: sv.name.clone(),
-                vr: sv.value_reference,
-                kind,
-                causality: sv.causality.clone(),
-                variability: sv.variability,
-                range: ranges.get(&sv.name).copied().unwrap_or((None, None)),
-            });
+            }
+            Import::V3(_) => {
+                let (rows, id) =
+                    fmi3_variables(&xml).map_err(|e| fail(format!("modelDescription.xml: {e}")))?;
+                if id.is_empty() {
+                    return Err(fail("it has no CoSimulation interface".into()));
+                }
+                model_identifier = id;
+                for (name, vr, tag, causality, variability) in rows {
+                    let kind = match tag.as_str() {
+                        "Float64" => Kind::Real,
+                        "Int32" => Kind::Integer,
+                        "Boolean" => Kind::Boolean,
+                        "Enumeration" => Kind::Enumeration(items_of(&name)),
+                        // every other type: not a number the loop moves or sets (no column)
+                        _ => Kind::String,
+                    };
+                    let causality = match causality.as_str() {
+                        "parameter" | "structuralParameter" => Causality::Parameter,
+                        "calculatedParameter" => Causality::CalculatedParameter,
+                        "input" => Causality::Input,
+                        "output" => Causality::Output,
+                        "independent" => Causality::Independent,
+                        _ => Causality::Local,
+                    };
+                    let variability = variability.as_deref().map(|v| match v {
+                        "constant" => Variability::Constant,
+                        "fixed" => Variability::Fixed,
+                        "tunable" => Variability::Tunable,
+                        "discrete" => Variability::Discrete,
+                        _ => Variability::Continuous,
+                    });
+                    let range = ranges.get(&name).copied().unwrap_or((None, None));
+                    vars.push(Var {
+                        name,
+                        vr,
+                        kind,
+                        causality,
+                        variability,
+                        range,
+                    });
+                }
+            }
         }
+        let by_name = vars
+            .iter()
+            .enumerate()
+            .map(|(i, v)| (v.name.clone(), i))
+            .collect();
         Ok(Fmu {
             role,
             path: path.to_path_buf(),
             import,
             vars,
             by_name,
+            model_identifier,
         })
+    }
+
+    /// The FMI version of the FMU: 2 or 3.
+    pub fn fmi_version(&self) -> u8 {
+        match self.import {
+            Import::V2(_) => 2,
+            Import::V3(_) => 3,
+        }
+    }
+
+    /// The value references of the Enumeration variables (FMI 3.0 sets them as Int64).
+    pub fn enum_vrs(&self) -> Vec<u32> {
+        self.vars
+            .iter()
+            .filter(|v| matches!(v.kind, Kind::Enumeration(_)))
+            .map(|v| v.vr)
+            .collect()
     }
 
     /// The model identifier of the CoSimulation interface.
     pub fn model_identifier(&self) -> &str {
-        self.import
-            .model_description()
-            .co_simulation
-            .as_ref()
-            .map(|c| c.model_identifier.as_str())
-            .unwrap_or("")
+        &self.model_identifier
     }
 
     pub fn var(&self, name: &str) -> Option<&Var> {

@@ -5,6 +5,12 @@
 //! call can be reported with its messages, counts each instance's `fmi2Warning` messages and
 //! keeps its first ones. Everything is keyed by instance name: each session names its
 //! instances apart.
+//!
+//! FMI 3.0: the crate's FMI 3.0 logger (module path "fmu", target the category) does not say
+//! which instance spoke; the loop's FMI 3.0 slave notes its id before every call
+//! ([`cosim::fmi3_caller`]) and [`name_fmi3_instance`] tells this module the id's name. Its
+//! levels: fmi3OK Info, fmi3Warning and fmi3Discard Warn, fmi3Error and fmi3Fatal Error; a
+//! discard is not counted as a warning.
 
 use std::collections::{HashMap, VecDeque};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -19,6 +25,8 @@ const FIRST_WARNINGS: usize = 10;
 pub struct Message {
     pub level: log::Level,
     pub text: String,
+    /// The log category, when the crate tells it (FMI 3.0 messages; FMI 2.0 ones: `None`).
+    pub category: Option<String>,
 }
 
 impl Message {
@@ -48,11 +56,14 @@ struct Entry {
 
 struct Capture {
     entries: Mutex<HashMap<String, Entry>>,
+    /// FMI 3.0 instance ids -> instance names.
+    fmi3_names: Mutex<HashMap<u64, String>>,
     echo: AtomicBool,
 }
 
 static CAPTURE: std::sync::LazyLock<Capture> = std::sync::LazyLock::new(|| Capture {
     entries: Mutex::new(HashMap::new()),
+    fmi3_names: Mutex::new(HashMap::new()),
     echo: AtomicBool::new(false),
 });
 
@@ -64,19 +75,34 @@ impl log::Log for Forward {
     }
 
     fn log(&self, record: &log::Record) {
-        if record.module_path() != Some("logger") {
-            return; // the fmi crate's own trace messages
-        }
+        let (target, counted, category) = match record.module_path() {
+            Some("logger") => (record.target().to_string(), true, None),
+            Some("fmu") => {
+                // FMI 3.0: the instance called last on this thread; a discard is logged at
+                // Warn by the crate but is not a warning
+                let id = cosim::fmi3_caller();
+                let name = CAPTURE
+                    .fmi3_names
+                    .lock()
+                    .ok()
+                    .and_then(|m| m.get(&id).cloned())
+                    .unwrap_or_else(|| "fmi3".into());
+                let category = record.target().to_string();
+                (name, category != "logStatusDiscard", Some(category))
+            }
+            _ => return, // the fmi crate's own trace messages
+        };
         let msg = Message {
             level: record.level(),
             text: record.args().to_string(),
+            category,
         };
         if CAPTURE.echo.load(Ordering::Relaxed) {
-            eprintln!("{}: {}", record.target(), msg.line());
+            eprintln!("{target}: {}", msg.line());
         }
         if let Ok(mut map) = CAPTURE.entries.lock() {
-            let e = map.entry(record.target().to_string()).or_default();
-            if msg.level == log::Level::Warn {
+            let e = map.entry(target).or_default();
+            if msg.level == log::Level::Warn && counted {
                 e.warnings += 1;
                 if e.first_warnings.len() < FIRST_WARNINGS {
                     e.first_warnings.push(msg.text.clone());
@@ -102,6 +128,13 @@ pub fn install() {
             log::set_max_level(log::LevelFilter::Trace);
         }
     });
+}
+
+/// File the FMI 3.0 messages of instance `id` ([`cosim::Fmi3Slave::id`]) under `name`.
+pub fn name_fmi3_instance(id: u64, name: &str) {
+    if let Ok(mut m) = CAPTURE.fmi3_names.lock() {
+        m.insert(id, name.to_string());
+    }
 }
 
 /// Print FMU messages to stderr as they arrive.

@@ -6,15 +6,16 @@ use std::process::ExitCode;
 use master::{Algorithm, Options, Scenario};
 
 const USAGE: &str = "\
-usage: quadsim [--plant FMU] [--controller FMU] [--presets DIR] [--out DIR]
-               [--algorithm gauss-seidel|jacobi] [--step H] [--fmu-logging] [--quiet]
-               SCENARIO.json...
+usage: quadsim [--plant FMU] [--controller FMU] [--fmi-version 2.0|3.0] [--presets DIR]
+               [--out DIR] [--algorithm gauss-seidel|jacobi] [--step H] [--fmu-logging]
+               [--quiet] SCENARIO.json...
 
 Runs the quadrotor closed loop of docs/scenario-format.md for each scenario and writes
 OUT/<name>/trajectory.csv and OUT/<name>/summary.json (with the verdict: tracked or failed,
 against the scenario's \"limits\").
-Defaults: dist/QuadrotorPlant.fmu, dist/QuadrotorController.fmu, fmu-controller/presets,
-out (relative to the repository root). Exit code 0: every flight tracked; 1: a flight ended
+Defaults: dist/QuadrotorPlant.fmu, dist/QuadrotorController.fmu (the FMI 3.0 pair
+dist/fmi3/... with --fmi-version 3.0 or the scenario's \"fmi_version\": \"3.0\"; a given FMU flies
+in its own FMI version), fmu-controller/presets, out (relative to the repository root). Exit code 0: every flight tracked; 1: a flight ended
 early (an FMU returned a non-OK status or a value was not finite; the rows until then are
 written); 2: bad input (nothing flown); 3: every flight completed, one failed its limits.";
 
@@ -44,8 +45,15 @@ fn parse_args() -> Result<Option<Cli>, String> {
         };
         match key.as_str() {
             "-h" | "--help" => return Ok(None),
-            "--plant" => opts.plant = value("--plant")?.into(),
-            "--controller" => opts.controller = value("--controller")?.into(),
+            "--plant" => opts.plant = Some(value("--plant")?.into()),
+            "--controller" => opts.controller = Some(value("--controller")?.into()),
+            "--fmi-version" => {
+                opts.fmi_version = Some(match value("--fmi-version")?.as_str() {
+                    "2.0" | "2" => 2,
+                    "3.0" | "3" => 3,
+                    v => return Err(format!("--fmi-version must be 2.0 or 3.0, got {v:?}")),
+                })
+            }
             "--presets" => opts.presets_dir = value("--presets")?.into(),
             "--out" => out = value("--out")?.into(),
             "--algorithm" => {

@@ -5,21 +5,67 @@
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
-use cosim::{fmi_status, Exchange, Failure, Flow, Observer, Side};
+use cosim::{fmi3_status, fmi_status, Exchange, Failure, Flow, Fmi3Slave, Observer, Side, Slave};
 use fmi::fmi2::instance::{Common, InstanceCS};
+use fmi::fmi3::GetSet;
 use serde_json::{json, Value};
 
 use crate::{g17, tracking_from, Error, Kind, Reference, Run, Var};
+
+/// The Get calls that record outputs, for an instance of either FMI version: Real / Float64,
+/// Integer / Int32, Enumeration (fmi2GetInteger / fmi3GetInt64) and Boolean (fmi2Boolean /
+/// fmi3Boolean buffers: each version fills its own).
+pub(crate) trait ReadOutputs: Slave {
+    fn read_reals(&mut self, vrs: &[u32], out: &mut [f64]) -> cosim::Status;
+    fn read_ints(&mut self, vrs: &[u32], out: &mut [i32]) -> cosim::Status;
+    fn read_enums(&mut self, vrs: &[u32], v2: &mut [i32], v3: &mut [i64]) -> cosim::Status;
+    fn read_bools(&mut self, vrs: &[u32], v2: &mut [i32], v3: &mut [bool]) -> cosim::Status;
+}
+
+impl ReadOutputs for InstanceCS {
+    fn read_reals(&mut self, vrs: &[u32], out: &mut [f64]) -> cosim::Status {
+        fmi_status(Common::get_real(self, vrs, out))
+    }
+    fn read_ints(&mut self, vrs: &[u32], out: &mut [i32]) -> cosim::Status {
+        fmi_status(self.get_integer(vrs, out))
+    }
+    fn read_enums(&mut self, vrs: &[u32], v2: &mut [i32], _: &mut [i64]) -> cosim::Status {
+        fmi_status(self.get_integer(vrs, v2))
+    }
+    fn read_bools(&mut self, vrs: &[u32], v2: &mut [i32], _: &mut [bool]) -> cosim::Status {
+        fmi_status(self.get_boolean(vrs, v2))
+    }
+}
+
+impl ReadOutputs for Fmi3Slave {
+    fn read_reals(&mut self, vrs: &[u32], out: &mut [f64]) -> cosim::Status {
+        fmi3_status(self.calling().get_float64(vrs, out))
+    }
+    fn read_ints(&mut self, vrs: &[u32], out: &mut [i32]) -> cosim::Status {
+        fmi3_status(self.calling().get_int32(vrs, out))
+    }
+    fn read_enums(&mut self, vrs: &[u32], _: &mut [i32], v3: &mut [i64]) -> cosim::Status {
+        fmi3_status(self.calling().get_int64(vrs, v3))
+    }
+    fn read_bools(&mut self, vrs: &[u32], _: &mut [i32], v3: &mut [bool]) -> cosim::Status {
+        fmi3_status(self.calling().get_boolean(vrs, v3))
+    }
+}
 
 /// The outputs of one FMU as CSV columns, read with one Get call per type.
 pub(crate) struct OutSet {
     real_vrs: Vec<u32>,
     int_vrs: Vec<u32>,
+    enum_vrs: Vec<u32>,
     bool_vrs: Vec<u32>,
     rbuf: Vec<f64>,
     ibuf: Vec<i32>,
-    bbuf: Vec<i32>,
-    /// Per column in order: (0 real | 1 integer | 2 boolean, index in its buffer).
+    ebuf2: Vec<i32>,
+    ebuf3: Vec<i64>,
+    bbuf2: Vec<i32>,
+    bbuf3: Vec<bool>,
+    /// Per column in order: (0 real | 1 integer | 2 boolean | 3 enumeration, index in its
+    /// buffer).
     cols: Vec<(u8, usize)>,
 }
 
@@ -33,10 +79,14 @@ impl OutSet {
         let mut s = OutSet {
             real_vrs: vec![],
             int_vrs: vec![],
+            enum_vrs: vec![],
             bool_vrs: vec![],
             rbuf: vec![],
             ibuf: vec![],
-            bbuf: vec![],
+            ebuf2: vec![],
+            ebuf3: vec![],
+            bbuf2: vec![],
+            bbuf3: vec![],
             cols: vec![],
         };
         for v in vars {
@@ -45,9 +95,13 @@ impl OutSet {
                     s.real_vrs.push(v.vr);
                     (0, s.real_vrs.len() - 1)
                 }
-                Kind::Integer | Kind::Enumeration(_) => {
+                Kind::Integer => {
                     s.int_vrs.push(v.vr);
                     (1, s.int_vrs.len() - 1)
+                }
+                Kind::Enumeration(_) => {
+                    s.enum_vrs.push(v.vr);
+                    (3, s.enum_vrs.len() - 1)
                 }
                 Kind::Boolean => {
                     s.bool_vrs.push(v.vr);
@@ -60,40 +114,62 @@ impl OutSet {
         }
         s.rbuf = vec![0.0; s.real_vrs.len()];
         s.ibuf = vec![0; s.int_vrs.len()];
-        s.bbuf = vec![0; s.bool_vrs.len()];
+        s.ebuf2 = vec![0; s.enum_vrs.len()];
+        s.ebuf3 = vec![0; s.enum_vrs.len()];
+        s.bbuf2 = vec![0; s.bool_vrs.len()];
+        s.bbuf3 = vec![false; s.bool_vrs.len()];
         s
     }
 
     /// Read every output and append them to `data`.
-    fn read_into(
+    fn read_into<S: ReadOutputs>(
         &mut self,
-        inst: &mut InstanceCS,
+        inst: &mut S,
         data: &mut Vec<f64>,
     ) -> Result<(), (&'static str, &'static str)> {
-        let status = |r| match fmi_status(r) {
-            cosim::Status::Ok => None,
-            st => Some(st.name()),
+        let failed = |st: cosim::Status, call: &'static str| match st {
+            cosim::Status::Ok => Ok(()),
+            st => Err((call, st.name())),
         };
         if !self.real_vrs.is_empty() {
-            if let Some(st) = status(inst.get_real(&self.real_vrs, &mut self.rbuf)) {
-                return Err(("fmi2GetReal(all outputs)", st));
-            }
+            failed(
+                inst.read_reals(&self.real_vrs, &mut self.rbuf),
+                "fmi2GetReal(all outputs)",
+            )?;
         }
         if !self.int_vrs.is_empty() {
-            if let Some(st) = status(inst.get_integer(&self.int_vrs, &mut self.ibuf)) {
-                return Err(("fmi2GetInteger(all outputs)", st));
-            }
+            failed(
+                inst.read_ints(&self.int_vrs, &mut self.ibuf),
+                "fmi2GetInteger(all outputs)",
+            )?;
+        }
+        if !self.enum_vrs.is_empty() {
+            // the loop's names are FMI 2.0 ones; an FMI 3.0 side's are translated when the
+            // failure ends the run (cosim::fmi3_names): this one becomes fmi3GetInt64
+            let call = if S::FMI3 {
+                "fmi2GetInt64(all outputs)"
+            } else {
+                "fmi2GetInteger(all enumeration outputs)"
+            };
+            failed(
+                inst.read_enums(&self.enum_vrs, &mut self.ebuf2, &mut self.ebuf3),
+                call,
+            )?;
         }
         if !self.bool_vrs.is_empty() {
-            if let Some(st) = status(inst.get_boolean(&self.bool_vrs, &mut self.bbuf)) {
-                return Err(("fmi2GetBoolean(all outputs)", st));
-            }
+            failed(
+                inst.read_bools(&self.bool_vrs, &mut self.bbuf2, &mut self.bbuf3),
+                "fmi2GetBoolean(all outputs)",
+            )?;
         }
         for &(ty, i) in &self.cols {
             data.push(match ty {
                 0 => self.rbuf[i],
                 1 => self.ibuf[i] as f64,
-                _ => (self.bbuf[i] != 0) as i32 as f64,
+                3 if S::FMI3 => self.ebuf3[i] as f64,
+                3 => self.ebuf2[i] as f64,
+                _ if S::FMI3 => self.bbuf3[i] as i32 as f64,
+                _ => (self.bbuf2[i] != 0) as i32 as f64,
             });
         }
         Ok(())
@@ -115,7 +191,12 @@ pub(crate) struct Recorder<'a> {
 
 impl Recorder<'_> {
     /// Append the row at `t`; a failed Get or a non-finite value ends the run.
-    fn record(&mut self, t: f64, p: &mut InstanceCS, c: &mut InstanceCS) -> Result<(), Failure> {
+    fn record<P: ReadOutputs, C: ReadOutputs>(
+        &mut self,
+        t: f64,
+        p: &mut P,
+        c: &mut C,
+    ) -> Result<(), Failure> {
         let data = &mut self.data;
         let row_start = data.len();
         data.push(t);
@@ -164,14 +245,14 @@ impl Recorder<'_> {
     }
 }
 
-impl Observer<InstanceCS, InstanceCS> for Recorder<'_> {
+impl<P: ReadOutputs, C: ReadOutputs> Observer<P, C> for Recorder<'_> {
     #[inline]
     fn observe(
         &mut self,
         steps: u64,
         t: f64,
-        p: &mut InstanceCS,
-        c: &mut InstanceCS,
+        p: &mut P,
+        c: &mut C,
         _: &Exchange,
     ) -> Result<Flow, Failure> {
         #[allow(clippy::manual_is_multiple_of)]

@@ -13,8 +13,14 @@ use crate::{Algorithm, Error, Fmu, Scenario};
 /// Where the FMUs and presets are, and command-line overrides of the scenario.
 #[derive(Clone, Debug)]
 pub struct Options {
-    pub plant: PathBuf,
-    pub controller: PathBuf,
+    /// The plant FMU; `None`: `dist/QuadrotorPlant.fmu` (FMI 2.0) or
+    /// `dist/fmi3/QuadrotorPlant.fmu` (FMI 3.0), by [`Options::fmi_version`] or the scenario's
+    /// `fmi_version`. A given file is flown in the FMI version of its modelDescription.
+    pub plant: Option<PathBuf>,
+    /// The controller FMU, as [`Options::plant`].
+    pub controller: Option<PathBuf>,
+    /// Overrides the scenario's `fmi_version` (2 or 3): which default FMUs fly.
+    pub fmi_version: Option<u8>,
     /// Folder of the controller presets `<name>.json`.
     pub presets_dir: PathBuf,
     /// Overrides the scenario's algorithm.
@@ -41,14 +47,31 @@ impl Default for Options {
     fn default() -> Self {
         let root = repo_root();
         Options {
-            plant: root.join("dist/QuadrotorPlant.fmu"),
-            controller: root.join("dist/QuadrotorController.fmu"),
+            plant: None,
+            controller: None,
+            fmi_version: None,
             presets_dir: root.join("fmu-controller/presets"),
             algorithm: None,
             step: None,
             fmu_logging: false,
             echo_fmu_log: false,
         }
+    }
+}
+
+impl Options {
+    /// The plant and controller FMU files for FMI version `version` (2 or 3): the given ones,
+    /// else `dist/<id>.fmu` (2) or `dist/fmi3/<id>.fmu` (3) of the repository.
+    pub fn fmu_paths(&self, version: u8) -> (PathBuf, PathBuf) {
+        let dist = repo_root().join(if version == 3 { "dist/fmi3" } else { "dist" });
+        (
+            self.plant
+                .clone()
+                .unwrap_or_else(|| dist.join("QuadrotorPlant.fmu")),
+            self.controller
+                .clone()
+                .unwrap_or_else(|| dist.join("QuadrotorController.fmu")),
+        )
     }
 }
 

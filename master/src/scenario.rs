@@ -186,6 +186,9 @@ pub struct Scenario {
     pub reference: Reference,
     /// The tracking limits of the verdict.
     pub limits: Limits,
+    /// `fmi_version`: which FMUs fly by default, 2 (`"2.0"`, `dist/<id>.fmu`) or 3 (`"3.0"`,
+    /// `dist/fmi3/<id>.fmu`).
+    pub fmi_version: u8,
 }
 
 impl Default for Scenario {
@@ -204,6 +207,7 @@ impl Default for Scenario {
             controller_parameters: Vec::new(),
             reference: Reference::PaperHelix,
             limits: Limits::default(),
+            fmi_version: 2,
         }
     }
 }
@@ -382,6 +386,7 @@ impl Scenario {
                 "controller",
                 "reference",
                 "limits",
+                "fmi_version",
             ],
         )?;
         let mut s = Scenario {
@@ -439,6 +444,17 @@ impl Scenario {
         }
         if let Some(v) = obj.get("reference") {
             s.reference = parse_reference(v)?;
+        }
+        if let Some(v) = obj.get("fmi_version") {
+            s.fmi_version = match as_str(v, "\"fmi_version\"")? {
+                "2.0" => 2,
+                "3.0" => 3,
+                other => {
+                    return Err(err(format!(
+                        "\"fmi_version\" must be \"2.0\" or \"3.0\", got {other:?}"
+                    )))
+                }
+            };
         }
         if let Some(v) = obj.get("limits").filter(|v| !v.is_null()) {
             s.limits = parse_limits(v)?;

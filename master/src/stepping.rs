@@ -8,7 +8,11 @@ use std::path::PathBuf;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
+use cosim::Fmi3Slave;
 use fmi::fmi2::instance::{Common, InstanceCS};
+use fmi::fmi3::Fmi3Model;
+
+use crate::fmu::Import;
 
 use crate::fmulog::{self, Message};
 use crate::output::{OutSet, Recorder};
@@ -82,6 +86,8 @@ pub struct Run {
     pub start_values: [Vec<(String, Typed)>; 2],
     /// The model identifiers of the plant and of the controller.
     pub identifiers: [String; 2],
+    /// The FMI versions (2 or 3) of the plant and of the controller.
+    pub fmi_versions: [u8; 2],
 }
 
 impl Run {
@@ -117,10 +123,31 @@ impl Run {
 /// "controller-2", ... so that their log lines stay apart.
 static SESSIONS: AtomicUsize = AtomicUsize::new(0);
 
+/// An instance of either FMI version (one per side of a session, never moved while flying:
+/// the variants' sizes do not matter).
+#[allow(clippy::large_enum_variant)]
+enum Inst {
+    V2(InstanceCS),
+    V3(Fmi3Slave),
+}
+
+impl Inst {
+    /// `fmi2Reset` / `fmi3Reset`.
+    fn reset(&mut self) -> bool {
+        match self {
+            Inst::V2(i) => Common::reset(i).is_ok(),
+            Inst::V3(s) => fmi::fmi3::Common::reset(s.calling()).is_ok(),
+        }
+    }
+}
+
+/// Instance ids of this process for the FMI 3.0 log ([`cosim::fmi3_caller`]).
+static FMI3_IDS: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
+
 /// One side of the loop: the loaded FMU and its instance (made by the first flight).
 struct Slot {
-    /// Dropped (fmi2FreeInstance) before the FMU's unpacked folder.
-    inst: Option<InstanceCS>,
+    /// Dropped (fmi2FreeInstance / fmi3FreeInstance) before the FMU's unpacked folder.
+    inst: Option<Inst>,
     fmu: Fmu,
     /// Instance name (the key of its log lines).
     name: String,
@@ -133,7 +160,7 @@ impl Slot {
     fn prepare(&mut self, logging: bool) -> Result<bool, Error> {
         fmulog::take(&self.name); // nothing before this flight belongs to it
         if let (Some(inst), false) = (self.inst.as_mut(), self.errored) {
-            if Common::reset(inst).is_ok() {
+            if inst.reset() {
                 fmulog::take(&self.name);
                 return Ok(true);
             }
@@ -141,7 +168,16 @@ impl Slot {
         self.inst = None; // fmi2FreeInstance
         self.errored = false;
         fmulog::take(&self.name);
-        match self.fmu.import.instantiate_cs(&self.name, false, logging) {
+        let made = match &self.fmu.import {
+            Import::V2(imp) => imp.instantiate_cs(&self.name, false, logging).map(Inst::V2),
+            Import::V3(imp) => {
+                let id = FMI3_IDS.fetch_add(1, Ordering::Relaxed);
+                fmulog::name_fmi3_instance(id, &self.name);
+                imp.instantiate_cs(&self.name, false, logging, false, false, &[])
+                    .map(|i| Inst::V3(Fmi3Slave::new(i, id, self.fmu.enum_vrs())))
+            }
+        };
+        match made {
             Ok(i) => {
                 self.inst = Some(i);
                 Ok(false)
@@ -151,7 +187,12 @@ impl Slot {
                 Err(Error::Fmu {
                     path: self.fmu.path.clone(),
                     msg: format!(
-                        "fmi2Instantiate failed (returned NULL){}",
+                        "{} failed (returned NULL){}",
+                        if self.fmu.fmi_version() == 3 {
+                            "fmi3InstantiateCoSimulation"
+                        } else {
+                            "fmi2Instantiate"
+                        },
                         fmulog::take(&self.name)
                             .messages
                             .iter()
@@ -178,7 +219,8 @@ pub struct Session {
 }
 
 impl Session {
-    /// Load (unzip, parse) the FMUs of `opts.plant` and `opts.controller`; nothing is
+    /// Load (unzip, parse) the FMUs of `opts.plant` and `opts.controller` (by default those
+    /// of `opts.fmi_version`, FMI 2.0 when not given: [`Options::fmu_paths`]); nothing is
     /// instantiated yet.
     pub fn new(opts: &Options) -> Result<Session, Error> {
         fmulog::install();
@@ -186,8 +228,9 @@ impl Session {
             fmulog::set_echo(true);
         }
         let t_load = Instant::now();
-        let plant = Fmu::load("plant", &opts.plant)?;
-        let ctrl = Fmu::load("controller", &opts.controller)?;
+        let (plant_path, controller_path) = opts.fmu_paths(opts.fmi_version.unwrap_or(2));
+        let plant = Fmu::load("plant", &plant_path)?;
+        let ctrl = Fmu::load("controller", &controller_path)?;
         let load_time = t_load.elapsed();
         let id = SESSIONS.fetch_add(1, Ordering::Relaxed);
         let suffix = if id == 0 {
@@ -305,13 +348,14 @@ impl Session {
 
         let reference = &plan.sc.reference;
         let external = |t: f64| reference.eval(t);
-        let outcome = cosim::run(
-            &setup,
-            p,
-            c,
-            reference.is_external().then_some(&external),
-            &mut rec,
-        );
+        let external = reference.is_external().then_some(&external);
+        // one loop, monomorphized per pair of FMI versions (no dispatch per call)
+        let outcome = match (p, c) {
+            (Inst::V2(p), Inst::V2(c)) => cosim::run(&setup, p, c, external, &mut rec),
+            (Inst::V3(p), Inst::V3(c)) => cosim::run(&setup, p, c, external, &mut rec),
+            (Inst::V2(p), Inst::V3(c)) => cosim::run(&setup, p, c, external, &mut rec),
+            (Inst::V3(p), Inst::V2(c)) => cosim::run(&setup, p, c, external, &mut rec),
+        };
         let wall_time = t_run.elapsed();
         let logs = [
             fmulog::take(&self.plant.name),
@@ -322,7 +366,10 @@ impl Session {
                 cosim::Side::Plant => 0,
                 cosim::Side::Controller => 1,
             };
-            if matches!(f.status, "fmi2Error" | "fmi2Fatal") {
+            if matches!(
+                f.status,
+                "fmi2Error" | "fmi2Fatal" | "fmi3Error" | "fmi3Fatal"
+            ) {
                 [&mut self.plant, &mut self.controller][side].errored = true;
             }
             Failure {
@@ -373,14 +420,24 @@ impl Session {
                 self.plant.fmu.model_identifier().to_string(),
                 self.controller.fmu.model_identifier().to_string(),
             ],
+            fmi_versions: [
+                self.plant.fmu.fmi_version(),
+                self.controller.fmu.fmi_version(),
+            ],
         })
     }
 }
 
 /// Run a scenario in a session of its own. Setup problems are `Err`; a non-OK FMI status
 /// ends the run and is reported in [`Run::failure`], with the rows recorded until then.
+/// The FMUs are those of the scenario's `fmi_version` unless `opts` names them or overrides
+/// the version.
 pub fn run(scenario: &Scenario, opts: &Options) -> Result<Run, Error> {
     Plan::scenario(scenario, opts)?; // a bad scenario is reported before the FMUs load
-    let mut session = Session::new(opts)?;
+    let opts = Options {
+        fmi_version: Some(opts.fmi_version.unwrap_or(scenario.fmi_version)),
+        ..opts.clone()
+    };
+    let mut session = Session::new(&opts)?;
     session.fly(scenario, None)
 }

@@ -111,7 +111,7 @@ pub struct Verdict {
     pub window_start: f64,
     /// Rows in the window.
     pub window_rows: usize,
-    /// The run ended early: `divergence` (fmi2DoStep returned fmi2Discard, or a non-finite
+    /// The run ended early: `divergence` (fmi2DoStep / fmi3DoStep returned a discard, or a non-finite
     /// value) or `fmu_error`; the limits were not checked.
     pub early: Option<&'static str>,
     /// Every checked limit, in the table's order.
@@ -157,7 +157,8 @@ impl Run {
         };
         if let Some(f) = &self.failure {
             let diverged = f.status == "non-finite value"
-                || (f.status == "fmi2Discard" && f.call.starts_with("fmi2DoStep"));
+                || (f.status == "fmi2Discard" && f.call.starts_with("fmi2DoStep"))
+                || (f.status == "fmi3Discard" && f.call.starts_with("fmi3DoStep"));
             v.early = Some(if diverged { "divergence" } else { "fmu_error" });
             return v;
         }

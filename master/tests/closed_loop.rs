@@ -14,13 +14,13 @@ fn root() -> PathBuf {
 fn options(algorithm: Algorithm) -> Options {
     let r = root();
     let opts = Options {
-        plant: r.join("dist/QuadrotorPlant.fmu"),
-        controller: r.join("dist/QuadrotorController.fmu"),
+        plant: Some(r.join("dist/QuadrotorPlant.fmu")),
+        controller: Some(r.join("dist/QuadrotorController.fmu")),
         presets_dir: r.join("fmu-controller/presets"),
         algorithm: Some(algorithm),
         ..Options::default()
     };
-    for p in [&opts.plant, &opts.controller] {
+    for p in [&opts.plant, &opts.controller].into_iter().flatten() {
         assert!(
             p.is_file(),
             "{} not found: run scripts/build_fmus.sh first (this test flies the packed FMUs)",
@@ -365,4 +365,68 @@ fn verdict_of_a_flight_against_its_limits() {
     assert_eq!(j["reasons"][0]["kind"], "max_position_error");
     assert_eq!(j["reasons"][0]["limit"], 1e-6);
     assert!(j["reasons"][0]["value"].as_f64().unwrap() > 1e-6);
+}
+
+/// The FMI 3.0 pair (`dist/fmi3/`, the same model code behind the other face of the layer)
+/// gives the FMI 2.0 pair's trajectory to the last bit, in both algorithms and with a mixed
+/// pair; the scenario key `fmi_version` picks the pair.
+#[test]
+fn the_fmi3_pair_flies_the_fmi2_trajectory_bit_for_bit() {
+    let r = root();
+    let fmi3 = |id: &str| r.join(format!("dist/fmi3/{id}.fmu"));
+    for p in [fmi3("QuadrotorPlant"), fmi3("QuadrotorController")] {
+        assert!(p.is_file(), "{} not found: run scripts/build_fmus.sh", p.display());
+    }
+    let bits = |run: &Run| run.data.iter().map(|x| x.to_bits()).collect::<Vec<u64>>();
+    for algorithm in [Algorithm::GaussSeidel, Algorithm::Jacobi] {
+        let two = fly(PAPER, algorithm);
+        assert_eq!(two.fmi_versions, [2, 2]);
+        // by the scenario key, default FMUs
+        let sc = scenario(&PAPER.replacen('{', r#"{"fmi_version": "3.0", "#, 1));
+        assert_eq!(sc.fmi_version, 3);
+        let opts = Options {
+            algorithm: Some(algorithm),
+            presets_dir: r.join("fmu-controller/presets"),
+            ..Options::default()
+        };
+        let three = master::run(&sc, &opts).expect("the FMI 3.0 pair flies");
+        assert!(three.failure.is_none(), "{:?}", three.failure);
+        assert_eq!(three.fmi_versions, [3, 3]);
+        assert_eq!(three.header, two.header);
+        assert!(bits(&three) == bits(&two), "FMI 3.0 differs from FMI 2.0 ({algorithm:?})");
+        // a mixed pair: the FMI 2.0 plant with the FMI 3.0 controller
+        let mixed = Options {
+            controller: Some(fmi3("QuadrotorController")),
+            ..options(algorithm)
+        };
+        let m = master::run(&scenario(PAPER), &mixed).expect("the mixed pair flies");
+        assert_eq!(m.fmi_versions, [2, 3]);
+        assert!(bits(&m) == bits(&two), "the mixed pair differs ({algorithm:?})");
+    }
+}
+
+/// Under FMI 3.0 a failure is reported in FMI 3.0 names and classified as under FMI 2.0.
+#[test]
+fn an_fmi3_failure_is_told_in_fmi3_names() {
+    let sc = scenario(
+        r#"{"name": "t", "duration": 5.0, "step": 0.1, "fmi_version": "3.0",
+            "plant": {"parameters": {"motor_tau": 0.05}}}"#,
+    );
+    let opts = Options {
+        presets_dir: root().join("fmu-controller/presets"),
+        ..Options::default()
+    };
+    let run = master::run(&sc, &opts).expect("setup");
+    let f = run.failure.as_ref().expect("h = 0.1 s with rotor lag diverges");
+    assert_eq!(f.fmu, "plant");
+    assert_eq!(f.status, "fmi3Discard");
+    assert!(f.call.starts_with("fmi3DoStep("), "{}", f.call);
+    assert!(
+        f.log.iter().any(|l| l.contains("max_pitch")),
+        "the plant's own message is filed under the plant: {:?}",
+        f.log
+    );
+    assert_eq!(run.verdict().early, Some("divergence"));
+    let bad = Scenario::from_json_str(r#"{"fmi_version": "3"}"#, "t").unwrap_err();
+    assert!(bad.to_string().contains("\"2.0\" or \"3.0\""), "{bad}");
 }

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="QuadrotorPlant" instantiationToken="{71206bcf-02f8-abba-001f-a446e241e411}" description="6-DOF quadrotor (paper eq. 1, Table 1): plus-configuration rotor mixing, gyroscopic term, linear drag, built-in and external disturbances, seeded sensor noise, ground contact; fixed-step RK4" version="0.1.0" generationTool="fmi-cs (quadrotor FMUs, Rust)" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="QuadrotorPlant" instantiationToken="{b9f2a6e7-fedd-5845-c241-934c4a265b5d}" description="6-DOF quadrotor (paper eq. 1, Table 1): plus-configuration rotor mixing, gyroscopic term, linear drag, built-in and external disturbances, seeded sensor noise, ground contact; fixed-step RK4" version="0.1.0" generationTool="fmi-cs (quadrotor FMUs, Rust)" variableNamingConvention="flat">
   <CoSimulation modelIdentifier="QuadrotorPlant" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="0" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -51,6 +51,22 @@
       <BaseUnit kg="1" s="-1"/>
     </Unit>
   </UnitDefinitions>
+  <TypeDefinitions>
+    <Float64Type name="s" unit="s"/>
+    <Float64Type name="rad/s" unit="rad/s"/>
+    <Float64Type name="m/s2" unit="m/s2"/>
+    <Float64Type name="rad/s2" unit="rad/s2"/>
+    <Float64Type name="m" unit="m"/>
+    <Float64Type name="m/s" unit="m/s"/>
+    <Float64Type name="rad" unit="rad"/>
+    <Float64Type name="N" unit="N"/>
+    <Float64Type name="N.m" unit="N.m"/>
+    <Float64Type name="kg" unit="kg"/>
+    <Float64Type name="N.s2" unit="N.s2"/>
+    <Float64Type name="N.m.s2" unit="N.m.s2"/>
+    <Float64Type name="kg.m2" unit="kg.m2"/>
+    <Float64Type name="kg/s" unit="kg/s"/>
+  </TypeDefinitions>
   <LogCategories>
     <Category name="logStatusWarning" description="Messages with status Warning (fmi2Warning, fmi3Warning)"/>
     <Category name="logStatusDiscard" description="Messages with status Discard (fmi2Discard, fmi3Discard)"/>
@@ -61,78 +77,78 @@
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="120" stepSize="0.001"/>
   <ModelVariables>
-    <Float64 name="time" valueReference="93" description="Simulation time (the end of the last completed step)" causality="independent" variability="continuous" unit="s"/>
-    <Float64 name="omega1" valueReference="0" description="Rotor 1 speed command (+x arm; clamped to [0, omega_max])" causality="input" variability="continuous" unit="rad/s" start="731.396797345863"/>
-    <Float64 name="omega2" valueReference="1" description="Rotor 2 speed command (-y arm; clamped to [0, omega_max])" causality="input" variability="continuous" unit="rad/s" start="731.396797345863"/>
-    <Float64 name="omega3" valueReference="2" description="Rotor 3 speed command (-x arm; clamped to [0, omega_max])" causality="input" variability="continuous" unit="rad/s" start="731.396797345863"/>
-    <Float64 name="omega4" valueReference="3" description="Rotor 4 speed command (+y arm; clamped to [0, omega_max])" causality="input" variability="continuous" unit="rad/s" start="731.396797345863"/>
-    <Float64 name="d_ext_x" valueReference="4" description="External x acceleration disturbance, added to the built-in profile" causality="input" variability="continuous" unit="m/s2" start="0"/>
-    <Float64 name="d_ext_y" valueReference="5" description="External y acceleration disturbance, added to the built-in profile" causality="input" variability="continuous" unit="m/s2" start="0"/>
-    <Float64 name="d_ext_z" valueReference="6" description="External z acceleration disturbance, added to the built-in profile" causality="input" variability="continuous" unit="m/s2" start="0"/>
-    <Float64 name="d_ext_phi" valueReference="7" description="External roll angular-acceleration disturbance, added to the built-in profile" causality="input" variability="continuous" unit="rad/s2" start="0"/>
-    <Float64 name="d_ext_theta" valueReference="8" description="External pitch angular-acceleration disturbance, added to the built-in profile" causality="input" variability="continuous" unit="rad/s2" start="0"/>
-    <Float64 name="d_ext_psi" valueReference="9" description="External yaw angular-acceleration disturbance, added to the built-in profile" causality="input" variability="continuous" unit="rad/s2" start="0"/>
-    <Float64 name="x" valueReference="10" description="True position x (world frame)" causality="output" variability="continuous" unit="m"/>
-    <Float64 name="y" valueReference="11" description="True position y (world frame)" causality="output" variability="continuous" unit="m"/>
-    <Float64 name="z" valueReference="12" description="True position z (world frame, up; ground at z = 0)" causality="output" variability="continuous" unit="m"/>
-    <Float64 name="vx" valueReference="13" description="True velocity dx/dt" causality="output" variability="continuous" unit="m/s"/>
-    <Float64 name="vy" valueReference="14" description="True velocity dy/dt" causality="output" variability="continuous" unit="m/s"/>
-    <Float64 name="vz" valueReference="15" description="True velocity dz/dt" causality="output" variability="continuous" unit="m/s"/>
-    <Float64 name="phi" valueReference="16" description="True roll angle (ZYX Euler)" causality="output" variability="continuous" unit="rad"/>
-    <Float64 name="theta" valueReference="17" description="True pitch angle (ZYX Euler)" causality="output" variability="continuous" unit="rad"/>
-    <Float64 name="psi" valueReference="18" description="True yaw angle (ZYX Euler)" causality="output" variability="continuous" unit="rad"/>
-    <Float64 name="phi_dot" valueReference="19" description="True roll-angle rate dphi/dt (Euler-angle rate)" causality="output" variability="continuous" unit="rad/s"/>
-    <Float64 name="theta_dot" valueReference="20" description="True pitch-angle rate dtheta/dt (Euler-angle rate)" causality="output" variability="continuous" unit="rad/s"/>
-    <Float64 name="psi_dot" valueReference="21" description="True yaw-angle rate dpsi/dt (Euler-angle rate)" causality="output" variability="continuous" unit="rad/s"/>
-    <Float64 name="meas_x" valueReference="22" description="Measured x: true x + N(0, noise_std_pos) (seeded by noise_seed)" causality="output" variability="continuous" unit="m"/>
-    <Float64 name="meas_y" valueReference="23" description="Measured y: true y + N(0, noise_std_pos) (seeded by noise_seed)" causality="output" variability="continuous" unit="m"/>
-    <Float64 name="meas_z" valueReference="24" description="Measured z: true z + N(0, noise_std_pos) (seeded by noise_seed)" causality="output" variability="continuous" unit="m"/>
-    <Float64 name="meas_phi" valueReference="25" description="Measured roll: true phi + N(0, noise_std_att) (seeded by noise_seed)" causality="output" variability="continuous" unit="rad"/>
-    <Float64 name="meas_theta" valueReference="26" description="Measured pitch: true theta + N(0, noise_std_att) (seeded by noise_seed)" causality="output" variability="continuous" unit="rad"/>
-    <Float64 name="meas_psi" valueReference="27" description="Measured yaw: true psi + N(0, noise_std_att) (seeded by noise_seed)" causality="output" variability="continuous" unit="rad"/>
-    <Float64 name="d_x" valueReference="28" description="Total x disturbance now acting: dist_gain_x sin(0.1 t) + d_ext_x" causality="output" variability="continuous" unit="m/s2"/>
-    <Float64 name="d_y" valueReference="29" description="Total y disturbance now acting: dist_gain_y (1 for t &gt;= 50 s) + d_ext_y" causality="output" variability="continuous" unit="m/s2"/>
-    <Float64 name="d_z" valueReference="30" description="Total z disturbance now acting: dist_gain_z (0.1 + 0.01 t for t &lt; 100 s) + d_ext_z" causality="output" variability="continuous" unit="m/s2"/>
-    <Float64 name="d_phi" valueReference="31" description="Total roll disturbance now acting: dist_gain_phi N(0.75, var 0.1) held 15 s + d_ext_phi" causality="output" variability="continuous" unit="rad/s2"/>
-    <Float64 name="d_theta" valueReference="32" description="Total pitch disturbance now acting: dist_gain_theta U[-0.5, 0.5] held 15 s + d_ext_theta" causality="output" variability="continuous" unit="rad/s2"/>
-    <Float64 name="d_psi" valueReference="33" description="Total yaw disturbance now acting: dist_gain_psi band-limited white noise (power 0.05, Ts 1 s) + d_ext_psi" causality="output" variability="continuous" unit="rad/s2"/>
-    <Float64 name="U_p" valueReference="34" description="Total thrust U_p = b (w1^2 + w2^2 + w3^2 + w4^2)" causality="output" variability="continuous" unit="N"/>
-    <Float64 name="U_phi" valueReference="35" description="Roll input U_phi = b (w4^2 - w2^2) (roll torque l U_phi)" causality="output" variability="continuous" unit="N"/>
-    <Float64 name="U_theta" valueReference="36" description="Pitch input U_theta = b (w3^2 - w1^2) (pitch torque l U_theta)" causality="output" variability="continuous" unit="N"/>
-    <Float64 name="U_psi" valueReference="37" description="Yaw torque U_psi = d (w1^2 - w2^2 + w3^2 - w4^2)" causality="output" variability="continuous" unit="N.m"/>
-    <Float64 name="Omega_r" valueReference="38" description="Residual rotor speed Omega_r = w1 - w2 + w3 - w4 (gyroscopic term)" causality="output" variability="continuous" unit="rad/s"/>
-    <Float64 name="f1" valueReference="39" description="Rotor 1 thrust b w1^2" causality="output" variability="continuous" unit="N"/>
-    <Float64 name="f2" valueReference="40" description="Rotor 2 thrust b w2^2" causality="output" variability="continuous" unit="N"/>
-    <Float64 name="f3" valueReference="41" description="Rotor 3 thrust b w3^2" causality="output" variability="continuous" unit="N"/>
-    <Float64 name="f4" valueReference="42" description="Rotor 4 thrust b w4^2" causality="output" variability="continuous" unit="N"/>
-    <Float64 name="tau1" valueReference="43" description="Rotor 1 reaction torque d w1^2" causality="output" variability="continuous" unit="N.m"/>
-    <Float64 name="tau2" valueReference="44" description="Rotor 2 reaction torque d w2^2" causality="output" variability="continuous" unit="N.m"/>
-    <Float64 name="tau3" valueReference="45" description="Rotor 3 reaction torque d w3^2" causality="output" variability="continuous" unit="N.m"/>
-    <Float64 name="tau4" valueReference="46" description="Rotor 4 reaction torque d w4^2" causality="output" variability="continuous" unit="N.m"/>
-    <Float64 name="mass" valueReference="47" description="Mass m (&gt; 0)" causality="parameter" variability="fixed" unit="kg" min="0" start="0.65"/>
-    <Float64 name="arm_length" valueReference="48" description="Arm length l, centre of mass to rotor (&gt; 0)" causality="parameter" variability="fixed" unit="m" min="0" start="0.235"/>
-    <Float64 name="thrust_coeff" valueReference="49" description="Thrust coefficient b (&gt; 0)" causality="parameter" variability="fixed" unit="N.s2" min="0" start="2.98e-6"/>
-    <Float64 name="torque_coeff" valueReference="50" description="Drag (reaction torque) coefficient d (&gt; 0)" causality="parameter" variability="fixed" unit="N.m.s2" min="0" start="7.5e-7"/>
-    <Float64 name="rotor_inertia" valueReference="51" description="Rotor inertia Jr (&gt;= 0)" causality="parameter" variability="fixed" unit="kg.m2" min="0" start="3.357e-5"/>
-    <Float64 name="Ix" valueReference="52" description="Airframe inertia about x, roll (&gt; 0)" causality="parameter" variability="fixed" unit="kg.m2" min="0" start="0.0075"/>
-    <Float64 name="Iy" valueReference="53" description="Airframe inertia about y, pitch (&gt; 0)" causality="parameter" variability="fixed" unit="kg.m2" min="0" start="0.0075"/>
-    <Float64 name="Iz" valueReference="54" description="Airframe inertia about z, yaw (&gt; 0)" causality="parameter" variability="fixed" unit="kg.m2" min="0" start="0.0013"/>
-    <Float64 name="Ax" valueReference="55" description="Linear drag coefficient along x (&gt;= 0)" causality="parameter" variability="fixed" unit="kg/s" min="0" start="0.25"/>
-    <Float64 name="Ay" valueReference="56" description="Linear drag coefficient along y (&gt;= 0)" causality="parameter" variability="fixed" unit="kg/s" min="0" start="0.25"/>
-    <Float64 name="Az" valueReference="57" description="Linear drag coefficient along z (&gt;= 0)" causality="parameter" variability="fixed" unit="kg/s" min="0" start="0.25"/>
-    <Float64 name="g" valueReference="58" description="Gravitational acceleration, acting in -z (&gt;= 0)" causality="parameter" variability="fixed" unit="m/s2" min="0" start="9.81"/>
-    <Float64 name="x0" valueReference="59" description="Initial x" causality="parameter" variability="fixed" unit="m" start="0"/>
-    <Float64 name="y0" valueReference="60" description="Initial y" causality="parameter" variability="fixed" unit="m" start="2"/>
-    <Float64 name="z0" valueReference="61" description="Initial z (0: on the ground; must be &gt;= 0 with ground_contact)" causality="parameter" variability="fixed" unit="m" start="0"/>
-    <Float64 name="phi0" valueReference="62" description="Initial roll angle" causality="parameter" variability="fixed" unit="rad" start="0"/>
-    <Float64 name="theta0" valueReference="63" description="Initial pitch angle" causality="parameter" variability="fixed" unit="rad" start="0"/>
-    <Float64 name="psi0" valueReference="64" description="Initial yaw angle" causality="parameter" variability="fixed" unit="rad" start="0"/>
-    <Float64 name="vx0" valueReference="65" description="Initial velocity dx/dt" causality="parameter" variability="fixed" unit="m/s" start="0"/>
-    <Float64 name="vy0" valueReference="66" description="Initial velocity dy/dt" causality="parameter" variability="fixed" unit="m/s" start="0"/>
-    <Float64 name="vz0" valueReference="67" description="Initial velocity dz/dt" causality="parameter" variability="fixed" unit="m/s" start="0"/>
-    <Float64 name="phi_dot0" valueReference="68" description="Initial roll-angle rate" causality="parameter" variability="fixed" unit="rad/s" start="0"/>
-    <Float64 name="theta_dot0" valueReference="69" description="Initial pitch-angle rate" causality="parameter" variability="fixed" unit="rad/s" start="0"/>
-    <Float64 name="psi_dot0" valueReference="70" description="Initial yaw-angle rate" causality="parameter" variability="fixed" unit="rad/s" start="0"/>
+    <Float64 name="time" valueReference="93" description="Simulation time (the end of the last completed step)" causality="independent" variability="continuous" declaredType="s"/>
+    <Float64 name="omega1" valueReference="0" description="Rotor 1 speed command (+x arm; clamped to [0, omega_max])" causality="input" variability="continuous" declaredType="rad/s" start="731.396797345863"/>
+    <Float64 name="omega2" valueReference="1" description="Rotor 2 speed command (-y arm; clamped to [0, omega_max])" causality="input" variability="continuous" declaredType="rad/s" start="731.396797345863"/>
+    <Float64 name="omega3" valueReference="2" description="Rotor 3 speed command (-x arm; clamped to [0, omega_max])" causality="input" variability="continuous" declaredType="rad/s" start="731.396797345863"/>
+    <Float64 name="omega4" valueReference="3" description="Rotor 4 speed command (+y arm; clamped to [0, omega_max])" causality="input" variability="continuous" declaredType="rad/s" start="731.396797345863"/>
+    <Float64 name="d_ext_x" valueReference="4" description="External x acceleration disturbance, added to the built-in profile" causality="input" variability="continuous" declaredType="m/s2" start="0"/>
+    <Float64 name="d_ext_y" valueReference="5" description="External y acceleration disturbance, added to the built-in profile" causality="input" variability="continuous" declaredType="m/s2" start="0"/>
+    <Float64 name="d_ext_z" valueReference="6" description="External z acceleration disturbance, added to the built-in profile" causality="input" variability="continuous" declaredType="m/s2" start="0"/>
+    <Float64 name="d_ext_phi" valueReference="7" description="External roll angular-acceleration disturbance, added to the built-in profile" causality="input" variability="continuous" declaredType="rad/s2" start="0"/>
+    <Float64 name="d_ext_theta" valueReference="8" description="External pitch angular-acceleration disturbance, added to the built-in profile" causality="input" variability="continuous" declaredType="rad/s2" start="0"/>
+    <Float64 name="d_ext_psi" valueReference="9" description="External yaw angular-acceleration disturbance, added to the built-in profile" causality="input" variability="continuous" declaredType="rad/s2" start="0"/>
+    <Float64 name="x" valueReference="10" description="True position x (world frame)" causality="output" variability="continuous" declaredType="m"/>
+    <Float64 name="y" valueReference="11" description="True position y (world frame)" causality="output" variability="continuous" declaredType="m"/>
+    <Float64 name="z" valueReference="12" description="True position z (world frame, up; ground at z = 0)" causality="output" variability="continuous" declaredType="m"/>
+    <Float64 name="vx" valueReference="13" description="True velocity dx/dt" causality="output" variability="continuous" declaredType="m/s"/>
+    <Float64 name="vy" valueReference="14" description="True velocity dy/dt" causality="output" variability="continuous" declaredType="m/s"/>
+    <Float64 name="vz" valueReference="15" description="True velocity dz/dt" causality="output" variability="continuous" declaredType="m/s"/>
+    <Float64 name="phi" valueReference="16" description="True roll angle (ZYX Euler)" causality="output" variability="continuous" declaredType="rad"/>
+    <Float64 name="theta" valueReference="17" description="True pitch angle (ZYX Euler)" causality="output" variability="continuous" declaredType="rad"/>
+    <Float64 name="psi" valueReference="18" description="True yaw angle (ZYX Euler)" causality="output" variability="continuous" declaredType="rad"/>
+    <Float64 name="phi_dot" valueReference="19" description="True roll-angle rate dphi/dt (Euler-angle rate)" causality="output" variability="continuous" declaredType="rad/s"/>
+    <Float64 name="theta_dot" valueReference="20" description="True pitch-angle rate dtheta/dt (Euler-angle rate)" causality="output" variability="continuous" declaredType="rad/s"/>
+    <Float64 name="psi_dot" valueReference="21" description="True yaw-angle rate dpsi/dt (Euler-angle rate)" causality="output" variability="continuous" declaredType="rad/s"/>
+    <Float64 name="meas_x" valueReference="22" description="Measured x: true x + N(0, noise_std_pos) (seeded by noise_seed)" causality="output" variability="continuous" declaredType="m"/>
+    <Float64 name="meas_y" valueReference="23" description="Measured y: true y + N(0, noise_std_pos) (seeded by noise_seed)" causality="output" variability="continuous" declaredType="m"/>
+    <Float64 name="meas_z" valueReference="24" description="Measured z: true z + N(0, noise_std_pos) (seeded by noise_seed)" causality="output" variability="continuous" declaredType="m"/>
+    <Float64 name="meas_phi" valueReference="25" description="Measured roll: true phi + N(0, noise_std_att) (seeded by noise_seed)" causality="output" variability="continuous" declaredType="rad"/>
+    <Float64 name="meas_theta" valueReference="26" description="Measured pitch: true theta + N(0, noise_std_att) (seeded by noise_seed)" causality="output" variability="continuous" declaredType="rad"/>
+    <Float64 name="meas_psi" valueReference="27" description="Measured yaw: true psi + N(0, noise_std_att) (seeded by noise_seed)" causality="output" variability="continuous" declaredType="rad"/>
+    <Float64 name="d_x" valueReference="28" description="Total x disturbance now acting: dist_gain_x sin(0.1 t) + d_ext_x" causality="output" variability="continuous" declaredType="m/s2"/>
+    <Float64 name="d_y" valueReference="29" description="Total y disturbance now acting: dist_gain_y (1 for t &gt;= 50 s) + d_ext_y" causality="output" variability="continuous" declaredType="m/s2"/>
+    <Float64 name="d_z" valueReference="30" description="Total z disturbance now acting: dist_gain_z (0.1 + 0.01 t for t &lt; 100 s) + d_ext_z" causality="output" variability="continuous" declaredType="m/s2"/>
+    <Float64 name="d_phi" valueReference="31" description="Total roll disturbance now acting: dist_gain_phi N(0.75, var 0.1) held 15 s + d_ext_phi" causality="output" variability="continuous" declaredType="rad/s2"/>
+    <Float64 name="d_theta" valueReference="32" description="Total pitch disturbance now acting: dist_gain_theta U[-0.5, 0.5] held 15 s + d_ext_theta" causality="output" variability="continuous" declaredType="rad/s2"/>
+    <Float64 name="d_psi" valueReference="33" description="Total yaw disturbance now acting: dist_gain_psi band-limited white noise (power 0.05, Ts 1 s) + d_ext_psi" causality="output" variability="continuous" declaredType="rad/s2"/>
+    <Float64 name="U_p" valueReference="34" description="Total thrust U_p = b (w1^2 + w2^2 + w3^2 + w4^2)" causality="output" variability="continuous" declaredType="N"/>
+    <Float64 name="U_phi" valueReference="35" description="Roll input U_phi = b (w4^2 - w2^2) (roll torque l U_phi)" causality="output" variability="continuous" declaredType="N"/>
+    <Float64 name="U_theta" valueReference="36" description="Pitch input U_theta = b (w3^2 - w1^2) (pitch torque l U_theta)" causality="output" variability="continuous" declaredType="N"/>
+    <Float64 name="U_psi" valueReference="37" description="Yaw torque U_psi = d (w1^2 - w2^2 + w3^2 - w4^2)" causality="output" variability="continuous" declaredType="N.m"/>
+    <Float64 name="Omega_r" valueReference="38" description="Residual rotor speed Omega_r = w1 - w2 + w3 - w4 (gyroscopic term)" causality="output" variability="continuous" declaredType="rad/s"/>
+    <Float64 name="f1" valueReference="39" description="Rotor 1 thrust b w1^2" causality="output" variability="continuous" declaredType="N"/>
+    <Float64 name="f2" valueReference="40" description="Rotor 2 thrust b w2^2" causality="output" variability="continuous" declaredType="N"/>
+    <Float64 name="f3" valueReference="41" description="Rotor 3 thrust b w3^2" causality="output" variability="continuous" declaredType="N"/>
+    <Float64 name="f4" valueReference="42" description="Rotor 4 thrust b w4^2" causality="output" variability="continuous" declaredType="N"/>
+    <Float64 name="tau1" valueReference="43" description="Rotor 1 reaction torque d w1^2" causality="output" variability="continuous" declaredType="N.m"/>
+    <Float64 name="tau2" valueReference="44" description="Rotor 2 reaction torque d w2^2" causality="output" variability="continuous" declaredType="N.m"/>
+    <Float64 name="tau3" valueReference="45" description="Rotor 3 reaction torque d w3^2" causality="output" variability="continuous" declaredType="N.m"/>
+    <Float64 name="tau4" valueReference="46" description="Rotor 4 reaction torque d w4^2" causality="output" variability="continuous" declaredType="N.m"/>
+    <Float64 name="mass" valueReference="47" description="Mass m (&gt; 0)" causality="parameter" variability="fixed" declaredType="kg" min="0" start="0.65"/>
+    <Float64 name="arm_length" valueReference="48" description="Arm length l, centre of mass to rotor (&gt; 0)" causality="parameter" variability="fixed" declaredType="m" min="0" start="0.235"/>
+    <Float64 name="thrust_coeff" valueReference="49" description="Thrust coefficient b (&gt; 0)" causality="parameter" variability="fixed" declaredType="N.s2" min="0" start="2.98e-6"/>
+    <Float64 name="torque_coeff" valueReference="50" description="Drag (reaction torque) coefficient d (&gt; 0)" causality="parameter" variability="fixed" declaredType="N.m.s2" min="0" start="7.5e-7"/>
+    <Float64 name="rotor_inertia" valueReference="51" description="Rotor inertia Jr (&gt;= 0)" causality="parameter" variability="fixed" declaredType="kg.m2" min="0" start="3.357e-5"/>
+    <Float64 name="Ix" valueReference="52" description="Airframe inertia about x, roll (&gt; 0)" causality="parameter" variability="fixed" declaredType="kg.m2" min="0" start="0.0075"/>
+    <Float64 name="Iy" valueReference="53" description="Airframe inertia about y, pitch (&gt; 0)" causality="parameter" variability="fixed" declaredType="kg.m2" min="0" start="0.0075"/>
+    <Float64 name="Iz" valueReference="54" description="Airframe inertia about z, yaw (&gt; 0)" causality="parameter" variability="fixed" declaredType="kg.m2" min="0" start="0.0013"/>
+    <Float64 name="Ax" valueReference="55" description="Linear drag coefficient along x (&gt;= 0)" causality="parameter" variability="fixed" declaredType="kg/s" min="0" start="0.25"/>
+    <Float64 name="Ay" valueReference="56" description="Linear drag coefficient along y (&gt;= 0)" causality="parameter" variability="fixed" declaredType="kg/s" min="0" start="0.25"/>
+    <Float64 name="Az" valueReference="57" description="Linear drag coefficient along z (&gt;= 0)" causality="parameter" variability="fixed" declaredType="kg/s" min="0" start="0.25"/>
+    <Float64 name="g" valueReference="58" description="Gravitational acceleration, acting in -z (&gt;= 0)" causality="parameter" variability="fixed" declaredType="m/s2" min="0" start="9.81"/>
+    <Float64 name="x0" valueReference="59" description="Initial x" causality="parameter" variability="fixed" declaredType="m" start="0"/>
+    <Float64 name="y0" valueReference="60" description="Initial y" causality="parameter" variability="fixed" declaredType="m" start="2"/>
+    <Float64 name="z0" valueReference="61" description="Initial z (0: on the ground; must be &gt;= 0 with ground_contact)" causality="parameter" variability="fixed" declaredType="m" start="0"/>
+    <Float64 name="phi0" valueReference="62" description="Initial roll angle" causality="parameter" variability="fixed" declaredType="rad" start="0"/>
+    <Float64 name="theta0" valueReference="63" description="Initial pitch angle" causality="parameter" variability="fixed" declaredType="rad" start="0"/>
+    <Float64 name="psi0" valueReference="64" description="Initial yaw angle" causality="parameter" variability="fixed" declaredType="rad" start="0"/>
+    <Float64 name="vx0" valueReference="65" description="Initial velocity dx/dt" causality="parameter" variability="fixed" declaredType="m/s" start="0"/>
+    <Float64 name="vy0" valueReference="66" description="Initial velocity dy/dt" causality="parameter" variability="fixed" declaredType="m/s" start="0"/>
+    <Float64 name="vz0" valueReference="67" description="Initial velocity dz/dt" causality="parameter" variability="fixed" declaredType="m/s" start="0"/>
+    <Float64 name="phi_dot0" valueReference="68" description="Initial roll-angle rate" causality="parameter" variability="fixed" declaredType="rad/s" start="0"/>
+    <Float64 name="theta_dot0" valueReference="69" description="Initial pitch-angle rate" causality="parameter" variability="fixed" declaredType="rad/s" start="0"/>
+    <Float64 name="psi_dot0" valueReference="70" description="Initial yaw-angle rate" causality="parameter" variability="fixed" declaredType="rad/s" start="0"/>
     <Boolean name="disturbances" valueReference="71" description="Built-in disturbance profiles on (true) or off (false); the d_ext_* inputs act either way" causality="parameter" variability="fixed" start="true"/>
     <Float64 name="dist_gain_x" valueReference="72" description="Scale of the built-in x profile sin(0.1 t)" causality="parameter" variability="tunable" start="1"/>
     <Float64 name="dist_gain_y" valueReference="73" description="Scale of the built-in y profile (step of 1 at t = 50 s)" causality="parameter" variability="tunable" start="1"/>
@@ -141,19 +157,19 @@
     <Float64 name="dist_gain_theta" valueReference="76" description="Scale of the built-in pitch profile (uniform on [-0.5, 0.5], held 15 s)" causality="parameter" variability="tunable" start="1"/>
     <Float64 name="dist_gain_psi" valueReference="77" description="Scale of the built-in yaw profile (band-limited white noise, power 0.05, Ts 1 s)" causality="parameter" variability="tunable" start="1"/>
     <Int32 name="disturbance_seed" valueReference="78" description="Seed of the random disturbance profiles (one ChaCha8 stream per channel)" causality="parameter" variability="fixed" start="1"/>
-    <Float64 name="noise_std_pos" valueReference="79" description="Standard deviation of the position measurement noise" causality="parameter" variability="fixed" unit="m" min="0" start="0"/>
-    <Float64 name="noise_std_att" valueReference="80" description="Standard deviation of the attitude measurement noise" causality="parameter" variability="fixed" unit="rad" min="0" start="0"/>
+    <Float64 name="noise_std_pos" valueReference="79" description="Standard deviation of the position measurement noise" causality="parameter" variability="fixed" declaredType="m" min="0" start="0"/>
+    <Float64 name="noise_std_att" valueReference="80" description="Standard deviation of the attitude measurement noise" causality="parameter" variability="fixed" declaredType="rad" min="0" start="0"/>
     <Int32 name="noise_seed" valueReference="81" description="Seed of the measurement noise (one ChaCha8 stream)" causality="parameter" variability="fixed" start="2"/>
-    <Float64 name="omega_max" valueReference="82" description="Largest rotor speed the plant applies (inputs are clamped to [0, omega_max]; &gt; 0)" causality="parameter" variability="fixed" unit="rad/s" min="0" start="1500"/>
+    <Float64 name="omega_max" valueReference="82" description="Largest rotor speed the plant applies (inputs are clamped to [0, omega_max]; &gt; 0)" causality="parameter" variability="fixed" declaredType="rad/s" min="0" start="1500"/>
     <Boolean name="ground_contact" valueReference="83" description="Ground at z = 0: the vehicle rests on it and lands inelastically" causality="parameter" variability="fixed" start="true"/>
-    <Float64 name="max_internal_step" valueReference="84" description="Largest internal RK4 step (&gt; 0); steps also end at every disturbance jump" causality="parameter" variability="fixed" unit="s" min="0" start="0.001"/>
+    <Float64 name="max_internal_step" valueReference="84" description="Largest internal RK4 step (&gt; 0); steps also end at every disturbance jump" causality="parameter" variability="fixed" declaredType="s" min="0" start="0.001"/>
     <Boolean name="on_ground" valueReference="85" description="True while the vehicle is in contact with the ground (ground_contact on, z &lt;= 0, vz &lt;= 0)" causality="output" variability="discrete"/>
-    <Float64 name="max_pitch" valueReference="86" description="Validity limit on |theta| (&gt; 0): a step that reaches it is discarded (fmi2Discard); pi/2 is the gimbal lock of the Euler angles of eq. 1, a larger value lets the equations run past it" causality="parameter" variability="fixed" unit="rad" min="0" start="1.5707963267948966"/>
-    <Float64 name="omega1_applied" valueReference="87" description="Rotor 1 speed applied now: the clamped command (motor_tau = 0) or the lagged rotor state (motor_tau &gt; 0)" causality="output" variability="continuous" unit="rad/s"/>
-    <Float64 name="omega2_applied" valueReference="88" description="Rotor 2 speed applied now: the clamped command (motor_tau = 0) or the lagged rotor state (motor_tau &gt; 0)" causality="output" variability="continuous" unit="rad/s"/>
-    <Float64 name="omega3_applied" valueReference="89" description="Rotor 3 speed applied now: the clamped command (motor_tau = 0) or the lagged rotor state (motor_tau &gt; 0)" causality="output" variability="continuous" unit="rad/s"/>
-    <Float64 name="omega4_applied" valueReference="90" description="Rotor 4 speed applied now: the clamped command (motor_tau = 0) or the lagged rotor state (motor_tau &gt; 0)" causality="output" variability="continuous" unit="rad/s"/>
-    <Float64 name="motor_tau" valueReference="91" description="Rotor time constant tau (&gt;= 0): tau w&apos; = clamp(omega_cmd) - w; 0 applies the clamped command at once; rotors start at the clamped command of initialization" causality="parameter" variability="fixed" unit="s" min="0" start="0"/>
+    <Float64 name="max_pitch" valueReference="86" description="Validity limit on |theta| (&gt; 0): a step that reaches it is discarded (fmi2Discard); pi/2 is the gimbal lock of the Euler angles of eq. 1, a larger value lets the equations run past it" causality="parameter" variability="fixed" declaredType="rad" min="0" start="1.5707963267948966"/>
+    <Float64 name="omega1_applied" valueReference="87" description="Rotor 1 speed applied now: the clamped command (motor_tau = 0) or the lagged rotor state (motor_tau &gt; 0)" causality="output" variability="continuous" declaredType="rad/s"/>
+    <Float64 name="omega2_applied" valueReference="88" description="Rotor 2 speed applied now: the clamped command (motor_tau = 0) or the lagged rotor state (motor_tau &gt; 0)" causality="output" variability="continuous" declaredType="rad/s"/>
+    <Float64 name="omega3_applied" valueReference="89" description="Rotor 3 speed applied now: the clamped command (motor_tau = 0) or the lagged rotor state (motor_tau &gt; 0)" causality="output" variability="continuous" declaredType="rad/s"/>
+    <Float64 name="omega4_applied" valueReference="90" description="Rotor 4 speed applied now: the clamped command (motor_tau = 0) or the lagged rotor state (motor_tau &gt; 0)" causality="output" variability="continuous" declaredType="rad/s"/>
+    <Float64 name="motor_tau" valueReference="91" description="Rotor time constant tau (&gt;= 0): tau w&apos; = clamp(omega_cmd) - w; 0 applies the clamped command at once; rotors start at the clamped command of initialization" causality="parameter" variability="fixed" declaredType="s" min="0" start="0"/>
     <Int32 name="sensor_delay_samples" valueReference="92" description="Sensor delay in communication points (0..1000): meas_* at point k is the measurement taken at point k - N; the first measurement is repeated until N points exist" causality="parameter" variability="fixed" min="0" max="1000" start="0"/>
   </ModelVariables>
   <ModelStructure>

@@ -79,10 +79,22 @@ fn repr(py: Python<'_>, x: f64) -> PyResult<String> {
     Ok(PyFloat::new(py, x).repr()?.to_string())
 }
 
-/// A message as `quadsim.fmu.Logger` writes it: `[status] category: message`. The fmi
-/// crate hands over the level, not the status nor the category: with logging off our FMUs
-/// (crate fmi-cs) deliver warnings, discards and errors, each in its status's category.
+/// A message as `quadsim.fmu.Logger` writes it: `[status] category: message`. Under FMI
+/// 2.0 the fmi crate hands over the level, not the status nor the category: with logging off
+/// our FMUs (crate fmi-cs) deliver warnings, discards and errors, each in its status's
+/// category. Under FMI 3.0 it hands over the category, and the status follows from it.
 fn py_line(m: &Message) -> String {
+    if let Some(cat) = &m.category {
+        let status = match (cat.as_str(), m.level) {
+            ("logStatusWarning", _) => "fmi3Warning",
+            ("logStatusDiscard", _) => "fmi3Discard",
+            ("logStatusError", _) => "fmi3Error",
+            (_, log::Level::Warn) => "fmi3Warning",
+            (_, log::Level::Error) => "fmi3Error",
+            _ => "fmi3OK",
+        };
+        return format!("[{status}] {cat}: {}", m.text);
+    }
     let (status, category) = match m.level {
         log::Level::Warn => ("fmi2Warning", "logStatusWarning"),
         log::Level::Trace => ("fmi2Discard", "logStatusDiscard"),
@@ -309,6 +321,7 @@ pub fn flight_dict(py: Python<'_>, flight: Flight) -> PyResult<Bound<'_, PyDict>
                 py_line(&Message {
                     level: log::Level::Warn,
                     text: t.clone(),
+                    category: (run.fmi_versions[i] == 3).then(|| "logStatusWarning".into()),
                 })
             })
             .collect();

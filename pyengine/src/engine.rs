@@ -88,8 +88,8 @@ impl Engine {
                 )));
             }
         }
-        opts.plant = plant;
-        opts.controller = controller;
+        opts.plant = Some(plant);
+        opts.controller = Some(controller);
         if let Some(d) = presets {
             opts.presets_dir = d;
         }
