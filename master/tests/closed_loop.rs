@@ -375,7 +375,11 @@ fn the_fmi3_pair_flies_the_fmi2_trajectory_bit_for_bit() {
     let r = root();
     let fmi3 = |id: &str| r.join(format!("dist/fmi3/{id}.fmu"));
     for p in [fmi3("QuadrotorPlant"), fmi3("QuadrotorController")] {
-        assert!(p.is_file(), "{} not found: run scripts/build_fmus.sh", p.display());
+        assert!(
+            p.is_file(),
+            "{} not found: run scripts/build_fmus.sh",
+            p.display()
+        );
     }
     let bits = |run: &Run| run.data.iter().map(|x| x.to_bits()).collect::<Vec<u64>>();
     for algorithm in [Algorithm::GaussSeidel, Algorithm::Jacobi] {
@@ -393,7 +397,10 @@ fn the_fmi3_pair_flies_the_fmi2_trajectory_bit_for_bit() {
         assert!(three.failure.is_none(), "{:?}", three.failure);
         assert_eq!(three.fmi_versions, [3, 3]);
         assert_eq!(three.header, two.header);
-        assert!(bits(&three) == bits(&two), "FMI 3.0 differs from FMI 2.0 ({algorithm:?})");
+        assert!(
+            bits(&three) == bits(&two),
+            "FMI 3.0 differs from FMI 2.0 ({algorithm:?})"
+        );
         // a mixed pair: the FMI 2.0 plant with the FMI 3.0 controller
         let mixed = Options {
             controller: Some(fmi3("QuadrotorController")),
@@ -401,7 +408,10 @@ fn the_fmi3_pair_flies_the_fmi2_trajectory_bit_for_bit() {
         };
         let m = master::run(&scenario(PAPER), &mixed).expect("the mixed pair flies");
         assert_eq!(m.fmi_versions, [2, 3]);
-        assert!(bits(&m) == bits(&two), "the mixed pair differs ({algorithm:?})");
+        assert!(
+            bits(&m) == bits(&two),
+            "the mixed pair differs ({algorithm:?})"
+        );
     }
 }
 
@@ -417,7 +427,10 @@ fn an_fmi3_failure_is_told_in_fmi3_names() {
         ..Options::default()
     };
     let run = master::run(&sc, &opts).expect("setup");
-    let f = run.failure.as_ref().expect("h = 0.1 s with rotor lag diverges");
+    let f = run
+        .failure
+        .as_ref()
+        .expect("h = 0.1 s with rotor lag diverges");
     assert_eq!(f.fmu, "plant");
     assert_eq!(f.status, "fmi3Discard");
     assert!(f.call.starts_with("fmi3DoStep("), "{}", f.call);
