@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # valgrind memcheck of both packed FMUs (dist/*.fmu).
 #
-#   bash scripts/memcheck.sh [N | --cycles N] [--python] [--python-only] [--only ID] [--help]
+#   bash scripts/memcheck.sh [N | --cycles N] [--python] [--python-only] [--only ID]
+#                            [--fmi3 | --both] [--help]
 #
 #   N, --cycles N  instantiate/setup/initialize/step/get/set/FMU-state/serialize/deserialize/
 #                misuse/free cycles per FMU in the C driver tests/abi_suite/memcheck_driver.c
@@ -14,6 +15,13 @@
 #                FMU binaries are counted (the interpreter's own are not the FMUs').
 #   --python-only  only that.
 #   --only ID    the C driver for one FMU only (QuadrotorPlant or QuadrotorController).
+#   --fmi3       the FMI 3.0 FMUs (dist/fmi3/*.fmu) instead: the C driver
+#                tests/abi_suite/memcheck_driver3.c (the same kind of cycles through the fmi3
+#                functions, plus a discarded step, the unsupported functions, nValues and
+#                no-variable-type misuse, and every 16th cycle an FMI 2.0 instance of the same
+#                binary and another instance's FMU state), and with --python the FMI 3.0 core
+#                cases (cases3.CORE_PREFIXES).
+#   --both       FMI 2.0 and FMI 3.0, one after the other (one total).
 #
 # valgrind: --leak-check=full --errors-for-leak-kinds=definite,indirect. Installs the Debian
 # package valgrind with apt-get when it is missing (root). Prints one JSON line per run and
@@ -25,6 +33,7 @@ cd "$ROOT"
 log() { printf '[memcheck] %s\n' "$*" >&2; }
 
 N=10000; PYTHON_CASES=0; C_DRIVER=1; IDS=(QuadrotorPlant QuadrotorController); next_only=0
+VERSIONS=(2)
 next_cycles=0
 for a in "$@"; do
     if [ "$next_only" = 1 ]; then IDS=("$a"); next_only=0; continue; fi
@@ -36,6 +45,8 @@ for a in "$@"; do
         --only) next_only=1 ;;
         --python) PYTHON_CASES=1 ;;
         --python-only) PYTHON_CASES=1; C_DRIVER=0 ;;
+        --fmi3) VERSIONS=(3) ;;
+        --both) VERSIONS=(2 3) ;;
         ''|*[!0-9]*) log "unknown argument $a"; exit 2 ;;
         *) N="$a" ;;
     esac
@@ -51,14 +62,20 @@ PY="$ROOT/.venv/bin/python"; [ -x "$PY" ] || PY=python3
 
 WORK="$(mktemp -d "${TMPDIR:-/tmp}/memcheck.XXXXXX")"
 trap 'rm -rf "$WORK"' EXIT
-"$PY" -c "import sys; sys.path.insert(0, 'tests/abi_suite'); import fmi2; fmi2.extract('$WORK/fmus')"
+for v in "${VERSIONS[@]}"; do
+    if [ "$v" = 2 ]; then
+        "$PY" -c "import sys; sys.path.insert(0, 'tests/abi_suite'); import fmi2; fmi2.extract('$WORK/fmus')"
+    else
+        "$PY" -c "import sys; sys.path.insert(0, 'tests/abi_suite'); import fmi3; fmi3.extract('$WORK/fmus3')"
+    fi
+done
 
 VG=(valgrind -q --leak-check=full --errors-for-leak-kinds=definite,indirect
     --show-leak-kinds=definite,indirect --error-exitcode=99 --xml=yes)
 status=0
 results=()
 
-if [ "$C_DRIVER" = 1 ]; then
+if [ "$C_DRIVER" = 1 ] && [[ " ${VERSIONS[*]} " == *" 2 "* ]]; then
     gcc -O1 -g -Wall -Wextra -o "$WORK/driver" tests/abi_suite/memcheck_driver.c -ldl -lm
     for id in "${IDS[@]}"; do
         kind=plant; [ "$id" = QuadrotorController ] && kind=controller
@@ -78,7 +95,30 @@ if [ "$C_DRIVER" = 1 ]; then
     done
 fi
 
-if [ "$PYTHON_CASES" = 1 ]; then
+if [ "$C_DRIVER" = 1 ] && [[ " ${VERSIONS[*]} " == *" 3 "* ]]; then
+    gcc -O1 -g -Wall -Wextra -o "$WORK/driver3" tests/abi_suite/memcheck_driver3.c -ldl -lm
+    for id in "${IDS[@]}"; do
+        kind=plant; [ "$id" = QuadrotorController ] && kind=controller
+        dir="$WORK/fmus3/$id"
+        read -r token time_vr guid2 < <("$PY" -c "
+import sys; sys.path.insert(0, 'tests/abi_suite'); import fmi3
+md = fmi3.read_description('$dir/modelDescription.xml')
+print(md.token, md.by_name['time'].vr, fmi3.fmi2_guid('$id') or '')")
+        t0=$SECONDS
+        set +e
+        drv="$("${VG[@]}" --xml-file="$WORK/fmi3-$id.xml" "$WORK/driver3" "$dir/binaries/x86_64-linux/$id.so" \
+            "$token" "$dir/resources/" "$kind" "$N" "$time_vr" $guid2 2>"$WORK/fmi3-$id.err")"
+        rc=$?
+        set -e
+        vg="$("$PY" tests/abi_suite/vgparse.py "$WORK/fmi3-$id.xml")"
+        line="{\"run\": \"C driver FMI 3.0 $id\", \"cycles\": $N, \"rc\": $rc, \"seconds\": $((SECONDS - t0)), \"driver\": ${drv:-null}, \"valgrind\": $vg}"
+        echo "$line"
+        results+=("$line")
+        if [ $rc -ne 0 ]; then status=1; tail -20 "$WORK/fmi3-$id.err" >&2; fi
+    done
+fi
+
+if [ "$PYTHON_CASES" = 1 ] && [[ " ${VERSIONS[*]} " == *" 2 "* ]]; then
     t0=$SECONDS
     set +e
     PYTHONMALLOC=malloc ABI_SUITE_FMUS="$WORK/fmus" "${VG[@]}" --error-exitcode=0 \
@@ -90,6 +130,23 @@ if [ "$PYTHON_CASES" = 1 ]; then
     nfail=$(grep -c '"ok": false' "$WORK/python.out" || true)
     vg="$("$PY" tests/abi_suite/vgparse.py "$WORK/python.xml" --only-obj Quadrotor)"
     line="{\"run\": \"python core cases\", \"cases\": $ncases, \"case_failures\": $nfail, \"rc\": $rc, \"seconds\": $((SECONDS - t0)), \"valgrind\": $vg}"
+    echo "$line"
+    results+=("$line")
+    [ "$ncases" -gt 0 ] || status=1
+fi
+
+if [ "$PYTHON_CASES" = 1 ] && [[ " ${VERSIONS[*]} " == *" 3 "* ]]; then
+    t0=$SECONDS
+    set +e
+    PYTHONMALLOC=malloc ABI_SUITE_FMUS3="$WORK/fmus3" "${VG[@]}" --error-exitcode=0 \
+        --xml-file="$WORK/python3.xml" "$PY" tests/abi_suite/runner.py --fmi 3 --prefix-core \
+        >"$WORK/python3.out" 2>"$WORK/python3.err"
+    rc=$?
+    set -e
+    ncases=$(grep -c '^{' "$WORK/python3.out" || true)
+    nfail=$(grep -c '"ok": false' "$WORK/python3.out" || true)
+    vg="$("$PY" tests/abi_suite/vgparse.py "$WORK/python3.xml" --only-obj Quadrotor)"
+    line="{\"run\": \"python FMI 3.0 core cases\", \"cases\": $ncases, \"case_failures\": $nfail, \"rc\": $rc, \"seconds\": $((SECONDS - t0)), \"valgrind\": $vg}"
     echo "$line"
     results+=("$line")
     [ "$ncases" -gt 0 ] || status=1

@@ -1,4 +1,4 @@
-"""Markdown tables for docs/reliability.md from a suite report (suite.py --report FILE).
+"""Markdown tables for docs/reliability.md from a suite report (suite.py [--fmi 3] --report FILE).
 
     python tests/abi_suite/report_md.py FILE
 """
@@ -6,7 +6,8 @@ import collections
 import json
 import sys
 
-SHORT = {"fmi2OK": "OK", "fmi2Error": "Error", "fmi2Discard": "Discard", "(void)": "(void)"}
+SHORT = {"fmi2OK": "OK", "fmi2Error": "Error", "fmi2Discard": "Discard", "(void)": "(void)",
+         "fmi3OK": "OK", "fmi3Error": "Error", "fmi3Discard": "Discard"}  # either version
 STATES = ["Instantiated", "InitializationMode", "StepComplete", "StepFailed", "Terminated", "Error"]
 
 

@@ -1,4 +1,7 @@
-"""Run ABI-suite cases in this process: ``python runner.py CASE_ID [CASE_ID ...]``.
+"""Run ABI-suite cases in this process: ``python runner.py [--fmi 2|3] CASE_ID [CASE_ID ...]``.
+
+--fmi 3 (or ABI_FMI=3) takes the cases of the FMI 3.0 face (cases3.py, fmi3.py bindings);
+the default is FMI 2.0 (cases.py, fmi2.py).
 
 Prints one JSON line per case ({"id", "ok", "obs" | "error"}) and exits 0 when every case
 passed, 1 when one failed. A crash of the FMU kills this process: the driver (suite.py) runs
@@ -12,15 +15,23 @@ import sys
 import traceback
 
 
-import cases  # noqa: E402
-import fmi2  # noqa: E402
+import importlib
+
+MODULES = {"2": ("cases", "fmi2"), "3": ("cases3", "fmi3")}
 
 
-def run(ids):
+def modules(version=None):
+    """(cases module, bindings module) of FMI ``version`` ("2" or "3"; default $ABI_FMI or 2)."""
+    c, b = MODULES[str(version or os.environ.get("ABI_FMI", "2"))]
+    return importlib.import_module(c), importlib.import_module(b)
+
+
+def run(ids, version=None):
+    cases, binding = modules(version)
     table = cases.cases()
     ok_all = True
     for cid in ids:
-        fmi2.Inst.error_log_violations.clear()
+        binding.Inst.error_log_violations.clear()
         entry = table.get(cid)
         if entry is None:
             print(json.dumps({"id": cid, "ok": False, "error": "unknown case"}), flush=True)
@@ -29,12 +40,12 @@ def run(ids):
         fn, *args = entry
         try:
             obs = fn(*args)
-            if fmi2.Inst.error_log_violations:
-                raise AssertionError("; ".join(fmi2.Inst.error_log_violations))
-            fmi2.Inst.free_all()
+            if binding.Inst.error_log_violations:
+                raise AssertionError("; ".join(binding.Inst.error_log_violations))
+            binding.Inst.free_all()
             rec = {"id": cid, "ok": True, "obs": obs}
         except Exception as e:  # noqa: BLE001 - reported, not hidden
-            fmi2.Inst.free_all()
+            binding.Inst.free_all()
             ok_all = False
             rec = {"id": cid, "ok": False, "error": f"{type(e).__name__}: {e}",
                    "trace": traceback.format_exc(limit=3)}
@@ -44,6 +55,10 @@ def run(ids):
 
 if __name__ == "__main__":
     args = sys.argv[1:]
+    if args[:1] == ["--fmi"]:
+        os.environ["ABI_FMI"] = args[1]
+        args = args[2:]
+    cases, _ = modules()
     if args and args[0] == "--list":
         print("\n".join(cases.cases()))
         sys.exit(0)

@@ -1,7 +1,10 @@
 """The C-ABI suite driver: every case in its own process, with a timeout.
 
-    python tests/abi_suite/suite.py [--prefix P ...] [--jobs N] [--timeout S]
+    python tests/abi_suite/suite.py [--fmi 2|3] [--prefix P ...] [--jobs N] [--timeout S]
                                     [--mode fork|exec] [--report FILE]
+
+--fmi 3: the FMI 3.0 face (dist/fmi3/*.fmu, cases3.py); default 2: the FMI 2.0 FMUs
+(dist/*.fmu, cases.py). Driver, classification and report are the same for both.
 
 --mode exec: each case is ``subprocess.run([python, runner.py, CASE_ID])`` (a fresh
 interpreter per case; about 0.15 s per case).
@@ -28,12 +31,15 @@ import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 
-import fmi2  # noqa: E402
+import runner  # noqa: E402
 
 # Cases that fail because of a known FMU defect (reported; see docs/reliability.md). They are
 # counted as "known" instead of "fail"; when one passes it is reported as "fixed" so that the
 # entry can be removed.
-KNOWN: dict = {}
+KNOWN: dict = {"2": {}, "3": {}}
+
+# where each version's FMUs are unzipped (the environment variable its bindings read)
+FMU_DIR_ENV = {"2": "ABI_SUITE_FMUS", "3": "ABI_SUITE_FMUS3"}
 
 
 def classify(cid, rc_or_sig, out, err, seconds):
@@ -75,10 +81,10 @@ def run_exec(ids, jobs, timeout, env):
 
 
 def run_fork(ids, jobs, timeout):
-    import runner
+    _, binding = runner.modules()
     # load both binaries in the parent so that every child starts from the same image
-    for fid in fmi2.FMU_IDS:
-        fmi2.Fmu.get(fid)
+    for fid in binding.FMU_IDS:
+        binding.Fmu.get(fid)
     tmp = tempfile.mkdtemp(prefix="abi_suite_out-")
     try:
         return _run_fork(ids, jobs, timeout, runner, tmp)
@@ -147,12 +153,16 @@ def main(argv=None) -> int:
     ap.add_argument("--timeout", type=float, default=30.0)
     ap.add_argument("--mode", choices=("fork", "exec"), default="fork")
     ap.add_argument("--report", default=None)
+    ap.add_argument("--fmi", choices=("2", "3"), default=os.environ.get("ABI_FMI", "2"))
     a = ap.parse_args(argv)
+    os.environ["ABI_FMI"] = a.fmi
 
     import shutil
-    own = not os.environ.get("ABI_SUITE_FMUS")
-    root = fmi2.extract() if own else os.environ["ABI_SUITE_FMUS"]
-    os.environ["ABI_SUITE_FMUS"] = root
+    _, binding = runner.modules(a.fmi)
+    env = FMU_DIR_ENV[a.fmi]
+    own = not os.environ.get(env)
+    root = binding.extract() if own else os.environ[env]
+    os.environ[env] = root
     try:
         return _main(a)
     finally:
@@ -161,7 +171,8 @@ def main(argv=None) -> int:
 
 
 def _main(a) -> int:
-    import cases
+    cases, _ = runner.modules(a.fmi)
+    known = KNOWN[a.fmi]
     ids = [c for c in cases.cases() if not a.prefix or any(c.startswith(p) for p in a.prefix)]
     t0 = time.monotonic()
     if a.mode == "fork":
@@ -171,20 +182,23 @@ def _main(a) -> int:
     wall = time.monotonic() - t0
     for r in recs:
         # no component, no logger: the reason must be on stderr (docs/fmi2-layer.md)
+        # (an instance of the other FMI face is live: its logger is told instead)
         parts = r["id"].split("/")
-        if parts[0] == "component" and parts[3] != "fmi2FreeInstance" and r["result"] == "pass" \
+        if parts[0] == "component" and not parts[3].endswith("FreeInstance") \
+                and parts[2] != "fmi2_instance" and r["result"] == "pass" \
                 and f"[fmi-cs] {parts[3]}:" not in r["stderr"]:
             r["result"] = "fail"
-            r["error"] = f"fmi2Error for a {parts[2]} component without a reason on stderr"
-        if r["id"] in KNOWN:
-            r["known"] = KNOWN[r["id"]]
+            r["error"] = f"an error for a {parts[2]} component without a reason on stderr"
+        if r["id"] in known:
+            r["known"] = known[r["id"]]
             if r["result"] == "fail":
                 r["result"] = "known"
             elif r["result"] == "pass":
                 r["result"] = "fixed"
     counts = {k: sum(r["result"] == k for r in recs)
               for k in ("pass", "fail", "crash", "hang", "known", "fixed")}
-    summary = {"cases": len(recs), **counts, "mode": a.mode, "wall_seconds": round(wall, 1)}
+    summary = {"fmi": a.fmi, "cases": len(recs), **counts, "mode": a.mode,
+               "wall_seconds": round(wall, 1)}
     for r in recs:
         if r["result"] != "pass":
             tail = r["stderr"].strip()[-300:] if r["result"] in ("crash", "hang") else ""

@@ -1,7 +1,10 @@
 """N instances of each FMU stepped concurrently in N threads give bit-identical results to
 the same instances stepped one after another.
 
-    python tests/abi_suite/threads.py [--threads N] [--steps K]
+    python tests/abi_suite/threads.py [--threads N] [--steps K] [--fmi 2|3]
+
+--fmi 3: the FMI 3.0 FMUs (dist/fmi3, fmi3.py bindings: the same Inst methods), one FMI 3.0
+instance per thread; default 2: the FMI 2.0 FMUs.
 
 ctypes releases the GIL for the duration of each FMI call, so the FMUs' code runs truly in
 parallel. Each instance gets its own inputs (instance k: a different reference / disturbance
@@ -20,8 +23,11 @@ import time
 
 import fmi2  # noqa: E402
 
+BINDING = fmi2  # or fmi3 (--fmi 3)
+
 
 def flight(fid: str, k: int, steps: int, barrier=None) -> str:
+    fmi2 = BINDING
     f = fmi2.Fmu.get(fid)
     i = fmi2.Inst(f, name=f"thr{k}")
     assert i.c
@@ -33,7 +39,8 @@ def flight(fid: str, k: int, steps: int, barrier=None) -> str:
     else:
         assert i.set("reference", 2) == fmi2.OK  # external reference
     assert i.exit() == fmi2.OK
-    names = [v.name for v in f.md.of(causality="output", type="Real")]
+    names = [v.name for v in f.md.variables
+             if v.causality == "output" and v.type in ("Real", "Float64")]
     h = hashlib.sha256()
     if barrier:
         barrier.wait()
@@ -58,7 +65,12 @@ def main(argv=None):
     ap = argparse.ArgumentParser()
     ap.add_argument("--threads", type=int, default=4)
     ap.add_argument("--steps", type=int, default=2000)
+    ap.add_argument("--fmi", choices=("2", "3"), default="2")
     a = ap.parse_args(argv)
+    global BINDING
+    if a.fmi == "3":
+        import fmi3
+        BINDING = fmi3
     t0 = time.monotonic()
     jobs = [(fid, k) for fid in fmi2.FMU_IDS for k in range(a.threads)]
     seq = {j: flight(*j, a.steps) for j in jobs}
@@ -83,7 +95,7 @@ def main(argv=None):
     t_par = time.monotonic() - t1
     same = [j for j in jobs if par.get(j) == seq[j]]
     distinct = len(set(seq.values())) == len(jobs)
-    res = {"instances": len(jobs), "threads": len(jobs), "steps": a.steps,
+    res = {"fmi": a.fmi, "instances": len(jobs), "threads": len(jobs), "steps": a.steps,
            "identical": len(same), "distinct_trajectories": distinct, "errors": errors,
            "seconds_sequential": round(t_seq, 2), "seconds_threaded": round(t_par, 2)}
     print(json.dumps(res))
