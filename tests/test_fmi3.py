@@ -304,3 +304,38 @@ def test_cli_refuses_an_unknown_fmi_version_without_a_traceback(tmp_path):
                        capture_output=True, text=True)
     assert p.returncode == 2 and "--fmi-version" in p.stderr and "Traceback" not in p.stderr
     assert not (tmp_path / "bad_version").exists() and not (tmp_path / "short_hover").exists()
+
+
+# ---- terminateSimulation after fmi3OK ---------------------------------------------------------
+def test_terminate_simulation_after_ok_ends_the_flight():
+    """Our FMUs set terminateSimulation only with fmi3Discard; a DoStep that returns fmi3OK
+    with it set ends the flight too: the adapter reports it as TERMINATED, the loop stops
+    there, keeps its rows and names it."""
+    from types import SimpleNamespace
+
+    from quadsim.fmu import TERMINATED, Fmi3Api, Logger, status_name
+
+    def fake_step(c, t, h, no_set_prior, event, terminate, early, last):
+        terminate._obj.value = t >= 0.5          # (byref(x)._obj is x)
+        return 0
+    fmu = SimpleNamespace(dll=SimpleNamespace(fmi3Reset=None, fmi3DoStep=fake_step),
+                          fmi3Terminate=None)
+    api = Fmi3Api(fmu, Logger(prefix="fmi3"), "fake")
+    assert api.do_step(None, 0.0, 0.1, True) == 0
+    assert api.do_step(None, 0.5, 0.1, True) == TERMINATED
+    assert status_name(TERMINATED, "fmi3") == "fmi3OK with terminateSimulation"
+
+    with Session(*FMI3) as s:
+        step = s.plant.f_do_step
+
+        def terminating_step(c, t, h, no_set_prior):   # the plant asks to stop at t = 0.1
+            st = step(c, t, h, no_set_prior)
+            return TERMINATED if st == 0 and t >= 0.1 - 1e-12 else st
+        s.plant.f_do_step = terminating_step
+        r = s.fly(_scenario(duration=1.0))
+    assert not r.ok
+    e = r.summary["error"]
+    assert e["status"] == "fmi3OK with terminateSimulation" and e["fmu"] == "plant"
+    assert e["call"].startswith("fmi3DoStep(currentCommunicationPoint=0.1")
+    assert r.summary["verdict"]["reasons"][0]["kind"] == "fmu_error"
+    assert len(r.data) == 101 and r.summary["steps_done"] == 100

@@ -233,12 +233,13 @@ class Fmi2Api:
         name, ctype = self.TYPES[kind]
         return f"fmi2Set{name}", getattr(self.fmu.dll, f"fmi2Set{name}"), ctype
 
+    instantiate_name = "fmi2Instantiate"
+
     def instantiate(self):
         """fmi2Instantiate with the shared logger (raises when it returns NULL)."""
         _SINKS[self.instance_name] = self.logger
         self._cb = _callbacks()  # kept alive as long as the instance
         self.fmu.instantiate(callbacks=self._cb, loggingOn=False)
-        return "fmi2Instantiate"
 
     def setup_experiment(self, c, start_time, stop_time):
         """fmi2SetupExperiment(tolerance undefined, start, stop) -> (call name, detail, status)."""
@@ -250,6 +251,7 @@ class Fmi2Api:
         return "fmi2EnterInitializationMode", "()", self.fmu.fmi2EnterInitializationMode(c)
 
     def exit_initialization_mode(self, c):
+        """fmi2ExitInitializationMode -> (call name, detail, status)."""
         return "fmi2ExitInitializationMode", "()", self.fmu.fmi2ExitInitializationMode(c)
 
     def free_instance(self, c):
@@ -260,7 +262,7 @@ class Fmi2Api:
         _SINKS.pop(self.instance_name, None)
 
 
-class Fmi3Api(Fmi2Api):
+class Fmi3Api:
     """The FMI 3.0 calls of one instance, in the shapes of :class:`Fmi2Api`: Real is Float64,
     Integer Int32, Enumeration Int64 (fmi3Get/SetInt64), Boolean fmi3Boolean (one byte); the
     start and stop time go with fmi3EnterInitializationMode (fmi2SetupExperiment's place does
@@ -292,25 +294,31 @@ class Fmi3Api(Fmi2Api):
         self.do_step = do_step
 
     def _raw(self, call):
+        """The raw get/set function in FMI 2.0's shape (nValues = nValueReferences: every
+        variable of ours is a scalar)."""
         f = getattr(self.fmu.dll, call)
-        return lambda c, vrs, n, buf: f(c, vrs, n, buf, n)   # nValues = nValueReferences
+        return lambda c, vrs, n, buf: f(c, vrs, n, buf, n)
 
     def getter(self, kind):
+        """(call name, f(c, vrs, n, buf) -> status, C element type) for a kind of variable."""
         name, ctype = self.TYPES[kind]
         return f"fmi3Get{name}", self._raw(f"fmi3Get{name}"), ctype
 
     def setter(self, kind):
+        """(call name, f(c, vrs, n, buf) -> status, C element type) for a kind of variable."""
         name, ctype = self.TYPES[kind]
         return f"fmi3Set{name}", self._raw(f"fmi3Set{name}"), ctype
 
+    instantiate_name = "fmi3InstantiateCoSimulation"
+
     def instantiate(self):
-        """fmi3InstantiateCoSimulation with this instance's logMessage callback."""
+        """fmi3InstantiateCoSimulation with this instance's logMessage callback (fmpy keeps
+        it alive; raises when it returns NULL)."""
         logger = self.logger
         self.fmu.instantiate(visible=False, loggingOn=False, eventModeUsed=False,
                              earlyReturnAllowed=False,
                              logMessage=lambda _env, status, category, message: logger.add(
                                  status, _dec(category), _dec(message)))
-        return "fmi3InstantiateCoSimulation"
 
     def setup_experiment(self, c, start_time, stop_time):
         """No call: keeps the times for fmi3EnterInitializationMode."""
@@ -325,13 +333,14 @@ class Fmi3Api(Fmi2Api):
                                                      0.0 if t1 is None else t1))
 
     def exit_initialization_mode(self, c):
+        """fmi3ExitInitializationMode -> (call name, detail, status)."""
         return "fmi3ExitInitializationMode", "()", self.fmu.fmi3ExitInitializationMode(c)
 
     def free_instance(self, c):
         self.fmu.fmi3FreeInstance(c)
 
     def forget(self):
-        pass
+        """The instance is done (its logger went with fmpy's FMU3Slave)."""
 
 
 class Slave:
@@ -399,12 +408,11 @@ class Slave:
 
     # ---- life cycle -------------------------------------------------------------------------
     def instantiate(self):
-        call = f"{self.api.prefix}Instantiate"
         try:
-            call = self.api.instantiate()
+            self.api.instantiate()
         except Exception as e:  # fmpy raises a bare Exception when instantiation returns NULL
             self.failed = True
-            raise FMUCallError(self.role, call, 3, f" ({e})",
+            raise FMUCallError(self.role, self.api.instantiate_name, 3, f" ({e})",
                                status_name(3, self.api.prefix)) from None
         self.instantiated = True
         self.failed = self.errored = False
