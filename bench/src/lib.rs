@@ -1,6 +1,6 @@
-//! Shared code of the benchmarks: an in-process driver of the FMI 2.0 C entry points
-//! ([`abi::Fmu`], calling the generic `fmi_cs::abi` functions exactly as the exported
-//! `fmi2*` symbols do, without `dlopen`), and the paper mission's closed loop at three levels:
+//! Shared code of the benchmarks: in-process drivers of the FMI 2.0 and FMI 3.0 C entry
+//! points ([`abi::Fmu`], [`abi3::Fmu3`], calling the generic `fmi_cs::abi` / `fmi_cs::abi3`
+//! functions exactly as the exported `fmi2*` / `fmi3*` symbols do, without `dlopen`), and the paper mission's closed loop at three levels:
 //!
 //! - [`mission::run_models`]: the two model crates' `Model` methods on their `Values`, no
 //!   FMI layer at all (the floor of the floor);
@@ -16,6 +16,7 @@
 //! `wiring.json`).
 
 pub mod abi;
+pub mod abi3;
 pub mod mission;
 
 /// The plant parameters of the paper mission (start at rest on the ground at (0, 2, 0)).

@@ -1,6 +1,7 @@
 //! No heap allocation in `fmi2DoStep`, `fmi2SetReal` and `fmi2GetReal` of either FMU after
 //! initialization, through the C entry points (`fmi_cs::abi`, the functions the exported
-//! `fmi2*` symbols call), in the paper mission's closed loop (Gauss-Seidel) with a C logger
+//! `fmi2*` symbols call), nor in their FMI 3.0 counterparts (`fmi_cs::abi3`: `fmi3DoStep`,
+//! `fmi3SetFloat64`, `fmi3GetFloat64`), in the paper mission's closed loop (Gauss-Seidel) with a C logger
 //! installed. Counted with a global allocator counting the current thread's allocations.
 //!
 //! The loop is the shared one (`cosim::run`, as the benches and the masters step), over the
@@ -19,6 +20,7 @@ use fmi_cs::testing::allocs;
 
 // The C-side driver is the benchmark crate's (bench::abi): the same entry points, a quiet logger.
 use bench::abi::{Fmu, OK};
+use bench::abi3::Fmu3;
 use bench::{ports, vrs};
 
 const PLANT_MISSION: [(&str, f64); 3] = [("x0", 0.0), ("y0", 2.0), ("z0", 0.0)];
@@ -78,9 +80,6 @@ impl<S: Slave> Slave for Counted<S> {
     }
 }
 
-type P = Counted<Fmu<Plant>>;
-type C = Counted<Fmu<Controller>>;
-
 /// Reads the truth and the observers after every step, as a logging master would (more
 /// GetReal; in Gauss-Seidel after the new rotor speeds were set: a set followed by a get,
 /// so the plant's direct-feedthrough outputs are refreshed), and counts what a whole loop
@@ -96,13 +95,13 @@ struct Logging {
     loop_allocs: u64,
 }
 
-impl Observer<P, C> for Logging {
+impl<SP: Slave, SC: Slave> Observer<Counted<SP>, Counted<SC>> for Logging {
     fn observe(
         &mut self,
         steps: u64,
         _: f64,
-        p: &mut P,
-        c: &mut C,
+        p: &mut Counted<SP>,
+        c: &mut Counted<SC>,
         _: &Exchange,
     ) -> Result<Flow, Failure> {
         let now = allocs();
@@ -128,9 +127,40 @@ impl Observer<P, C> for Logging {
 /// controller DoStep, controller SetReal, controller GetReal]`.
 type Counts = [u64; 6];
 
-/// Fly `steps` steps of `h` through the C entry points with the shared loop; the plant and
-/// controller parameters are set before initialization.
+/// Fly `steps` steps of `h` through the FMI 2.0 C entry points with the shared loop; the
+/// plant and controller parameters are set before initialization.
 fn fly(plant_params: &[(&str, f64)], ctrl_params: &[(&str, f64)], h: f64, steps: usize) -> Counts {
+    fly_pair(
+        Fmu::<Plant>::instantiate("plant"),
+        Fmu::<Controller>::instantiate("controller"),
+        plant_params,
+        ctrl_params,
+        h,
+        steps,
+    )
+}
+
+/// [`fly`] through the FMI 3.0 C entry points.
+fn fly3(plant_params: &[(&str, f64)], ctrl_params: &[(&str, f64)], h: f64, steps: usize) -> Counts {
+    fly_pair(
+        Fmu3::<Plant>::instantiate("plant"),
+        Fmu3::<Controller>::instantiate("controller"),
+        plant_params,
+        ctrl_params,
+        h,
+        steps,
+    )
+}
+
+/// Fly the pair `plant`, `ctrl` (instantiated) and count the allocations of each call kind.
+fn fly_pair<SP: Slave, SC: Slave>(
+    plant: SP,
+    ctrl: SC,
+    plant_params: &[(&str, f64)],
+    ctrl_params: &[(&str, f64)],
+    h: f64,
+    steps: usize,
+) -> Counts {
     let t_end = h * steps as f64;
     let typed = |(k, x): &(&str, f64), plant: bool| {
         if plant {
@@ -157,8 +187,8 @@ fn fly(plant_params: &[(&str, f64)], ctrl_params: &[(&str, f64)], h: f64, steps:
         controller_start: &cs,
         ports: ports(),
     };
-    let mut plant = Counted::new(Fmu::<Plant>::instantiate("plant"));
-    let mut ctrl = Counted::new(Fmu::<Controller>::instantiate("controller"));
+    let mut plant = Counted::new(plant);
+    let mut ctrl = Counted::new(ctrl);
     let mut log = Logging {
         // the truth and the observers, read as a logging master would (more GetReal)
         p_truth: vrs::<Plant, 6>(&["x", "y", "z", "phi", "theta", "psi"]),
@@ -233,6 +263,25 @@ fn hot_path_does_not_allocate() {
     let probe = std::hint::black_box(vec![0u8; 16]);
     assert!(allocs() > before);
     drop(probe);
+}
+
+#[test]
+fn hot_path_does_not_allocate_fmi3() {
+    assert_none("FMI 3.0, defaults", fly3(&[], &[], 1e-3, 20_000));
+    assert_none(
+        "FMI 3.0, noise, 4 internal steps",
+        fly3(
+            &[
+                ("noise_std_pos", 1e-3),
+                ("noise_std_att", 1e-4),
+                ("max_internal_step", 2.5e-4),
+            ],
+            &[("max_internal_step", 2.5e-4)],
+            1e-3,
+            20_000,
+        ),
+    );
+    assert_none("FMI 3.0, h = 10 ms", fly3(&[], &[], 1e-2, 2_000));
 }
 
 /// `fmi2GetBoolean` (e.g. `rotor_saturated`, `on_ground` read every step) does not allocate
