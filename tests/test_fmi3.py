@@ -243,8 +243,9 @@ def test_run_scenario_flies_a_3_0_scenario_with_the_default_engine(sessions, cap
     assert res.ok, res.error
     assert res.scenario["fmi_version"] == "3.0"
     assert res.columns == ref.columns and res.data.tobytes() == ref.data.tobytes()
-    if native.available() and "3.0" not in native.fmi_versions():
-        assert "native engine flies FMI 2.0: flying with the fmpy engine" in capsys.readouterr().err
+    why = native.refuses(*FMI3)
+    if native.available() and why is not None:   # a build of the native engine without FMI 3.0
+        assert f"quadsim: {why}: flying with the fmpy engine" in capsys.readouterr().err
         with pytest.raises(native.NativeUnavailable, match="FMI 3.0"):
             run_scenario({**s, "fmi_version": "3.0"}, progress=False, engine="native")
 

@@ -445,8 +445,8 @@ def run_scenario(scenario, out_dir=None, progress=True, plant_fmu=None, controll
     ``fmi_version`` picks (dist/<id>.fmu, or dist/fmi3/<id>.fmu for "3.0").
     ``engine``: "native" (the Rust loop, :class:`quadsim.native.NativeSession`), "fmpy" (this
     module's :class:`Session`) or None: native when the extension is installed and the FMUs
-    are this repository's, of an FMI version it flies (:func:`quadsim.native.fmi_versions`),
-    else fmpy (with a one-line note on stderr); both give the same result. engine="native" when it cannot be used raises
+    are this repository's and it flies them (:func:`quadsim.native.refuses`: FMI 3.0 needs a
+    build that imports it), else fmpy (with a one-line note on stderr); both give the same result. engine="native" when it cannot be used raises
     :class:`quadsim.native.NativeUnavailable`.
     Raises :class:`ScenarioError` for a bad scenario; an FMU failure during the run does not
     raise: it ends the run, ``ok`` is False and ``error`` says which call failed, when, and what

@@ -13,8 +13,8 @@ calls with the same values in the same order), the summary computed by the same 
 
 :func:`available` tells whether the extension imports; :func:`ours` whether an FMU pair is the
 repository's (the native engine's log lines rely on how our FMUs log, see pyengine/src/convert.rs);
-:func:`fmi_versions` which FMI versions it flies (FMI 3.0 FMUs go to the fmpy engine until the
-extension says it flies them).
+:func:`refuses` whether it flies a pair (FMI 3.0 FMUs go to the fmpy engine when its build does
+not import them).
 """
 
 from __future__ import annotations
@@ -72,21 +72,27 @@ def _identifier(path) -> str | None:
     return _attribute(path, "CoSimulation", "modelIdentifier")
 
 
-def fmi_versions() -> tuple:
-    """The FMI versions the native engine flies: the extension's ``FMI_VERSIONS`` when it has
-    one, else ("2.0",) (the Rust master imports FMI 2.0 FMUs)."""
-    return tuple(getattr(_ext, "FMI_VERSIONS", ("2.0",)))
+_LOADS: dict = {}   # (FMU files and their times) -> None or why the native engine cannot load them
 
 
-def _versions_flown(plant_fmu, controller_fmu) -> str | None:
-    """None when the native engine flies both FMUs' FMI versions, else why not (files that are
-    not FMUs are left to the session to report)."""
-    for role, path in (("plant", plant_fmu), ("controller", controller_fmu)):
-        v = _attribute(path, "fmiModelDescription", "fmiVersion")
-        if v is not None and v not in fmi_versions():
-            return (f"the {role} FMU {path} is FMI {v}: the native engine flies FMI "
-                    f"{', '.join(fmi_versions())}")
-    return None
+def refuses(plant_fmu, controller_fmu) -> str | None:
+    """None when the native engine flies this pair, else why not: an FMI 2.0 pair it always
+    flies; a pair with an FMI 3.0 FMU only if its build imports FMI 3.0 (tried once per process
+    and pair: an older build's import refuses the modelDescription). Files that are not FMUs
+    are left to the session to report."""
+    versions = [_attribute(p, "fmiModelDescription", "fmiVersion")
+                for p in (plant_fmu, controller_fmu)]
+    if _ext is None or all(v in (None, "2.0") for v in versions):
+        return None
+    paths = [Path(p).resolve() for p in (plant_fmu, controller_fmu)]
+    key = tuple((str(p), p.stat().st_mtime_ns) for p in paths)
+    if key not in _LOADS:
+        try:
+            _ext.NativeSession(str(paths[0]), str(paths[1]), str(sc.PRESETS)).close()
+            _LOADS[key] = None
+        except ValueError as e:   # (e names the file and what the import said)
+            _LOADS[key] = f"this build of the native engine cannot load FMI 3.0 FMUs ({e})"
+    return _LOADS[key]
 
 
 def ours(plant_fmu, controller_fmu) -> bool:
@@ -166,7 +172,7 @@ class NativeSession:
 def session(engine, plant_fmu=sc.PLANT_FMU, controller_fmu=sc.CONTROLLER_FMU, workdir=None,
             note=None):
     """A session of ``engine``: "native", "fmpy", or None (native when the extension imports
-    and the FMUs are ours, of an FMI version it flies, else fmpy, with a one-line ``note``).
+    and flies the FMUs (ours, see :func:`refuses`), else fmpy, with a one-line ``note``).
     engine="native" when it cannot be used raises :class:`NativeUnavailable`."""
     from .master import Session
     name = resolve_engine(engine, plant_fmu, controller_fmu, note)
@@ -188,16 +194,16 @@ def resolve_engine(engine, plant_fmu=sc.PLANT_FMU, controller_fmu=sc.CONTROLLER_
             raise NativeUnavailable(
                 f"the native engine flies this repository's FMUs ({', '.join(IDENTIFIERS)}); "
                 f"{plant_fmu} / {controller_fmu} are not: use engine=\"fmpy\"")
-        why = _versions_flown(plant_fmu, controller_fmu)
+        why = refuses(plant_fmu, controller_fmu)
         if why is not None:
-            raise NativeUnavailable(f"{why}: use engine=\"fmpy\"")
+            raise NativeUnavailable(f"{why}; use engine=\"fmpy\"")
         return "native"
     if _ext is None:
         why = f"the native engine is not installed ({IMPORT_ERROR})"
     elif not ours(plant_fmu, controller_fmu):
         why = "the FMUs are not this repository's plant and controller"
     else:
-        why = _versions_flown(plant_fmu, controller_fmu)
+        why = refuses(plant_fmu, controller_fmu)
         if why is None:
             return "native"
     if note is not None:
