@@ -586,7 +586,26 @@ impl<M: Model> Instance<M> {
     }
 
     /// Look up `vr` for the access family, with an error naming the problem.
+    #[inline]
     fn var_for(&mut self, function: &str, vr: u32, access: Access) -> Result<&'static Var, Status> {
+        // the path of every valid get and set: a table lookup and a type check
+        if let Some(var) = M::VARIABLES.get(vr as usize) {
+            if access.accepts(var.ty) {
+                return Ok(var);
+            }
+        }
+        self.var_for_rest(function, vr, access)
+    }
+
+    /// [`Instance::var_for`] past the fast path: FMI 3.0's `time`, or the error.
+    #[cold]
+    #[inline(never)]
+    fn var_for_rest(
+        &mut self,
+        function: &str,
+        vr: u32,
+        access: Access,
+    ) -> Result<&'static Var, Status> {
         if self.face == Face::Fmi3 && vr == crate::model::time_vr::<M>() {
             return match access {
                 Access::Real => Ok(&crate::model::TIME),
@@ -599,15 +618,12 @@ impl<M: Model> Instance<M> {
         let Some(var) = M::VARIABLES.get(vr as usize) else {
             return Err(self.fail(format_args!("{function}: unknown value reference {vr}")));
         };
-        if !access.accepts(var.ty) {
-            return Err(self.fail(format_args!(
-                "{function}: {} (value reference {vr}) is of type {}, not {}",
-                var.name,
-                kind(var.ty),
-                access.name()
-            )));
-        }
-        Ok(var)
+        Err(self.fail(format_args!(
+            "{function}: {} (value reference {vr}) is of type {}, not {}",
+            var.name,
+            kind(var.ty),
+            access.name()
+        )))
     }
 
     /// The checks every get and set makes first: the state allows `function`, and there are
