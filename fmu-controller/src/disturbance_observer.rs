@@ -55,7 +55,18 @@ impl Do {
     /// One exact step of length `h` (derivation above): `r0`, `r1` the rate at the start and
     /// end of the step, `forcing = f(x_hat) + g u` held over it.
     pub fn step(&mut self, lambda: f64, h: f64, r0: f64, r1: f64, forcing: f64) {
-        let e = libm::exp(-lambda * h);
+        self.step_decayed(lambda, h, Self::decay(lambda, h), r0, r1, forcing);
+    }
+
+    /// The step's `E = exp(-lambda h)` (the same for every step of length `h`).
+    #[inline]
+    pub fn decay(lambda: f64, h: f64) -> f64 {
+        libm::exp(-lambda * h)
+    }
+
+    /// [`Self::step`] with its `E = Do::decay(lambda, h)` given.
+    #[inline]
+    pub fn step_decayed(&mut self, lambda: f64, h: f64, e: f64, r0: f64, r1: f64, forcing: f64) {
         let d0 = self.d_hat(lambda, r0);
         // d_hat1 = E d_hat0 + (1 - E)((r1 - r0)/h - F)
         let d1 = e * d0 + (1.0 - e) * ((r1 - r0) / h - forcing);

@@ -21,8 +21,20 @@ impl Dsc {
 
     /// One exact ZOH step: `s <- nu + (s - nu) exp(-h / tau)`.
     pub fn step(&mut self, nu: f64, h: f64, tau: f64) {
+        self.step_decayed(nu, Self::decay(h, tau));
+    }
+
+    /// The step's decay `exp(-h / tau)` (the same for every step of length `h`).
+    #[inline]
+    pub fn decay(h: f64, tau: f64) -> f64 {
+        libm::exp(-h / tau)
+    }
+
+    /// [`Self::step`] with its decay `e = Dsc::decay(h, tau)` given.
+    #[inline]
+    pub fn step_decayed(&mut self, nu: f64, e: f64) {
         // docs/model.md step 3, exact solution of tau s' = nu - s with nu held
-        self.s = nu + (self.s - nu) * libm::exp(-h / tau);
+        self.s = nu + (self.s - nu) * e;
     }
 
     /// The filter's rate `s' = (nu - s) / tau` (the term of the control law, docs/model.md step 5).

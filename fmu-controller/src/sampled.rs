@@ -104,6 +104,44 @@ pub struct Controller {
     /// not part of the FMU state).
     #[serde(skip)]
     phi_cache: PhiCache,
+    /// The DSC and DO decays of the internal step in use (a cache: not part of the FMU state).
+    #[serde(skip)]
+    decays: Decays,
+}
+
+/// `exp(-hs / tau)` of the DSC filters and `exp(-lambda_i hs)` of the disturbance observers
+/// for the `(hs, tau, lambda)` they were computed for: the same every step of a run, so
+/// computed once (recomputed when the key changes, and after a state restore).
+#[derive(Clone, Copy, Debug)]
+struct Decays {
+    key: (f64, f64, [f64; 6]),
+    /// `exp(-hs / tau)` (docs/model.md step 3).
+    dsc: f64,
+    /// `exp(-lambda_i hs)` (docs/model.md step 6).
+    dob: [f64; 6],
+}
+
+impl Default for Decays {
+    fn default() -> Self {
+        Decays {
+            key: (f64::NAN, f64::NAN, [f64::NAN; 6]),
+            dsc: f64::NAN,
+            dob: [f64::NAN; 6],
+        }
+    }
+}
+
+impl Decays {
+    /// The decays for the internal step `hs` and the parameters `tau`, `lambda`.
+    #[inline]
+    fn get(&mut self, hs: f64, tau: f64, lambda: &[f64; 6]) -> (f64, [f64; 6]) {
+        if self.key != (hs, tau, *lambda) {
+            self.dsc = Dsc::decay(hs, tau);
+            self.dob = std::array::from_fn(|i| Do::decay(lambda[i], hs));
+            self.key = (hs, tau, *lambda);
+        }
+        (self.dsc, self.dob)
+    }
 }
 
 impl Controller {
@@ -125,6 +163,7 @@ impl Controller {
             warner: SaturationWarner::default(),
             pending_start: false,
             phi_cache: PhiCache::default(),
+            decays: Decays::default(),
         }
     }
 
@@ -237,6 +276,8 @@ impl Controller {
             let eps = self.ch[i].noise.eps;
             self.phi_cache.get(i, p.beta1[i], p.beta2[i], eps, hs)
         });
+        // exp(-hs/tau) of the DSC filters, exp(-lambda hs) of the DOs
+        let (e_dsc, e_dob) = self.decays.get(hs, p.tau, &p.lambda);
         for j in 0..n {
             let (s0, s1) = (j as f64 / n as f64, (j + 1) as f64 / n as f64);
             let sm = 0.5 * (s0 + s1);
@@ -285,9 +326,10 @@ impl Controller {
                     c.r = lerp(self.rate_prev[i], rate_cur[i], s1);
                 }
                 // DO, exact step (docs/model.md step 6, disturbance_observer.rs)
-                c.dob.step(p.lambda[i], hs, r_old, c.r, forcing[i]);
+                c.dob
+                    .step_decayed(p.lambda[i], hs, e_dob[i], r_old, c.r, forcing[i]);
                 // DSC filter, exact ZOH step (docs/model.md step 3)
-                c.dsc.step(nu[i], hs, p.tau);
+                c.dsc.step_decayed(nu[i], e_dsc);
             }
             // command filters (docs/model.md step 1): positions and yaw on the raw reference at
             // t1, roll and pitch on the coupling's last phi_des, theta_des (held)
