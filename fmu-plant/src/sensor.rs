@@ -40,8 +40,13 @@ impl Sensor {
         s
     }
 
-    /// Draw the noise of the next communication point.
+    /// Draw the noise of the next communication point. Without noise (both standard
+    /// deviations 0, fixed for the instance's life) nothing is drawn: [`Self::measure`]
+    /// would use none of it.
     pub fn draw(&mut self) {
+        if self.std_pos == 0.0 && self.std_att == 0.0 {
+            return;
+        }
         for ni in self.n.iter_mut() {
             *ni = crate::normal::standard_normal(&mut self.rng);
         }
