@@ -65,11 +65,43 @@ pub enum Kind {
     BandLimited,
 }
 
+/// Where a ChaCha8 stream stands: seed, stream number and word position, all that decides
+/// its coming output. The generator itself carries a 256-byte block buffer that the layer
+/// would copy before every step; a held sample draws once per sample time, so it keeps only
+/// this and rebuilds the generator to draw. Its fields are the ones `ChaCha8Rng` serializes,
+/// in the same order: the FMU state keeps its format.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+struct StreamPos {
+    seed: [u8; 32],
+    stream: u64,
+    word_pos: u128,
+}
+
+impl StreamPos {
+    /// The position of `rng`.
+    fn of(rng: &ChaCha8Rng) -> Self {
+        StreamPos {
+            seed: rng.get_seed(),
+            stream: rng.get_stream(),
+            word_pos: rng.get_word_pos(),
+        }
+    }
+
+    /// The generator at this position (the same output as the one it was taken from).
+    fn rng(&self) -> ChaCha8Rng {
+        let mut rng = ChaCha8Rng::from_seed(self.seed);
+        rng.set_stream(self.stream);
+        rng.set_word_pos(self.word_pos);
+        rng
+    }
+}
+
 /// A random profile held over `[t0 + k Ts, t0 + (k + 1) Ts)`, drawn sequentially from its
 /// own generator so the sequence does not depend on the communication grid.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct HeldSampler {
-    rng: ChaCha8Rng,
+    /// The generator's position ([`StreamPos`]).
+    rng: StreamPos,
     kind: Kind,
     ts: f64,
     /// Index of the sample in `value`.
@@ -84,7 +116,7 @@ impl HeldSampler {
         rng.set_stream(stream);
         let value = draw(kind, ts, &mut rng);
         HeldSampler {
-            rng,
+            rng: StreamPos::of(&rng),
             kind,
             ts,
             k: 0,
@@ -93,11 +125,22 @@ impl HeldSampler {
     }
 
     /// Draw forward until the held sample is sample `k` (never goes back).
+    #[inline]
     pub fn advance_to(&mut self, k: u64) {
+        if self.k < k {
+            self.draw_to(k);
+        }
+    }
+
+    /// [`Self::advance_to`] when there is something to draw (once per sample time).
+    #[inline(never)]
+    fn draw_to(&mut self, k: u64) {
+        let mut rng = self.rng.rng();
         while self.k < k {
-            self.value = draw(self.kind, self.ts, &mut self.rng);
+            self.value = draw(self.kind, self.ts, &mut rng);
             self.k += 1;
         }
+        self.rng = StreamPos::of(&rng);
     }
 
     /// The sample index currently held.
@@ -139,7 +182,7 @@ fn draw(kind: Kind, ts: f64, rng: &mut impl Rng) -> f64 {
 }
 
 /// The built-in profiles of one instance: switch, start time and the three random channels.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Profiles {
     enabled: bool,
     t0: f64,
@@ -260,6 +303,7 @@ impl Profiles {
 #[allow(clippy::disallowed_methods, clippy::disallowed_types)] // std's functions as independent references
 mod tests {
     use super::*;
+    use rand::RngCore;
 
     const ONES: [f64; 6] = [1.0; 6];
     const ZEROS: [f64; 6] = [0.0; 6];
@@ -361,7 +405,7 @@ mod tests {
     fn sequences_are_sequential_per_channel() {
         // Jumping straight to sample 5 gives the same value as visiting 0..5.
         let mut a = HeldSampler::new(Kind::BandLimited, 1.0, 3, STREAM_PSI);
-        let mut b = a.clone();
+        let mut b = a;
         for k in 0..=5 {
             a.advance_to(k);
         }
@@ -372,6 +416,26 @@ mod tests {
         let c = HeldSampler::new(Kind::BandLimited, 1.0, 3, STREAM_PHI);
         let d = HeldSampler::new(Kind::BandLimited, 1.0, 3, STREAM_PSI);
         assert_ne!(c.value(), d.value());
+    }
+
+    #[test]
+    fn stream_position_is_the_generator() {
+        // the rebuilt generator draws what the original draws, and serializes as it does
+        let mut rng = ChaCha8Rng::seed_from_u64(42);
+        rng.set_stream(STREAM_PSI);
+        for _ in 0..37 {
+            rng.next_u32();
+        }
+        let pos = StreamPos::of(&rng);
+        assert_eq!(
+            postcard::to_allocvec(&pos).unwrap(),
+            postcard::to_allocvec(&rng).unwrap()
+        );
+        let mut again = pos.rng();
+        assert_eq!(again, rng);
+        for _ in 0..200 {
+            assert_eq!(again.next_u64(), rng.next_u64());
+        }
     }
 
     #[test]
