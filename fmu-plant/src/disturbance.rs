@@ -188,6 +188,30 @@ pub struct Profiles {
     t0: f64,
     /// `d_phi, d_theta, d_psi`.
     samplers: [HeldSampler; 3],
+    /// The last segment asked for (a cache: not part of the FMU state).
+    #[serde(skip)]
+    last: LastSegment,
+}
+
+/// What [`Profiles::segment`] found for the start `a` of its last call: asked again for the
+/// same `a` (the plant asks three times per step for two instants) it is the same, as
+/// nothing but `segment` moves the samplers. Rebuilt after a state restore (`a: None`).
+#[derive(Clone, Copy, Debug, Default)]
+struct LastSegment {
+    /// The bits of `a`.
+    a: Option<u64>,
+    held: [f64; 3],
+    y_step: f64,
+    z_ramp: bool,
+    /// `sin(0.1 a)` of `d_x` (with the profiles on).
+    sin_a: f64,
+}
+
+/// A cache compares equal whatever it holds: it is not part of the state.
+impl PartialEq for LastSegment {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
 }
 
 /// The disturbance acting on one segment between jump instants: the held parts fixed, the
@@ -203,6 +227,9 @@ pub struct Segment {
     z_ramp: bool,
     /// `d_phi, d_theta, d_psi` held samples on this segment.
     held: [f64; 3],
+    /// The bits of the segment's start `a`, and `sin(0.1 a)` there.
+    a: u64,
+    sin_a: f64,
 }
 
 impl Segment {
@@ -217,7 +244,11 @@ impl Segment {
         let e = &self.ext;
         [
             // docs/model.md, built-in profiles: d_x = sin(0.1 t)
-            g[0] * libm::sin(0.1 * t) + e[0],
+            g[0] * if t.to_bits() == self.a {
+                self.sin_a
+            } else {
+                libm::sin(0.1 * t)
+            } + e[0],
             // docs/model.md: d_y = 1 for t >= 50 s, else 0
             g[1] * self.y_step + e[1],
             // docs/model.md: d_z = 0.1 + 0.01 t for t < 100 s, else 0
@@ -244,6 +275,7 @@ impl Profiles {
                 HeldSampler::new(Kind::Uniform, TS_THETA, seed, STREAM_THETA),
                 HeldSampler::new(Kind::BandLimited, TS_PSI, seed, STREAM_PSI),
             ],
+            last: LastSegment::default(),
         }
     }
 
@@ -280,6 +312,25 @@ impl Profiles {
     /// The disturbance acting on the segment that starts at `a` (right-continuous): the
     /// random channels are advanced to the sample covering `a`.
     pub fn segment(&mut self, a: f64, gains: &[f64; 6], ext: &[f64; 6]) -> Segment {
+        if self.last.a != Some(a.to_bits()) {
+            self.last = self.find_segment(a);
+        }
+        let l = &self.last;
+        Segment {
+            enabled: self.enabled,
+            gains: *gains,
+            ext: *ext,
+            y_step: l.y_step,
+            z_ramp: l.z_ramp,
+            held: l.held,
+            a: a.to_bits(),
+            sin_a: l.sin_a,
+        }
+    }
+
+    /// The profile parts of the segment that starts at `a`, the random channels advanced to
+    /// the sample covering `a`.
+    fn find_segment(&mut self, a: f64) -> LastSegment {
         let tol = time_tol(a);
         let mut held = [0.0; 3];
         if self.enabled {
@@ -288,13 +339,17 @@ impl Profiles {
                 *h = s.value;
             }
         }
-        Segment {
-            enabled: self.enabled,
-            gains: *gains,
-            ext: *ext,
+        LastSegment {
+            a: Some(a.to_bits()),
+            held,
             y_step: if a + tol >= D_Y_STEP_TIME { 1.0 } else { 0.0 },
             z_ramp: a + tol < D_Z_END_TIME,
-            held,
+            // docs/model.md, built-in profiles: d_x = sin(0.1 t), at the start
+            sin_a: if self.enabled {
+                libm::sin(0.1 * a)
+            } else {
+                0.0
+            },
         }
     }
 }
