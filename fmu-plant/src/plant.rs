@@ -208,7 +208,20 @@ impl Plant {
     pub(crate) fn write_input_outputs(&mut self, v: &mut Values, t: f64) -> Result<(), ModelError> {
         let (w_cmd, ext) = read_inputs(v)?;
         let gains = read_gains(v)?;
-        let w = self.applied_now(&w_cmd);
+        self.write_input_outputs_of(v, t, &w_cmd, &ext, &gains);
+        Ok(())
+    }
+
+    /// [`Self::write_input_outputs`] with the inputs already read (`read_inputs`, `read_gains`).
+    fn write_input_outputs_of(
+        &mut self,
+        v: &mut Values,
+        t: f64,
+        w_cmd: &[f64; 4],
+        ext: &[f64; 6],
+        gains: &[f64; 6],
+    ) {
+        let w = self.applied_now(w_cmd);
         // docs/model.md, Plant: rotor mixing of the applied speeds
         let u = mix(self.p.b, self.p.d, &w);
         for (&r, wi) in vr::OMEGAS_APPLIED.iter().zip(w) {
@@ -223,11 +236,10 @@ impl Plant {
             v.set_real(vr::FS[i], u.f[i]);
             v.set_real(vr::TAUS[i], u.tau[i]);
         }
-        let d = self.profiles.segment(t, &gains, &ext).at(t);
+        let d = self.profiles.segment(t, gains, ext).at(t);
         for (&r, di) in vr::DS.iter().zip(d) {
             v.set_real(r, di);
         }
-        Ok(())
     }
 
     /// The rotor speeds applied now: the clamped command (`motor_tau = 0`) or the rotor state.
@@ -466,7 +478,9 @@ impl Plant {
         // A new communication point: new sensor noise, outputs at t + h.
         self.sensor.draw();
         self.write_state_outputs(v);
-        self.write_input_outputs(v, t_end)
+        // the inputs are those read at the start: the step writes outputs only
+        self.write_input_outputs_of(v, t_end, &w_cmd, &ext, &gains);
+        Ok(())
     }
 }
 
