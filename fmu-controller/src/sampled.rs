@@ -190,11 +190,12 @@ impl Controller {
         let start: [f64; 6] =
             std::array::from_fn(|i| VARIABLES[MEAS[i] as usize].start.unwrap_or(0.0));
         if startup::received(&y, &start) {
-            return self.compute(v, t0, 0.0, true, log);
+            return self.compute(&p, v, t0, 0.0, true, log);
         }
         // no sample yet (startup.rs): outputs from the start values, quietly, and hover
         self.pending_start = true;
         self.compute(
+            &p,
             v,
             t0,
             0.0,
@@ -266,7 +267,7 @@ impl Controller {
             let (applied, omega_r) = (self.applied, self.omega_r);
             self.start_observers(&y_cur, &rate_cur);
             self.ext_prev = ext_cur;
-            self.compute(v, t, 0.0, true, log)?;
+            self.compute(&p, v, t, 0.0, true, log)?;
             missed = Some(startup::difference(&self.applied, &applied));
             self.applied = applied;
             self.omega_r = omega_r;
@@ -348,7 +349,7 @@ impl Controller {
         self.y_prev = y_cur;
         self.rate_prev = rate_cur;
         self.ext_prev = ext_cur;
-        self.compute(v, t + h, h, false, log)?;
+        self.compute(&p, v, t + h, h, false, log)?;
         if let Some(d) = missed {
             // deliver the first step's missed command one step late (startup.rs)
             let p = self.par();
@@ -443,8 +444,9 @@ impl Controller {
         h: f64,
         first: bool,
     ) -> f64 {
-        let p = *self.par();
-        let c = &mut self.ch[i];
+        let Controller { par, ch, .. } = self;
+        let p = par.as_ref().expect("initialized");
+        let c = &mut ch[i];
         if first {
             // docs/model.md "Reference": z1(0) = r(0), z2(0) = 0
             c.cf = Levant::on_reference(reference);
@@ -490,18 +492,19 @@ impl Controller {
         }
     }
 
-    /// The control at time `t` from the current state, and the outputs.
+    /// The control at time `t` from the current state, and the outputs (`p`: the instance's
+    /// parameters, `self.par`).
     fn compute(
         &mut self,
+        p: &Params,
         v: &mut Values,
         t: f64,
         h: f64,
         first: bool,
         log: &mut Log,
     ) -> Result<(), ModelError> {
-        let p = *self.par();
         let ext: [f64; 4] = std::array::from_fn(|i| v.real(EXT[i]));
-        let rf = Self::reference_at(&p, t, &ext);
+        let rf = Self::reference_at(p, t, &ext);
         let f = self.drift();
         // position channels: virtual accelerations U_x, U_y, U_z (g = 1)
         let u_x = self.channel_law(X, rf[0], f[X], 1.0, h, first);
