@@ -65,11 +65,43 @@ pub enum Kind {
     BandLimited,
 }
 
+/// Where a ChaCha8 stream stands: seed, stream number and word position, all that decides
+/// its coming output. The generator itself carries a 256-byte block buffer that the layer
+/// would copy before every step; a held sample draws once per sample time, so it keeps only
+/// this and rebuilds the generator to draw. Its fields are the ones `ChaCha8Rng` serializes,
+/// in the same order: the FMU state keeps its format.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+struct StreamPos {
+    seed: [u8; 32],
+    stream: u64,
+    word_pos: u128,
+}
+
+impl StreamPos {
+    /// The position of `rng`.
+    fn of(rng: &ChaCha8Rng) -> Self {
+        StreamPos {
+            seed: rng.get_seed(),
+            stream: rng.get_stream(),
+            word_pos: rng.get_word_pos(),
+        }
+    }
+
+    /// The generator at this position (the same output as the one it was taken from).
+    fn rng(&self) -> ChaCha8Rng {
+        let mut rng = ChaCha8Rng::from_seed(self.seed);
+        rng.set_stream(self.stream);
+        rng.set_word_pos(self.word_pos);
+        rng
+    }
+}
+
 /// A random profile held over `[t0 + k Ts, t0 + (k + 1) Ts)`, drawn sequentially from its
 /// own generator so the sequence does not depend on the communication grid.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct HeldSampler {
-    rng: ChaCha8Rng,
+    /// The generator's position ([`StreamPos`]).
+    rng: StreamPos,
     kind: Kind,
     ts: f64,
     /// Index of the sample in `value`.
@@ -84,7 +116,7 @@ impl HeldSampler {
         rng.set_stream(stream);
         let value = draw(kind, ts, &mut rng);
         HeldSampler {
-            rng,
+            rng: StreamPos::of(&rng),
             kind,
             ts,
             k: 0,
@@ -93,11 +125,22 @@ impl HeldSampler {
     }
 
     /// Draw forward until the held sample is sample `k` (never goes back).
+    #[inline]
     pub fn advance_to(&mut self, k: u64) {
+        if self.k < k {
+            self.draw_to(k);
+        }
+    }
+
+    /// [`Self::advance_to`] when there is something to draw (once per sample time).
+    #[inline(never)]
+    fn draw_to(&mut self, k: u64) {
+        let mut rng = self.rng.rng();
         while self.k < k {
-            self.value = draw(self.kind, self.ts, &mut self.rng);
+            self.value = draw(self.kind, self.ts, &mut rng);
             self.k += 1;
         }
+        self.rng = StreamPos::of(&rng);
     }
 
     /// The sample index currently held.
@@ -139,12 +182,36 @@ fn draw(kind: Kind, ts: f64, rng: &mut impl Rng) -> f64 {
 }
 
 /// The built-in profiles of one instance: switch, start time and the three random channels.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Profiles {
     enabled: bool,
     t0: f64,
     /// `d_phi, d_theta, d_psi`.
     samplers: [HeldSampler; 3],
+    /// The last segment asked for (a cache: not part of the FMU state).
+    #[serde(skip)]
+    last: LastSegment,
+}
+
+/// What [`Profiles::segment`] found for the start `a` of its last call: asked again for the
+/// same `a` (the plant asks three times per step for two instants) it is the same, as
+/// nothing but `segment` moves the samplers. Rebuilt after a state restore (`a: None`).
+#[derive(Clone, Copy, Debug, Default)]
+struct LastSegment {
+    /// The bits of `a`.
+    a: Option<u64>,
+    held: [f64; 3],
+    y_step: f64,
+    z_ramp: bool,
+    /// `sin(0.1 a)` of `d_x` (with the profiles on).
+    sin_a: f64,
+}
+
+/// A cache compares equal whatever it holds: it is not part of the state.
+impl PartialEq for LastSegment {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
 }
 
 /// The disturbance acting on one segment between jump instants: the held parts fixed, the
@@ -160,6 +227,9 @@ pub struct Segment {
     z_ramp: bool,
     /// `d_phi, d_theta, d_psi` held samples on this segment.
     held: [f64; 3],
+    /// The bits of the segment's start `a`, and `sin(0.1 a)` there.
+    a: u64,
+    sin_a: f64,
 }
 
 impl Segment {
@@ -174,7 +244,11 @@ impl Segment {
         let e = &self.ext;
         [
             // docs/model.md, built-in profiles: d_x = sin(0.1 t)
-            g[0] * libm::sin(0.1 * t) + e[0],
+            g[0] * if t.to_bits() == self.a {
+                self.sin_a
+            } else {
+                libm::sin(0.1 * t)
+            } + e[0],
             // docs/model.md: d_y = 1 for t >= 50 s, else 0
             g[1] * self.y_step + e[1],
             // docs/model.md: d_z = 0.1 + 0.01 t for t < 100 s, else 0
@@ -201,6 +275,7 @@ impl Profiles {
                 HeldSampler::new(Kind::Uniform, TS_THETA, seed, STREAM_THETA),
                 HeldSampler::new(Kind::BandLimited, TS_PSI, seed, STREAM_PSI),
             ],
+            last: LastSegment::default(),
         }
     }
 
@@ -237,6 +312,25 @@ impl Profiles {
     /// The disturbance acting on the segment that starts at `a` (right-continuous): the
     /// random channels are advanced to the sample covering `a`.
     pub fn segment(&mut self, a: f64, gains: &[f64; 6], ext: &[f64; 6]) -> Segment {
+        if self.last.a != Some(a.to_bits()) {
+            self.last = self.find_segment(a);
+        }
+        let l = &self.last;
+        Segment {
+            enabled: self.enabled,
+            gains: *gains,
+            ext: *ext,
+            y_step: l.y_step,
+            z_ramp: l.z_ramp,
+            held: l.held,
+            a: a.to_bits(),
+            sin_a: l.sin_a,
+        }
+    }
+
+    /// The profile parts of the segment that starts at `a`, the random channels advanced to
+    /// the sample covering `a`.
+    fn find_segment(&mut self, a: f64) -> LastSegment {
         let tol = time_tol(a);
         let mut held = [0.0; 3];
         if self.enabled {
@@ -245,13 +339,17 @@ impl Profiles {
                 *h = s.value;
             }
         }
-        Segment {
-            enabled: self.enabled,
-            gains: *gains,
-            ext: *ext,
+        LastSegment {
+            a: Some(a.to_bits()),
+            held,
             y_step: if a + tol >= D_Y_STEP_TIME { 1.0 } else { 0.0 },
             z_ramp: a + tol < D_Z_END_TIME,
-            held,
+            // docs/model.md, built-in profiles: d_x = sin(0.1 t), at the start
+            sin_a: if self.enabled {
+                libm::sin(0.1 * a)
+            } else {
+                0.0
+            },
         }
     }
 }
@@ -260,6 +358,7 @@ impl Profiles {
 #[allow(clippy::disallowed_methods, clippy::disallowed_types)] // std's functions as independent references
 mod tests {
     use super::*;
+    use rand::RngCore;
 
     const ONES: [f64; 6] = [1.0; 6];
     const ZEROS: [f64; 6] = [0.0; 6];
@@ -361,7 +460,7 @@ mod tests {
     fn sequences_are_sequential_per_channel() {
         // Jumping straight to sample 5 gives the same value as visiting 0..5.
         let mut a = HeldSampler::new(Kind::BandLimited, 1.0, 3, STREAM_PSI);
-        let mut b = a.clone();
+        let mut b = a;
         for k in 0..=5 {
             a.advance_to(k);
         }
@@ -372,6 +471,26 @@ mod tests {
         let c = HeldSampler::new(Kind::BandLimited, 1.0, 3, STREAM_PHI);
         let d = HeldSampler::new(Kind::BandLimited, 1.0, 3, STREAM_PSI);
         assert_ne!(c.value(), d.value());
+    }
+
+    #[test]
+    fn stream_position_is_the_generator() {
+        // the rebuilt generator draws what the original draws, and serializes as it does
+        let mut rng = ChaCha8Rng::seed_from_u64(42);
+        rng.set_stream(STREAM_PSI);
+        for _ in 0..37 {
+            rng.next_u32();
+        }
+        let pos = StreamPos::of(&rng);
+        assert_eq!(
+            postcard::to_allocvec(&pos).unwrap(),
+            postcard::to_allocvec(&rng).unwrap()
+        );
+        let mut again = pos.rng();
+        assert_eq!(again, rng);
+        for _ in 0..200 {
+            assert_eq!(again.next_u64(), rng.next_u64());
+        }
     }
 
     #[test]
