@@ -20,7 +20,7 @@
 
 // No unsafe code in the model, in any module. The FMI entry points that `export_fmi2!` and `export_fmi3!` emit
 // (`#[no_mangle]`, raw pointers) are the layer's code: rustc does not report lints inside the
-// expansion of another crate's macro, so they compile under this `forbid` (docs/fmi2-layer.md).
+// expansion of another crate's macro, so they compile under this `forbid` (docs/fmi-layer.md).
 #![forbid(unsafe_code)]
 
 pub mod adaptive_eps;

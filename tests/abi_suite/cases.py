@@ -1,7 +1,7 @@
 """The cases of the C-ABI suite. Each case is tiny and runs in its own process (runner.py), so
 that a crash is seen as a crash. A case returns a dict of observations (for the report) and
 raises AssertionError when a status differs from what the FMI 2.0 standard (spec.py) or
-docs/fmi2-layer.md requires.
+docs/fmi-layer.md requires.
 
 Case ids: ``<group>/<FMU>/...``; ``cases()`` lists them all.
 """
@@ -736,7 +736,7 @@ def case_debug_logging(key, variant):
         check(any("fmi2DoStep" in m.message for m in i.messages[n0:]), "no call log")
     elif variant == "off_then_error":
         # debug logging off: an error (and a discard) is still reported, with its reason;
-        # nothing else is (docs/fmi2-layer.md "Logging")
+        # nothing else is (docs/fmi-layer.md "Logging")
         st = i.call("fmi2SetDebugLogging", 0, 0, None)
         eq_status(st, OK, "fmi2SetDebugLogging(off)")
         i.step()

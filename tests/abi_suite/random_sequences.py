@@ -45,7 +45,7 @@ TUNABLE = {"QuadrotorPlant": "dist_gain_x", "QuadrotorController": None}
 
 
 class Model:
-    """What the standard (and, for misuse, docs/fmi2-layer.md) says the instance holds."""
+    """What the standard (and, for misuse, docs/fmi-layer.md) says the instance holds."""
 
     def __init__(self):
         self.phase = spec.INST

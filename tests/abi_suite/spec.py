@@ -5,7 +5,7 @@ Columns of the standard's table used here: instantiated, initializationMode, ste
 stepFailed, terminated, error (stepInProgress and stepCanceled never occur: fmi2DoStep is
 synchronous, canRunAsynchronuously = false).
 
-What the standard leaves to the FMU and this suite takes from docs/fmi2-layer.md:
+What the standard leaves to the FMU and this suite takes from docs/fmi-layer.md:
 - a function called in a state where the table does not allow it returns fmi2Error and
   changes nothing (the instance stays in its state);
 - optional functions the FMUs declare unsupported (providesDirectionalDerivative = false,

@@ -11,7 +11,7 @@ fmi3DoStep returned fmi3Discard with terminateSimulation = true (the standard: t
 must then call fmi3Terminate; it may also read values, reset, or restore an FMU state).
 
 What the standard leaves to the FMU and this suite takes from the brief of the FMI 3.0 face
-(docs/fmi2-layer.md for the shared rules):
+(docs/fmi-layer.md for the shared rules):
 - a function called in a state where it is not allowed returns fmi3Error and changes nothing;
 - the optional functions the FMUs declare unsupported, the event/clock/configuration
   functions, and every model-exchange function return fmi3Error in every state;

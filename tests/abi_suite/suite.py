@@ -181,7 +181,7 @@ def _main(a) -> int:
         recs = run_exec(ids, a.jobs, a.timeout, dict(os.environ))
     wall = time.monotonic() - t0
     for r in recs:
-        # no component, no logger: the reason must be on stderr (docs/fmi2-layer.md)
+        # no component, no logger: the reason must be on stderr (docs/fmi-layer.md)
         # (an instance of the other FMI face is live: its logger is told instead)
         parts = r["id"].split("/")
         if parts[0] == "component" and not parts[3].endswith("FreeInstance") \
