@@ -3,7 +3,7 @@
 Every part runs in child processes, so that a crash of an FMU is a failed test here, not a
 dead pytest:
   - the ctypes case suite (one process per case, 30 s timeout each): crash 0, hang 0, every
-    status as the FMI 2.0 standard / docs/fmi2-layer.md require (known FMU defects are listed
+    status as the FMI 2.0 standard / docs/fmi-layer.md require (known FMU defects are listed
     in tests/abi_suite/suite.py KNOWN and reported, not failed);
   - random FMI call sequences against a model of the state machine (hypothesis;
     $ABI_HYPOTHESIS_EXAMPLES examples per FMU, 200 by default);
