@@ -245,6 +245,21 @@ def test_one_worker_gives_the_same_table(two_workers, work):
     assert (d1 / "flights.csv").read_bytes() == (d2 / "flights.csv").read_bytes()
 
 
+def test_an_fmi3_scenario_flies_the_fmi3_pair_to_the_same_table(two_workers, work):
+    """A campaign whose scenario says "fmi_version": "3.0" flies dist/fmi3/ (the FMI 3.0 pair,
+    both engines can fly it) and gives the FMI 2.0 campaign's table, byte for byte."""
+    c2, d2, _ = two_workers
+    scen = json.loads((ROOT / "scenarios" / "paper_mission.json").read_text())
+    c3 = spec.load_campaign(_write(work, {**SMALL, "scenario": {**scen, "fmi_version": "3.0"}},
+                                   "small3.json"))
+    assert c3.models.paths["plant"] == ROOT / "dist" / "fmi3" / "QuadrotorPlant.fmu"
+    assert c3.models.paths["controller"] == ROOT / "dist" / "fmi3" / "QuadrotorController.fmu"
+    assert c2.models.paths["plant"] == ROOT / "dist" / "QuadrotorPlant.fmu"
+    d3 = work / "fmi3"
+    engine.run_campaign(c3, d3, workers=1, progress=False, log=lambda m: None)
+    assert (d3 / "flights.csv").read_bytes() == (d2 / "flights.csv").read_bytes()
+
+
 def test_killed_campaign_resumes_to_the_same_table(two_workers, work):
     _, d2, _ = two_workers
     f = _write(work, SMALL)

@@ -688,8 +688,8 @@ impl<M: Model> Instance<M> {
     }
 
     /// Whether `var` may be set now; `Err` holds the reason.
+    #[inline]
     fn settable(&self, var: &Var) -> Result<(), String> {
-        let f = self.face.names().exit_initialization_mode;
         let phase = self.phase;
         let before_init = matches!(phase, Phase::Instantiated | Phase::InitializationMode);
         let ok = match (var.causality, var.variability) {
@@ -702,8 +702,18 @@ impl<M: Model> Instance<M> {
             _ => false,
         };
         if ok {
-            return Ok(());
+            Ok(())
+        } else {
+            Err(self.not_settable(var))
         }
+    }
+
+    /// Why `var` cannot be set now (the message of [`Instance::settable`]).
+    #[cold]
+    #[inline(never)]
+    fn not_settable(&self, var: &Var) -> String {
+        let f = self.face.names().exit_initialization_mode;
+        let phase = self.phase;
         let what = match (var.causality, var.variability) {
             (_, Variability::Constant) => "a constant".to_string(),
             (Causality::Parameter, Variability::Fixed) => {
@@ -715,10 +725,7 @@ impl<M: Model> Instance<M> {
             (Causality::Independent, _) => "the independent variable".to_string(),
             (c, v) => format!("{c:?}/{v:?}"),
         };
-        Err(format!(
-            "{} is {what} and cannot be set in state {phase}",
-            var.name
-        ))
+        format!("{} is {what} and cannot be set in state {phase}", var.name)
     }
 
     pub(crate) fn set_raw(

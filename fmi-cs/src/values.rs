@@ -105,7 +105,27 @@ impl Values {
 
 /// Whether a stored slot is a legal value for `var` (finite, in range, integral for
 /// integer types, a declared item for enumerations). `Err` holds the reason.
+#[inline]
 pub fn check_value(
+    var: &Var,
+    x: f64,
+    enum_items: Option<&[(&str, i32, &str)]>,
+) -> Result<(), String> {
+    // the path of every valid value: finite, within the bounds, not an enumeration
+    if x.is_finite()
+        && var.min.is_none_or(|m| x >= m)
+        && var.max.is_none_or(|m| x <= m)
+        && !matches!(var.ty, VarType::Enumeration(_))
+    {
+        return Ok(());
+    }
+    check_value_rest(var, x, enum_items)
+}
+
+/// [`check_value`] past the fast path: an enumeration's items, or the error.
+#[cold]
+#[inline(never)]
+fn check_value_rest(
     var: &Var,
     x: f64,
     enum_items: Option<&[(&str, i32, &str)]>,

@@ -39,8 +39,11 @@ def parser():
                    help="discard the chunks of the folder when they belong to another campaign "
                         "definition (otherwise that is an error)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
-    p.add_argument("--plant", type=Path, default=sp.PLANT_FMU, help="plant FMU")
-    p.add_argument("--controller", type=Path, default=sp.CONTROLLER_FMU, help="controller FMU")
+    p.add_argument("--plant", type=Path, default=None,
+                   help="plant FMU (default: the scenario's pair, dist/QuadrotorPlant.fmu or "
+                        "with \"fmi_version\": \"3.0\" dist/fmi3/QuadrotorPlant.fmu)")
+    p.add_argument("--controller", type=Path, default=None,
+                   help="controller FMU (default: the scenario's pair, as --plant)")
     p.add_argument("--engine", choices=("native", "fmpy"), default=None,
                    help="the loop each worker flies: native (the Rust master's, quadsim_native; "
                         "the default when it is installed) or fmpy; the same table either way "
@@ -66,9 +69,8 @@ def main(argv=None) -> int:
         extra.append(f"--duration {args.duration:g}")
     if args.out is not None:
         extra.append(f"--out {args.out}")
-    for opt, val, default in (("--plant", args.plant, sp.PLANT_FMU),
-                              ("--controller", args.controller, sp.CONTROLLER_FMU)):
-        if Path(val).resolve() != Path(default).resolve():
+    for opt, val in (("--plant", args.plant), ("--controller", args.controller)):
+        if val is not None:
             extra.append(f"{opt} {val}")
     c.replay_args = " ".join(extra)
     if args.replay is not None:

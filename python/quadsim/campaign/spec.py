@@ -216,10 +216,11 @@ def _variants(spec):
     return [spec]
 
 
-def load_campaign(path_or_dict, flights=None, duration=None, plant_fmu=PLANT_FMU,
-                  controller_fmu=CONTROLLER_FMU) -> Campaign:
+def load_campaign(path_or_dict, flights=None, duration=None, plant_fmu=None,
+                  controller_fmu=None) -> Campaign:
     """Read and check a campaign (a JSON file or a dict). ``flights``/``duration`` override the
-    file's (for a quick look at a big campaign)."""
+    file's (for a quick look at a big campaign). FMUs not given are the scenario's pair: FMI 2.0
+    ``dist/<id>.fmu``, or FMI 3.0 ``dist/fmi3/<id>.fmu`` with ``"fmi_version": "3.0"``."""
     if isinstance(path_or_dict, dict):
         raw, src, here, stem = copy.deepcopy(path_or_dict), "campaign", Path.cwd(), "campaign"
     else:
@@ -257,14 +258,19 @@ def _load(raw, src, here, stem, flights, duration, plant_fmu, controller_fmu):
         scen = found
     elif not isinstance(scen, dict):
         raise CampaignError("scenario must be a file name or a scenario object")
-    models = Models(plant_fmu, controller_fmu)
+    from quadsim.scenario import FROM_SCENARIO, fmu_pair
+    pf = FROM_SCENARIO if plant_fmu is None else plant_fmu
+    cf = FROM_SCENARIO if controller_fmu is None else controller_fmu
     try:
-        base = qs.load_scenario(scen, plant_fmu, controller_fmu)
+        base = qs.load_scenario(scen, pf, cf)
         dur = duration if duration is not None else raw.get("duration")
         if dur is not None:
-            base = qs.load_scenario({**base, "duration": dur}, plant_fmu, controller_fmu)
+            base = qs.load_scenario({**base, "duration": dur}, pf, cf)
     except qs.ScenarioError as e:
         raise CampaignError(f"scenario: {e}") from None
+    # the files the flights fly: the ones given, else the scenario's pair (its fmi_version)
+    plant_fmu, controller_fmu = fmu_pair(base, plant_fmu, controller_fmu)
+    models = Models(plant_fmu, controller_fmu)
 
     inputs = raw.get("inputs", {})
     _check_keys("inputs", inputs, INPUT_KEYS)
