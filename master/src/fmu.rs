@@ -225,7 +225,7 @@ impl Fmu {
             msg,
         };
         let version = fmi::import::peek_descr_path(path)
-            .map_err(|e| fail(format!("cannot read its modelDescription.xml: {e}")))?
+            .map_err(|e| fail(format!("the fmi crate cannot import it: {e}")))?
             .fmi_version;
         let (import, archive) = if version.starts_with("3.") {
             let i: Fmi3Import = fmi::import::from_path(path)

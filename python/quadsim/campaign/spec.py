@@ -79,6 +79,9 @@ def load_preset(name):
 
 
 # ---- the FMUs as the client sees them ------------------------------------------------------
+FMI3_TYPES = {"Float64": "Real", "Int32": "Integer"}
+
+
 class Models:
     """The two modelDescription.xml (for names, types, ranges and start values)."""
 
@@ -92,6 +95,10 @@ class Models:
         self.vars = {}
         for role, p in self.paths.items():
             md = read_model_description(str(p), validate=False)
+            for v in md.modelVariables:
+                # the checks below speak FMI 2.0's type names; FMI 3.0 calls the same
+                # variables Float64 and Int32
+                v.type = FMI3_TYPES.get(v.type, v.type)
             self.vars[role] = {v.name: v for v in md.modelVariables}
         self.sha256 = {r: hashlib.sha256(p.read_bytes()).hexdigest() for r, p in self.paths.items()}
 
