@@ -226,12 +226,12 @@ fn fly_pair<SP: Slave, SC: Slave>(
 
 fn assert_none(what: &str, n: Counts) {
     let names = [
-        "plant fmi2DoStep",
-        "plant fmi2SetReal",
-        "plant fmi2GetReal",
-        "controller fmi2DoStep",
-        "controller fmi2SetReal",
-        "controller fmi2GetReal",
+        "plant DoStep",
+        "plant SetReal/SetFloat64",
+        "plant GetReal/GetFloat64",
+        "controller DoStep",
+        "controller SetReal/SetFloat64",
+        "controller GetReal/GetFloat64",
     ];
     for (c, name) in n.iter().zip(names) {
         assert_eq!(*c, 0, "{what}: {name} allocated {c} times");
@@ -240,48 +240,32 @@ fn assert_none(what: &str, n: Counts) {
 
 #[test]
 fn hot_path_does_not_allocate() {
-    // 20 s of the paper mission at 1 ms (take-off, d_psi jumps, the 15 s jumps)
-    assert_none("defaults", fly(&[], &[], 1e-3, 20_000));
-    // sensor noise on, several internal steps per communication step in both FMUs
-    assert_none(
-        "noise, 4 internal steps",
-        fly(
-            &[
-                ("noise_std_pos", 1e-3),
-                ("noise_std_att", 1e-4),
-                ("max_internal_step", 2.5e-4),
-            ],
-            &[("max_internal_step", 2.5e-4)],
-            1e-3,
-            20_000,
-        ),
-    );
-    // a 10 ms communication step: 10 internal steps, steps that straddle jump instants
-    assert_none("h = 10 ms", fly(&[], &[], 1e-2, 2_000));
+    type Fly = fn(&[(&str, f64)], &[(&str, f64)], f64, usize) -> Counts;
+    for (face, fly) in [("FMI 2.0", fly as Fly), ("FMI 3.0", fly3 as Fly)] {
+        // 20 s of the paper mission at 1 ms (take-off, d_psi jumps, the 15 s jumps)
+        assert_none(&format!("{face}, defaults"), fly(&[], &[], 1e-3, 20_000));
+        // sensor noise on, several internal steps per communication step in both FMUs
+        assert_none(
+            &format!("{face}, noise, 4 internal steps"),
+            fly(
+                &[
+                    ("noise_std_pos", 1e-3),
+                    ("noise_std_att", 1e-4),
+                    ("max_internal_step", 2.5e-4),
+                ],
+                &[("max_internal_step", 2.5e-4)],
+                1e-3,
+                20_000,
+            ),
+        );
+        // a 10 ms communication step: 10 internal steps, steps that straddle jump instants
+        assert_none(&format!("{face}, h = 10 ms"), fly(&[], &[], 1e-2, 2_000));
+    }
     // the counter does see allocations
     let before = allocs();
     let probe = std::hint::black_box(vec![0u8; 16]);
     assert!(allocs() > before);
     drop(probe);
-}
-
-#[test]
-fn hot_path_does_not_allocate_fmi3() {
-    assert_none("FMI 3.0, defaults", fly3(&[], &[], 1e-3, 20_000));
-    assert_none(
-        "FMI 3.0, noise, 4 internal steps",
-        fly3(
-            &[
-                ("noise_std_pos", 1e-3),
-                ("noise_std_att", 1e-4),
-                ("max_internal_step", 2.5e-4),
-            ],
-            &[("max_internal_step", 2.5e-4)],
-            1e-3,
-            20_000,
-        ),
-    );
-    assert_none("FMI 3.0, h = 10 ms", fly3(&[], &[], 1e-2, 2_000));
 }
 
 /// `fmi2GetBoolean` (e.g. `rotor_saturated`, `on_ground` read every step) does not allocate

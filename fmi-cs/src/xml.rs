@@ -6,7 +6,7 @@ use quick_xml::Writer;
 use sha2::{Digest, Sha256};
 
 use crate::log::STANDARD_CATEGORIES;
-use crate::model::{Causality, Initial, Model, Var, VarType, Variability};
+use crate::model::{Causality, EnumType, Initial, Model, Var, VarType, Variability};
 
 pub(crate) type W = Writer<Vec<u8>>;
 pub(crate) type Attrs = Vec<(&'static str, String)>;
@@ -237,6 +237,27 @@ pub(crate) fn write_unit_definitions(
     elem(w, "UnitDefinitions", &vec![], Some(&defs))
 }
 
+/// The `Item`s of an enumeration type (the same in FMI 2.0 and FMI 3.0).
+pub(crate) fn write_items(w: &mut W, t: &EnumType) -> io::Result<()> {
+    for (name, value, desc) in t.items {
+        let mut a: Attrs = vec![("name", name.to_string()), ("value", value.to_string())];
+        if !desc.is_empty() {
+            a.push(("description", desc.to_string()));
+        }
+        elem(w, "Item", &a, None)?;
+    }
+    Ok(())
+}
+
+/// `name` and `description` of an enumeration type's element.
+pub(crate) fn type_attrs(t: &EnumType) -> Attrs {
+    let mut a: Attrs = vec![("name", t.name.to_string())];
+    if !t.description.is_empty() {
+        a.push(("description", t.description.to_string()));
+    }
+    a
+}
+
 /// `LogCategories`: the layer's standard categories, then the model's.
 pub(crate) fn write_log_categories<M: Model>(w: &mut W) -> io::Result<()> {
     let cats = |w: &mut W| -> io::Result<()> {
@@ -295,24 +316,14 @@ fn write_md<M: Model>(guid: &str) -> io::Result<Vec<u8>> {
             let types = |w: &mut W| -> io::Result<()> {
                 for t in info.enum_types {
                     let items = |w: &mut W| -> io::Result<()> {
-                        let en = |w: &mut W| -> io::Result<()> {
-                            for (name, value, desc) in t.items {
-                                let mut a: Attrs =
-                                    vec![("name", name.to_string()), ("value", value.to_string())];
-                                if !desc.is_empty() {
-                                    a.push(("description", desc.to_string()));
-                                }
-                                elem(w, "Item", &a, None)?;
-                            }
-                            Ok(())
-                        };
-                        elem(w, "Enumeration", &vec![], Some(&en))
+                        elem(
+                            w,
+                            "Enumeration",
+                            &vec![],
+                            Some(&|w: &mut W| write_items(w, t)),
+                        )
                     };
-                    let mut a: Attrs = vec![("name", t.name.to_string())];
-                    if !t.description.is_empty() {
-                        a.push(("description", t.description.to_string()));
-                    }
-                    elem(w, "SimpleType", &a, Some(&items))?;
+                    elem(w, "SimpleType", &type_attrs(t), Some(&items))?;
                 }
                 Ok(())
             };

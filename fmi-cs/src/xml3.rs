@@ -10,8 +10,8 @@ use quick_xml::Writer;
 
 use crate::model::{time_vr, Causality, Initial, Model, Var, VarType, TIME};
 use crate::xml::{
-    causality_str, elem, hash_guid, initial_str, real_str, start_str, variability_str,
-    write_log_categories, write_unit_definitions, Attrs, W,
+    causality_str, elem, hash_guid, initial_str, real_str, start_str, type_attrs, variability_str,
+    write_items, write_log_categories, write_unit_definitions, Attrs, W,
 };
 
 fn write_variable<M: Model>(w: &mut W, v: &Var, vr: u32) -> io::Result<()> {
@@ -114,22 +114,8 @@ fn write_md<M: Model>(token: &str) -> io::Result<Vec<u8>> {
                     elem(w, "Float64Type", &a, None)?;
                 }
                 for t in info.enum_types {
-                    let items = |w: &mut W| -> io::Result<()> {
-                        for (name, value, desc) in t.items {
-                            let mut a: Attrs =
-                                vec![("name", name.to_string()), ("value", value.to_string())];
-                            if !desc.is_empty() {
-                                a.push(("description", desc.to_string()));
-                            }
-                            elem(w, "Item", &a, None)?;
-                        }
-                        Ok(())
-                    };
-                    let mut a: Attrs = vec![("name", t.name.to_string())];
-                    if !t.description.is_empty() {
-                        a.push(("description", t.description.to_string()));
-                    }
-                    elem(w, "EnumerationType", &a, Some(&items))?;
+                    let items = |w: &mut W| write_items(w, t);
+                    elem(w, "EnumerationType", &type_attrs(t), Some(&items))?;
                 }
                 Ok(())
             };

@@ -144,10 +144,8 @@ impl OutSet {
             )?;
         }
         if !self.enum_vrs.is_empty() {
-            // the loop's names are FMI 2.0 ones; an FMI 3.0 side's are translated when the
-            // failure ends the run (cosim::fmi3_names): this one becomes fmi3GetInt64
             let call = if S::FMI3 {
-                "fmi2GetInt64(all outputs)"
+                "fmi3GetInt64(all outputs)"
             } else {
                 "fmi2GetInteger(all enumeration outputs)"
             };
