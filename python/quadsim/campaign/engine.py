@@ -35,7 +35,8 @@ OUTPUT_COLUMNS = ["completed", "failed", "failure_kind", "failure_reason", "fail
                   "max_err_z", "max_err", "max_abs_roll", "max_abs_pitch", "saturation_time_s",
                   "warnings"]
 TIMING_COLUMNS = ["_wall_s", "_reused", "_pid", "_worker"]
-PAUSE_ENV = "CAMPAIGN_TEST_PAUSE_AFTER_CHUNK"   # test aid: seconds to wait after each chunk
+PAUSE_ENV = "CAMPAIGN_TEST_PAUSE_AFTER_CHUNK"
+WORKER_MALLOC_TRIM_THRESHOLD = 1 << 28   # bytes (glibc's M_TRIM_THRESHOLD of the workers)   # test aid: seconds to wait after each chunk
 
 
 class CampaignInterrupted(Exception):
@@ -166,7 +167,14 @@ def start_client(scheduler=None, workers=None):
     # flight takes about 20 % longer with it on (0.52 against 0.42 s median, 60 flights of the
     # paper mission); nothing of the campaign uses the profiles. The nannies hand this config
     # to their worker processes.
-    with dask.config.set({"distributed.worker.profile.enabled": False}):
+    # Dask also starts its workers with MALLOC_TRIM_THRESHOLD_=65536: glibc then gives every
+    # freed block of more than 64 KiB back to the kernel, and a flight's metrics (arrays of
+    # 120 001 rows, about 1 MB each) fault their pages in anew every time: 54 against 19 ms of
+    # metrics per flight. The workers keep their freed memory instead (they hold one flight's
+    # arrays at a time: tens of MB).
+    with dask.config.set({"distributed.worker.profile.enabled": False,
+                          "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_":
+                              WORKER_MALLOC_TRIM_THRESHOLD}):
         cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
                                dashboard_address=None, silence_logs=logging.ERROR,
                                env={"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1",
