@@ -36,7 +36,27 @@ OUTPUT_COLUMNS = ["completed", "failed", "failure_kind", "failure_reason", "fail
                   "warnings"]
 TIMING_COLUMNS = ["_wall_s", "_reused", "_pid", "_worker"]
 PAUSE_ENV = "CAMPAIGN_TEST_PAUSE_AFTER_CHUNK"
-WORKER_MALLOC_TRIM_THRESHOLD = 1 << 28   # bytes (glibc's M_TRIM_THRESHOLD of the workers)   # test aid: seconds to wait after each chunk
+# The Dask settings of a campaign's LocalCluster, where Dask's defaults cost the flights time:
+LOCAL_CLUSTER_CONFIG = {
+    # the statistical profiler samples every worker thread 100 times a second: a native flight
+    # took about 20 % longer with it on (0.52 against 0.42 s median, 60 flights of the paper
+    # mission); nothing of the campaign uses the profiles
+    "distributed.worker.profile.enabled": False,
+    # Dask starts its workers with MALLOC_TRIM_THRESHOLD_=65536: glibc then gives every freed
+    # block of more than 64 KiB back to the kernel, and a flight's metrics (arrays of 120 001
+    # rows, about 1 MB each) fault their pages in anew every time: 54 against 19 ms of metrics
+    # per flight. The workers keep their freed memory instead (256 MiB before glibc trims;
+    # a worker holds one flight's arrays at a time, tens of MB)
+    "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": 1 << 28,
+    # the periodic callbacks of every process: the event-loop watchdog every 20 ms, the system
+    # monitor every 0.5 s, the nannies' memory check every 0.1 s, work stealing every second
+    # (the scheduler's queue already hands each free worker the next flight). Idle, a
+    # 2-worker cluster spent 2.4 s of CPU in 20 s with Dask's values, 0.4 s with these
+    "distributed.admin.tick.interval": "1s",
+    "distributed.admin.system-monitor.interval": "5s",
+    "distributed.worker.memory.monitor-interval": "1s",
+    "distributed.scheduler.work-stealing": False,
+}   # test aid: seconds to wait after each chunk
 
 
 class CampaignInterrupted(Exception):
@@ -163,18 +183,8 @@ def start_client(scheduler=None, workers=None):
         _ship_package(client)
         return client, None
     n = workers or os.cpu_count() or 1
-    # Dask's statistical profiler samples every worker thread 100 times a second: a native
-    # flight takes about 20 % longer with it on (0.52 against 0.42 s median, 60 flights of the
-    # paper mission); nothing of the campaign uses the profiles. The nannies hand this config
-    # to their worker processes.
-    # Dask also starts its workers with MALLOC_TRIM_THRESHOLD_=65536: glibc then gives every
-    # freed block of more than 64 KiB back to the kernel, and a flight's metrics (arrays of
-    # 120 001 rows, about 1 MB each) fault their pages in anew every time: 54 against 19 ms of
-    # metrics per flight. The workers keep their freed memory instead (they hold one flight's
-    # arrays at a time: tens of MB).
-    with dask.config.set({"distributed.worker.profile.enabled": False,
-                          "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_":
-                              WORKER_MALLOC_TRIM_THRESHOLD}):
+    # (the nannies hand LOCAL_CLUSTER_CONFIG to their worker processes)
+    with dask.config.set(LOCAL_CLUSTER_CONFIG):
         cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
                                dashboard_address=None, silence_logs=logging.ERROR,
                                env={"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1",
