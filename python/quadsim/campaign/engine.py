@@ -42,12 +42,15 @@ LOCAL_CLUSTER_CONFIG = {
     # took about 20 % longer with it on (0.52 against 0.42 s median, 60 flights of the paper
     # mission); nothing of the campaign uses the profiles
     "distributed.worker.profile.enabled": False,
-    # Dask starts its workers with MALLOC_TRIM_THRESHOLD_=65536: glibc then gives every freed
-    # block of more than 64 KiB back to the kernel, and a flight's metrics (arrays of 120 001
-    # rows, about 1 MB each) fault their pages in anew every time: 54 against 19 ms of metrics
-    # per flight. The workers keep their freed memory instead (256 MiB before glibc trims;
-    # a worker holds one flight's arrays at a time, tens of MB)
+    # Dask starts its workers with MALLOC_TRIM_THRESHOLD_=65536, which also turns glibc's
+    # adaptive mmap threshold off: every block of more than 128 KiB is then mapped and unmapped
+    # again, and a flight's arrays (120 001 rows, about 1 MB a column) fault their pages in
+    # anew every time. Measured on 8 paper-mission flights: 120 000 page faults and 52 ms of
+    # metrics per flight, against 15 000 and 17 ms with blocks up to 32 MiB (glibc's largest
+    # mmap threshold) taken from the heap and 256 MiB kept before glibc trims (a worker holds
+    # one flight's arrays at a time: tens of MB)
     "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": 1 << 28,
+    "distributed.nanny.pre-spawn-environ.MALLOC_MMAP_THRESHOLD_": 1 << 25,
     # the periodic callbacks of every process: the event-loop watchdog every 20 ms, the system
     # monitor every 0.5 s, the nannies' memory check every 0.1 s, work stealing every second
     # (the scheduler's queue already hands each free worker the next flight). Idle, a
