@@ -112,6 +112,61 @@ pub struct Instance<M: Model> {
     pub(crate) last_successful_time: f64,
     /// A value was set since the outputs were last computed.
     dirty: bool,
+    /// The fast paths of `fmi2GetReal` / `fmi2SetReal` in step mode, from `M::VARIABLES`.
+    fast: FastTable,
+}
+
+/// Per value reference, what the get and set fast paths check, in two compact arrays (built
+/// from the variable table at instantiation): the full checks of [`Instance::get_typed`] and
+/// [`Instance::set_typed`] run only when a value misses them (and give the error).
+#[derive(Clone)]
+struct FastTable {
+    /// The variable is a Real (what `fmi2GetReal` may read).
+    real: Box<[bool]>,
+    /// `(min, max)` of a Real that step mode may set (an input or a tunable parameter),
+    /// -inf / +inf where undeclared; NaN for every other variable (no value passes).
+    step_set: Box<[(f64, f64)]>,
+}
+
+impl FastTable {
+    fn of(vars: &[Var]) -> Self {
+        let real = vars.iter().map(|v| v.ty == VarType::Real).collect();
+        let step_set = vars
+            .iter()
+            .map(|v| {
+                let settable = v.variability != Variability::Constant
+                    && (v.causality == Causality::Input
+                        || (v.causality == Causality::Parameter
+                            && v.variability == Variability::Tunable));
+                if v.ty == VarType::Real && settable {
+                    (
+                        v.min.unwrap_or(f64::NEG_INFINITY),
+                        v.max.unwrap_or(f64::INFINITY),
+                    )
+                } else {
+                    (f64::NAN, f64::NAN)
+                }
+            })
+            .collect();
+        FastTable { real, step_set }
+    }
+}
+
+/// Whether every slot is finite: `0 * x` is zero for a finite `x` and NaN for an infinite or
+/// NaN one, summed in eight independent lanes (so the loop vectorizes; the order of the sums
+/// does not matter).
+fn all_finite(vals: &[f64]) -> bool {
+    let mut acc = [0.0f64; 8];
+    let mut chunks = vals.chunks_exact(8);
+    for c in &mut chunks {
+        for j in 0..8 {
+            acc[j] += c[j] * 0.0;
+        }
+    }
+    for (j, &x) in chunks.remainder().iter().enumerate() {
+        acc[j] += x * 0.0;
+    }
+    acc.iter().sum::<f64>() == 0.0
 }
 
 fn kind(ty: VarType) -> &'static str {
@@ -191,6 +246,7 @@ impl<M: Model> Instance<M> {
             tolerance: None,
             last_successful_time: 0.0,
             dirty: true,
+            fast: FastTable::of(M::VARIABLES),
         }
     }
 
@@ -414,12 +470,7 @@ impl<M: Model> Instance<M> {
     fn first_non_finite(&self) -> Option<&'static Var> {
         // One contiguous pass over the slots (a non-short-circuit OR reduction, vectorized);
         // the table is read only to name the culprit.
-        if !self
-            .values
-            .as_slice()
-            .iter()
-            .fold(false, |bad, x| bad | !x.is_finite())
-        {
+        if all_finite(self.values.as_slice()) {
             return None;
         }
         M::VARIABLES
@@ -651,6 +702,20 @@ impl<M: Model> Instance<M> {
         vrs: &[u32],
         out: &mut [f64],
     ) -> Status {
+        // the path of the master's every step: Reals read in step mode, outputs up to date
+        if access == Access::Real
+            && self.phase == Phase::StepComplete
+            && !self.dirty
+            && vrs.len() == out.len()
+            && vrs
+                .iter()
+                .all(|&vr| self.fast.real.get(vr as usize) == Some(&true))
+        {
+            for (o, &vr) in out.iter_mut().zip(vrs) {
+                *o = self.values.raw(vr);
+            }
+            return Status::Ok;
+        }
         self.get_typed(function, access, vrs, out, |x| x)
     }
 
@@ -735,6 +800,25 @@ impl<M: Model> Instance<M> {
         vrs: &[u32],
         vals: &[f64],
     ) -> Status {
+        // the path of the master's every step: inputs set in step mode, finite, in bounds
+        if access == Access::Real
+            && self.phase == Phase::StepComplete
+            && vrs.len() == vals.len()
+            && vrs.iter().zip(vals).all(|(&vr, &x)| {
+                self.fast
+                    .step_set
+                    .get(vr as usize)
+                    .is_some_and(|&(lo, hi)| x >= lo && x <= hi && x.is_finite())
+            })
+        {
+            for (&vr, &x) in vrs.iter().zip(vals) {
+                self.values.set_raw(vr, x);
+            }
+            if !vrs.is_empty() {
+                self.dirty = true;
+            }
+            return Status::Ok;
+        }
         self.set_typed(function, access, vrs, vals, |x| x)
     }
 
@@ -1095,5 +1179,55 @@ pub(crate) fn enum_items<M: Model>(
     match var.ty {
         VarType::Enumeration(t) => M::INFO.enum_types.get(t).map(|e| e.items),
         _ => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{all_finite, FastTable};
+    use crate::model::Var;
+
+    #[test]
+    fn fast_table_admits_only_reals_step_mode_may_set() {
+        let vars = [
+            Var::param(0, "k", 2.0, "1/s", "fixed").min(0.0),
+            Var::param(1, "gain", 1.0, "1", "tunable, bounded")
+                .tunable()
+                .range(-2.0, 3.0),
+            Var::input(2, "u", 0.5, "m/s", "input"),
+            Var::output(3, "y", "m", "output"),
+            Var::int_param(4, "n", 3, "integer").range(0.0, 10.0),
+        ];
+        let t = FastTable::of(&vars);
+        assert_eq!(&*t.real, &[true, true, true, true, false]);
+        assert_eq!(t.step_set[1], (-2.0, 3.0));
+        assert_eq!(t.step_set[2], (f64::NEG_INFINITY, f64::INFINITY));
+        for i in [0, 3, 4] {
+            let (lo, hi) = t.step_set[i];
+            assert!(lo.is_nan() && hi.is_nan(), "{}", vars[i].name);
+        }
+    }
+
+    #[test]
+    fn all_finite_finds_every_non_finite_slot() {
+        // every length around the eight lanes, a non-finite value in every position
+        for n in 0..40 {
+            let ok: Vec<f64> = (0..n).map(|i| (i as f64 - 7.5) * 1e300).collect();
+            assert!(all_finite(&ok), "n = {n}");
+            for i in 0..n {
+                for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                    let mut v = ok.clone();
+                    v[i] = bad;
+                    assert!(!all_finite(&v), "n = {n}, slot {i} = {bad}");
+                }
+            }
+        }
+        // the largest finite values and the subnormals are finite
+        assert!(all_finite(&[
+            f64::MAX,
+            f64::MIN,
+            f64::MIN_POSITIVE / 2.0,
+            -0.0
+        ]));
     }
 }

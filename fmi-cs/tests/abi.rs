@@ -1042,3 +1042,30 @@ fn free_then_instantiate_again() {
         assert_eq!(unsafe { abi::do_step::<Toy>(c, 0.1, 0.1, 0) }, ERROR);
     }
 }
+
+#[test]
+fn step_mode_sets_only_inputs_and_tunable_parameters() {
+    let msgs = Messages::new();
+    let c = in_state(StepComplete, &msgs);
+    unsafe {
+        // a tunable parameter and an input together: both applied, the feedthrough updated
+        let vrs = [vr::GAIN, vr::U];
+        assert_eq!(
+            abi::set_real::<Toy>(c, vrs.as_ptr(), 2, [3.0, 2.0].as_ptr()),
+            OK
+        );
+        assert_eq!(get(c, vr::Z), 6.0);
+        // a fixed parameter is refused after initialization, and nothing of the call applied
+        let vrs = [vr::U, vr::K];
+        assert_eq!(
+            abi::set_real::<Toy>(c, vrs.as_ptr(), 2, [5.0, 1.0].as_ptr()),
+            ERROR
+        );
+        assert!(msgs.contains("k is a fixed parameter"));
+        assert_eq!(get(c, vr::U), 2.0);
+        // a value reference past the table is refused by name
+        assert_eq!(abi::set_real::<Toy>(c, &999, 1, &1.0), ERROR);
+        assert!(msgs.contains("unknown value reference 999"));
+        abi::free_instance::<Toy>(c);
+    }
+}
