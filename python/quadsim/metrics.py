@@ -61,11 +61,13 @@ def tracking(res, settle=SETTLE) -> dict:
     win = t >= s["start_time"] + settle_time(s, settle)
     e = [c(f"plant.{a}") - c(f"controller.ref_{a}") for a in AXES]
     ew = np.column_stack(e)[win]                  # (rows in the window, 3)
-    norm = np.sqrt(np.sum(ew ** 2, axis=1))
+    sq = np.sum(ew ** 2, axis=1)                  # squared 3-D error of each row
+    norm = np.sqrt(sq)
+    e_win = [ew[:, i].copy() for i in range(len(AXES))]   # each axis, contiguous
     return {"window": win,
-            "rmse": {a: _rms(e[i][win]) for i, a in enumerate(AXES)},
-            "max_error": {a: _max_abs(e[i][win]) for i, a in enumerate(AXES)},
-            "rmse_pos": float(np.sqrt(np.mean(np.sum(ew ** 2, axis=1)))) if len(ew) else None,
+            "rmse": {a: _rms(e_win[i]) for i, a in enumerate(AXES)},
+            "max_error": {a: _max_abs(e_win[i]) for i, a in enumerate(AXES)},
+            "rmse_pos": float(np.sqrt(np.mean(sq))) if len(ew) else None,
             "norm": norm,
             "max_error_pos": float(norm.max()) if len(norm) else None}
 

@@ -11,7 +11,8 @@ loop) or ``fmpy`` (``quadsim.master.Session``); both give the same rows, bit for
   (after a flight that ended in fmi2Error or fmi2Fatal, or after a failed reset, the instance is
   freed and a new one made instead: the session's rule);
 * a flight records only what its table row needs (``quadsim.metrics.FLIGHT_COLUMNS``) and
-  returns that row, computed by ``quadsim.metrics.flight_row``.
+  returns that row, computed by ``quadsim.metrics.flight_row`` (the session's summary leaves
+  out the scenario's verdict, which the row does not use).
 """
 
 from __future__ import annotations
@@ -76,7 +77,7 @@ class Pair:
     def fly(self, spec: dict) -> dict:
         """Fly one flight (a spec made by campaign.spec.worker_spec); return its result row."""
         wall0 = time.perf_counter()
-        res = self.session.fly(spec["scenario"], outputs=FLIGHT_COLUMNS)
+        res = self.session.fly(spec["scenario"], outputs=FLIGHT_COLUMNS, verdict=False)
         self.flights += 1
         out = flight_row(res, spec["settle_time"], **spec["failure"])
         out["warnings"] = int(sum(res.summary["warnings"].values()))
