@@ -180,13 +180,13 @@ class Session:
             out[role].append(v)
         return out["plant"], out["controller"]
 
-    def fly(self, scenario, progress=False, outputs=None, verdict=True) -> Result:
+    def fly(self, scenario, progress=False, outputs=None, with_verdict=True) -> Result:
         """Fly a scenario (path, dict or the result of :func:`load_scenario`); nothing written.
 
         ``outputs``: the columns to record (``["plant.x", ...]``; default every output, and then
         the summary has every figure of merit of quadsim.metrics; with a subset it has only the
         run's facts: ok, error, steps, rows, warnings, and the limits and the verdict when the
-        subset has :data:`quadsim.metrics.VERDICT_COLUMNS`). ``verdict=False`` leaves the limits
+        subset has :data:`quadsim.metrics.VERDICT_COLUMNS`). ``with_verdict=False`` leaves the limits
         and the verdict out of the summary (a campaign's row does not use them). Raises :class:`ScenarioError` for a bad
         scenario; an FMU failure during the run does not raise: it ends the run, ``ok`` is False
         and ``error`` says which call failed, when, and what the FMU logged."""
@@ -395,7 +395,7 @@ class Session:
             warnings={"plant": plant.logger.counts["warning"],
                       "controller": ctrl.logger.counts["warning"]},
             first_warnings=plant.logger.first_warnings[:5] + ctrl.logger.first_warnings[:5],
-            ctrl_values=ctrl_values, verdict=verdict)
+            ctrl_values=ctrl_values, with_verdict=with_verdict)
         return res
 
 
@@ -411,10 +411,10 @@ def error_text(message: str, logs: dict) -> str:
 
 def flight_summary(res: Result, *, recorded_all: bool, error, steps_planned: int, steps_done: int,
                    rows: int, wall_time_s: float, warnings: dict, first_warnings: list,
-                   ctrl_values=(), verdict=True) -> dict:
+                   ctrl_values=(), with_verdict=True) -> dict:
     """``Result.summary`` of a flight, whichever engine flew it (the fmpy :class:`Session` or
     :class:`quadsim.native.NativeSession`): the figures of merit of quadsim.metrics when every
-    output was recorded, the run's facts, and (unless ``verdict`` is False) the limits and the
+    output was recorded, the run's facts, and (unless ``with_verdict`` is False) the limits and the
     verdict when the columns of :data:`quadsim.metrics.VERDICT_COLUMNS` were recorded."""
     out = {}
     if recorded_all:
@@ -430,7 +430,7 @@ def flight_summary(res: Result, *, recorded_all: bool, error, steps_planned: int
         "warnings": warnings,
         "first_warnings": first_warnings,
     })
-    if verdict and all(col in res.columns for col in VERDICT_COLUMNS):
+    if with_verdict and all(col in res.columns for col in VERDICT_COLUMNS):
         out["limits"] = dict(res.scenario["limits"])
         out["verdict"] = verdict(res, error)
     return out

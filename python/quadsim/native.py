@@ -140,7 +140,7 @@ class NativeSession:
         except ValueError as e:
             raise sc.ScenarioError(str(e)) from None
 
-    def fly(self, scenario, progress=False, outputs=None, verdict=True) -> Result:
+    def fly(self, scenario, progress=False, outputs=None, with_verdict=True) -> Result:
         """Fly a scenario (path, dict or the result of :func:`quadsim.load_scenario`), as
         :meth:`quadsim.master.Session.fly` does (``progress`` is accepted and ignored: a flight
         takes a fraction of a second)."""
@@ -166,7 +166,7 @@ class NativeSession:
             res, recorded_all=outputs is None, error=err, steps_planned=r["steps_planned"],
             steps_done=r["steps_done"], rows=r["rows"], wall_time_s=r["wall_time_s"],
             warnings=dict(r["warnings"]), first_warnings=fw["plant"][:5] + fw["controller"][:5],
-            verdict=verdict)
+            with_verdict=with_verdict)
         return res
 
 

@@ -77,7 +77,7 @@ class Pair:
     def fly(self, spec: dict) -> dict:
         """Fly one flight (a spec made by campaign.spec.worker_spec); return its result row."""
         wall0 = time.perf_counter()
-        res = self.session.fly(spec["scenario"], outputs=FLIGHT_COLUMNS, verdict=False)
+        res = self.session.fly(spec["scenario"], outputs=FLIGHT_COLUMNS, with_verdict=False)
         self.flights += 1
         out = flight_row(res, spec["settle_time"], **spec["failure"])
         out["warnings"] = int(sum(res.summary["warnings"].values()))
