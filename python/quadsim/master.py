@@ -186,10 +186,11 @@ class Session:
         ``outputs``: the columns to record (``["plant.x", ...]``; default every output, and then
         the summary has every figure of merit of quadsim.metrics; with a subset it has only the
         run's facts: ok, error, steps, rows, warnings, and the limits and the verdict when the
-        subset has :data:`quadsim.metrics.VERDICT_COLUMNS`). ``with_verdict=False`` leaves the limits
-        and the verdict out of the summary (a campaign's row does not use them). Raises :class:`ScenarioError` for a bad
-        scenario; an FMU failure during the run does not raise: it ends the run, ``ok`` is False
-        and ``error`` says which call failed, when, and what the FMU logged."""
+        subset has :data:`quadsim.metrics.VERDICT_COLUMNS`). ``with_verdict=False`` leaves the
+        limits and the verdict out of the summary (a campaign's row does not use them).
+        Raises :class:`ScenarioError` for a bad scenario; an FMU failure during the run does not
+        raise: it ends the run, ``ok`` is False and ``error`` says which call failed, when, and
+        what the FMU logged."""
         if self.closed:
             raise RuntimeError("the session is closed")
         s = sc.load_scenario(scenario, plant_fmu=None, controller_fmu=None)
