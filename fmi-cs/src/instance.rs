@@ -121,8 +121,9 @@ pub struct Instance<M: Model> {
 /// [`Instance::set_typed`] run only when a value misses them (and give the error).
 #[derive(Clone)]
 struct FastTable {
-    /// The variable is a Real (what `fmi2GetReal` may read).
-    real: Box<[bool]>,
+    /// The variable's type, and whether it is an output of the state alone (no
+    /// `ModelStructure` dependency on an input: a get needs no refresh after a set).
+    get: Box<[(VarType, bool)]>,
     /// `(min, max)` of a Real that step mode may set (an input or a tunable parameter),
     /// -inf / +inf where undeclared; NaN for every other variable (no value passes).
     step_set: Box<[(f64, f64)]>,
@@ -130,7 +131,13 @@ struct FastTable {
 
 impl FastTable {
     fn of(vars: &[Var]) -> Self {
-        let real = vars.iter().map(|v| v.ty == VarType::Real).collect();
+        let get = vars
+            .iter()
+            .map(|v| {
+                let state_only = v.causality == Causality::Output && v.depends_on.is_empty();
+                (v.ty, state_only)
+            })
+            .collect();
         let step_set = vars
             .iter()
             .map(|v| {
@@ -148,7 +155,7 @@ impl FastTable {
                 }
             })
             .collect();
-        FastTable { real, step_set }
+        FastTable { get, step_set }
     }
 }
 
@@ -702,20 +709,6 @@ impl<M: Model> Instance<M> {
         vrs: &[u32],
         out: &mut [f64],
     ) -> Status {
-        // the path of the master's every step: Reals read in step mode, outputs up to date
-        if access == Access::Real
-            && self.phase == Phase::StepComplete
-            && !self.dirty
-            && vrs.len() == out.len()
-            && vrs
-                .iter()
-                .all(|&vr| self.fast.real.get(vr as usize) == Some(&true))
-        {
-            for (o, &vr) in out.iter_mut().zip(vrs) {
-                *o = self.values.raw(vr);
-            }
-            return Status::Ok;
-        }
         self.get_typed(function, access, vrs, out, |x| x)
     }
 
@@ -729,6 +722,25 @@ impl<M: Model> Instance<M> {
         out: &mut [T],
         conv: impl Fn(f64) -> T,
     ) -> Status {
+        // the path of the master's every step: values of the right type read in step mode,
+        // up to date (no set since the outputs were computed, or outputs of the state alone:
+        // the refresh is left to whatever reads an input-dependent value, or to the step)
+        if self.phase == Phase::StepComplete
+            && vrs.len() == out.len()
+            && vrs.iter().all(|&vr| {
+                self.fast
+                    .get
+                    .get(vr as usize)
+                    .is_some_and(|&(ty, state_only)| {
+                        access.accepts(ty) && (state_only || !self.dirty)
+                    })
+            })
+        {
+            for (o, &vr) in out.iter_mut().zip(vrs) {
+                *o = conv(self.values.raw(vr));
+            }
+            return Status::Ok;
+        }
         if let Err(s) = self.check_call(function, allowed::GET, vrs.len(), out.len()) {
             return s;
         }
@@ -1185,7 +1197,7 @@ pub(crate) fn enum_items<M: Model>(
 #[cfg(test)]
 mod tests {
     use super::{all_finite, FastTable};
-    use crate::model::Var;
+    use crate::model::{Var, VarType};
 
     #[test]
     fn fast_table_admits_only_reals_step_mode_may_set() {
@@ -1198,8 +1210,23 @@ mod tests {
             Var::output(3, "y", "m", "output"),
             Var::int_param(4, "n", 3, "integer").range(0.0, 10.0),
         ];
+        let vars_z = [Var::output(5, "z", "m/s", "feedthrough").depends(&[2])];
         let t = FastTable::of(&vars);
-        assert_eq!(&*t.real, &[true, true, true, true, false]);
+        let types: Vec<VarType> = t.get.iter().map(|g| g.0).collect();
+        assert_eq!(
+            types,
+            [
+                VarType::Real,
+                VarType::Real,
+                VarType::Real,
+                VarType::Real,
+                VarType::Integer
+            ]
+        );
+        // only an output without input dependencies is read without a refresh
+        let state_only: Vec<bool> = t.get.iter().map(|g| g.1).collect();
+        assert_eq!(state_only, [false, false, false, true, false]);
+        assert!(!FastTable::of(&vars_z).get[0].1);
         assert_eq!(t.step_set[1], (-2.0, 3.0));
         assert_eq!(t.step_set[2], (f64::NEG_INFINITY, f64::INFINITY));
         for i in [0, 3, 4] {
