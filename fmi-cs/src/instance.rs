@@ -121,9 +121,10 @@ pub struct Instance<M: Model> {
 /// [`Instance::set_typed`] run only when a value misses them (and give the error).
 #[derive(Clone)]
 struct FastTable {
-    /// The variable's type, and whether it is an output of the state alone (no
-    /// `ModelStructure` dependency on an input: a get needs no refresh after a set).
-    get: Box<[(VarType, bool)]>,
+    /// The variable's getter family ([`Access::mask`]), plus [`STATE_ONLY`] for an output
+    /// of the state alone (no `ModelStructure` dependency on an input: a get needs no
+    /// refresh after a set).
+    get: Box<[u8]>,
     /// `(min, max)` of a Real that step mode may set (an input or a tunable parameter),
     /// -inf / +inf where undeclared; NaN for every other variable (no value passes).
     step_set: Box<[(f64, f64)]>,
@@ -135,7 +136,7 @@ impl FastTable {
             .iter()
             .map(|v| {
                 let state_only = v.causality == Causality::Output && v.depends_on.is_empty();
-                (v.ty, state_only)
+                type_bit(v.ty) | if state_only { STATE_ONLY } else { 0 }
             })
             .collect();
         let step_set = vars
@@ -156,6 +157,19 @@ impl FastTable {
             })
             .collect();
         FastTable { get, step_set }
+    }
+}
+
+/// [`FastTable::get`]: an output that depends on the state alone.
+const STATE_ONLY: u8 = 0x10;
+
+/// [`FastTable::get`]: the bit of a variable's type (what [`Access::mask`] selects).
+fn type_bit(ty: VarType) -> u8 {
+    match ty {
+        VarType::Real => 0x1,
+        VarType::Integer => 0x2,
+        VarType::Boolean => 0x4,
+        VarType::Enumeration(_) => 0x8,
     }
 }
 
@@ -209,6 +223,16 @@ impl Access {
                 | (Access::Int64, VarType::Enumeration(_))
                 | (Access::Boolean, VarType::Boolean)
         )
+    }
+    /// The [`type_bit`]s of the types [`Access::accepts`].
+    fn mask(self) -> u8 {
+        match self {
+            Access::Real => 0x1,
+            Access::Integer => 0x2 | 0x8,
+            Access::Int32 => 0x2,
+            Access::Int64 => 0x8,
+            Access::Boolean => 0x4,
+        }
     }
     fn name(self) -> &'static str {
         match self {
@@ -725,15 +749,14 @@ impl<M: Model> Instance<M> {
         // the path of the master's every step: values of the right type read in step mode,
         // up to date (no set since the outputs were computed, or outputs of the state alone:
         // the refresh is left to whatever reads an input-dependent value, or to the step)
+        let (mask, fresh) = (access.mask(), !self.dirty);
         if self.phase == Phase::StepComplete
             && vrs.len() == out.len()
             && vrs.iter().all(|&vr| {
                 self.fast
                     .get
                     .get(vr as usize)
-                    .is_some_and(|&(ty, state_only)| {
-                        access.accepts(ty) && (state_only || !self.dirty)
-                    })
+                    .is_some_and(|&g| g & mask != 0 && (fresh || g & STATE_ONLY != 0))
             })
         {
             for (o, &vr) in out.iter_mut().zip(vrs) {
@@ -1196,8 +1219,31 @@ pub(crate) fn enum_items<M: Model>(
 
 #[cfg(test)]
 mod tests {
-    use super::{all_finite, FastTable};
-    use crate::model::{Var, VarType};
+    use super::{all_finite, Access, FastTable, STATE_ONLY};
+    use crate::model::Var;
+
+    #[test]
+    fn access_mask_selects_what_access_accepts() {
+        use super::type_bit;
+        use crate::model::VarType;
+        let types = [
+            VarType::Real,
+            VarType::Integer,
+            VarType::Boolean,
+            VarType::Enumeration(0),
+        ];
+        for a in [
+            Access::Real,
+            Access::Integer,
+            Access::Int32,
+            Access::Int64,
+            Access::Boolean,
+        ] {
+            for ty in types {
+                assert_eq!(a.accepts(ty), a.mask() & type_bit(ty) != 0, "{a:?} {ty:?}");
+            }
+        }
+    }
 
     #[test]
     fn fast_table_admits_only_reals_step_mode_may_set() {
@@ -1212,21 +1258,15 @@ mod tests {
         ];
         let vars_z = [Var::output(5, "z", "m/s", "feedthrough").depends(&[2])];
         let t = FastTable::of(&vars);
-        let types: Vec<VarType> = t.get.iter().map(|g| g.0).collect();
-        assert_eq!(
-            types,
-            [
-                VarType::Real,
-                VarType::Real,
-                VarType::Real,
-                VarType::Real,
-                VarType::Integer
-            ]
-        );
+        let real = Access::Real.mask();
+        let readable: Vec<bool> = t.get.iter().map(|g| g & real != 0).collect();
+        assert_eq!(readable, [true, true, true, true, false]);
+        assert!(t.get[4] & Access::Integer.mask() != 0 && t.get[4] & Access::Int32.mask() != 0);
+        assert!(t.get[4] & (Access::Int64.mask() | Access::Boolean.mask()) == 0);
         // only an output without input dependencies is read without a refresh
-        let state_only: Vec<bool> = t.get.iter().map(|g| g.1).collect();
+        let state_only: Vec<bool> = t.get.iter().map(|g| g & STATE_ONLY != 0).collect();
         assert_eq!(state_only, [false, false, false, true, false]);
-        assert!(!FastTable::of(&vars_z).get[0].1);
+        assert!(FastTable::of(&vars_z).get[0] & STATE_ONLY == 0);
         assert_eq!(t.step_set[1], (-2.0, 3.0));
         assert_eq!(t.step_set[2], (f64::NEG_INFINITY, f64::INFINITY));
         for i in [0, 3, 4] {
