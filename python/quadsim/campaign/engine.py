@@ -35,7 +35,7 @@ OUTPUT_COLUMNS = ["completed", "failed", "failure_kind", "failure_reason", "fail
                   "max_err_z", "max_err", "max_abs_roll", "max_abs_pitch", "saturation_time_s",
                   "warnings"]
 TIMING_COLUMNS = ["_wall_s", "_reused", "_pid", "_worker"]
-PAUSE_ENV = "CAMPAIGN_TEST_PAUSE_AFTER_CHUNK"
+PAUSE_ENV = "CAMPAIGN_TEST_PAUSE_AFTER_CHUNK"   # test aid: seconds to wait after each chunk
 # The Dask settings of a campaign's LocalCluster, where Dask's defaults cost the flights time:
 LOCAL_CLUSTER_CONFIG = {
     # the statistical profiler samples every worker thread 100 times a second: a native flight
@@ -52,14 +52,18 @@ LOCAL_CLUSTER_CONFIG = {
     "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": 1 << 28,
     "distributed.nanny.pre-spawn-environ.MALLOC_MMAP_THRESHOLD_": 1 << 25,
     # the periodic callbacks of every process: the event-loop watchdog every 20 ms, the system
-    # monitor every 0.5 s, the nannies' memory check every 0.1 s, work stealing every second
-    # (the scheduler's queue already hands each free worker the next flight). Idle, a
-    # 2-worker cluster spent 2.4 s of CPU in 20 s with Dask's values, 0.4 s with these
+    # monitor every 0.5 s, the nannies' memory check every 0.1 s. Idle, a 2-worker cluster
+    # spent 2.4 s of CPU in 20 s with Dask's values, 0.4 s with these (and work stealing off)
     "distributed.admin.tick.interval": "1s",
     "distributed.admin.system-monitor.interval": "5s",
     "distributed.worker.memory.monitor-interval": "1s",
-    "distributed.scheduler.work-stealing": False,
-}   # test aid: seconds to wait after each chunk
+    # every flight goes to a worker at once instead of waiting in the scheduler's queue until
+    # one is free: with both cores flying, the scheduler answered a finished flight late and
+    # the worker idled meanwhile (200 paper-mission flights: 32 - 35 s against 28 - 30 s).
+    # Work stealing (Dask's default) moves queued flights to a worker that joins, such as the
+    # one a nanny starts after a worker died
+    "distributed.scheduler.worker-saturation": float("inf"),
+}
 
 
 class CampaignInterrupted(Exception):
