@@ -112,7 +112,7 @@ pub struct Instance<M: Model> {
     pub(crate) last_successful_time: f64,
     /// A value was set since the outputs were last computed.
     dirty: bool,
-    /// The fast paths of `fmi2GetReal` / `fmi2SetReal` in step mode, from `M::VARIABLES`.
+    /// The fast paths of the gets and of `fmi2SetReal` in step mode, from `M::VARIABLES`.
     fast: FastTable,
 }
 
@@ -499,8 +499,8 @@ impl<M: Model> Instance<M> {
 
     /// The first variable whose stored value is not finite, if any.
     fn first_non_finite(&self) -> Option<&'static Var> {
-        // One contiguous pass over the slots (a non-short-circuit OR reduction, vectorized);
-        // the table is read only to name the culprit.
+        // One contiguous pass over the slots (vectorized, see all_finite); the table is read
+        // only to name the culprit.
         if all_finite(self.values.as_slice()) {
             return None;
         }
