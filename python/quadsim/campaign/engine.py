@@ -57,12 +57,14 @@ LOCAL_CLUSTER_CONFIG = {
     "distributed.admin.tick.interval": "1s",
     "distributed.admin.system-monitor.interval": "5s",
     "distributed.worker.memory.monitor-interval": "1s",
-    # every flight goes to a worker at once instead of waiting in the scheduler's queue until
-    # one is free: with both cores flying, the scheduler answered a finished flight late and
-    # the worker idled meanwhile (200 paper-mission flights: 32 - 35 s against 28 - 30 s).
-    # Work stealing (Dask's default) moves queued flights to a worker that joins, such as the
-    # one a nanny starts after a worker died
-    "distributed.scheduler.worker-saturation": float("inf"),
+    # each worker holds its next flight besides the one it flies, instead of asking the
+    # scheduler for it when done: with both cores flying, the scheduler answered a finished
+    # flight late and the worker idled meanwhile (200 paper-mission flights: 32 - 35 s with
+    # Dask's 1.1, 28 - 31 s with 2). Not more: when a worker dies, every flight it holds
+    # counts as a suspect (after 3 deaths a flight fails with KilledWorker), so a flight that
+    # kills its worker must not take innocent ones with it. Work stealing (Dask's default)
+    # moves flights to a worker that joins, such as the one a nanny starts after a death
+    "distributed.scheduler.worker-saturation": 2.0,
 }
 
 
