@@ -119,7 +119,6 @@ pub struct Instance<M: Model> {
 /// Per value reference, what the get and set fast paths check, in two compact arrays (built
 /// from the variable table at instantiation): the full checks of [`Instance::get_typed`] and
 /// [`Instance::set_typed`] run only when a value misses them (and give the error).
-#[derive(Clone)]
 struct FastTable {
     /// The variable's getter family ([`Access::mask`]), plus [`STATE_ONLY`] for an output
     /// of the state alone (no `ModelStructure` dependency on an input: a get needs no
@@ -213,18 +212,12 @@ pub(crate) enum Access {
 }
 
 impl Access {
+    /// Whether this getter/setter family reads and writes variables of type `ty`.
     fn accepts(self, ty: VarType) -> bool {
-        matches!(
-            (self, ty),
-            (Access::Real, VarType::Real)
-                | (Access::Integer, VarType::Integer)
-                | (Access::Integer, VarType::Enumeration(_))
-                | (Access::Int32, VarType::Integer)
-                | (Access::Int64, VarType::Enumeration(_))
-                | (Access::Boolean, VarType::Boolean)
-        )
+        self.mask() & type_bit(ty) != 0
     }
-    /// The [`type_bit`]s of the types [`Access::accepts`].
+    /// The [`type_bit`]s of the types the family accepts: Real, Integer (FMI 2.0's Integer
+    /// functions also take enumerations), Int32, Int64 (FMI 3.0's enumerations), Boolean.
     fn mask(self) -> u8 {
         match self {
             Access::Real => 0x1,
@@ -846,12 +839,7 @@ impl<M: Model> Instance<M> {
                     .is_some_and(|&(lo, hi)| x >= lo && x <= hi && x.is_finite())
             })
         {
-            for (&vr, &x) in vrs.iter().zip(vals) {
-                self.values.set_raw(vr, x);
-            }
-            if !vrs.is_empty() {
-                self.dirty = true;
-            }
+            self.store(vrs, vals, |x| x);
             return Status::Ok;
         }
         self.set_typed(function, access, vrs, vals, |x| x)
@@ -883,13 +871,18 @@ impl<M: Model> Instance<M> {
                 return self.fail(format_args!("{function}: {e}; value not applied"));
             }
         }
+        self.store(vrs, vals, conv);
+        Status::Ok
+    }
+
+    /// Store checked values; the outputs that depend on them are stale until refreshed.
+    fn store<T: Copy>(&mut self, vrs: &[u32], vals: &[T], conv: impl Fn(T) -> f64) {
         for (&vr, &x) in vrs.iter().zip(vals) {
             self.values.set_raw(vr, conv(x));
         }
         if !vrs.is_empty() {
             self.dirty = true;
         }
-        Status::Ok
     }
 
     /// `fmi2GetReal`.
@@ -1223,26 +1216,19 @@ mod tests {
     use crate::model::Var;
 
     #[test]
-    fn access_mask_selects_what_access_accepts() {
-        use super::type_bit;
-        use crate::model::VarType;
-        let types = [
-            VarType::Real,
-            VarType::Integer,
-            VarType::Boolean,
-            VarType::Enumeration(0),
-        ];
-        for a in [
-            Access::Real,
-            Access::Integer,
-            Access::Int32,
-            Access::Int64,
-            Access::Boolean,
-        ] {
-            for ty in types {
-                assert_eq!(a.accepts(ty), a.mask() & type_bit(ty) != 0, "{a:?} {ty:?}");
-            }
-        }
+    fn each_access_family_accepts_its_types() {
+        use crate::model::VarType::{self, Boolean, Enumeration, Integer, Real};
+        let accepted = |a: Access| -> Vec<VarType> {
+            [Real, Integer, Boolean, Enumeration(0)]
+                .into_iter()
+                .filter(|&ty| a.accepts(ty))
+                .collect()
+        };
+        assert_eq!(accepted(Access::Real), [Real]);
+        assert_eq!(accepted(Access::Integer), [Integer, Enumeration(0)]);
+        assert_eq!(accepted(Access::Int32), [Integer]);
+        assert_eq!(accepted(Access::Int64), [Enumeration(0)]);
+        assert_eq!(accepted(Access::Boolean), [Boolean]);
     }
 
     #[test]
