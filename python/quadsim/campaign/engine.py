@@ -53,18 +53,10 @@ LOCAL_CLUSTER_CONFIG = {
     "distributed.nanny.pre-spawn-environ.MALLOC_MMAP_THRESHOLD_": 1 << 25,
     # the periodic callbacks of every process: the event-loop watchdog every 20 ms, the system
     # monitor every 0.5 s, the nannies' memory check every 0.1 s. Idle, a 2-worker cluster
-    # spent 2.4 s of CPU in 20 s with Dask's values, 0.4 s with these (and work stealing off)
+    # spent 2.1 s of CPU in 20 s with Dask's values, 0.4 s with these
     "distributed.admin.tick.interval": "1s",
     "distributed.admin.system-monitor.interval": "5s",
     "distributed.worker.memory.monitor-interval": "1s",
-    # each worker holds its next flight besides the one it flies, instead of asking the
-    # scheduler for it when done: with both cores flying, the scheduler answered a finished
-    # flight late and the worker idled meanwhile (200 paper-mission flights: 32 - 35 s with
-    # Dask's 1.1, 28 - 31 s with 2). Not more: when a worker dies, every flight it holds
-    # counts as a suspect (after 3 deaths a flight fails with KilledWorker), so a flight that
-    # kills its worker must not take innocent ones with it. Work stealing (Dask's default)
-    # moves flights to a worker that joins, such as the one a nanny starts after a death
-    "distributed.scheduler.worker-saturation": 2.0,
 }
 
 
