@@ -1,24 +1,30 @@
 #!/usr/bin/env bash
 # Release build and packaging of the workspace's FMUs into dist/<ModelIdentifier>.fmu, each
-# with binaries/linux64/<id>.so and binaries/win64/<id>.dll (docs/platforms.md).
+# with binaries/linux64/<id>.so, binaries/win64/<id>.dll and binaries/aarch64-linux/<id>.so, and
+# dist/fmi3/<ModelIdentifier>.fmu with the same binaries (docs/platforms.md).
 #
 #   1. fmu-tool (the model registry, fmu-tool/src/lib.rs) is built first; `fmu-tool check`:
 #      the checked-in modelDescription/<id>.xml must equal the generated one; `fmu-tool docs`
 #      writes target/fmu-docs/<id>/index.html; `fmu-tool list` names the crates to build;
 #   2. linux64: the cdylibs with the `export` feature on the rustup toolchain (target/release),
 #      copied aside at once (building fmu-tool rebuilds the model crates without `export`);
-#   3. win64: the same crates cross-built for x86_64-pc-windows-gnu with Debian's rustc 1.96
-#      and mingw-w64 (set up by scripts/setup.sh in .toolchains/rust-win64), std built from
-#      source (-Z build-std), in target/win64 so the linux64 build is never invalidated;
-#   4. `fmu-tool pack`: checks each binary's format and its 34 FMI 2.0 exports and writes the
-#      deterministic archives; then scripts/build_ssp.py packs the closed loop.
+#   3. win64 and aarch64-linux: the same crates cross-built in one cargo run for
+#      x86_64-pc-windows-gnu (mingw-w64 as linker) and aarch64-unknown-linux-gnu (Debian's
+#      gcc-aarch64-linux-gnu as linker) with Debian's rustc 1.96 (set up by scripts/setup.sh in
+#      .toolchains/rust-cross), std built from source (-Z build-std), in target/cross so the
+#      linux64 build is never invalidated;
+#   4. `fmu-tool pack`: checks each binary's format, instruction set and its 34 FMI 2.0 and 75
+#      FMI 3.0 exports and writes the deterministic archives; then scripts/build_ssp.py packs
+#      the closed loop.
 #
-#   FMU_SKIP_WIN64=1 bash scripts/build_fmus.sh    quick local build, linux64 only
+#   FMU_SKIP_WIN64=1 FMU_SKIP_AARCH64=1 bash scripts/build_fmus.sh    quick, linux64 only
+#   FMU_SKIP_CROSS=1 bash scripts/build_fmus.sh                       the same, in one switch
 set -euo pipefail
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$ROOT"
 log() { printf '[build_fmus] %s\n' "$*"; }
+if [ "${FMU_SKIP_CROSS:-0}" = 1 ]; then FMU_SKIP_WIN64=1; FMU_SKIP_AARCH64=1; fi
 
 PY="$ROOT/.venv/bin/python"
 [ -x "$PY" ] || PY=python3
@@ -50,16 +56,31 @@ cargo build --release "${pkgs[@]}" --features "$features"
 for l in "${libs[@]}"; do cp "target/release/lib$l.so" "$STAGE/linux64/"; done
 platforms=(linux64="$STAGE/linux64")
 
+# --- the cross platforms: win64 and aarch64-linux, one cargo run (Debian's rustc, std from source)
+cross=()      # "<platform> <triple> <linker>"
 if [ "${FMU_SKIP_WIN64:-0}" = 1 ]; then
-    log "win64: skipped (FMU_SKIP_WIN64=1): the FMUs carry linux64 only"
+    log "win64: skipped (FMU_SKIP_WIN64=1)"
 else
-    TC="$ROOT/.toolchains/rust-win64/usr"
-    if [ ! -x "$TC/bin/cargo" ] || ! command -v x86_64-w64-mingw32-gcc >/dev/null; then
-        log "error: the win64 toolchain is missing: run scripts/setup.sh (or FMU_SKIP_WIN64=1)"
-        exit 1
-    fi
-    TRIPLE=x86_64-pc-windows-gnu
-    log "win64: $TC/bin/cargo build --release --target $TRIPLE -Z build-std (target/win64)"
+    cross+=("win64 x86_64-pc-windows-gnu x86_64-w64-mingw32-gcc")
+fi
+if [ "${FMU_SKIP_AARCH64:-0}" = 1 ]; then
+    log "aarch64-linux: skipped (FMU_SKIP_AARCH64=1)"
+else
+    cross+=("aarch64-linux aarch64-unknown-linux-gnu aarch64-linux-gnu-gcc")
+fi
+if [ ${#cross[@]} -gt 0 ]; then
+    TC="$ROOT/.toolchains/rust-cross/usr"
+    targets=(); names=()
+    for c in "${cross[@]}"; do
+        read -r plat triple linker <<< "$c"
+        if [ ! -x "$TC/bin/cargo" ] || ! command -v "$linker" >/dev/null; then
+            skip=FMU_SKIP_WIN64; [ "$plat" = win64 ] || skip=FMU_SKIP_AARCH64
+            log "error: the $plat toolchain is missing: run scripts/setup.sh (or $skip=1)"
+            exit 1
+        fi
+        targets+=(--target "$triple"); names+=("$plat")
+    done
+    log "${names[*]}: $TC/bin/cargo build --release ${targets[*]} -Z build-std (target/cross)"
     t0=$SECONDS
     (
         export LD_LIBRARY_PATH="$TC/lib/x86_64-linux-gnu${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
@@ -67,20 +88,31 @@ else
         # -Z build-std on a stable compiler (Debian's rustc-web is a release build)
         export RUSTC_BOOTSTRAP=1
         export CARGO_TARGET_X86_64_PC_WINDOWS_GNU_LINKER=x86_64-w64-mingw32-gcc
-        # bindgen (fmi-sys) parses the mingw headers; clang needs gcc's mm_malloc.h for them
-        BINDGEN_EXTRA_CLANG_ARGS_x86_64_pc_windows_gnu="-isystem $(x86_64-w64-mingw32-gcc -print-file-name=include)"
-        export BINDGEN_EXTRA_CLANG_ARGS_x86_64_pc_windows_gnu
-        # the DLL without DWARF (the code is the same; 11 MB -> a third), and none generated:
-        # debug info does not change the code, and not writing it for std and every
-        # dependency shortens the cold build
+        export CARGO_TARGET_AARCH64_UNKNOWN_LINUX_GNU_LINKER=aarch64-linux-gnu-gcc
+        # bindgen (fmi-sys) parses the target's C headers: mingw's (clang needs gcc's
+        # mm_malloc.h for them) and the aarch64 glibc's of Debian's cross libc6-dev
+        if command -v x86_64-w64-mingw32-gcc >/dev/null; then
+            BINDGEN_EXTRA_CLANG_ARGS_x86_64_pc_windows_gnu="-isystem $(x86_64-w64-mingw32-gcc -print-file-name=include)"
+            export BINDGEN_EXTRA_CLANG_ARGS_x86_64_pc_windows_gnu
+        fi
+        export BINDGEN_EXTRA_CLANG_ARGS_aarch64_unknown_linux_gnu="--sysroot=/usr/aarch64-linux-gnu"
+        # the binaries without DWARF (the code is the same; the DLL 11 MB -> a third), and none
+        # generated: debug info does not change the code, and not writing it for std and
+        # every dependency shortens the cold build
         export CARGO_PROFILE_RELEASE_DEBUG=0 CARGO_PROFILE_RELEASE_STRIP=debuginfo
-        "$TC/bin/cargo" build --release -Z build-std=std,panic_unwind --target "$TRIPLE" \
-            --target-dir target/win64 "${pkgs[@]}" --features "$features"
+        "$TC/bin/cargo" build --release -Z build-std=std,panic_unwind "${targets[@]}" \
+            --target-dir target/cross "${pkgs[@]}" --features "$features"
     )
-    mkdir -p "$STAGE/win64"
-    for l in "${libs[@]}"; do cp "target/win64/$TRIPLE/release/$l.dll" "$STAGE/win64/"; done
-    log "win64: built in $((SECONDS - t0)) s"
-    platforms+=(win64="$STAGE/win64")
+    for c in "${cross[@]}"; do
+        read -r plat triple linker <<< "$c"
+        mkdir -p "$STAGE/$plat"
+        for l in "${libs[@]}"; do
+            if [ "$plat" = win64 ]; then f="$l.dll"; else f="lib$l.so"; fi
+            cp "target/cross/$triple/release/$f" "$STAGE/$plat/"
+        done
+        platforms+=("$plat=$STAGE/$plat")
+    done
+    log "${names[*]}: built in $((SECONDS - t0)) s"
 fi
 
 "$TOOL" pack --out dist "${platforms[@]}"

@@ -1,11 +1,19 @@
 #!/usr/bin/env bash
 # Set up a fresh machine for this workspace (idempotent; a second run does nothing).
 #
-#  - libclang-dev (fmi-sys runs bindgen at build time), via apt when missing;
-#  - the win64 cross build (docs/platforms.md): Debian's mingw-w64 gcc and wine64 via apt, and
-#    a Rust compiler + std source from Debian (bookworm-security's rustc-web 1.96, pinned
-#    below) fetched with `apt-get download` and unpacked into .toolchains/rust-win64 (they
-#    conflict with Debian's rustc, so they are not installed); skipped with FMU_SKIP_WIN64=1;
+#   bash scripts/setup.sh         everything: what main.sh, test.sh and CI need
+#   bash scripts/setup.sh host    only what building the host's FMUs (linux64) and flying them
+#                                 with the fmpy master need: scripts/main.sh's first phase
+#
+#  - libclang-dev (fmi-sys runs bindgen at build time) and gcc, via apt when missing;
+#    valgrind for the memory checks;
+#  - the cross builds (docs/platforms.md): for win64 Debian's mingw-w64 gcc and wine64, for
+#    aarch64-linux Debian's gcc-aarch64-linux-gnu (the linker and the aarch64 glibc, pinned
+#    below) and qemu-user (to run the aarch64 test importer), via apt; and one Rust compiler +
+#    std source for both from Debian (bookworm-security's rustc-web 1.96, pinned below) fetched
+#    with `apt-get download` and unpacked into .toolchains/rust-cross (they conflict with
+#    Debian's rustc, so they are not installed); FMU_SKIP_WIN64=1 / FMU_SKIP_AARCH64=1 skip a
+#    platform, FMU_SKIP_CROSS=1 both;
 #  - .venv at the repository root with the pinned requirements.txt (Python 3.11), and the
 #    project's Python package `quadsim` (pyproject.toml, python/quadsim) installed into it in
 #    editable mode, with its console commands (quadsim-fly, quadsim-compare, ...).
@@ -20,20 +28,40 @@ cd "$ROOT"
 
 log() { printf '[setup] %s\n' "$*"; }
 
+MODE="${1:-all}"
+case "$MODE" in
+    all) ;;
+    host) FMU_SKIP_WIN64=1; FMU_SKIP_AARCH64=1; QUADSIM_SKIP_NATIVE=1 ;;
+    *) echo "usage: bash scripts/setup.sh [host]" >&2; exit 2 ;;
+esac
+if [ "${FMU_SKIP_CROSS:-0}" = 1 ]; then FMU_SKIP_WIN64=1; FMU_SKIP_AARCH64=1; fi
+
 # --- system packages -------------------------------------------------------------------
 # libclang-dev: fmi-sys runs bindgen at build time; valgrind: scripts/memcheck.sh and the
 # short memcheck of tests/test_abi_suite.py; gcc builds its C driver.
-WANT_PKGS=(libclang-dev valgrind gcc)
+WANT_PKGS=(libclang-dev gcc)
+[ "$MODE" = host ] || WANT_PKGS+=(valgrind)
 if [ "${FMU_SKIP_WIN64:-0}" != 1 ]; then
-    # win64: the linker, and wine to run the Windows-side test (tests/test_win64.py)
+    # win64: the linker, and wine to run the Windows-side test (tests/test_platforms.py)
     WANT_PKGS+=(gcc-mingw-w64-x86-64 wine64)
 fi
+if [ "${FMU_SKIP_AARCH64:-0}" != 1 ]; then
+    # aarch64-linux: the linker with the aarch64 glibc it links against (pinned: they make
+    # the binary; bookworm's main archive, which point releases do not change), and qemu-user
+    # to run the aarch64 test importer (tests/test_platforms.py)
+    WANT_PKGS+=(gcc-aarch64-linux-gnu=4:12.2.0-3 binutils-aarch64-linux-gnu=2.40-2
+                libc6-dev-arm64-cross=2.36-8cross1 qemu-user)
+fi
 missing=()
-for pkg in "${WANT_PKGS[@]}"; do
-    if dpkg -s "$pkg" >/dev/null 2>&1; then
+for want in "${WANT_PKGS[@]}"; do
+    pkg="${want%%=*}"
+    have="$(dpkg-query -W -f='${Status} ${Version}' "$pkg" 2>/dev/null || true)"
+    if [ "$want" = "$pkg" ] && [[ "$have" == "install ok installed"* ]]; then
         log "$pkg: installed"
+    elif [ "$want" != "$pkg" ] && [ "$have" = "install ok installed ${want#*=}" ]; then
+        log "$pkg: installed (${want#*=})"
     else
-        missing+=("$pkg")
+        missing+=("$want")
     fi
 done
 if [ ${#missing[@]} -gt 0 ]; then
@@ -46,7 +74,7 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 # --- Rust components used by scripts/test.sh --------------------------------------------
-if command -v rustup >/dev/null 2>&1; then
+if [ "$MODE" != host ] && command -v rustup >/dev/null 2>&1; then
     for comp in rustfmt clippy; do
         if ! rustup component list --installed 2>/dev/null | grep -q "^${comp}"; then
             log "rustup: adding component ${comp}"
@@ -55,12 +83,13 @@ if command -v rustup >/dev/null 2>&1; then
     done
 fi
 
-# --- win64 Rust toolchain (Debian packages, unpacked, never installed) -----------------
-# Pinned: a change here is a new toolchain; .toolchains/rust-win64/.packages records what was
+# --- the cross Rust toolchain (Debian packages, unpacked, never installed) --------------
+# One compiler for win64 and aarch64-linux: it builds std for each target from source.
+# Pinned: a change here is a new toolchain; .toolchains/rust-cross/.packages records what was
 # unpacked, so a second run does nothing. rustc needs libLLVM and cargo libgit2 (and theirs),
 # unpacked alongside. Bookworm's own libstd-rust-dev-windows is rustc 1.63: too old for our
 # dependencies, so std is built from rust-web-src (-Z build-std, scripts/build_fmus.sh).
-WIN64_DEBS=(
+CROSS_DEBS=(
     rustc-web=1.96.0+dfsg1-1~deb12u2
     cargo-web=1.96.0+dfsg1-1~deb12u2
     libstd-rust-web-1.96=1.96.0+dfsg1-1~deb12u2
@@ -73,25 +102,26 @@ WIN64_DEBS=(
     libmbedcrypto7=2.28.3-1
     libhttp-parser2.9=2.9.4-5
 )
-TC="$ROOT/.toolchains/rust-win64"
-if [ "${FMU_SKIP_WIN64:-0}" = 1 ]; then
-    log "win64 toolchain: skipped (FMU_SKIP_WIN64=1)"
-elif [ -f "$TC/.packages" ] && [ "$(cat "$TC/.packages")" = "${WIN64_DEBS[*]}" ]; then
-    log "win64 toolchain: up to date (.toolchains/rust-win64)"
+TC="$ROOT/.toolchains/rust-cross"
+rm -rf "$ROOT/.toolchains/rust-win64"   # this toolchain's folder before aarch64-linux joined
+if [ "${FMU_SKIP_WIN64:-0}" = 1 ] && [ "${FMU_SKIP_AARCH64:-0}" = 1 ]; then
+    log "cross toolchain: skipped (FMU_SKIP_WIN64=1 FMU_SKIP_AARCH64=1)"
+elif [ -f "$TC/.packages" ] && [ "$(cat "$TC/.packages")" = "${CROSS_DEBS[*]}" ]; then
+    log "cross toolchain: up to date (.toolchains/rust-cross)"
 else
-    log "win64 toolchain: fetching ${#WIN64_DEBS[@]} Debian packages into .toolchains/rust-win64"
+    log "cross toolchain: fetching ${#CROSS_DEBS[@]} Debian packages into .toolchains/rust-cross"
     rm -rf "$TC"
     mkdir -p "$TC/debs"
     chmod 777 "$TC/debs"  # apt's _apt user downloads into it
-    if ! (cd "$TC/debs" && apt-get download -q "${WIN64_DEBS[@]}"); then
+    if ! (cd "$TC/debs" && apt-get download -q "${CROSS_DEBS[@]}"); then
         # try once more after refreshing the package lists (a fresh machine has none)
         SUDO=""; if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
         $SUDO apt-get update -q
-        if ! (cd "$TC/debs" && apt-get download -q "${WIN64_DEBS[@]}"); then
-            log "error: cannot fetch the pinned win64 toolchain packages (${WIN64_DEBS[*]})."
+        if ! (cd "$TC/debs" && apt-get download -q "${CROSS_DEBS[@]}"); then
+            log "error: cannot fetch the pinned cross toolchain packages (${CROSS_DEBS[*]})."
             log "       Debian may have replaced these versions: 'apt-cache policy rustc-web' shows"
-            log "       what is there now; update WIN64_DEBS in scripts/setup.sh (docs/platforms.md)."
-            log "       FMU_SKIP_WIN64=1 builds linux64 only."
+            log "       what is there now; update CROSS_DEBS in scripts/setup.sh (docs/platforms.md)."
+            log "       FMU_SKIP_CROSS=1 builds linux64 only."
             exit 1
         fi
     fi
@@ -99,11 +129,11 @@ else
     rm -rf "$TC/debs"
     export LD_LIBRARY_PATH="$TC/usr/lib/x86_64-linux-gnu"
     "$TC/usr/bin/rustc" --version >/dev/null && "$TC/usr/bin/cargo" --version >/dev/null || {
-        log "error: the unpacked win64 toolchain does not run (see above)"; exit 1; }
+        log "error: the unpacked cross toolchain does not run (see above)"; exit 1; }
     [ -f "$TC/usr/lib/rustlib/src/rust/library/Cargo.lock" ] || {
         log "error: rust-web-src did not provide library/Cargo.lock"; exit 1; }
-    echo "${WIN64_DEBS[*]}" > "$TC/.packages"
-    log "win64 toolchain: $("$TC/usr/bin/rustc" --version)"
+    echo "${CROSS_DEBS[*]}" > "$TC/.packages"
+    log "cross toolchain: $("$TC/usr/bin/rustc" --version)"
 fi
 
 # --- Python venv -----------------------------------------------------------------------

@@ -103,10 +103,18 @@ pub enum Platform {
     Linux64,
     Win64,
     Darwin64,
+    /// 64-bit ARM Linux (Raspberry Pi OS 64-bit, Jetson, Graviton): `binaries/aarch64-linux/`
+    /// in both versions (docs/platforms.md "The folder name").
+    Aarch64Linux,
 }
 
 impl Platform {
-    pub const ALL: [Platform; 3] = [Platform::Linux64, Platform::Win64, Platform::Darwin64];
+    pub const ALL: [Platform; 4] = [
+        Platform::Linux64,
+        Platform::Win64,
+        Platform::Darwin64,
+        Platform::Aarch64Linux,
+    ];
 
     /// The folder name under `binaries/` of an FMI 3.0 FMU (FMI 3.0 section 2.5.1.1).
     pub fn fmi3_name(self) -> &'static str {
@@ -114,6 +122,7 @@ impl Platform {
             Platform::Linux64 => "x86_64-linux",
             Platform::Win64 => "x86_64-windows",
             Platform::Darwin64 => "x86_64-darwin",
+            Platform::Aarch64Linux => "aarch64-linux",
         }
     }
 
@@ -125,12 +134,15 @@ impl Platform {
         }
     }
 
-    /// The folder name under `binaries/` (FMI 2.0; the name `fmu-tool pack` takes).
+    /// The folder name under `binaries/` (FMI 2.0; the name `fmu-tool pack` takes). FMI 2.0.4
+    /// section 2.3 standardizes `linux64`, `win64`, `darwin64` for 64-bit x86 only and says that
+    /// "for any other platforms" the FMI 3.0 platform tuple should be used: `aarch64-linux`.
     pub fn name(self) -> &'static str {
         match self {
             Platform::Linux64 => "linux64",
             Platform::Win64 => "win64",
             Platform::Darwin64 => "darwin64",
+            Platform::Aarch64Linux => "aarch64-linux",
         }
     }
 
@@ -142,7 +154,7 @@ impl Platform {
     pub fn cargo_lib_name(self, crate_name: &str) -> String {
         let c = crate_name.replace('-', "_");
         match self {
-            Platform::Linux64 => format!("lib{c}.so"),
+            Platform::Linux64 | Platform::Aarch64Linux => format!("lib{c}.so"),
             Platform::Win64 => format!("{c}.dll"),
             Platform::Darwin64 => format!("lib{c}.dylib"),
         }
@@ -151,7 +163,7 @@ impl Platform {
     /// The binary's name inside the FMU: `<modelIdentifier>.<ext>`.
     pub fn fmu_lib_name(self, id: &str) -> String {
         match self {
-            Platform::Linux64 => format!("{id}.so"),
+            Platform::Linux64 | Platform::Aarch64Linux => format!("{id}.so"),
             Platform::Win64 => format!("{id}.dll"),
             Platform::Darwin64 => format!("{id}.dylib"),
         }
@@ -160,9 +172,19 @@ impl Platform {
     /// The object format a binary for this platform must have.
     fn format(self) -> object::BinaryFormat {
         match self {
-            Platform::Linux64 => object::BinaryFormat::Elf,
+            Platform::Linux64 | Platform::Aarch64Linux => object::BinaryFormat::Elf,
             Platform::Win64 => object::BinaryFormat::Pe,
             Platform::Darwin64 => object::BinaryFormat::MachO,
+        }
+    }
+
+    /// The instruction set a binary for this platform must have.
+    fn architecture(self) -> object::Architecture {
+        match self {
+            Platform::Linux64 | Platform::Win64 | Platform::Darwin64 => {
+                object::Architecture::X86_64
+            }
+            Platform::Aarch64Linux => object::Architecture::Aarch64,
         }
     }
 }
@@ -293,7 +315,7 @@ pub fn functions_for(face: Face) -> &'static [&'static str] {
     }
 }
 
-/// Check that `bytes` is a 64-bit x86 shared library of `platform`'s format that exports all
+/// Check that `bytes` is a shared library of `platform`'s format and instruction set that exports all
 /// [`FMI2_CS_FUNCTIONS`] and all [`FMI3_FUNCTIONS`] (one binary serves both FMUs); the error
 /// names what is wrong.
 pub fn check_binary(platform: Platform, bytes: &[u8]) -> Result<(), String> {
@@ -307,11 +329,16 @@ pub fn check_binary(platform: Platform, bytes: &[u8]) -> Result<(), String> {
             platform.format()
         ));
     }
-    if file.architecture() != object::Architecture::X86_64 {
-        return Err(format!("is {:?}, not x86-64", file.architecture()));
+    if file.architecture() != platform.architecture() {
+        return Err(format!(
+            "is {:?}, but {} needs {:?}",
+            file.architecture(),
+            platform.name(),
+            platform.architecture()
+        ));
     }
-    let mut names: Vec<String> = match platform {
-        Platform::Linux64 => file
+    let mut names: Vec<String> = match platform.format() {
+        object::BinaryFormat::Elf => file
             .dynamic_symbols()
             .filter(|s| s.is_definition() && s.is_global())
             .filter_map(|s| s.name().ok().map(str::to_string))

@@ -11,7 +11,7 @@
 //!                         write DIR/<id>.fmu (FMI 2.0, binaries/<PLATFORM>/<id>.<ext>) and
 //!                         DIR/fmi3/<id>.fmu (FMI 3.0, binaries/x86_64-linux/...) for every FMU
 //!                         from LIBDIR/<cargo's name of the crate's cdylib> (PLATFORM: linux64,
-//!                         win64, darwin64); checks the XML against the checked-in one and each
+//!                         win64, darwin64, aarch64-linux); checks the XML against the checked-in one and each
 //!                         binary's format and its 34 FMI 2.0 and 75 FMI 3.0 exports first
 //! ```
 
@@ -21,7 +21,7 @@ use std::process::ExitCode;
 use fmi_cs::Face;
 use fmu_tool::{fmus, out_dir_for, pack, root, xml_path_for, Fmu, Platform, FACES};
 
-const USAGE: &str = "usage: fmu-tool gen|check|docs|list\n       fmu-tool pack --out DIR PLATFORM=LIBDIR... (PLATFORM: linux64, win64, darwin64)";
+const USAGE: &str = "usage: fmu-tool gen|check|docs|list\n       fmu-tool pack --out DIR PLATFORM=LIBDIR... (PLATFORM: linux64, win64, darwin64, aarch64-linux)";
 
 fn write(path: &Path, text: &str) -> std::io::Result<()> {
     if let Some(dir) = path.parent() {
