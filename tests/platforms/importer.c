@@ -1,8 +1,9 @@
 /*
- * A minimal FMI 2.0 co-simulation importer in plain C, built twice from this one file: with
- * mingw-w64 for win64 (LoadLibrary, run under wine by tests/test_win64.py) and with gcc for
- * linux64 (dlopen), so the two platforms' binaries of each FMU fly the same loop and their
- * outputs can be compared bit for bit.
+ * A minimal FMI 2.0 co-simulation importer in plain C, built from this one file for every
+ * platform the FMUs carry (tests/test_platforms.py): with gcc for linux64 (dlopen), with
+ * mingw-w64 for win64 (LoadLibrary, run under wine) and with aarch64-linux-gnu-gcc for
+ * aarch64-linux (dlopen, run under qemu-aarch64), so every platform's binaries of each FMU fly
+ * the same loop and their outputs can be compared bit for bit.
  *
  *   importer fly CONFIG PLANT_LIB CONTROLLER_LIB OUT.bin
  *       the closed loop of docs/scenario-format.md (Gauss-Seidel, exact clock); writes one row
