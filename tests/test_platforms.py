@@ -295,3 +295,22 @@ def test_no_binary_contains_a_fused_multiply_add(tmp_path, plat):
             elif re.search(pattern, ln) and not re.search(r"fmaf?(_with|$)", func):
                 hits.append(f"{func}: {ln.strip()}")
         assert not hits, f"{plat} {lib.name}: {len(hits)} fused multiply-adds, e.g. {hits[:3]}"
+
+
+def test_the_fmpy_master_takes_the_aarch64_binary_of_an_fmi2_fmu_on_arm64(tmp_path):
+    """On ARM64, fmpy (and FMI Library, and the fmi crate) would load an FMI 2.0 FMU's
+    binaries/linux64/, the x86-64 binary; FMI 2.0.4 section 2.3 puts ARM64 Linux in
+    binaries/aarch64-linux/, and our master passes that library to fmpy."""
+    from fmpy import extract
+    from quadsim.fmu import fmi2_library_path
+    d = extract(str(FMUS["plant"]), unzipdir=str(tmp_path / "plant"))
+    if not (Path(d) / "binaries" / "aarch64-linux").is_dir():
+        _unavailable("QuadrotorPlant.fmu has no aarch64-linux binary (FMU_SKIP_AARCH64=1?)")
+    want = Path(d) / "binaries" / "aarch64-linux" / "QuadrotorPlant.so"
+    for machine in ("aarch64", "arm64", "AARCH64"):
+        assert fmi2_library_path(d, "QuadrotorPlant", machine, "linux") == str(want)
+    # x86-64 hosts keep fmpy's choice (linux64, win64); no darwin binary: fmpy's error stands
+    assert fmi2_library_path(d, "QuadrotorPlant", "x86_64", "linux") is None
+    assert fmi2_library_path(d, "QuadrotorPlant", "AMD64", "win32") is None
+    assert fmi2_library_path(d, "QuadrotorPlant", "arm64", "darwin") is None
+    assert fmi2_library_path(d, "QuadrotorPlant", "aarch64", "win32") is None

@@ -132,6 +132,24 @@ fn a_binary_of_the_wrong_kind_is_refused_and_no_archive_is_left() {
     // an ELF shared library offered as the win64 DLL
     let e = check_binary(Platform::Win64, &so).unwrap_err();
     assert!(e.contains("Elf") && e.contains("win64"), "{e}");
+    // the x86-64 library offered as the aarch64 one, and the aarch64 one as linux64
+    let e = check_binary(Platform::Aarch64Linux, &so).unwrap_err();
+    assert!(e.contains("X86_64") && e.contains("aarch64-linux"), "{e}");
+    let arm = entries(&packed)
+        .into_iter()
+        .find(|e| e.0 == format!("binaries/aarch64-linux/{}.so", f.id));
+    match arm {
+        Some((_, arm, _, _)) => {
+            assert_eq!(check_binary(Platform::Aarch64Linux, &arm), Ok(()));
+            let e = check_binary(Platform::Linux64, &arm).unwrap_err();
+            assert!(e.contains("Aarch64") && e.contains("linux64"), "{e}");
+        }
+        None => assert!(
+            std::env::var("CI").as_deref() != Ok("true"),
+            "dist/{}.fmu has no aarch64-linux binary (CI builds every platform)",
+            f.id
+        ),
+    }
     // an ELF file without the FMI 2.0 exports (this test program)
     let exe = std::fs::read(std::env::current_exe().unwrap()).unwrap();
     let e = check_binary(Platform::Linux64, &exe).unwrap_err();

@@ -18,7 +18,9 @@ from __future__ import annotations
 import atexit
 import ctypes
 import os
+import platform
 import shutil
+import sys
 import tempfile
 from collections import deque
 from dataclasses import dataclass, field
@@ -343,6 +345,28 @@ class Fmi3Api:
         """The instance is done (its logger went with fmpy's FMU3Slave)."""
 
 
+def fmi2_library_path(unzipdir, model_identifier: str, machine: str | None = None,
+                      system: str | None = None) -> str | None:
+    """The shared library of an extracted FMI 2.0 FMU for this host when fmpy would look in the
+    wrong folder, else None (fmpy's own choice is right).
+
+    FMI 2.0.4 section 2.3 standardizes ``linux64``, ``win64``, ``darwin64`` for 64-bit x86 only;
+    "for any other platforms" it names the FMI 3.0 platform tuple: ``aarch64-linux``. fmpy
+    (0.3.32), FMI Library and the ``fmi`` crate look in ``linux64`` on ARM64 Linux instead, which
+    holds the x86-64 binary. On an ARM64 host this returns
+    ``binaries/aarch64-<system>/<id>.<ext>`` when the FMU holds it (docs/platforms.md)."""
+    machine = (machine or platform.machine()).lower()
+    system = system or sys.platform
+    if machine not in ("aarch64", "arm64"):
+        return None
+    for prefix, tuple_os, ext in (("linux", "linux", ".so"), ("darwin", "darwin", ".dylib"),
+                                  ("win", "windows", ".dll")):
+        if system.startswith(prefix):
+            lib = Path(unzipdir) / "binaries" / f"aarch64-{tuple_os}" / f"{model_identifier}{ext}"
+            return str(lib) if lib.is_file() else None
+    return None
+
+
 class Slave:
     """One instance of a co-simulation FMU, FMI 2.0 or 3.0 (``api``: :class:`Fmi2Api` or
     :class:`Fmi3Api`, from the modelDescription). Every call raises :class:`FMUCallError` on a
@@ -361,9 +385,11 @@ class Slave:
         self.logger = Logger(prefix=api_class.prefix)
         _COUNTER[0] += 1
         self.instance_name = instance_name or f"{role}-{_COUNTER[0]}"
+        ident = md.coSimulation.modelIdentifier
+        lib = fmi2_library_path(info.unzipdir, ident) if api_class is Fmi2Api else None
         self.fmu = api_class.slave_class(guid=md.guid, unzipDirectory=info.unzipdir,
-                                         modelIdentifier=md.coSimulation.modelIdentifier,
-                                         instanceName=self.instance_name)
+                                         modelIdentifier=ident, instanceName=self.instance_name,
+                                         **({"libraryPath": lib} if lib else {}))
         self.api = api_class(self.fmu, self.logger, self.instance_name)
         self.instantiated = False
         self.initialized = False
