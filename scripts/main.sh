@@ -4,7 +4,7 @@
 #   phase 1, the figures (a few minutes on a fresh 2-core machine):
 #     setup.sh host            libclang-dev, gcc, .venv with the pinned requirements, quadsim
 #     build_fmus.sh            the FMUs with the host's binary only (linux64; FMU_SKIP_CROSS=1)
-#     fly.py                   out/paper_mission/: trajectory.csv, summary.json, the figures
+#     fly.py --engine fmpy     out/paper_mission/: trajectory.csv, summary.json, the figures
 #     demo_plant.py            out/plant_demo/: plant_demo.csv, plant_demo.png
 #   phase 2, the rest (skipped with QUADSIM_FIGURES_ONLY=1):
 #     setup.sh                 valgrind, the cross toolchains (win64, aarch64-linux), the
@@ -35,7 +35,7 @@ times() {
 
 phase "setup for the host (scripts/setup.sh host)" bash scripts/setup.sh host
 phase "FMUs for linux64 (scripts/build_fmus.sh)" env FMU_SKIP_CROSS=1 bash scripts/build_fmus.sh
-phase "the paper mission (scripts/fly.py)" .venv/bin/python scripts/fly.py "$@"
+phase "the paper mission (scripts/fly.py)" .venv/bin/python scripts/fly.py --engine fmpy "$@"
 phase "the plant demo (scripts/demo_plant.py)" .venv/bin/python scripts/demo_plant.py
 FIGURES=$((SECONDS - START))
 echo

@@ -9,7 +9,7 @@ per-axis tracking RMSE differences are 3e-8 m, asserted < 1e-6 m (the brief's 0.
 looser; Gauss-Seidel, quadsim's default, is 7e-5 m off, a different algorithm).
 
 ecospy needs libtbb.so.12 from PyPI tbb; run_ssp.load_ecos preloads it from the tbb wheel.
-Without ecospy the tests skip outside CI and fail in CI (CI=true), as tests/test_win64.py does.
+Without ecospy the tests skip outside CI and fail in CI (CI=true), as tests/test_platforms.py does.
 """
 
 from __future__ import annotations
