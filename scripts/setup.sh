@@ -183,7 +183,7 @@ NSTAMP="$VENV/.pyengine.sha256"
 if [ "${QUADSIM_SKIP_NATIVE:-0}" = 1 ]; then
     log "native engine: skipped (QUADSIM_SKIP_NATIVE=1)"
 else
-    nwant="$( { find pyengine master cosim -type f \( -name '*.rs' -o -name '*.toml' \) \
+    nwant="$( { find pyengine master cosim fmu-binary -type f \( -name '*.rs' -o -name '*.toml' \) \
                    -not -path '*/target/*' | LC_ALL=C sort | xargs sha256sum;
                sha256sum Cargo.toml Cargo.lock wiring.json; } | sha256sum | cut -d' ' -f1)"
     if [ -f "$NSTAMP" ] && [ "$(cat "$NSTAMP")" = "$nwant" ] \

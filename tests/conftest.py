@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import shutil
+import subprocess
 import tempfile
 from pathlib import Path
 
@@ -11,6 +12,7 @@ import pytest
 ROOT = Path(__file__).resolve().parent.parent
 DIST = ROOT / "dist"
 PLANT_FMU = DIST / "QuadrotorPlant.fmu"
+QUADSIM_BIN = ROOT / "target" / "release" / "quadsim"
 
 
 def _require(path: Path) -> Path:
@@ -18,6 +20,18 @@ def _require(path: Path) -> Path:
         pytest.fail(f"{path.relative_to(ROOT)} is missing: run scripts/build_fmus.sh first "
                     "(the tests run against the packed FMU)", pytrace=False)
     return path
+
+
+@pytest.fixture(scope="session")
+def rust_master() -> Path:
+    """target/release/quadsim, the Rust master, brought up to date once per session (cargo
+    rebuilds only what changed)."""
+    r = subprocess.run(["cargo", "build", "--release", "-q", "-p", "master"], cwd=ROOT,
+                       capture_output=True, text=True)
+    if r.returncode != 0 or not QUADSIM_BIN.is_file():
+        pytest.fail(f"cargo build --release -p master failed:\n{r.stderr[-4000:]}",
+                    pytrace=False)
+    return QUADSIM_BIN
 
 
 @pytest.fixture(scope="session")

@@ -80,17 +80,6 @@ def fmus():
     return PLANT_FMU, CONTROLLER_FMU
 
 
-@pytest.fixture(scope="session")
-def rust_master():
-    """target/release/quadsim, built once when missing."""
-    if not QUADSIM_BIN.is_file():
-        r = subprocess.run(["cargo", "build", "--release", "-p", "master"], cwd=ROOT,
-                           capture_output=True, text=True)
-        if r.returncode != 0 or not QUADSIM_BIN.is_file():
-            pytest.fail(f"cargo build --release -p master failed:\n{r.stderr[-4000:]}",
-                        pytrace=False)
-    return QUADSIM_BIN
-
 
 @pytest.fixture(scope="session")
 def fmpy_master():

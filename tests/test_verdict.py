@@ -55,16 +55,6 @@ TIGHT = _variant("verdict_tight_limits", 20.0,
                  limits={"max_position_error": 1e-4, "max_rmse": 1e-5, "after": 5.0})
 
 
-@pytest.fixture(scope="module")
-def rust_master():
-    if not QUADSIM_BIN.is_file():
-        r = subprocess.run(["cargo", "build", "--release", "-p", "master"], cwd=ROOT,
-                           capture_output=True, text=True)
-        if r.returncode != 0 or not QUADSIM_BIN.is_file():
-            pytest.fail(f"cargo build --release -p master failed:\n{r.stderr[-4000:]}",
-                        pytrace=False)
-    return QUADSIM_BIN
-
 
 def _files(tmp: Path, *scenarios):
     paths = []

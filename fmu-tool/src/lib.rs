@@ -169,143 +169,20 @@ impl Platform {
         }
     }
 
-    /// The object format a binary for this platform must have.
-    fn format(self) -> object::BinaryFormat {
-        match self {
-            Platform::Linux64 | Platform::Aarch64Linux => object::BinaryFormat::Elf,
-            Platform::Win64 => object::BinaryFormat::Pe,
-            Platform::Darwin64 => object::BinaryFormat::MachO,
-        }
-    }
-
-    /// The instruction set a binary for this platform must have.
-    fn architecture(self) -> object::Architecture {
-        match self {
-            Platform::Linux64 | Platform::Win64 | Platform::Darwin64 => {
-                object::Architecture::X86_64
-            }
-            Platform::Aarch64Linux => object::Architecture::Aarch64,
-        }
+    /// The object format and instruction set a binary for this platform must have.
+    pub fn target(self) -> fmu_binary::Target {
+        use fmu_binary::{Architecture, BinaryFormat, Target};
+        let (format, arch) = match self {
+            Platform::Linux64 => (BinaryFormat::Elf, Architecture::X86_64),
+            Platform::Win64 => (BinaryFormat::Pe, Architecture::X86_64),
+            Platform::Darwin64 => (BinaryFormat::MachO, Architecture::X86_64),
+            Platform::Aarch64Linux => (BinaryFormat::Elf, Architecture::Aarch64),
+        };
+        Target { format, arch }
     }
 }
 
-/// Every function an FMI 2.0 co-simulation FMU must export (FMI 2.0.x, sections 2.1 and 4.2).
-pub const FMI2_CS_FUNCTIONS: [&str; 34] = [
-    "fmi2GetTypesPlatform",
-    "fmi2GetVersion",
-    "fmi2SetDebugLogging",
-    "fmi2Instantiate",
-    "fmi2FreeInstance",
-    "fmi2SetupExperiment",
-    "fmi2EnterInitializationMode",
-    "fmi2ExitInitializationMode",
-    "fmi2Terminate",
-    "fmi2Reset",
-    "fmi2GetReal",
-    "fmi2GetInteger",
-    "fmi2GetBoolean",
-    "fmi2GetString",
-    "fmi2SetReal",
-    "fmi2SetInteger",
-    "fmi2SetBoolean",
-    "fmi2SetString",
-    "fmi2GetFMUstate",
-    "fmi2SetFMUstate",
-    "fmi2FreeFMUstate",
-    "fmi2SerializedFMUstateSize",
-    "fmi2SerializeFMUstate",
-    "fmi2DeSerializeFMUstate",
-    "fmi2GetDirectionalDerivative",
-    "fmi2SetRealInputDerivatives",
-    "fmi2GetRealOutputDerivatives",
-    "fmi2DoStep",
-    "fmi2CancelStep",
-    "fmi2GetStatus",
-    "fmi2GetRealStatus",
-    "fmi2GetIntegerStatus",
-    "fmi2GetBooleanStatus",
-    "fmi2GetStringStatus",
-];
-
-/// Every function of `fmi3Functions.h` (FMI 3.0.x): an FMI 3.0 binary exports them all (the
-/// ones of interfaces it does not support refuse with a message).
-pub const FMI3_FUNCTIONS: [&str; 75] = [
-    "fmi3GetVersion",
-    "fmi3SetDebugLogging",
-    "fmi3InstantiateModelExchange",
-    "fmi3InstantiateCoSimulation",
-    "fmi3InstantiateScheduledExecution",
-    "fmi3FreeInstance",
-    "fmi3EnterInitializationMode",
-    "fmi3ExitInitializationMode",
-    "fmi3EnterEventMode",
-    "fmi3Terminate",
-    "fmi3Reset",
-    "fmi3GetFloat32",
-    "fmi3GetFloat64",
-    "fmi3GetInt8",
-    "fmi3GetUInt8",
-    "fmi3GetInt16",
-    "fmi3GetUInt16",
-    "fmi3GetInt32",
-    "fmi3GetUInt32",
-    "fmi3GetInt64",
-    "fmi3GetUInt64",
-    "fmi3GetBoolean",
-    "fmi3GetString",
-    "fmi3GetBinary",
-    "fmi3GetClock",
-    "fmi3SetFloat32",
-    "fmi3SetFloat64",
-    "fmi3SetInt8",
-    "fmi3SetUInt8",
-    "fmi3SetInt16",
-    "fmi3SetUInt16",
-    "fmi3SetInt32",
-    "fmi3SetUInt32",
-    "fmi3SetInt64",
-    "fmi3SetUInt64",
-    "fmi3SetBoolean",
-    "fmi3SetString",
-    "fmi3SetBinary",
-    "fmi3SetClock",
-    "fmi3GetNumberOfVariableDependencies",
-    "fmi3GetVariableDependencies",
-    "fmi3GetFMUState",
-    "fmi3SetFMUState",
-    "fmi3FreeFMUState",
-    "fmi3SerializedFMUStateSize",
-    "fmi3SerializeFMUState",
-    "fmi3DeserializeFMUState",
-    "fmi3GetDirectionalDerivative",
-    "fmi3GetAdjointDerivative",
-    "fmi3EnterConfigurationMode",
-    "fmi3ExitConfigurationMode",
-    "fmi3GetIntervalDecimal",
-    "fmi3GetIntervalFraction",
-    "fmi3GetShiftDecimal",
-    "fmi3GetShiftFraction",
-    "fmi3SetIntervalDecimal",
-    "fmi3SetIntervalFraction",
-    "fmi3SetShiftDecimal",
-    "fmi3SetShiftFraction",
-    "fmi3EvaluateDiscreteStates",
-    "fmi3UpdateDiscreteStates",
-    "fmi3EnterContinuousTimeMode",
-    "fmi3CompletedIntegratorStep",
-    "fmi3SetTime",
-    "fmi3SetContinuousStates",
-    "fmi3GetContinuousStateDerivatives",
-    "fmi3GetEventIndicators",
-    "fmi3GetContinuousStates",
-    "fmi3GetNominalsOfContinuousStates",
-    "fmi3GetNumberOfEventIndicators",
-    "fmi3GetNumberOfContinuousStates",
-    "fmi3EnterStepMode",
-    "fmi3GetOutputDerivatives",
-    "fmi3DoStep",
-    "fmi3ActivateModelPartition",
-];
+pub use fmu_binary::{FMI2_CS_FUNCTIONS, FMI3_FUNCTIONS};
 
 /// The functions an FMU of version `face` must export.
 pub fn functions_for(face: Face) -> &'static [&'static str] {
@@ -315,64 +192,21 @@ pub fn functions_for(face: Face) -> &'static [&'static str] {
     }
 }
 
-/// Check that `bytes` is a shared library of `platform`'s format and instruction set that exports all
-/// [`FMI2_CS_FUNCTIONS`] and all [`FMI3_FUNCTIONS`] (one binary serves both FMUs); the error
-/// names what is wrong.
+/// Check that `bytes` is a shared library of `platform`'s format and instruction set, whole
+/// (its size against its own headers), that exports all [`FMI2_CS_FUNCTIONS`] and all
+/// [`FMI3_FUNCTIONS`] (one binary serves both FMUs); the error names what is wrong.
 pub fn check_binary(platform: Platform, bytes: &[u8]) -> Result<(), String> {
-    use object::{Object, ObjectSymbol};
-    let file = object::File::parse(bytes).map_err(|e| format!("not a shared library: {e}"))?;
-    if file.format() != platform.format() {
-        return Err(format!(
-            "is {:?}, but {} needs {:?}",
-            file.format(),
-            platform.name(),
-            platform.format()
-        ));
-    }
-    if file.architecture() != platform.architecture() {
-        return Err(format!(
-            "is {:?}, but {} needs {:?}",
-            file.architecture(),
-            platform.name(),
-            platform.architecture()
-        ));
-    }
-    let mut names: Vec<String> = match platform.format() {
-        object::BinaryFormat::Elf => file
-            .dynamic_symbols()
-            .filter(|s| s.is_definition() && s.is_global())
-            .filter_map(|s| s.name().ok().map(str::to_string))
-            .collect(),
-        // PE export table; Mach-O exports carry a leading underscore
-        _ => file
-            .exports()
-            .map_err(|e| format!("cannot read its exports: {e}"))?
-            .iter()
-            .filter_map(|e| std::str::from_utf8(e.name()).ok())
-            .map(|n| n.strip_prefix('_').unwrap_or(n).to_string())
-            .collect(),
-    };
-    names.sort();
-    for face in FACES {
-        let wanted = functions_for(face);
-        let missing: Vec<&str> = wanted
-            .iter()
-            .copied()
-            .filter(|f| names.binary_search_by(|n| n.as_str().cmp(f)).is_err())
-            .collect();
-        if !missing.is_empty() {
-            return Err(format!(
-                "does not export {} of the {} FMI {} functions ({}{}): build it with the \
-                 crate's `export` feature",
-                missing.len(),
-                wanted.len(),
-                face.version(),
-                missing[..missing.len().min(4)].join(", "),
-                if missing.len() > 4 { ", ..." } else { "" }
-            ));
+    let versions = FACES.map(|f| match f {
+        Face::Fmi2 => fmu_binary::FmiVersion::V2,
+        Face::Fmi3 => fmu_binary::FmiVersion::V3,
+    });
+    fmu_binary::check(bytes, platform.target(), &versions).map_err(|e| {
+        if e.starts_with("does not export") {
+            format!("{e}: build it with the crate's `export` feature")
+        } else {
+            e
         }
-    }
-    Ok(())
+    })
 }
 
 /// Write `<out>/<id>.fmu` (FMI version `face`) with `modelDescription.xml`,

@@ -131,10 +131,13 @@ fn a_binary_of_the_wrong_kind_is_refused_and_no_archive_is_left() {
 
     // an ELF shared library offered as the win64 DLL
     let e = check_binary(Platform::Win64, &so).unwrap_err();
-    assert!(e.contains("Elf") && e.contains("win64"), "{e}");
+    assert!(e.contains("Elf64") && e.contains("Pe"), "{e}");
     // the x86-64 library offered as the aarch64 one, and the aarch64 one as linux64
     let e = check_binary(Platform::Aarch64Linux, &so).unwrap_err();
-    assert!(e.contains("X86_64") && e.contains("aarch64-linux"), "{e}");
+    assert!(
+        e.contains("built for X86_64") && e.contains("needs Aarch64"),
+        "{e}"
+    );
     let arm = entries(&packed)
         .into_iter()
         .find(|e| e.0 == format!("binaries/aarch64-linux/{}.so", f.id));
@@ -142,7 +145,10 @@ fn a_binary_of_the_wrong_kind_is_refused_and_no_archive_is_left() {
         Some((_, arm, _, _)) => {
             assert_eq!(check_binary(Platform::Aarch64Linux, &arm), Ok(()));
             let e = check_binary(Platform::Linux64, &arm).unwrap_err();
-            assert!(e.contains("Aarch64") && e.contains("linux64"), "{e}");
+            assert!(
+                e.contains("built for Aarch64") && e.contains("needs X86_64"),
+                "{e}"
+            );
         }
         None => assert!(
             std::env::var("CI").as_deref() != Ok("true"),
@@ -164,7 +170,7 @@ fn a_binary_of_the_wrong_kind_is_refused_and_no_archive_is_left() {
     assert!(FMI3_FUNCTIONS.iter().all(|f| f.starts_with("fmi3")));
     // not a binary
     let e = check_binary(Platform::Linux64, b"not a library").unwrap_err();
-    assert!(e.starts_with("not a shared library"), "{e}");
+    assert!(e.starts_with("is not a shared library"), "{e}");
 
     let out = scratch("refused");
     let e = pack(

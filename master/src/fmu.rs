@@ -225,7 +225,12 @@ impl Fmu {
             msg,
         };
         let version = fmi::import::peek_descr_path(path)
-            .map_err(|e| fail(format!("the fmi crate cannot import it: {e}")))?
+            .map_err(|e| {
+                fail(format!(
+                    "cannot be read as an FMU (a zip archive with a modelDescription.xml; \
+                     damaged or truncated?): {e}"
+                ))
+            })?
             .fmi_version;
         let (import, archive) = if version.starts_with("3.") {
             let i: Fmi3Import = fmi::import::from_path(path)
@@ -325,6 +330,19 @@ impl Fmu {
                 }
             }
         }
+        let lib = match &import {
+            Import::V2(i) => i.shared_lib_path(&model_identifier),
+            Import::V3(i) => i.shared_lib_path(&model_identifier),
+        }
+        .map_err(|e| fail(format!("no binary for this platform: {e}")))?;
+        // (relative to the extracted archive, as the crate's `binding` joins it)
+        let lib = archive.join(lib);
+        let fmi = if version.starts_with("3.") {
+            fmu_binary::FmiVersion::V3
+        } else {
+            fmu_binary::FmiVersion::V2
+        };
+        check_binary(&archive, &lib, fmi).map_err(fail)?;
         let by_name = vars
             .iter()
             .enumerate()
@@ -503,4 +521,38 @@ impl Fmu {
         }
         Ok((v.vr, typed))
     }
+}
+
+/// The shared library the fmi crate will load (`lib`, inside the extracted `archive`), checked
+/// before it is loaded: there, readable, and whole for this platform (fmu-binary's checks), so
+/// that a damaged FMU is a message and not a crash of the master (SIGBUS in `dlopen`).
+fn check_binary(archive: &Path, lib: &Path, fmi: fmu_binary::FmiVersion) -> Result<(), String> {
+    let rel = lib
+        .strip_prefix(archive)
+        .unwrap_or(lib)
+        .display()
+        .to_string();
+    if !lib.is_file() {
+        let mut have: Vec<String> = std::fs::read_dir(archive.join("binaries"))
+            .map(|d| {
+                d.filter_map(|e| e.ok())
+                    .filter(|e| e.path().is_dir())
+                    .map(|e| e.file_name().to_string_lossy().into_owned())
+                    .collect()
+            })
+            .unwrap_or_default();
+        have.sort();
+        return Err(format!(
+            "it has no binary for this platform ({rel}); its binaries/ holds: {}",
+            if have.is_empty() {
+                "nothing".to_string()
+            } else {
+                have.join(", ")
+            }
+        ));
+    }
+    let target = fmu_binary::Target::host()
+        .ok_or_else(|| "this platform has no FMI binary folder".to_string())?;
+    let bytes = std::fs::read(lib).map_err(|e| format!("cannot read {rel}: {e}"))?;
+    fmu_binary::check(&bytes, target, &[fmi]).map_err(|e| format!("its binary {rel} {e}"))
 }

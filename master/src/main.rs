@@ -100,7 +100,7 @@ fn main() -> ExitCode {
             return ExitCode::SUCCESS;
         }
         Err(e) => {
-            eprintln!("quadsim: {e}\n\n{USAGE}");
+            eprintln!("quadsim: error: {e}\n\n{USAGE}");
             return ExitCode::from(2);
         }
     };
@@ -110,7 +110,7 @@ fn main() -> ExitCode {
         match Scenario::from_path(path) {
             Ok(s) => scenarios.push(s),
             Err(e) => {
-                eprintln!("quadsim: {e}");
+                eprintln!("quadsim: error: {e}");
                 return ExitCode::from(2);
             }
         }
@@ -123,7 +123,7 @@ fn main() -> ExitCode {
                 failed |= !run.verdict().tracked();
             }
             Err(e) => {
-                eprintln!("quadsim: {e}");
+                eprintln!("quadsim: error: {e}");
                 return ExitCode::from(2);
             }
         }

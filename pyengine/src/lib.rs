@@ -174,10 +174,33 @@ impl NativeSession {
     }
 }
 
+/// check_binary(lib, fmi_version): the shared library at `lib` checked for this platform
+/// without loading it (crate fmu-binary: format, instruction set, size against its own
+/// headers, the exports of FMI `fmi_version`, "2.0" or "3.0"); ValueError says what is wrong.
+#[pyfunction]
+fn check_binary(lib: std::path::PathBuf, fmi_version: &str) -> PyResult<()> {
+    use pyo3::exceptions::PyValueError;
+    let v = match fmi_version {
+        "2.0" => fmu_binary::FmiVersion::V2,
+        "3.0" => fmu_binary::FmiVersion::V3,
+        _ => {
+            return Err(PyValueError::new_err(format!(
+                "FMI {fmi_version}: not 2.0 or 3.0"
+            )))
+        }
+    };
+    let target = fmu_binary::Target::host()
+        .ok_or_else(|| PyValueError::new_err("this platform has no FMI binary folder"))?;
+    let bytes =
+        std::fs::read(&lib).map_err(|e| PyValueError::new_err(format!("cannot read it: {e}")))?;
+    fmu_binary::check(&bytes, target, &[v]).map_err(PyValueError::new_err)
+}
+
 /// The native master's loop for Python (see the crate's documentation).
 #[pymodule]
 fn quadsim_native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<NativeSession>()?;
+    m.add_function(wrap_pyfunction!(check_binary, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 
 from . import scenario as sc
+from .fmu import FMULoadError, preflight
 from .master import run_scenario
 from .metrics import verdict_line
 from .scenario import ScenarioError
@@ -78,6 +79,9 @@ def parser(prog="quadsim-fly"):
 def main(argv=None, prog="quadsim-fly") -> int:
     args = parser(prog).parse_args(argv)
     paths = args.scenarios or [DEFAULT_SCENARIO]
+    if args.out.exists() and not args.out.is_dir():
+        print(f"error: --out {args.out} is a file, not a folder", file=sys.stderr)
+        return 2
     from .native import NativeUnavailable, resolve_engine
     notes = []
 
@@ -95,17 +99,14 @@ def main(argv=None, prog="quadsim-fly") -> int:
                 s["fmi_version"] = args.fmi_version
             plant, controller = sc.fmu_pair(s, args.plant, args.controller)
             for f in (plant, controller):
-                if not Path(f).is_file():
-                    print(f"error: {f} does not exist: build the FMUs with "
-                          "`bash scripts/build_fmus.sh`", file=sys.stderr)
-                    return 2
+                preflight(f)   # a broken FMU is bad input: one message, nothing flown
             try:
                 sc.resolve(s, plant, controller)   # names, types, ranges against these FMUs
             except ScenarioError as e:   # (named as load_scenario names a file)
                 raise ScenarioError(f"{sc.find_file(p, 'scenario file')}: {e}") from None
             engine = resolve_engine(args.engine, plant, controller, note=note)
             flights.append((s, plant, controller, engine))
-    except (ScenarioError, NativeUnavailable) as e:
+    except (ScenarioError, NativeUnavailable, FMULoadError) as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
     results = []

@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from . import scenario as sc
+from .fmu import FMULoadError, preflight
 from .master import _jsonable, run_scenario
 from .scenario import ScenarioError, load_scenario
 
@@ -134,6 +135,10 @@ def main(argv=None) -> int:
     p.add_argument("--engine", choices=("native", "fmpy"), default=None,
                    help="the loop: native (the Rust master's; the default when quadsim_native is "
                         "installed) or fmpy; same results")
+    p.add_argument("--plant", type=Path, default=None,
+                   help="plant FMU (default: dist/QuadrotorPlant.fmu)")
+    p.add_argument("--controller", type=Path, default=None,
+                   help="controller FMU (default: dist/QuadrotorController.fmu)")
     args = p.parse_args(argv)
     from .native import NativeUnavailable, resolve_engine
     try:
@@ -143,15 +148,20 @@ def main(argv=None) -> int:
         return 2
     try:
         scenarios = [(label, load_scenario(sc.SCENARIOS / f)) for label, f in RUNS]
-    except ScenarioError as e:
+        pairs = {s["name"]: sc.fmu_pair(s, args.plant, args.controller) for _, s in scenarios}
+        for f in {f for pair in pairs.values() for f in pair}:
+            preflight(f)   # a broken FMU is bad input: one message, nothing flown
+    except (ScenarioError, FMULoadError) as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
     folder = args.out / "comparison"
     folder.mkdir(parents=True, exist_ok=True)
     rows, summaries = [], {}
     for label, s in scenarios:
+        plant, controller = pairs[s["name"]]
         res = run_scenario(s, out_dir=args.out if args.write_runs else None,
-                           progress=not args.no_progress, engine=args.engine)
+                           progress=not args.no_progress, engine=args.engine,
+                           plant_fmu=plant, controller_fmu=controller)
         print(f"{label}: {'ok' if res.ok else 'FAILED'} "
               f"({res.summary['wall_time_s']:.1f} s wall)", file=sys.stderr)
         rows.append(row_of(label, res))

@@ -34,6 +34,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .fmu import FMULoadError, preflight
 from .scenario import ROOT
 from .wiring import WIRING
 FMI_VERSION, FMI_TYPE = "2.0", "cs"
@@ -166,6 +167,10 @@ def export(out: Path, dist: Path = ROOT / "dist", duration: float = 5.0, interva
     """Write the export under `out` (see the module doc); returns the model folders."""
     import fmpy
     from fmpy import read_model_description
+    for model in REF_OUTPUTS:
+        if not (dist / f"{model}.fmu").is_file():
+            raise FMULoadError(f"{dist / f'{model}.fmu'} is missing: run scripts/build_fmus.sh first")
+        preflight(dist / f"{model}.fmu")   # FMULoadError: nothing is exported
     tool, version = tool_version()
     license_ = tomllib.loads((ROOT / "Cargo.toml").read_text())["workspace"]["package"]["license"]
     recorded = record_closed_loop(dist, duration, interval)
@@ -240,6 +245,9 @@ def main(argv=None) -> int:
         return 2
     try:
         folders = export(args.out, args.dist, args.duration, args.interval)
+    except FMULoadError as e:
+        print(f"cross_check: error: {e}", file=sys.stderr)
+        return 2
     except ExportError as e:
         print(f"cross_check: error: {e}", file=sys.stderr)
         return 1

@@ -22,6 +22,7 @@ import platform
 import shutil
 import sys
 import tempfile
+import zipfile
 from collections import deque
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -64,6 +65,12 @@ class FMUCallError(Exception):
         self.fmu, self.call, self.status, self.detail = fmu, call, status, detail
         self.status_text = status_text or status_name(status)
         super().__init__(f"{fmu}: {call}{detail} returned {self.status_text}")
+
+
+class FMULoadError(ValueError):
+    """An FMU that cannot be flown at all, found before anything flies: not there, not a
+    readable FMU, no binary for this platform, a damaged binary, or an instantiation it
+    refuses. Bad input (the commands exit 2); the message names the file and the problem."""
 
 
 @dataclass
@@ -111,6 +118,22 @@ def fmi_version(path) -> str:
     return read_model_description(str(path), validate=False).fmiVersion
 
 
+def _read_description(path: Path):
+    """The modelDescription of an FMU file whose archive is whole (FMULoadError otherwise)."""
+    try:
+        with zipfile.ZipFile(path) as z:
+            bad = z.testzip()   # every member's CRC: a damaged archive is refused here
+    except (zipfile.BadZipFile, OSError, EOFError) as e:
+        raise FMULoadError(f"{path} cannot be read as an FMU (a zip archive; damaged or "
+                           f"truncated?): {e}") from None
+    if bad is not None:
+        raise FMULoadError(f"{path} is damaged: its member {bad} fails its CRC check")
+    try:
+        return read_model_description(str(path), validate=False)
+    except Exception as e:   # fmpy raises bare Exceptions, lxml its own
+        raise FMULoadError(f"{path}: cannot read its modelDescription.xml: {e}") from None
+
+
 def fmu_info(path, unzipdir=None) -> FMUInfo:
     """The FMU's model description and its extracted folder (each done once per process).
 
@@ -119,16 +142,16 @@ def fmu_info(path, unzipdir=None) -> FMUInfo:
     2.0 and 3.0."""
     path = Path(path).resolve()
     if not path.is_file():
-        raise FileNotFoundError(f"{path} does not exist: build it with `bash scripts/build_fmus.sh`")
+        raise FMULoadError(f"{path} does not exist: build it with `bash scripts/build_fmus.sh`")
     key = (str(path), os.stat(path).st_mtime_ns)
     info = _CACHE.get(key) if unzipdir is None else None
     if info is None:
-        md = read_model_description(str(path), validate=False)
+        md = _read_description(path)
         if md.fmiVersion not in FMI_VERSIONS:
-            raise ValueError(f"{path} is an FMI {md.fmiVersion} FMU: quadsim flies FMI "
-                             f"{' and '.join(FMI_VERSIONS)}")
+            raise FMULoadError(f"{path} is an FMI {md.fmiVersion} FMU: quadsim flies FMI "
+                               f"{' and '.join(FMI_VERSIONS)}")
         if md.coSimulation is None:
-            raise ValueError(f"{path} is not a co-simulation FMU")
+            raise FMULoadError(f"{path} is not a co-simulation FMU")
         if unzipdir is None:
             d = tempfile.mkdtemp(prefix=f"quadsim-{path.stem}-")
             _TMPDIRS.append(d)
@@ -367,6 +390,67 @@ def fmi2_library_path(unzipdir, model_identifier: str, machine: str | None = Non
     return None
 
 
+def library_path(info: FMUInfo) -> str:
+    """The shared library fmpy loads from an extracted FMU on this host (binaries/<fmpy's
+    platform name>/<modelIdentifier><ext>)."""
+    import fmpy
+    folder = fmpy.platform if info.fmi_version == "2.0" else fmpy.platform_tuple
+    return os.path.join(info.unzipdir, "binaries", folder,
+                        info.identifier + fmpy.sharedLibraryExtension)
+
+
+def check_binary(info: FMUInfo, lib: str):
+    """The library `lib` of `info` checked before fmpy loads it (FMULoadError): there, and, with
+    the native module installed, whole for this platform (crate fmu-binary: format,
+    instruction set, size against its own headers, exports), so that a damaged binary is a
+    message and not a SIGBUS of the process. Without quadsim_native only its presence is
+    checked."""
+    rel = os.path.relpath(lib, info.unzipdir)
+    if not os.path.isfile(lib):
+        d = os.path.join(info.unzipdir, "binaries")
+        have = sorted(os.listdir(d)) if os.path.isdir(d) else []
+        raise FMULoadError(f"{info.path}: it has no binary for this platform ({rel}); its "
+                           f"binaries/ holds: {', '.join(have) or 'nothing'}")
+    try:
+        from quadsim_native import check_binary as native_check
+    except ImportError:
+        return
+    try:
+        native_check(lib, info.fmi_version)
+    except ValueError as e:
+        raise FMULoadError(f"{info.path}: its binary {rel} {e}") from None
+
+
+_PREFLIGHTED: dict = {}
+
+
+def preflight(path) -> FMUInfo:
+    """An FMU checked as far as it can be without flying: readable, co-simulation, FMI 2.0 or
+    3.0, its binary for this platform whole, and one instance made and freed (a wrong GUID, a
+    binary that cannot load, an instantiation it refuses). FMULoadError names the file and the
+    problem (with the FMU's own log line, when it gave one). Once per FMU file per process."""
+    info = fmu_info(path)
+    key = (str(info.path), os.stat(info.path).st_mtime_ns)
+    if key in _PREFLIGHTED:
+        return info
+    try:
+        s = Slave(info, "check", instance_name=f"preflight-{info.identifier}")
+    except FMULoadError:
+        raise
+    except Exception as e:   # fmpy: the library does not load, a function is missing  # noqa: BLE001
+        raise FMULoadError(f"{info.path}: cannot load its binary: {e}") from None
+    try:
+        s.instantiate()
+    except FMUCallError as e:
+        log = "; ".join(list(s.logger.lines)[-3:])
+        raise FMULoadError(f"{info.path}: {e.call} refused to make an instance"
+                           + (f": {log}" if log else "")) from None
+    finally:
+        s.terminate_and_free()
+    _PREFLIGHTED[key] = True
+    return info
+
+
 class Slave:
     """One instance of a co-simulation FMU, FMI 2.0 or 3.0 (``api``: :class:`Fmi2Api` or
     :class:`Fmi3Api`, from the modelDescription). Every call raises :class:`FMUCallError` on a
@@ -387,6 +471,7 @@ class Slave:
         self.instance_name = instance_name or f"{role}-{_COUNTER[0]}"
         ident = md.coSimulation.modelIdentifier
         lib = fmi2_library_path(info.unzipdir, ident) if api_class is Fmi2Api else None
+        check_binary(info, lib or library_path(info))
         self.fmu = api_class.slave_class(guid=md.guid, unzipDirectory=info.unzipdir,
                                          modelIdentifier=ident, instanceName=self.instance_name,
                                          **({"libraryPath": lib} if lib else {}))

@@ -10,7 +10,7 @@ import sys
 from pathlib import Path
 
 from . import spec as sp
-from .engine import campaign_dir, run_campaign
+from .engine import campaign_dir, check_fmus, run_campaign
 from quadsim.native import NativeUnavailable  # (importable: campaign.worker put scripts/ on the path)
 
 
@@ -103,6 +103,7 @@ def replay(c: sp.Campaign, k: int, d: Path, engine=None) -> int:
     """Flight k alone through the normal master (quadsim), with its figures."""
     try:
         row, s = sp.flight_inputs(c, k)
+        check_fmus(c)
     except sp.CampaignError as e:
         print(f"error: {e}", file=sys.stderr)
         return 2

@@ -218,6 +218,18 @@ def prepare_dir(c: sp.Campaign, d: Path, restart=False):
     return key
 
 
+def check_fmus(c: sp.Campaign):
+    """Both FMUs of the campaign checked before any flight or worker starts
+    (quadsim.fmu.preflight): a broken FMU stops the campaign at once with one CampaignError,
+    not with every flight's failure on every worker."""
+    from quadsim.fmu import FMULoadError, preflight
+    for role, path in c.models.paths.items():
+        try:
+            preflight(path)
+        except FMULoadError as e:
+            raise sp.CampaignError(f"the {role} FMU cannot be flown: {e}") from None
+
+
 def run_campaign(c: sp.Campaign, d: Path, scheduler=None, workers=None, progress=True,
                  restart=False, log=print, engine=None):
     """Run the missing chunks of campaign c into folder d; assemble the table, summary and
@@ -225,6 +237,7 @@ def run_campaign(c: sp.Campaign, d: Path, scheduler=None, workers=None, progress
     "fmpy" (None: native when quadsim_native is installed and the FMUs are ours, else fmpy);
     not part of the campaign's key (both engines give the same table)."""
     from quadsim.native import resolve_engine
+    check_fmus(c)
     engine = resolve_engine(engine, c.models.paths["plant"], c.models.paths["controller"],
                             note=log)
     key = prepare_dir(c, d, restart=restart)

@@ -44,6 +44,7 @@ from pathlib import Path
 
 from lxml import etree
 
+from ..fmu import FMULoadError, preflight
 from ..scenario import ROOT
 from ..wiring import WIRING
 
@@ -337,7 +338,8 @@ def build(dist: Path, out: Path, check: bool = True) -> Path:
     plant_fmu, controller_fmu = dist / PLANT_FMU, dist / CONTROLLER_FMU
     for f in (plant_fmu, controller_fmu):
         if not f.is_file():
-            raise BuildError(f"{f} is missing: run scripts/build_fmus.sh first")
+            raise FMULoadError(f"{f} is missing: run scripts/build_fmus.sh first")
+        preflight(f)   # an SSP is never packed around a broken FMU (FMULoadError)
     plant, controller = ModelInfo(plant_fmu), ModelInfo(controller_fmu)
 
     files: list[tuple[str, bytes]] = []
@@ -398,6 +400,9 @@ def main(argv=None) -> int:
     out = args.out or args.dist / f"{SSP_NAME}.ssp"
     try:
         path = build(args.dist, out, check=not args.no_validate)
+    except FMULoadError as e:
+        print(f"build_ssp: error: {e}", file=sys.stderr)
+        return 2
     except BuildError as e:
         print(f"build_ssp: error: {e}", file=sys.stderr)
         return 1

@@ -36,6 +36,7 @@ from pathlib import Path
 import numpy as np
 from lxml import etree
 
+from ..fmu import FMULoadError, preflight
 from ..scenario import ROOT
 DEFAULT_SSP = ROOT / "dist" / "QuadrotorClosedLoop.ssp"
 NS = {
@@ -125,6 +126,32 @@ def resolve_parameter_set(ssp: Path, parameter_set: str) -> dict[str, str | Path
 def ssv_source(parameter_set: str, ssp: Path | None = None) -> str | Path:
     """The controller's .ssv of a set: an entry inside the SSP ('resources/table2.ssv') or a file."""
     return resolve_parameter_set(ssp or DEFAULT_SSP, parameter_set)[CONTROLLER]
+
+
+def check_ssp_fmus(ssp: Path):
+    """The SSP readable and every FMU in it checked as quadsim.fmu.preflight checks one, before
+    libcosim or fmpy loads any (they would crash on a damaged binary): FMULoadError names the
+    SSP, the FMU and the problem."""
+    try:
+        with zipfile.ZipFile(ssp) as zf:
+            bad = zf.testzip()
+            names = [n for n in zf.namelist() if n.endswith(".fmu")]
+            if bad is not None:
+                raise FMULoadError(f"{ssp} is damaged: its member {bad} fails its CRC check")
+            with tempfile.TemporaryDirectory(prefix="ssp-check-") as d:
+                for n in names:
+                    f = Path(d) / Path(n).name
+                    f.write_bytes(zf.read(n))
+                    try:
+                        preflight(f)
+                    except FMULoadError as e:
+                        raise FMULoadError(f"{ssp}: {n}: {str(e).replace(f'{f}: ', '')}") \
+                            from None
+    except (zipfile.BadZipFile, OSError, EOFError) as e:
+        raise FMULoadError(f"{ssp} cannot be read as an SSP (a zip archive; damaged or "
+                           f"truncated?): {e}") from None
+    if not names:
+        raise FMULoadError(f"{ssp} holds no FMU")
 
 
 def prepare_ssp(ssp: Path, parameter_set: str, workdir: Path) -> Path:
@@ -459,8 +486,13 @@ def main(argv=None) -> int:
                     help="libcosim's log level (trace shows every FMI call the FMUs log)")
     args = ap.parse_args(argv)
     if not args.ssp.is_file():
-        print(f"run_ssp: {args.ssp} is missing: run scripts/build_ssp.py", file=sys.stderr)
-        return 1
+        print(f"run_ssp: error: {args.ssp} is missing: run scripts/build_ssp.py", file=sys.stderr)
+        return 2
+    try:
+        check_ssp_fmus(args.ssp)
+    except FMULoadError as e:
+        print(f"run_ssp: error: {e}", file=sys.stderr)
+        return 2
     exp = read_experiment(args.ssp)
     step = args.step or exp["step"] or 0.001
     duration = args.duration if args.duration is not None else exp["stop"] - exp["start"]
