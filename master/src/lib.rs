@@ -35,5 +35,5 @@ pub use fmulog::Message;
 pub use output::{summary_json, verdict_json, verdict_line, write_csv, write_outputs};
 pub use plan::{repo_root, Options};
 pub use scenario::{Algorithm, Clock, Limits, Reference, Scenario};
-pub use stepping::{run, Failure, Run, Session};
+pub use stepping::{initialization_failure, run, Failure, Run, Session};
 pub use tracking::{tracking_from, Check, Tracking, Verdict, TRACKING_FROM};

@@ -115,6 +115,16 @@ fn main() -> ExitCode {
             }
         }
     }
+    // what the FMUs refuse at initialization (a start value out of range) is bad input too
+    for (path, scenario) in cli.scenarios.iter().zip(&scenarios) {
+        let why = match master::initialization_failure(scenario, &cli.opts) {
+            Ok(None) => continue,
+            Ok(Some(f)) => format!("the FMUs refuse it at initialization: {f}"),
+            Err(e) => e.to_string(),
+        };
+        eprintln!("quadsim: error: {}: {why}", path.display());
+        return ExitCode::from(2);
+    }
     let (mut ended_early, mut failed) = (false, false);
     for scenario in &scenarios {
         match fly(scenario, &cli) {

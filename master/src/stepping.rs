@@ -441,3 +441,20 @@ pub fn run(scenario: &Scenario, opts: &Options) -> Result<Run, Error> {
     let mut session = Session::new(&opts)?;
     session.fly(scenario, None)
 }
+
+/// Why the FMUs refuse `scenario` before its first step, or None: a start value they reject
+/// (`"mass": 0`), an instantiation or initialization that fails. That is bad input, found
+/// before anything flies (the binary exits 2): the scenario's instantiation and initialization
+/// run in memory with one step (what happens in a step is the flight's own result).
+pub fn initialization_failure(
+    scenario: &Scenario,
+    opts: &Options,
+) -> Result<Option<Failure>, Error> {
+    let one = Scenario {
+        duration: scenario.step,
+        output_interval: Some(scenario.step),
+        ..scenario.clone()
+    };
+    let run = run(&one, opts)?;
+    Ok(if run.initialized { None } else { run.failure })
+}

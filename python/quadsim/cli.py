@@ -8,7 +8,7 @@ from pathlib import Path
 
 from . import scenario as sc
 from .fmu import FMULoadError, preflight
-from .master import run_scenario
+from .master import initialization_errors, run_scenario
 from .metrics import verdict_line
 from .scenario import ScenarioError
 
@@ -106,6 +106,16 @@ def main(argv=None, prog="quadsim-fly") -> int:
                 raise ScenarioError(f"{sc.find_file(p, 'scenario file')}: {e}") from None
             engine = resolve_engine(args.engine, plant, controller, note=note)
             flights.append((s, plant, controller, engine))
+        # what the FMUs refuse at initialization (a start value out of range) is bad input too
+        pairs = {}
+        for p, (s, plant, controller, _) in zip(paths, flights):
+            pairs.setdefault((plant, controller), []).append((p, s))
+        for (plant, controller), group in pairs.items():
+            why = initialization_errors([s for _, s in group], plant, controller)
+            for (p, _), w in zip(group, why):
+                if w is not None:
+                    raise ScenarioError(f"{sc.find_file(p, 'scenario file')}: the FMUs refuse it "
+                                        "at initialization: " + w.replace("\n", "\n  "))
     except (ScenarioError, NativeUnavailable, FMULoadError) as e:
         print(f"error: {e}", file=sys.stderr)
         return 2

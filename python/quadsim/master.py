@@ -437,6 +437,23 @@ def flight_summary(res: Result, *, recorded_all: bool, error, steps_planned: int
     return out
 
 
+def initialization_errors(scenarios, plant_fmu, controller_fmu) -> list:
+    """For each scenario, why the FMUs refuse it before its first step, or None: a start value
+    the FMU rejects (``"mass": 0``), an instantiation or initialization that fails. That is bad
+    input, found before anything flies (the commands exit 2): each scenario's instantiation and
+    initialization run in memory, with one step (what happens in a step is the flight's own
+    result). One session (fmpy) for all of them."""
+    out = []
+    with Session(plant_fmu, controller_fmu) as session:
+        for scenario in scenarios:
+            s = sc.load_scenario(scenario, plant_fmu=None, controller_fmu=None)
+            one = dict(s, duration=s["step"], output_interval=s["step"])
+            res = session.fly(one, outputs=["plant.x"], with_verdict=False)
+            phase = (res.summary.get("error") or {}).get("phase")
+            out.append(res.error if not res.ok and phase != "stepping" else None)
+    return out
+
+
 def run_scenario(scenario, out_dir=None, progress=True, plant_fmu=None, controller_fmu=None,
                  figures=True, csv=True, engine=None) -> Result:
     """Fly a scenario (path, dict or the result of :func:`load_scenario`) in a session of its own.

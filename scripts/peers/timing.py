@@ -31,10 +31,14 @@ def scenario(duration, step=1e-3, output_interval=None, max_internal_step=None):
     if max_internal_step is not None:
         plant["max_internal_step"] = max_internal_step
         ctrl["max_internal_step"] = max_internal_step
+    # a benchmark measures the cost, not the tracking: no limits (a 1 s flight is all take-off,
+    # judged over its rows it fails max_rmse and the master exits 3)
     s = {"name": "bench_paper_mission", "duration": duration, "step": step,
          "algorithm": "gauss-seidel", "plant": {"parameters": plant},
          "controller": {"preset": "default", "parameters": ctrl},
-         "reference": {"kind": "paper_helix"}}
+         "reference": {"kind": "paper_helix"},
+         "limits": {"max_position_error": None, "max_rmse": None,
+                    "max_saturation_fraction": None}}
     if output_interval is not None:
         s["output_interval"] = output_interval
     return s
@@ -99,7 +103,7 @@ def fmpy_master_us_per_step(duration=20.0, short=1.0, repeat=2, csv=False):
         return None
 
     def run(d):
-        kw = dict(out_dir=None, progress=False, figures=False)
+        kw = dict(out_dir=None, progress=False, figures=False, engine="fmpy")
         try:
             r = run_scenario(scenario(d), csv=csv, **kw)
         except TypeError:
