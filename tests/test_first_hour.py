@@ -3,6 +3,10 @@ the repository, each reproduced here (a broken FMU of every kind: tests/test_bro
 
 - A start value the FMU refuses (``"mass": 0``) is bad input: exit 2, the file named, and
   nothing flown, not even the good scenarios before it, in both masters.
+- A rerun never mixes with or destroys an earlier result: a run's folder is replaced whole
+  (no figure of an earlier run beside a new CSV), a run that ends early goes to
+  ``<name>.failed`` and leaves the good ``<name>`` alone, and two scenario files of one name in
+  one command are refused.
 """
 
 from __future__ import annotations
@@ -38,3 +42,65 @@ def test_a_refused_start_value_is_exit_2_and_nothing_is_flown(tmp_path, rust_mas
         assert "mass = 0 must be > 0" in text, text
         # the good scenario before it was not flown either: no output at all
         assert not out.exists(), f"{cmd[0]} wrote {sorted(out.rglob('*'))}"
+
+
+def _masters(rust_master):
+    """(label, command prefix) of both masters, figures off (the Rust master draws none)."""
+    return [("fmpy", [str(BIN / "quadsim-fly"), "--no-progress", "--engine", "fmpy"]),
+            ("native", [str(BIN / "quadsim-fly"), "--no-progress", "--engine", "native"]),
+            ("rust", [str(rust_master), "--quiet"])]
+
+
+SHORT = dict(json.loads(GOOD.read_text()), name="rerun")   # a 3 s take-off to a hover
+# ends early at once: a roll disturbance far beyond the rotors' authority, in the air
+DIVERGING = {"name": "rerun", "duration": 2.0,
+             "plant": {"parameters": {"dist_gain_phi": 1e5, "ground_contact": False, "z0": 1.0}},
+             "controller": {"parameters": {"hover_x": 0.0, "hover_y": 2.0, "hover_z": 1.0}},
+             "reference": {"kind": "hover"}}
+
+
+def test_a_rerun_replaces_the_whole_folder_and_a_failed_one_touches_nothing(tmp_path,
+                                                                             rust_master):
+    good = _write(tmp_path, "good.json", SHORT)
+    bad = _write(tmp_path, "bad.json", DIVERGING)
+    for label, cmd in _masters(rust_master):
+        out = tmp_path / f"out-{label}"
+        # a first run with the figures (the fmpy master draws them)
+        r = subprocess.run([str(BIN / "quadsim-fly"), "--no-progress", "--out", str(out),
+                            str(good)], cwd=tmp_path, capture_output=True, text=True)
+        assert r.returncode == 0, r.stderr
+        assert list((out / "rerun").glob("*.png")), "the first run drew no figure"
+        # the rerun without figures: nothing of the first run is left beside its files
+        extra = ["--no-figures"] if cmd[0].endswith("quadsim-fly") else []
+        r = subprocess.run(cmd + extra + ["--out", str(out), str(good)], cwd=tmp_path,
+                           capture_output=True, text=True)
+        assert r.returncode == 0, f"{label}: {r.stderr}"
+        assert sorted(p.name for p in (out / "rerun").iterdir()) == \
+            ["summary.json", "trajectory.csv"], f"{label}: {sorted((out / 'rerun').iterdir())}"
+        kept = {p.name: p.read_bytes() for p in (out / "rerun").iterdir()}
+        # a rerun that ends early: the good folder untouched, the failed run beside it
+        r = subprocess.run(cmd + extra + ["--out", str(out), str(bad)], cwd=tmp_path,
+                           capture_output=True, text=True)
+        assert r.returncode == 1, f"{label}: exit {r.returncode}: {r.stderr}"
+        assert {p.name: p.read_bytes() for p in (out / "rerun").iterdir()} == kept, label
+        failed = out / "rerun.failed"
+        assert (failed / "summary.json").is_file() and (failed / "trajectory.csv").is_file()
+        assert json.loads((failed / "summary.json").read_text())["verdict"]["status"] == "failed"
+        # a good run again removes the stale failed one; no partial folder is ever left
+        r = subprocess.run(cmd + extra + ["--out", str(out), str(good)], cwd=tmp_path,
+                           capture_output=True, text=True)
+        assert r.returncode == 0 and not failed.exists(), f"{label}: {r.stderr}"
+        assert sorted(p.name for p in out.iterdir()) == ["rerun"], sorted(out.iterdir())
+
+
+def test_two_scenarios_of_one_name_in_one_command_are_refused(tmp_path, rust_master):
+    a = _write(tmp_path, "a.json", SHORT)
+    b = _write(tmp_path, "b.json", dict(SHORT, duration=1.0))
+    for label, cmd in _masters(rust_master):
+        out = tmp_path / f"out-{label}"
+        r = subprocess.run(cmd + ["--out", str(out), str(a), str(b)], cwd=tmp_path,
+                           capture_output=True, text=True)
+        assert r.returncode == 2, f"{label}: exit {r.returncode}: {r.stderr}"
+        (line,) = [ln for ln in r.stderr.splitlines() if "error:" in ln]
+        assert "a.json" in line and "b.json" in line and "'rerun'" in line.replace('"', "'"), line
+        assert not out.exists(), f"{label} flew before refusing"

@@ -32,7 +32,9 @@ pub use cosim::Typed;
 pub use error::Error;
 pub use fmu::{Fmu, Kind, Var};
 pub use fmulog::Message;
-pub use output::{summary_json, verdict_json, verdict_line, write_csv, write_outputs};
+pub use output::{
+    summary_json, verdict_json, verdict_line, write_csv, write_outputs, write_table_csv,
+};
 pub use plan::{repo_root, Options};
 pub use scenario::{Algorithm, Clock, Limits, Reference, Scenario};
 pub use stepping::{initialization_failure, run, Failure, Run, Session};

@@ -115,6 +115,20 @@ fn main() -> ExitCode {
             }
         }
     }
+    // two flights of one name would write the same folder
+    for (i, s) in scenarios.iter().enumerate() {
+        if let Some(j) = scenarios[..i].iter().position(|t| t.name == s.name) {
+            eprintln!(
+                "quadsim: error: {} and {} both name their flight {:?}: their results would go \
+                 to the same folder ({}); give one of them another \"name\"",
+                cli.scenarios[j].display(),
+                cli.scenarios[i].display(),
+                s.name,
+                cli.out.join(&s.name).display()
+            );
+            return ExitCode::from(2);
+        }
+    }
     // what the FMUs refuse at initialization (a start value out of range) is bad input too
     for (path, scenario) in cli.scenarios.iter().zip(&scenarios) {
         let why = match master::initialization_failure(scenario, &cli.opts) {

@@ -273,28 +273,91 @@ pub fn write_outputs(run: &Run, out: &Path) -> Result<PathBuf, Error> {
         what: what.into(),
         source: e,
     };
-    std::fs::create_dir_all(&dir).map_err(|e| io(&dir, "cannot create", e))?;
-    let t0 = Instant::now();
-    let csv = dir.join("trajectory.csv");
-    write_csv(run, &csv).map_err(|e| io(&csv, "cannot write", e))?;
-    let write_time = t0.elapsed();
-    let summary = dir.join("summary.json");
-    let text = serde_json::to_string_pretty(&summary_json(run, write_time))
-        .unwrap_or_else(|_| "{}".into());
-    std::fs::write(&summary, text + "\n").map_err(|e| io(&summary, "cannot write", e))?;
-    Ok(dir)
+    std::fs::create_dir_all(out).map_err(|e| io(out, "cannot create", e))?;
+    // written whole into a new folder, which then takes the place of the old one (a run that
+    // ended early: of `<name>.failed`, never of a good run's folder)
+    let failed = failed_dir(&dir);
+    let last = if run.ok() { &dir } else { &failed };
+    let tmp = fresh_dir(out, &format!(".{}.partial", run.scenario.name))
+        .map_err(|e| io(out, "cannot create a folder in", e))?;
+    let written = (|| {
+        let t0 = Instant::now();
+        let csv = tmp.join("trajectory.csv");
+        write_csv(run, &csv).map_err(|e| io(&csv, "cannot write", e))?;
+        let write_time = t0.elapsed();
+        let summary = tmp.join("summary.json");
+        let text = serde_json::to_string_pretty(&summary_json(run, write_time))
+            .unwrap_or_else(|_| "{}".into());
+        std::fs::write(&summary, text + "\n").map_err(|e| io(&summary, "cannot write", e))?;
+        swap_in(out, &tmp, last).map_err(|e| io(last, "cannot replace", e))
+    })();
+    if let Err(e) = written {
+        let _ = std::fs::remove_dir_all(&tmp);
+        return Err(e);
+    }
+    if run.ok() && failed.is_dir() {
+        let _ = std::fs::remove_dir_all(&failed); // stale: this run is good
+    }
+    Ok(last.clone())
+}
+
+/// Where a run that ended early writes its results: `<name>.failed` beside `<name>`.
+pub fn failed_dir(dir: &Path) -> PathBuf {
+    let mut name = dir.file_name().unwrap_or_default().to_os_string();
+    name.push(".failed");
+    dir.with_file_name(name)
+}
+
+/// A new empty folder `<prefix>-<pid>-<n>` in `parent`.
+fn fresh_dir(parent: &Path, prefix: &str) -> std::io::Result<PathBuf> {
+    for n in 0..10_000 {
+        let d = parent.join(format!("{prefix}-{}-{n}", std::process::id()));
+        match std::fs::create_dir(&d) {
+            Ok(()) => return Ok(d),
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => continue,
+            Err(e) => return Err(e),
+        }
+    }
+    Err(std::io::Error::other("no free name"))
+}
+
+/// Put the finished folder `tmp` in the place of `last`: an old folder is moved aside first and
+/// removed after, so `last` is always either the old run or the new one, whole.
+fn swap_in(parent: &Path, tmp: &Path, last: &Path) -> std::io::Result<()> {
+    let mut old = None;
+    if last.symlink_metadata().is_ok() {
+        if !last.is_dir() {
+            return Err(std::io::Error::other("it is a file, not a run's folder"));
+        }
+        let aside = fresh_dir(parent, ".old")?;
+        std::fs::rename(last, aside.join("run"))?;
+        old = Some(aside);
+    }
+    std::fs::rename(tmp, last)?;
+    if let Some(aside) = old {
+        let _ = std::fs::remove_dir_all(aside);
+    }
+    Ok(())
 }
 
 /// The CSV text: header, then `%.17g` numbers.
 pub fn write_csv(run: &Run, path: &Path) -> std::io::Result<()> {
+    write_table_csv(path, &run.header, &run.data)
+}
+
+/// trajectory.csv of any table: the `header` line, then the rows of `data` (row-major,
+/// `header.len()` values each) as `%.17g` numbers (the fmpy master writes its tables with it
+/// too, through quadsim_native, so both give the same bytes).
+pub fn write_table_csv(path: &Path, header: &[String], data: &[f64]) -> std::io::Result<()> {
     use std::io::Write;
+    let ncols = header.len().max(1);
     let mut w = std::io::BufWriter::with_capacity(1 << 20, std::fs::File::create(path)?);
-    writeln!(w, "{}", run.header.join(","))?;
-    let mut line = String::with_capacity(32 * run.ncols().max(1));
+    writeln!(w, "{}", header.join(","))?;
+    let mut line = String::with_capacity(32 * ncols);
     let mut scratch = String::with_capacity(32);
-    for i in 0..run.nrows() {
+    for row in data.chunks_exact(ncols) {
         line.clear();
-        for (j, &v) in run.row(i).iter().enumerate() {
+        for (j, &v) in row.iter().enumerate() {
             if j > 0 {
                 line.push(',');
             }

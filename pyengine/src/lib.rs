@@ -196,11 +196,44 @@ fn check_binary(lib: std::path::PathBuf, fmi_version: &str) -> PyResult<()> {
     fmu_binary::check(&bytes, target, &[v]).map_err(PyValueError::new_err)
 }
 
+/// write_csv(path, columns, data): trajectory.csv of a table (data: 2-D float64, one row per
+/// record, a column per name) in the masters' one format, `%.17g` (master::write_table_csv),
+/// with the GIL released; OSError when it cannot be written.
+#[pyfunction]
+fn write_csv(
+    py: Python<'_>,
+    path: std::path::PathBuf,
+    columns: Vec<String>,
+    data: numpy::PyReadonlyArray2<'_, f64>,
+) -> PyResult<()> {
+    use numpy::PyUntypedArrayMethods;
+    use pyo3::exceptions::{PyOSError, PyValueError};
+    let shape = data.shape();
+    if shape[1] != columns.len() && shape[0] > 0 {
+        return Err(PyValueError::new_err(format!(
+            "{} columns named, the table has {}",
+            columns.len(),
+            shape[1]
+        )));
+    }
+    let owned;
+    let flat: &[f64] = match data.as_slice() {
+        Ok(s) => s,
+        Err(_) => {
+            owned = data.as_array().iter().copied().collect::<Vec<f64>>();
+            &owned
+        }
+    };
+    py.allow_threads(|| master::write_table_csv(&path, &columns, flat))
+        .map_err(|e| PyOSError::new_err(format!("cannot write {}: {e}", path.display())))
+}
+
 /// The native master's loop for Python (see the crate's documentation).
 #[pymodule]
 fn quadsim_native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<NativeSession>()?;
     m.add_function(wrap_pyfunction!(check_binary, m)?)?;
+    m.add_function(wrap_pyfunction!(write_csv, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

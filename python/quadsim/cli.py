@@ -92,9 +92,16 @@ def main(argv=None, prog="quadsim-fly") -> int:
 
     # validate all first: a typo in the third file should not wait for two flights
     flights = []   # (scenario, plant FMU, controller FMU, engine)
+    named = {}     # flight name -> the file that gave it
     try:
         for p in paths:
             s = sc.load_scenario(p, plant_fmu=None, controller_fmu=None)
+            if s["name"] in named:
+                raise ScenarioError(
+                    f"{named[s['name']]} and {p} both name their flight {s['name']!r}: their "
+                    f"results would go to the same folder ({args.out / s['name']}); give one of "
+                    "them another \"name\"")
+            named[s["name"]] = p
             if args.fmi_version is not None:
                 s["fmi_version"] = args.fmi_version
             plant, controller = sc.fmu_pair(s, args.plant, args.controller)

@@ -10,7 +10,11 @@ from __future__ import annotations
 import ctypes
 import json
 import math
+import os
+import shutil
 import sys
+import tempfile
+import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -483,24 +487,98 @@ def run_scenario(scenario, out_dir=None, progress=True, plant_fmu=None, controll
 
 
 def write_csv(res: Result, path: Path):
-    """trajectory.csv as the contract has it: header, then %.17g numbers (Booleans 0/1)."""
+    """trajectory.csv as the contract has it: header, then %.17g numbers (Booleans 0/1). The
+    Rust master's writer through quadsim_native when it is installed (the same bytes, about ten
+    times faster, the GIL released), else numpy's."""
+    try:
+        from quadsim_native import write_csv as native_write_csv
+    except ImportError:
+        native_write_csv = None
+    if native_write_csv is not None:
+        native_write_csv(str(path), list(res.columns), np.ascontiguousarray(res.data, dtype=float))
+        return
     with open(path, "w", newline="\n") as f:
         f.write(",".join(res.columns) + "\n")
         if len(res.data):
             np.savetxt(f, res.data, fmt="%.17g", delimiter=",")
 
 
-def write_outputs(res: Result, folder: Path, figures=True, csv=True):
-    folder.mkdir(parents=True, exist_ok=True)
-    res.out_dir = folder
-    if csv:
-        write_csv(res, folder / "trajectory.csv")
-    if figures and len(res.data) > 1:
-        from .plots import make_figures
-        res.summary["figures"] = make_figures(res, folder)
-    with open(folder / "summary.json", "w") as f:
-        json.dump(_jsonable({"scenario": res.scenario, **res.summary}), f, indent=2)
-        f.write("\n")
+def failed_dir(folder: Path) -> Path:
+    """Where a run that ended early writes its results: ``<name>.failed`` beside ``<name>``,
+    so that it never replaces a good run's folder."""
+    return folder.with_name(folder.name + ".failed")
+
+
+def _swap_in(tmp: Path, final: Path):
+    """Put the finished folder `tmp` in the place of `final`: the old folder, if any, is moved
+    aside first and removed after, so `final` is always either the old run or the new one,
+    whole, never a mix."""
+    old = None
+    if final.exists() or final.is_symlink():
+        if not final.is_dir():
+            raise NotADirectoryError(f"{final} is a file, not a run's folder: not replaced")
+        old = Path(tempfile.mkdtemp(prefix=f".{final.name}.old-", dir=final.parent))
+        os.rename(final, old / final.name)
+    os.rename(tmp, final)
+    if old is not None:
+        shutil.rmtree(old, ignore_errors=True)
+
+
+def write_outputs(res: Result, folder: Path, figures=True, csv=True, log=None):
+    """The run's results (trajectory.csv, the figures, summary.json) written as a whole: into a
+    new folder beside ``folder`` that replaces it only when everything is written, so that a
+    rerun never mixes with or destroys an earlier result. A run that ended early goes to
+    :func:`failed_dir` instead (``<name>.failed``) and leaves ``folder`` alone; a good run
+    removes a stale ``<name>.failed``. The CSV is written on a thread while the figures are
+    drawn. ``log``: a function for a progress line (the results of a long run take seconds)."""
+    folder = Path(folder)
+    final = folder if res.ok else failed_dir(folder)
+    folder.parent.mkdir(parents=True, exist_ok=True)
+    t0 = time.perf_counter()
+    if log is not None and csv and res.data.size > 1_000_000:
+        mb = res.data.size * 23 / 1e6 if len(res.data) else 0
+        log(f"{res.scenario['name']}: writing {final}/: trajectory.csv (about {mb:.0f} MB)"
+            + (", the figures" if figures else "") + ", summary.json")
+    tmp = Path(tempfile.mkdtemp(prefix=f".{folder.name}.partial-", dir=folder.parent))
+    try:
+        errors = []
+        writer = None
+
+        def start_csv():
+            nonlocal writer
+            if not csv:
+                return
+
+            def write():
+                try:
+                    write_csv(res, tmp / "trajectory.csv")
+                except BaseException as e:  # noqa: BLE001 (re-raised below, in this thread)
+                    errors.append(e)
+            writer = threading.Thread(target=write, name="trajectory.csv")
+            writer.start()
+        try:
+            if figures and len(res.data) > 1:
+                from .plots import make_figures
+                res.summary["figures"] = make_figures(res, tmp, meanwhile=start_csv)
+            else:
+                start_csv()
+        finally:
+            if writer is not None:
+                writer.join()
+        if errors:
+            raise errors[0]
+        res.summary["results_write_s"] = time.perf_counter() - t0
+        with open(tmp / "summary.json", "w") as f:
+            json.dump(_jsonable({"scenario": res.scenario, **res.summary}), f, indent=2)
+            f.write("\n")
+        _swap_in(tmp, final)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    if res.ok and failed_dir(folder).is_dir():
+        shutil.rmtree(failed_dir(folder), ignore_errors=True)
+    res.out_dir = final
+    return final
 
 
 def _jsonable(x):

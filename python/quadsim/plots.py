@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+import traceback
 from pathlib import Path
 
 import matplotlib
@@ -187,19 +189,64 @@ def fig_rmse(summary, name, path):
     return _finish(fig, path, f"{name}: root mean square tracking errors")
 
 
-def make_figures(res, folder: Path) -> list:
+# (file, drawing function, whether it draws from the summary instead of the columns), in the
+# order of the list a run's summary keeps; the drawing cost, measured, splits them in two
+# halves of about the same time: the first half in a forked process, the second here
+FIGURES = [
+    ("trajectory_3d.png", fig_trajectory, False),
+    ("position.png", fig_position, False),
+    ("attitude.png", fig_attitude, False),
+    ("rmse_bars.png", fig_rmse, True),
+    ("state_estimation_position.png", fig_hgo_position, False),
+    ("state_estimation_attitude.png", fig_hgo_attitude, False),
+    ("disturbance_estimation.png", fig_do, False),
+    ("control_inputs.png", fig_controls, False),
+    ("rotor_forces_torques.png", fig_rotors, False),
+]
+FORKED = {"state_estimation_position.png", "disturbance_estimation.png", "position.png",
+          "rotor_forces_torques.png"}
+
+
+def make_figures(res, folder: Path, meanwhile=None, jobs=None) -> list:
+    """The nine figures of a run into `folder`; returns their file names.
+
+    On 2 cores or more (and where processes fork) half of them are drawn by a forked copy of
+    this process while this one draws the rest (matplotlib draws on one core): the paper
+    mission's nine figures take about half the time. ``meanwhile``: a function called once the
+    copy is forked (write_outputs starts the CSV writer there, so no thread is running when the
+    process forks). ``jobs=1`` (or QUADSIM_FIGURE_JOBS=1) draws them all here."""
     c = _Cols(res)
     name = res.scenario["name"]
     folder = Path(folder)
-    out = [
-        fig_trajectory(c, name, folder / "trajectory_3d.png"),
-        fig_position(c, name, folder / "position.png"),
-        fig_attitude(c, name, folder / "attitude.png"),
-        fig_rmse(res.summary, name, folder / "rmse_bars.png"),
-        fig_hgo_position(c, name, folder / "state_estimation_position.png"),
-        fig_hgo_attitude(c, name, folder / "state_estimation_attitude.png"),
-        fig_do(c, name, folder / "disturbance_estimation.png"),
-        fig_controls(c, name, folder / "control_inputs.png"),
-        fig_rotors(c, name, folder / "rotor_forces_torques.png"),
-    ]
-    return out
+
+    def draw(items):
+        for file, fn, from_summary in items:
+            fn(res.summary if from_summary else c, name, folder / file)
+
+    if jobs is None:
+        jobs = int(os.environ.get("QUADSIM_FIGURE_JOBS", "0") or 0) or min(2, os.cpu_count() or 1)
+    forked = [f for f in FIGURES if f[0] in FORKED] if jobs > 1 and hasattr(os, "fork") else []
+    here = [f for f in FIGURES if f not in forked]
+    pid = None
+    if forked:
+        pid = os.fork()
+        if pid == 0:   # the copy: draw, then leave at once (no atexit, no buffers of the parent)
+            code = 1
+            try:
+                draw(forked)
+                code = 0
+            except BaseException:  # noqa: BLE001 (reported by the parent through the exit code)
+                traceback.print_exc()
+            finally:
+                os._exit(code)
+    try:
+        if meanwhile is not None:
+            meanwhile()
+        draw(here)
+    finally:
+        if pid is not None:
+            _, status = os.waitpid(pid, 0)
+            if status != 0:
+                raise RuntimeError(f"the process drawing {', '.join(f[0] for f in forked)} "
+                                   f"failed (wait status {status}; its traceback is above)")
+    return [f[0] for f in FIGURES]
