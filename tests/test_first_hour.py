@@ -7,11 +7,16 @@ the repository, each reproduced here (a broken FMU of every kind: tests/test_bro
   (no figure of an earlier run beside a new CSV), a run that ends early goes to
   ``<name>.failed`` and leaves the good ``<name>`` alone, and two scenario files of one name in
   one command are refused.
+- One rule for paths, in every command: relative inputs from the working folder, then the
+  repository's; outputs to out/ of the working folder; a copied campaign file still finds its
+  scenario; the replay command a campaign prints runs as printed, from any folder.
 """
 
 from __future__ import annotations
 
 import json
+import re
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -104,3 +109,45 @@ def test_two_scenarios_of_one_name_in_one_command_are_refused(tmp_path, rust_mas
         (line,) = [ln for ln in r.stderr.splitlines() if "error:" in ln]
         assert "a.json" in line and "b.json" in line and "'rerun'" in line.replace('"', "'"), line
         assert not out.exists(), f"{label} flew before refusing"
+
+
+def test_relative_inputs_from_the_repository_and_outputs_to_the_working_folder(tmp_path,
+                                                                               rust_master):
+    rel = "scenarios/short_hover.json"   # not in tmp_path: the repository's
+    for cmd in ([str(BIN / "quadsim-fly"), "--no-progress", "--no-figures"], [str(rust_master)]):
+        work = tmp_path / Path(cmd[0]).name
+        work.mkdir()
+        r = subprocess.run(cmd + [rel], cwd=work, capture_output=True, text=True, timeout=300)
+        assert r.returncode == 0, f"{cmd[0]}: {r.stderr}"
+        assert (work / "out" / "short_hover" / "trajectory.csv").is_file(), sorted(work.rglob("*"))
+    r = subprocess.run([str(BIN / "quadsim-compare"), "--no-progress"], cwd=tmp_path,
+                       capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
+    assert (tmp_path / "out" / "comparison" / "comparison.md").is_file()
+
+
+def test_a_copied_campaign_runs_and_its_replay_runs_as_printed_from_elsewhere(tmp_path):
+    work = tmp_path / "work"
+    work.mkdir()
+    shutil.copyfile(ROOT / "campaigns" / "paper_mission_200.json", work / "mine.json")
+    r = subprocess.run([str(BIN / "quadsim-campaign"), "mine.json", "--flights", "2",
+                        "--duration", "3", "--workers", "1", "--no-progress"], cwd=work,
+                       capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr[-3000:]
+    (d,) = (work / "out" / "campaigns").iterdir()
+    text = (d / "summary.md").read_text()
+    cmds = re.findall(r"`([^`]*--replay \d+)`", text)
+    assert cmds, text
+    # the campaign file given relative to the repository, from another folder, works too
+    r = subprocess.run([str(BIN / "quadsim-campaign"), "campaigns/paper_mission_200.json",
+                        "--flights", "1", "--duration", "1", "--workers", "1", "--no-progress",
+                        "--out", str(tmp_path / "c2")], cwd=tmp_path / "work",
+                       capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr[-3000:]
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    r = subprocess.run(cmds[0], shell=True, cwd=elsewhere, capture_output=True, text=True,
+                       timeout=600)
+    assert r.returncode == 0, f"{cmds[0]}\n{r.stderr[-3000:]}"
+    assert list((d / "replay").glob("*/trajectory.csv")), sorted((d / "replay").rglob("*"))
+    assert not list(elsewhere.iterdir()), "the replay wrote into the folder it ran from"

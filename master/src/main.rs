@@ -13,11 +13,15 @@ usage: quadsim [--plant FMU] [--controller FMU] [--fmi-version 2.0|3.0] [--prese
 Runs the quadrotor closed loop of docs/scenario-format.md for each scenario and writes
 OUT/<name>/trajectory.csv and OUT/<name>/summary.json (with the verdict: tracked or failed,
 against the scenario's \"limits\").
-Defaults: dist/QuadrotorPlant.fmu, dist/QuadrotorController.fmu (the FMI 3.0 pair
-dist/fmi3/... with --fmi-version 3.0 or the scenario's \"fmi_version\": \"3.0\"; a given FMU flies
-in its own FMI version), fmu-controller/presets, out (relative to the repository root). Exit code 0: every flight tracked; 1: a flight ended
-early (an FMU returned a non-OK status or a value was not finite; the rows until then are
-written); 2: bad input (nothing flown); 3: every flight completed, one failed its limits.";
+Defaults: the repository's dist/QuadrotorPlant.fmu, dist/QuadrotorController.fmu (the FMI 3.0
+pair dist/fmi3/... with --fmi-version 3.0 or the scenario's \"fmi_version\": \"3.0\"; a given FMU
+flies in its own FMI version) and fmu-controller/presets; --out: out/ of the working folder. A
+relative SCENARIO.json is looked up in the working folder, then in the repository. A run that
+ended early is written to OUT/<name>.failed/ and leaves OUT/<name>/ alone. Exit code 0: every
+flight tracked; 1: a flight ended early (an FMU returned a non-OK status or a value was not
+finite; the rows until then are written); 2: bad input (nothing flown; a broken FMU, a start
+value the FMUs refuse, two files of one name); 3: every flight completed, one failed its
+limits.";
 
 struct Cli {
     opts: Options,
@@ -28,7 +32,7 @@ struct Cli {
 
 fn parse_args() -> Result<Option<Cli>, String> {
     let mut opts = Options::default();
-    let mut out = master::repo_root().join("out");
+    let mut out = PathBuf::from("out"); // the working folder's
     let mut scenarios = vec![];
     let mut quiet = false;
     let mut args = std::env::args().skip(1);
@@ -104,7 +108,15 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    // every file checked before the first flight (docs/scenario-format.md "Exit codes")
+    // every file checked before the first flight (docs/scenario-format.md "Exit codes"); a
+    // relative path: the working folder's, then the repository's
+    let mut cli = cli;
+    for path in cli.scenarios.iter_mut() {
+        let in_repo = master::repo_root().join(&*path);
+        if !path.is_file() && path.is_relative() && in_repo.is_file() {
+            *path = in_repo;
+        }
+    }
     let mut scenarios = vec![];
     for path in &cli.scenarios {
         match Scenario::from_path(path) {

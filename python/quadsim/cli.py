@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+import time
 from pathlib import Path
 
 from . import scenario as sc
@@ -50,7 +51,8 @@ def summary_table(results) -> str:
             f"{' / '.join(_f(rm.get(a)) for a in 'xyz')} | {' / '.join(_f(mx.get(a)) for a in 'xyz')} | "
             f"{_f(s.get('takeoff_overshoot_z'))} | {_f(s.get('max_abs_roll'), '{:.3f}')} / "
             f"{_f(s.get('max_abs_pitch'), '{:.3f}')} | {' / '.join(_f(do.get(a)) for a in 'xyz')} | "
-            f"{_f(s.get('saturation_time_s'), '{:.3f}')} | {_f(s.get('wall_time_s'), '{:.1f}')} |")
+            f"{_f(s.get('saturation_time_s'), '{:.3f}')} | "
+            f"{_f(s.get('run_wall_s', s.get('wall_time_s')), '{:.1f}')} |")
     return "\n".join(lines)
 
 
@@ -58,7 +60,9 @@ def parser(prog="quadsim-fly"):
     p = argparse.ArgumentParser(prog=prog, description=__doc__)
     p.add_argument("scenarios", nargs="*", type=Path,
                    help=f"scenario JSON files (default: {DEFAULT_SCENARIO.relative_to(sc.ROOT)})")
-    p.add_argument("--out", type=Path, default=sc.ROOT / "out", help="output folder (default: out/)")
+    p.add_argument("--out", type=Path, default=Path("out"),
+                   help="output folder (default: out/ of the working folder); relative input "
+                        "files are looked up in the working folder, then in the repository")
     p.add_argument("--plant", type=Path, default=None,
                    help="plant FMU (default: the scenario's fmi_version pair: "
                         "dist/QuadrotorPlant.fmu, or dist/fmi3/QuadrotorPlant.fmu for 3.0)")
@@ -74,6 +78,9 @@ def parser(prog="quadsim-fly"):
                         "it is installed and flies the FMUs' FMI version) or fmpy "
                         "(quadsim.master); same results")
     return p
+
+
+START = [time.perf_counter()]   # the command's start (module import: Python is up by then)
 
 
 def main(argv=None, prog="quadsim-fly") -> int:
@@ -128,18 +135,24 @@ def main(argv=None, prog="quadsim-fly") -> int:
         return 2
     results = []
     for s, plant, controller, engine in flights:
+        t0 = time.perf_counter()
         r = run_scenario(s, out_dir=args.out, progress=not args.no_progress,
                          plant_fmu=plant, controller_fmu=controller,
                          figures=not args.no_figures, engine=engine)
+        r.summary["run_wall_s"] = time.perf_counter() - t0   # flight and results, all of it
         results.append(r)
         where = r.out_dir if r.out_dir else ""
         w = r.summary["warnings"]
-        print(f"{s['name']}: {'ok' if r.ok else 'ended early'} ({r.summary['rows']} rows, "
-              f"{r.summary['wall_time_s']:.1f} s wall) -> {where}", file=sys.stderr)
+        print(f"{s['name']}: {'ok' if r.ok else 'ended early'} ({r.summary['rows']} rows; "
+              f"{r.summary['run_wall_s']:.1f} s in all: flight {r.summary['wall_time_s']:.1f} s, "
+              f"results {r.summary.get('results_write_s', 0.0):.1f} s) -> {where}",
+              file=sys.stderr)
         print(f"  verdict: {verdict_line(r.summary['verdict'])}", file=sys.stderr)
         print(f"  FMU warnings: {sum(w.values())} (plant {w['plant']}, controller "
               f"{w['controller']})", file=sys.stderr)
         if not r.ok:
             print(f"  error: {r.error}", file=sys.stderr)
     print(summary_table(results))
+    print(f"{len(results)} flight(s) in {time.perf_counter() - START[0]:.1f} s, all of this "
+          "command", file=sys.stderr)
     return exit_code(results)

@@ -128,7 +128,8 @@ def bar_chart(rows, path):
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(prog="quadsim-compare", description=__doc__,
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--out", type=Path, default=sc.ROOT / "out")
+    p.add_argument("--out", type=Path, default=Path("out"),
+                   help="output folder (default: out/ of the working folder): comparison/ in it")
     p.add_argument("--no-progress", action="store_true")
     p.add_argument("--write-runs", action="store_true",
                    help="also write out/<name>/ (CSV, summary, figures) of every run")

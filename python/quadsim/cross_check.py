@@ -234,7 +234,8 @@ def validate(out: Path) -> list[str]:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--out", type=Path, default=ROOT / "out" / "cross-check")
+    ap.add_argument("--out", type=Path, default=Path("out") / "cross-check",
+                    help="output folder (default: out/cross-check of the working folder)")
     ap.add_argument("--dist", type=Path, default=ROOT / "dist")
     ap.add_argument("--duration", type=float, default=5.0, help="StopTime, s (default 5)")
     ap.add_argument("--interval", type=float, default=0.01,

@@ -482,7 +482,8 @@ def run_scenario(scenario, out_dir=None, progress=True, plant_fmu=None, controll
                         note=lambda m: print(m, file=sys.stderr)) as session:
         res = session.fly(s, progress=progress)
     if out_dir is not None:
-        write_outputs(res, Path(out_dir) / s["name"], figures=figures, csv=csv)
+        write_outputs(res, Path(out_dir) / s["name"], figures=figures, csv=csv,
+                      log=(lambda m: print(m, file=sys.stderr)) if progress else None)
     return res
 
 

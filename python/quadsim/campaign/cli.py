@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import shlex
 import signal
 import sys
 from pathlib import Path
@@ -64,14 +65,14 @@ def main(argv=None) -> int:
         print(f"error: {e}", file=sys.stderr)
         return 2
     d = campaign_dir(c, args.out, duration_override=args.duration is not None)
-    extra = []
+    extra = []   # what a replay needs too, as absolute paths (it runs from any folder)
     if args.duration is not None:
         extra.append(f"--duration {args.duration:g}")
-    if args.out is not None:
-        extra.append(f"--out {args.out}")
+    out_base = args.out if args.out is not None else Path("out") / "campaigns"
+    extra.append(f"--out {shlex.quote(str(Path(out_base).resolve()))}")
     for opt, val in (("--plant", args.plant), ("--controller", args.controller)):
         if val is not None:
-            extra.append(f"{opt} {val}")
+            extra.append(f"{opt} {shlex.quote(str(Path(val).resolve()))}")
     c.replay_args = " ".join(extra)
     if args.replay is not None:
         return replay(c, args.replay, d, args.engine)
@@ -114,8 +115,12 @@ def replay(c: sp.Campaign, k: int, d: Path, engine=None) -> int:
     scen_file.write_text(json.dumps(s, indent=1) + "\n")
     print(f"flight {k}: " + ", ".join(f"{key} = {v}" for key, v in row.items() if key != "flight"),
           file=sys.stderr)
-    print(f"scenario: {scen_file} (the quadsim master flies it as it is: "
-          f"cd scripts && ../.venv/bin/python -m quadsim {scen_file})", file=sys.stderr)
+    fly = Path(sys.executable).parent / "quadsim-fly"
+    pair = "".join(f" {opt} {shlex.quote(str(Path(c.models.paths[r]).resolve()))}"
+                   for opt, r in (("--plant", "plant"), ("--controller", "controller")))
+    print(f"scenario: {scen_file} (the quadsim master flies it as it is, from any folder: "
+          f"{shlex.quote(str(fly))}{pair} --out {shlex.quote(str(out.resolve()))} "
+          f"{shlex.quote(str(scen_file.resolve()))})", file=sys.stderr)
     res = qs.run_scenario(s, out_dir=out, progress=True, plant_fmu=c.models.paths["plant"],
                           controller_fmu=c.models.paths["controller"], engine=engine)
     print(f"{'ok' if res.ok else 'FAILED: ' + str(res.error)} -> {res.out_dir}", file=sys.stderr)
@@ -137,3 +142,7 @@ def replay(c: sp.Campaign, k: int, d: Path, engine=None) -> int:
             if r["failed"]:
                 print(f"failure in the campaign: {r['failure_reason']}")
     return 0 if res.ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -65,7 +65,7 @@ class CampaignInterrupted(Exception):
 
 
 def campaign_dir(c: sp.Campaign, out=None, duration_override=False) -> Path:
-    base = Path(out) if out is not None else sp.ROOT / "out" / "campaigns"
+    base = Path(out) if out is not None else Path("out") / "campaigns"   # the working folder's
     name = c.name if not duration_override else f"{c.name}-{c.base['duration']:g}s"
     return base / name
 

@@ -51,13 +51,17 @@ def wilson(k: int, n: int, z: float = 1.959963984540054):
 
 
 def replay_command(c: sp.Campaign, k: int) -> str:
-    src = c.source
-    try:
-        src = str(Path(src).resolve().relative_to(sp.ROOT))
-    except ValueError:
-        pass
+    """The command that flies flight k again, with its figures, as printed from any folder:
+    absolute paths (the console command of this environment, the campaign file, its output
+    folder and FMUs: replay_args)."""
+    import shlex
+    import sys
+    cmd = Path(sys.executable).parent / "quadsim-campaign"
+    exe = shlex.quote(str(cmd)) if cmd.is_file() else \
+        f"{shlex.quote(sys.executable)} -m quadsim.campaign.cli"
+    src = shlex.quote(str(Path(c.source).resolve())) if c.source != "campaign" else c.source
     extra = f" {c.replay_args}" if c.replay_args else ""
-    return f".venv/bin/python scripts/campaign.py {src}{extra} --replay {k}"
+    return f"{exe} {src}{extra} --replay {k}"
 
 
 def summarize(c: sp.Campaign, rows: list, key: str) -> dict:

@@ -232,8 +232,11 @@ def load_campaign(path_or_dict, flights=None, duration=None, plant_fmu=None,
         raw, src, here, stem = copy.deepcopy(path_or_dict), "campaign", Path.cwd(), "campaign"
     else:
         p = Path(path_or_dict)
+        if not p.is_file() and not p.is_absolute() and (ROOT / p).is_file():
+            p = ROOT / p   # relative: the working folder's, then the repository's
         if not p.is_file():
-            raise CampaignError(f"campaign file {p} does not exist")
+            where = "" if Path(path_or_dict).is_absolute() else f" (nor {ROOT / path_or_dict})"
+            raise CampaignError(f"campaign file {path_or_dict} does not exist{where}")
         try:
             raw = json.loads(p.read_text())
         except json.JSONDecodeError as e:
@@ -257,7 +260,9 @@ def _load(raw, src, here, stem, flights, duration, plant_fmu, controller_fmu):
     scen = raw["scenario"]
     if isinstance(scen, str):
         sp = Path(scen)
-        cands = [sp] if sp.is_absolute() else [here / sp, ROOT / sp]
+        # beside the campaign file, then the repository's (as from campaigns/, where the shipped
+        # files are, so that a copied campaign's "../scenarios/x.json" still resolves)
+        cands = [sp] if sp.is_absolute() else [here / sp, ROOT / sp, ROOT / "campaigns" / sp]
         found = next((c for c in cands if c.is_file()), None)
         if found is None:
             raise CampaignError(f"scenario file {scen} not found (looked at "

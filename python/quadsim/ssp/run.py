@@ -479,7 +479,7 @@ def main(argv=None) -> int:
     ap.add_argument("--duration", type=float, default=None, help="s (default: the SSD's experiment)")
     ap.add_argument("--step", type=float, default=None, help="s (default: the SSD's baseStepSize)")
     ap.add_argument("--output-interval", type=float, default=None, help="CSV row spacing, s (default: step)")
-    ap.add_argument("--csv", type=Path, default=None, help="default out/ssp/<set>/trajectory.csv")
+    ap.add_argument("--csv", type=Path, default=None, help="default out/ssp/<set>/trajectory.csv of the working folder")
     ap.add_argument("--fmpy", action="store_true", help="also run fmpy's simulate_ssp and report")
     ap.add_argument("--log-level", default="warning",
                     choices=["trace", "debug", "info", "warning", "error", "fatal"],
@@ -498,7 +498,7 @@ def main(argv=None) -> int:
     duration = args.duration if args.duration is not None else exp["stop"] - exp["start"]
     every = max(1, int(round((args.output_interval or step) / step)))
     set_name = Path(args.parameter_set).stem
-    csv = args.csv or ROOT / "out" / "ssp" / set_name / "trajectory.csv"
+    csv = args.csv or Path("out") / "ssp" / set_name / "trajectory.csv"   # the working folder's
 
     try:
         resolve_parameter_set(args.ssp, args.parameter_set)
