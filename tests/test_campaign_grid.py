@@ -190,6 +190,27 @@ def test_largest_usable_step_counts_from_the_smallest():
     assert fail.tolist() == [[0, 0, 1], [0, 1, 1]]
 
 
+def test_a_partial_table_says_not_flown_where_it_has_no_flight():
+    """A partial run (--flights) has flown only some pairs' cells: their levels are 'not
+    flown', not 'none' (none: its first level failed)."""
+    c = _campaign()
+    g = c.grid
+    rows = _fake_rows(g, lambda r: r["grid.step_index"] >= 2)
+    u = grid.largest_usable(g, rows, "step")
+    assert u["by"]["motor_tau"] == {"0": "0.005", "0.02": "0.005"}
+    # keep only the flights of the cells of the pair motor_tau x step
+    part = [r for r in rows if g.in_pair(r, *sorted(("motor_tau", "step"),
+                                                    key=[a.name for a in g.axes].index))]
+    part = [r for r in part if not any(
+        r[f"grid.{o.name}_index"] != o.nominal for o in g.axes if o.name not in ("motor_tau", "step"))]
+    u = grid.largest_usable(g, part, "step")
+    assert u["by"]["motor_tau"] == {"0": "0.005", "0.02": "0.005"}
+    assert set(u["by"]["noise"].values()) == {grid.NOT_FLOWN}, u["by"]["noise"]
+    from quadsim.campaign.report import _usable
+    assert _usable(grid.NOT_FLOWN, " s") == "not flown" and _usable(None, " s") == "none"
+    assert _usable("0.005", " s") == "0.005 s"
+
+
 def test_a_grid_campaign_writes_the_envelope(tmp_path):
     d = copy.deepcopy(GRID)
     d["grid"] = {"repeats": 1, "axes": [NOISE, {"name": "step", "levels": [0.001, 0.01]}]}

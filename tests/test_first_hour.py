@@ -10,6 +10,10 @@ the repository, each reproduced here (a broken FMU of every kind: tests/test_bro
 - One rule for paths, in every command: relative inputs from the working folder, then the
   repository's; outputs to out/ of the working folder; a copied campaign file still finds its
   scenario; the replay command a campaign prints runs as printed, from any folder.
+- A mistyped FMU path is "does not exist", without the hint to build the FMUs (which is for
+  the repository's own dist/ only).
+- A partial envelope run says "not flown", not "none", for levels it has no flight of
+  (tests/test_campaign_grid.py); comparison.md names the loop that flew it.
 """
 
 from __future__ import annotations
@@ -151,3 +155,44 @@ def test_a_copied_campaign_runs_and_its_replay_runs_as_printed_from_elsewhere(tm
     assert r.returncode == 0, f"{cmds[0]}\n{r.stderr[-3000:]}"
     assert list((d / "replay").glob("*/trajectory.csv")), sorted((d / "replay").rglob("*"))
     assert not list(elsewhere.iterdir()), "the replay wrote into the folder it ran from"
+
+
+def test_a_mistyped_fmu_path_gets_no_build_hint(tmp_path, rust_master):
+    from quadsim.fmu import missing_fmu
+    typo = tmp_path / "QuadrotorPlnat.fmu"
+    for cmd in ([str(BIN / "quadsim-fly"), "--no-progress"], [str(rust_master)]):
+        r = subprocess.run(cmd + ["--plant", str(typo), str(GOOD)], cwd=tmp_path,
+                           capture_output=True, text=True, timeout=120)
+        assert r.returncode == 2 and str(typo) in r.stderr, r.stderr
+        assert "build_fmus" not in r.stderr, r.stderr
+    assert "build_fmus.sh" in missing_fmu(ROOT / "dist" / "fmi3" / "QuadrotorPlant.fmu")
+    assert "build_fmus.sh" not in missing_fmu(typo)
+
+
+def test_comparison_md_names_the_loop_that_flew_it(tmp_path):
+    from quadsim.compare import write_md
+    for engine, words in (("native", "(the native engine)"), ("fmpy", "(the fmpy master)")):
+        write_md([], tmp_path / "c.md", "quadsim-compare", engine)
+        assert words in (tmp_path / "c.md").read_text().splitlines()[0]
+
+
+def test_the_estimation_error_figures_zoom_past_the_start_spike(tmp_path, monkeypatch):
+    import numpy as np
+    import quadsim.plots as plots
+    from quadsim.master import run_scenario
+    res = run_scenario(GOOD, out_dir=None, progress=False, engine="fmpy")
+    seen = []
+    monkeypatch.setattr(plots, "_finish", lambda fig, path, title: seen.append(fig) or path.name)
+    c = plots._Cols(res)
+    for fig_fn in (plots.fig_hgo_position, plots.fig_hgo_attitude):
+        fig_fn(c, "t", tmp_path / "x.png")
+        fig = seen.pop()
+        right = fig.axes[1::2]          # the estimation errors
+        for ax in right:
+            (line,) = ax.get_lines()
+            t, e = line.get_xdata(), line.get_ydata()
+            late = np.abs(e[t >= c.t[0] + plots.HGO_SETTLE]).max()
+            lo, hi = ax.get_ylim()
+            # the axis spans the error after the start, not the spike at t = 0
+            assert max(abs(lo), abs(hi)) < max(3 * late, 1e-9) + 0.2 * late + 1e-12 \
+                or np.abs(e).max() <= 3 * late, (ax.get_ylabel(), lo, hi, late, np.abs(e).max())

@@ -217,7 +217,13 @@ impl Fmu {
         if !path.is_file() {
             return Err(Error::Fmu {
                 path: path.to_path_buf(),
-                msg: "not found (run scripts/build_fmus.sh first)".into(),
+                // the hint only for the repository's own FMUs (a mistyped --plant is not
+                // helped by building)
+                msg: if is_ours(path) {
+                    "not found (run scripts/build_fmus.sh first)".into()
+                } else {
+                    "not found".into()
+                },
             });
         }
         let fail = |msg: String| Error::Fmu {
@@ -555,4 +561,12 @@ fn check_binary(archive: &Path, lib: &Path, fmi: fmu_binary::FmiVersion) -> Resu
         .ok_or_else(|| "this platform has no FMI binary folder".to_string())?;
     let bytes = std::fs::read(lib).map_err(|e| format!("cannot read {rel}: {e}"))?;
     fmu_binary::check(&bytes, target, &[fmi]).map_err(|e| format!("its binary {rel} {e}"))
+}
+
+/// Whether `path` is one of the FMUs scripts/build_fmus.sh packs (dist/ or dist/fmi3/).
+fn is_ours(path: &Path) -> bool {
+    let dist = crate::repo_root().join("dist");
+    let abs = std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf());
+    abs.parent()
+        .is_some_and(|d| d == dist || d == dist.join("fmi3"))
 }

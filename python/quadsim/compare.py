@@ -67,9 +67,11 @@ def fmt(x, nd=4):
     return str(x)
 
 
-def write_md(rows, path, cmd):
+def write_md(rows, path, cmd, engine="fmpy"):
+    """comparison.md; ``engine``: the loop that flew the runs ("native" or "fmpy")."""
+    loop = "the native engine" if engine == "native" else "the fmpy master"
     lines = [
-        "# Paper mission: full controller, ablations, PID baseline, presets (fmpy master)",
+        f"# Paper mission: full controller, ablations, PID baseline, presets ({loop})",
         "",
         f"Produced by `{cmd}`. 120 s, 1 ms, Gauss-Seidel (plant first); RMSE and max error of "
         "the true position against the controller's reference over t >= 10 s; overshoot = max "
@@ -130,7 +132,7 @@ def main(argv=None) -> int:
                                 formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--out", type=Path, default=Path("out"),
                    help="output folder (default: out/ of the working folder): comparison/ in it")
-    p.add_argument("--no-progress", action="store_true")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument("--write-runs", action="store_true",
                    help="also write out/<name>/ (CSV, summary, figures) of every run")
     p.add_argument("--engine", choices=("native", "fmpy"), default=None,
@@ -175,7 +177,7 @@ def main(argv=None) -> int:
                                                      else r[k])) for k in FIELDS})
     with open(folder / "summaries.json", "w") as f:
         json.dump(_jsonable(summaries), f, indent=2)
-    write_md(rows, folder / "comparison.md", ".venv/bin/python scripts/compare.py")
+    write_md(rows, folder / "comparison.md", "quadsim-compare", args.engine)
     bar_chart(rows, folder / "rmse_bars.png")
     print((folder / "comparison.md").read_text())
     return 0 if all(r["ok"] for r in rows) else 1

@@ -34,7 +34,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .fmu import FMULoadError, preflight
+from .fmu import FMULoadError, missing_fmu, preflight
 from .scenario import ROOT
 from .wiring import WIRING
 FMI_VERSION, FMI_TYPE = "2.0", "cs"
@@ -169,7 +169,7 @@ def export(out: Path, dist: Path = ROOT / "dist", duration: float = 5.0, interva
     from fmpy import read_model_description
     for model in REF_OUTPUTS:
         if not (dist / f"{model}.fmu").is_file():
-            raise FMULoadError(f"{dist / f'{model}.fmu'} is missing: run scripts/build_fmus.sh first")
+            raise FMULoadError(missing_fmu(dist / f"{model}.fmu"))
         preflight(dist / f"{model}.fmu")   # FMULoadError: nothing is exported
     tool, version = tool_version()
     license_ = tomllib.loads((ROOT / "Cargo.toml").read_text())["workspace"]["package"]["license"]
@@ -236,7 +236,9 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--out", type=Path, default=Path("out") / "cross-check",
                     help="output folder (default: out/cross-check of the working folder)")
-    ap.add_argument("--dist", type=Path, default=ROOT / "dist")
+    ap.add_argument("--dist", type=Path, default=ROOT / "dist",
+                    help="folder with QuadrotorPlant.fmu and QuadrotorController.fmu "
+                         "(default: the repository's dist/)")
     ap.add_argument("--duration", type=float, default=5.0, help="StopTime, s (default 5)")
     ap.add_argument("--interval", type=float, default=0.01,
                     help="row spacing of the CSVs, s (default 0.01; a CSV must stay under 1 MB)")

@@ -67,6 +67,18 @@ class FMUCallError(Exception):
         super().__init__(f"{fmu}: {call}{detail} returned {self.status_text}")
 
 
+_DIST = Path(__file__).resolve().parents[2] / "dist"   # where scripts/build_fmus.sh packs
+
+
+def missing_fmu(path) -> str:
+    """"<path> does not exist", with the hint to build the FMUs only when it is one of the
+    repository's own (a mistyped --plant is not helped by building)."""
+    p = Path(path).absolute()
+    ours = p.parent in (_DIST, _DIST / "fmi3")
+    return f"{path} does not exist" + (": build the FMUs with `bash scripts/build_fmus.sh`"
+                                       if ours else "")
+
+
 class FMULoadError(ValueError):
     """An FMU that cannot be flown at all, found before anything flies: not there, not a
     readable FMU, no binary for this platform, a damaged binary, or an instantiation it
@@ -142,7 +154,7 @@ def fmu_info(path, unzipdir=None) -> FMUInfo:
     2.0 and 3.0."""
     path = Path(path).resolve()
     if not path.is_file():
-        raise FMULoadError(f"{path} does not exist: build it with `bash scripts/build_fmus.sh`")
+        raise FMULoadError(missing_fmu(path))
     key = (str(path), os.stat(path).st_mtime_ns)
     info = _CACHE.get(key) if unzipdir is None else None
     if info is None:

@@ -13,6 +13,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 MAX_POINTS = 30000
+# the estimation-error axes zoom on t >= start + this when the start's spike (the observer
+# begins from the first sample) would flatten the rest into a line
+HGO_SETTLE = 1.0
 AX_LABEL = {"x": "x [m]", "y": "y [m]", "z": "z [m]"}
 ANG = {"phi": "roll φ", "theta": "pitch θ", "psi": "yaw ψ"}
 
@@ -123,14 +126,16 @@ def fig_hgo_position(c, name, path):
     rows = _hgo_rows(c, (("x", "m"), ("y", "m"), ("z", "m"), ("vx", "m/s"), ("vy", "m/s"),
                          ("vz", "m/s")))
     return _pair_figure(c, path, f"{name}: estimated position (high-gain observer) and estimation "
-                        "errors", rows, "estimate against the true state", "estimation error")
+                        "errors", rows, "estimate against the true state", "estimation error",
+                        clip_from=c.t[0] + HGO_SETTLE)
 
 
 def fig_hgo_attitude(c, name, path):
     rows = _hgo_rows(c, (("phi", "rad"), ("theta", "rad"), ("psi", "rad"), ("phi_dot", "rad/s"),
                          ("theta_dot", "rad/s"), ("psi_dot", "rad/s")))
     return _pair_figure(c, path, f"{name}: estimated attitude (high-gain observer) and estimation "
-                        "errors", rows, "estimate against the true state", "estimation error")
+                        "errors", rows, "estimate against the true state", "estimation error",
+                        clip_from=c.t[0] + HGO_SETTLE)
 
 
 def fig_do(c, name, path):

@@ -202,23 +202,26 @@ def parse(spec, input_keys, check_value) -> Grid:
 
 
 # ---- the envelope: largest usable level of one axis ------------------------------------------
+NOT_FLOWN = "not flown"   # largest_usable of cells a partial run has no flight of
 def largest_usable(grid: Grid, rows: list, axis: str) -> dict:
     """For the axis ``axis`` (e.g. the communication step, its levels in increasing order):
     the largest level up to which every flight of its cells tracked (did not fail), counted from
     the first level, at the other axes' nominal levels and against each level of each other
-    axis. None: already the first level failed; missing cells (a partial table) are skipped."""
+    axis. None: already the first level failed; missing cells (a partial table) are skipped;
+    :data:`NOT_FLOWN` where none of the cells was flown (a partial table), which says nothing."""
     ax = grid.axis(axis)
 
     def largest(sel):
-        best = None
+        best, flown = None, False
         for j in range(len(ax.levels)):
             cell = [r for r in sel if r[f"grid.{axis}_index"] == j]
             if not cell:
                 continue
+            flown = True
             if any(r["failed"] for r in cell):
                 break
             best = ax.labels[j]
-        return best
+        return best if flown else NOT_FLOWN
 
     others = [a for a in grid.axes if a.name != axis]
 

@@ -134,6 +134,14 @@ def grid_summary(c: sp.Campaign, rows: list) -> dict:
     return out
 
 
+def _usable(v, unit) -> str:
+    """A largest usable level as the table shows it: the level, 'none' (its first level
+    failed) or 'not flown' (a partial run has no flight there)."""
+    if v is None:
+        return "none"
+    return v if v == gridmod.NOT_FLOWN else f"{v}{unit}"
+
+
 def summary_markdown(s: dict) -> str:
     L = [f"# Campaign {s['campaign']}", "",
          f"{s['flights_done']} of {s['flights_planned']} flights of {s['duration_s']:g} s "
@@ -162,12 +170,12 @@ def summary_markdown(s: dict) -> str:
         u = s["grid"]["largest_usable_step"]
         unit = f" {u['unit']}" if u["unit"] else ""
         L += ["", f"Largest usable communication step (axis `{u['axis']}`: every flight up to "
-              f"that step tracked within the limits): **{u['nominal'] or 'none'}{unit}** with "
+              f"that step tracked within the limits): **{_usable(u['nominal'], unit)}** with "
               "the other axes nominal.", "",
               "| with | level | largest usable step |", "|---|---|---|"]
         for o, by in u["by"].items():
             for lvl, v in by.items():
-                L.append(f"| {o} | {lvl} | {v or 'none'}{unit if v else ''} |")
+                L.append(f"| {o} | {lvl} | {_usable(v, unit)} |")
     if "by_variant" in s:
         L += ["", "| variant | flights | failures | RMSE p50 [m] | RMSE p95 [m] |", "|---|---|---|---|---|"]
         for v, b in s["by_variant"].items():

@@ -90,8 +90,8 @@ class Models:
         self.paths = {"plant": Path(plant_fmu), "controller": Path(controller_fmu)}
         for role, p in self.paths.items():
             if not p.is_file():
-                raise CampaignError(f"{p} does not exist: build the FMUs with "
-                                    "`bash scripts/build_fmus.sh`")
+                from quadsim.fmu import missing_fmu
+                raise CampaignError(missing_fmu(p))
         self.vars = {}
         for role, p in self.paths.items():
             md = read_model_description(str(p), validate=False)

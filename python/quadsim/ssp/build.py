@@ -44,7 +44,7 @@ from pathlib import Path
 
 from lxml import etree
 
-from ..fmu import FMULoadError, preflight
+from ..fmu import FMULoadError, missing_fmu, preflight
 from ..scenario import ROOT
 from ..wiring import WIRING
 
@@ -338,7 +338,7 @@ def build(dist: Path, out: Path, check: bool = True) -> Path:
     plant_fmu, controller_fmu = dist / PLANT_FMU, dist / CONTROLLER_FMU
     for f in (plant_fmu, controller_fmu):
         if not f.is_file():
-            raise FMULoadError(f"{f} is missing: run scripts/build_fmus.sh first")
+            raise FMULoadError(missing_fmu(f))
         preflight(f)   # an SSP is never packed around a broken FMU (FMULoadError)
     plant, controller = ModelInfo(plant_fmu), ModelInfo(controller_fmu)
 

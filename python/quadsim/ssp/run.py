@@ -472,7 +472,8 @@ def write_csv(path: Path, columns, data):
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--ssp", type=Path, default=DEFAULT_SSP)
+    ap.add_argument("--ssp", type=Path, default=DEFAULT_SSP,
+                    help="the SSP file (default: the repository's dist/QuadrotorClosedLoop.ssp)")
     ap.add_argument("--parameter-set", default="default",
                     help="a parameter set of the SSP (default, table2, authors_code) or a path to "
                          "a controller .ssv")
