@@ -42,8 +42,10 @@ def input_table(w0, dw, t_step, t_pulse, t_end, hold):
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--fmu", type=Path, default=ROOT / "dist" / "QuadrotorPlant.fmu")
-    ap.add_argument("--out", type=Path, default=ROOT / "out" / "plant_demo")
+    ap.add_argument("--fmu", type=Path, default=ROOT / "dist" / "QuadrotorPlant.fmu",
+                    help="the plant FMU (default: the repository's dist/QuadrotorPlant.fmu)")
+    ap.add_argument("--out", type=Path, default=Path("out") / "plant_demo",
+                    help="output folder (default: out/plant_demo of the working folder)")
     ap.add_argument("--stop", type=float, default=10.0, help="stop time [s]")
     ap.add_argument("--step", type=float, default=1e-3, help="communication step [s]")
     ap.add_argument("--dw", type=float, default=1.0, help="roll step: omega4 +dw, omega2 -dw [rad/s]")

@@ -196,3 +196,15 @@ def test_the_estimation_error_figures_zoom_past_the_start_spike(tmp_path, monkey
             # the axis spans the error after the start, not the spike at t = 0
             assert max(abs(lo), abs(hi)) < max(3 * late, 1e-9) + 0.2 * late + 1e-12 \
                 or np.abs(e).max() <= 3 * late, (ax.get_ylabel(), lo, hi, late, np.abs(e).max())
+
+
+def test_the_readme_says_what_the_plant_demo_does(tmp_path):
+    """README: "z sinks from 1.0 to 0.71 m by t = 10 s" (it said "stays put")."""
+    text = (ROOT / "README.md").read_text()
+    m = re.search(r"z sinks\s+from ([0-9.]+) to ([0-9.]+) m by t = 10 s", text)
+    assert m, "README no longer describes the plant demo's z"
+    r = subprocess.run([sys.executable, str(ROOT / "scripts" / "demo_plant.py"), "--out",
+                        str(tmp_path)], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    z = float(re.search(r"at t = 10 s: .* z = ([-0-9.]+) m", r.stdout + r.stderr).group(1))
+    assert float(m.group(1)) == 1.0 and abs(z - float(m.group(2))) < 0.005, (z, m.group(0))
