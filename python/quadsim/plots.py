@@ -12,7 +12,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-MAX_POINTS = 30000
+MAX_POINTS = 10000   # per line: 12 ms apart over the 120 s mission, several per pixel
 # the estimation-error axes zoom on t >= start + this when the start's spike (the observer
 # begins from the first sample) would flatten the rest into a line
 HGO_SETTLE = 1.0
@@ -33,7 +33,8 @@ class _Cols:
 
 def _finish(fig, path, title):
     fig.suptitle(title)
-    fig.savefig(path, dpi=110)
+    # zlib level 1: a third faster to write than the default 6, files about 15 % larger
+    fig.savefig(path, dpi=110, pil_kwargs={"compress_level": 1})
     plt.close(fig)
     return path.name
 
@@ -74,14 +75,18 @@ def fig_trajectory(c, name, path):
         axi = fig.add_subplot(gs[i, 1])
         axi.plot(c.t, c(f"controller.ref_{a}"), "k--", lw=1.2, label=f"{a} reference")
         axi.plot(c.t, c(f"plant.{a}"), "C0", lw=1.0, label=a)
-        axi.set_ylabel(AX_LABEL[a]); _time_axis(axi, i == 2); axi.legend(loc="best", fontsize=8)
+        axi.set_ylabel(AX_LABEL[a]); _time_axis(axi, i == 2); axi.legend(loc="upper right", fontsize=8)
     return _finish(fig, path, f"{name}: trajectory tracking")
 
 
 def _pair_figure(c, path, title, rows, left_title, right_title, clip_from=None):
     """rows: [(ylabel_left, [(y, style, label)], ylabel_right, [(e, style, label)])]."""
-    fig, axs = plt.subplots(len(rows), 2, figsize=(12, 2.4 * len(rows) + 0.8), sharex=True,
-                            squeeze=False, layout="constrained")
+    # fixed margins, not the constrained layout: it measures every label twice and took half
+    # of the figure's time (these grids are always the same shape)
+    height = 2.4 * len(rows) + 0.8
+    fig, axs = plt.subplots(len(rows), 2, figsize=(12, height), sharex=True, squeeze=False)
+    fig.subplots_adjust(left=0.075, right=0.99, bottom=0.45 / height, top=1 - 0.75 / height,
+                        wspace=0.22, hspace=0.12)
     for i, (yl, left, el, right) in enumerate(rows):
         for y, style, label in left:
             axs[i, 0].plot(c.t, y, style, lw=1.0, label=label)
@@ -91,7 +96,7 @@ def _pair_figure(c, path, title, rows, left_title, right_title, clip_from=None):
                 _clip_transient(axs[i, 1], c.t, e, clip_from)
         axs[i, 0].set_ylabel(yl); axs[i, 1].set_ylabel(el)
         for ax in axs[i]:
-            _time_axis(ax, label=(i == len(rows) - 1)); ax.legend(loc="best", fontsize=8)
+            _time_axis(ax, label=(i == len(rows) - 1)); ax.legend(loc="upper right", fontsize=8)
     axs[0, 0].set_title(left_title); axs[0, 1].set_title(right_title)
     return _finish(fig, path, title)
 
@@ -151,15 +156,17 @@ def fig_do(c, name, path):
 
 
 def fig_controls(c, name, path):
-    fig, axs = plt.subplots(4, 1, figsize=(11, 9), sharex=True, layout="constrained")
+    fig, axs = plt.subplots(4, 1, figsize=(11, 9), sharex=True)
+    fig.subplots_adjust(left=0.08, right=0.98, bottom=0.06, top=0.94, hspace=0.1)
     for ax, (u, unit) in zip(axs, (("U_p", "N"), ("U_phi", "N"), ("U_theta", "N"), ("U_psi", "N m"))):
         ax.plot(c.t, c(f"controller.{u}"), "C0", lw=0.9, label=u)
-        ax.set_ylabel(f"{u} [{unit}]"); _time_axis(ax, ax is axs[-1]); ax.legend(loc="best", fontsize=8)
+        ax.set_ylabel(f"{u} [{unit}]"); _time_axis(ax, ax is axs[-1]); ax.legend(loc="upper right", fontsize=8)
     return _finish(fig, path, f"{name}: control inputs")
 
 
 def fig_rotors(c, name, path):
-    fig, axs = plt.subplots(3, 1, figsize=(11, 9), sharex=True, layout="constrained")
+    fig, axs = plt.subplots(3, 1, figsize=(11, 9), sharex=True)
+    fig.subplots_adjust(left=0.08, right=0.98, bottom=0.06, top=0.94, hspace=0.1)
     for i in range(1, 5):
         axs[0].plot(c.t, c(f"plant.f{i}"), lw=0.9, label=f"f{i}")
         axs[1].plot(c.t, c(f"plant.tau{i}"), lw=0.9, label=f"τ{i}")
@@ -169,7 +176,7 @@ def fig_rotors(c, name, path):
     axs[1].set_ylabel("rotor torque τ_i [N m]")
     axs[2].set_ylabel("virtual control [m/s²]")
     for ax in axs:
-        _time_axis(ax, ax is axs[-1]); ax.legend(loc="best", fontsize=8, ncol=4)
+        _time_axis(ax, ax is axs[-1]); ax.legend(loc="upper right", fontsize=8, ncol=4)
     return _finish(fig, path, f"{name}: rotor forces and torques, virtual position controls")
 
 
