@@ -208,3 +208,60 @@ def test_the_readme_says_what_the_plant_demo_does(tmp_path):
     assert r.returncode == 0, r.stderr
     z = float(re.search(r"at t = 10 s: .* z = ([-0-9.]+) m", r.stdout + r.stderr).group(1))
     assert float(m.group(1)) == 1.0 and abs(z - float(m.group(2))) < 0.005, (z, m.group(0))
+
+
+def test_the_docs_name_only_files_that_exist():
+    """Every repository path the docs quote (`fmi-cs/src/...`, `tests/...`) exists, at the
+    root or in a crate (a crate's own docs say `tests/model.rs`); performance.md named
+    fmi-cs/src/abi.rs after it had become a folder."""
+    top = ("fmi-cs|fmu-plant|fmu-controller|fmu-tool|fmu-binary|cosim|master|bench|pyengine|"
+           "python|scripts|tests|docs|campaigns|scenarios|modelDescription|ssp")
+    pat = re.compile(rf"`((?:{top})/[^`\s]*)`")
+    crates = [p for p in ROOT.iterdir() if (p / "Cargo.toml").is_file()]
+    missing = []
+    for f in sorted((ROOT / "docs").glob("*.md")) + [ROOT / "README.md"]:
+        for m in pat.finditer(f.read_text()):
+            p = re.split(r"[:#(]", m.group(1).rstrip(".,;:)"))[0]
+            if any(c in p for c in "*<>{}"):
+                continue   # a pattern, not a file
+            if not any((base / p).exists() for base in [ROOT, *crates]):
+                missing.append(f"{f.name}: {p}")
+    assert not missing, "\n".join(missing)
+
+
+def test_every_option_of_every_console_command_says_what_it_does():
+    for cmd in ("quadsim-fly", "quadsim-compare", "quadsim-campaign", "quadsim-ssp",
+                "quadsim-build-ssp", "quadsim-cross-check"):
+        r = subprocess.run([str(BIN / cmd), "--help"], capture_output=True, text=True, timeout=60)
+        assert r.returncode == 0, r.stderr
+        opts = r.stdout.split("options:", 1)[1].splitlines()
+        bare = []
+        for i, ln in enumerate(opts):
+            m = re.match(r"^  (-\S+(?:,? -\S+)*(?: \S+)?)$", ln)   # an option alone on its line
+            if m and not (i + 1 < len(opts) and opts[i + 1].startswith(" " * 8)):
+                bare.append(m.group(1))
+            elif re.match(r"^  -", ln) and not m and len(ln.split("  ")) < 3:
+                bare.append(ln.strip())
+        assert not bare, f"{cmd}: options without help: {bare}"
+
+
+def test_quadsim_fly_says_what_it_writes_and_times_the_whole_run(tmp_path):
+    """No silent minute: a line before a long run's results are written (unless --no-progress),
+    and the times printed cover the flight and its results (the table's wall column too), not
+    the flight alone."""
+    s = dict(json.loads(GOOD.read_text()), name="long_hover", duration=12.0)
+    f = _write(tmp_path, "long.json", s)
+    r = subprocess.run([str(BIN / "quadsim-fly"), "--no-figures", "--out",
+                        str(tmp_path / "out"), str(f)], cwd=tmp_path, capture_output=True,
+                       text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    lines = r.stderr.splitlines()
+    writing = [i for i, ln in enumerate(lines) if "writing" in ln and "trajectory.csv" in ln]
+    done = [i for i, ln in enumerate(lines) if "s in all: flight" in ln]
+    assert writing and done and writing[0] < done[0], r.stderr
+    m = re.search(r"([0-9.]+) s in all: flight ([0-9.]+) s, results ([0-9.]+) s", lines[done[0]])
+    total, flight, results = map(float, m.groups())
+    assert total >= flight and total >= results
+    summary = json.loads((tmp_path / "out" / "long_hover" / "summary.json").read_text())
+    assert summary["results_write_s"] > 0
+    assert re.search(r"flight\(s\) in [0-9.]+ s, all of this command", r.stderr)

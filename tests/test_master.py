@@ -125,11 +125,13 @@ def test_a_run_that_fails_midway_keeps_its_rows_and_reports(tmp_path):
     assert res.summary["steps_done"] == n - 1
     t_fail = res.summary["error"]["time"]
     assert res.column("time")[-1] == pytest.approx(t_fail, abs=1e-12)
-    summary = json.loads((tmp_path / "diverging" / "summary.json").read_text())
+    # a run that ended early is written beside the good runs' folders, never over one
+    assert res.out_dir == tmp_path / "diverging.failed" and not (tmp_path / "diverging").exists()
+    summary = json.loads((res.out_dir / "summary.json").read_text())
     assert summary["ok"] is False
     assert summary["error"]["call"].startswith("fmi2DoStep")
     assert any("max_pitch" in line for line in summary["error"]["log"]["plant"])
-    lines = (tmp_path / "diverging" / "trajectory.csv").read_text().splitlines()
+    lines = (res.out_dir / "trajectory.csv").read_text().splitlines()
     assert len(lines) == n + 1
 
 
@@ -138,7 +140,8 @@ def test_an_initialization_failure_reports_the_fmu_message(tmp_path):
                        out_dir=tmp_path, progress=False)
     assert not res.ok and len(res.data) == 0
     assert "fmi2ExitInitializationMode" in res.error and "eps_z" in res.error
-    lines = (tmp_path / "bad_eps" / "trajectory.csv").read_text().splitlines()
+    assert res.out_dir == tmp_path / "bad_eps.failed"
+    lines = (res.out_dir / "trajectory.csv").read_text().splitlines()
     assert lines == [",".join(res.columns)]
 
 

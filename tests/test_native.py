@@ -171,7 +171,7 @@ def test_missing_file():
 def test_not_an_fmu(tmp_path):
     junk = tmp_path / "junk.fmu"
     junk.write_bytes(b"this is not a zip archive")
-    with pytest.raises(sc.ScenarioError, match="cannot import"):
+    with pytest.raises(sc.ScenarioError, match="cannot be read as an FMU"):
         native.NativeSession(junk, CONTROLLER)
     with pytest.raises(sc.ScenarioError, match="is it the plant"):
         native.NativeSession(CONTROLLER, CONTROLLER)

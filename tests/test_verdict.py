@@ -70,8 +70,7 @@ def _fly_fmpy(tmp: Path, *scenarios):
     out = tmp / "fmpy"
     p = subprocess.run([PY, str(FLY), "--no-figures", "--no-progress", "--out", str(out),
                         *_files(tmp, *scenarios)], cwd=ROOT, capture_output=True, text=True)
-    sums = [json.loads((out / s["name"] / "summary.json").read_text()) for s in scenarios
-            if (out / s["name"] / "summary.json").is_file()]
+    sums = _summaries(out, scenarios)
     return p, sums
 
 
@@ -80,9 +79,20 @@ def _fly_rust(binary, tmp: Path, *scenarios):
     p = subprocess.run([str(binary), "--plant", str(PLANT_FMU), "--controller",
                         str(CONTROLLER_FMU), "--out", str(out), *_files(tmp, *scenarios)],
                        cwd=ROOT, capture_output=True, text=True)
-    sums = [json.loads((out / s["name"] / "summary.json").read_text()) for s in scenarios
-            if (out / s["name"] / "summary.json").is_file()]
+    sums = _summaries(out, scenarios)
     return p, sums
+
+
+def _summaries(out: Path, scenarios):
+    """The summary.json of each flight written: OUT/<name>/, or OUT/<name>.failed/ for a run
+    that ended early."""
+    found = []
+    for s in scenarios:
+        for d in (out / s["name"], out / f"{s['name']}.failed"):
+            if (d / "summary.json").is_file():
+                found.append(json.loads((d / "summary.json").read_text()))
+                break
+    return found
 
 
 def _kinds(summary):
