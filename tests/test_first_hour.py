@@ -210,6 +210,9 @@ def test_the_readme_says_what_the_plant_demo_does(tmp_path):
     assert float(m.group(1)) == 1.0 and abs(z - float(m.group(2))) < 0.005, (z, m.group(0))
 
 
+GENERATED = {"target", "out", "dist", "build", "__pycache__"}
+
+
 def test_the_docs_name_only_files_that_exist():
     """Every repository path the docs quote (`fmi-cs/src/...`, `tests/...`) exists, at the
     root or in a crate (a crate's own docs say `tests/model.rs`); performance.md named
@@ -224,6 +227,8 @@ def test_the_docs_name_only_files_that_exist():
             p = re.split(r"[:#(]", m.group(1).rstrip(".,;:)"))[0]
             if any(c in p for c in "*<>{}"):
                 continue   # a pattern, not a file
+            if any(part.startswith(".") or part in GENERATED for part in Path(p).parts):
+                continue   # made by a script (scripts/peers/.venv, target/, out/ ...)
             if not any((base / p).exists() for base in [ROOT, *crates]):
                 missing.append(f"{f.name}: {p}")
     assert not missing, "\n".join(missing)
