@@ -57,28 +57,29 @@ for l in "${libs[@]}"; do cp "target/release/lib$l.so" "$STAGE/linux64/"; done
 platforms=(linux64="$STAGE/linux64")
 
 # --- the cross platforms: win64 and aarch64-linux, one cargo run (Debian's rustc, std from source)
-cross=()      # "<platform> <triple> <linker>"
+cross=()      # "<platform> <triple> <linker> <the switch that skips it>"
 if [ "${FMU_SKIP_WIN64:-0}" = 1 ]; then
     log "win64: skipped (FMU_SKIP_WIN64=1)"
 else
-    cross+=("win64 x86_64-pc-windows-gnu x86_64-w64-mingw32-gcc")
+    cross+=("win64 x86_64-pc-windows-gnu x86_64-w64-mingw32-gcc FMU_SKIP_WIN64")
 fi
 if [ "${FMU_SKIP_AARCH64:-0}" = 1 ]; then
     log "aarch64-linux: skipped (FMU_SKIP_AARCH64=1)"
 else
-    cross+=("aarch64-linux aarch64-unknown-linux-gnu aarch64-linux-gnu-gcc")
+    cross+=("aarch64-linux aarch64-unknown-linux-gnu aarch64-linux-gnu-gcc FMU_SKIP_AARCH64")
 fi
 if [ ${#cross[@]} -gt 0 ]; then
     TC="$ROOT/.toolchains/rust-cross/usr"
-    targets=(); names=()
+    targets=(); names=(); linkers=()
     for c in "${cross[@]}"; do
-        read -r plat triple linker <<< "$c"
+        read -r plat triple linker skip <<< "$c"
         if [ ! -x "$TC/bin/cargo" ] || ! command -v "$linker" >/dev/null; then
-            skip=FMU_SKIP_WIN64; [ "$plat" = win64 ] || skip=FMU_SKIP_AARCH64
             log "error: the $plat toolchain is missing: run scripts/setup.sh (or $skip=1)"
             exit 1
         fi
         targets+=(--target "$triple"); names+=("$plat")
+        # cargo's linker variable of the target: CARGO_TARGET_<TRIPLE in capitals>_LINKER
+        linkers+=("CARGO_TARGET_$(echo "$triple" | tr 'a-z-' 'A-Z_')_LINKER=$linker")
     done
     log "${names[*]}: $TC/bin/cargo build --release ${targets[*]} -Z build-std (target/cross)"
     t0=$SECONDS
@@ -87,8 +88,7 @@ if [ ${#cross[@]} -gt 0 ]; then
         export RUSTC="$TC/bin/rustc" RUSTDOC="$TC/bin/rustdoc"
         # -Z build-std on a stable compiler (Debian's rustc-web is a release build)
         export RUSTC_BOOTSTRAP=1
-        export CARGO_TARGET_X86_64_PC_WINDOWS_GNU_LINKER=x86_64-w64-mingw32-gcc
-        export CARGO_TARGET_AARCH64_UNKNOWN_LINUX_GNU_LINKER=aarch64-linux-gnu-gcc
+        export "${linkers[@]}"
         # bindgen (fmi-sys) parses the target's C headers: mingw's (clang needs gcc's
         # mm_malloc.h for them) and the aarch64 glibc's of Debian's cross libc6-dev
         if command -v x86_64-w64-mingw32-gcc >/dev/null; then
@@ -104,7 +104,7 @@ if [ ${#cross[@]} -gt 0 ]; then
             --target-dir target/cross "${pkgs[@]}" --features "$features"
     )
     for c in "${cross[@]}"; do
-        read -r plat triple linker <<< "$c"
+        read -r plat triple _ _ <<< "$c"
         mkdir -p "$STAGE/$plat"
         for l in "${libs[@]}"; do
             if [ "$plat" = win64 ]; then f="$l.dll"; else f="lib$l.so"; fi

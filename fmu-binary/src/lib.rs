@@ -51,6 +51,16 @@ pub enum FmiVersion {
 }
 
 impl FmiVersion {
+    /// The version a modelDescription's `fmiVersion` names ("2.0", "3.0", "3.0.1"), if one of
+    /// these two.
+    pub fn of(fmi_version: &str) -> Option<FmiVersion> {
+        match fmi_version.split('.').next() {
+            Some("2") => Some(FmiVersion::V2),
+            Some("3") => Some(FmiVersion::V3),
+            _ => None,
+        }
+    }
+
     /// "2.0" or "3.0".
     pub fn label(self) -> &'static str {
         match self {
@@ -231,7 +241,10 @@ pub fn check(bytes: &[u8], target: Target, versions: &[FmiVersion]) -> Result<()
     let len = bytes.len() as u64;
     let ranges = file
         .segments()
-        .filter_map(|s| s.file_range().1.checked_add(s.file_range().0))
+        .filter_map(|s| {
+            let (offset, size) = s.file_range();
+            offset.checked_add(size)
+        })
         .chain(
             file.sections()
                 .filter_map(|s| s.file_range().and_then(|(o, n)| o.checked_add(n))),
@@ -274,6 +287,14 @@ pub fn check(bytes: &[u8], target: Target, versions: &[FmiVersion]) -> Result<()
         }
     }
     Ok(())
+}
+
+/// [`check`] of the library file at `path` for this platform ([`Target::host`]), as the
+/// masters do before they load it; the error says what is wrong in words.
+pub fn check_file(path: &std::path::Path, version: FmiVersion) -> Result<(), String> {
+    let target = Target::host().ok_or("this platform has no FMI binary folder")?;
+    let bytes = std::fs::read(path).map_err(|e| format!("cannot be read: {e}"))?;
+    check(&bytes, target, &[version])
 }
 
 fn truncated(need: u64, len: u64) -> String {

@@ -84,3 +84,18 @@ fn empty_or_foreign_bytes_and_other_platforms_are_named() {
         "is Elf64, but this platform needs a 64-bit Pe shared library"
     );
 }
+
+#[test]
+fn versions_are_read_from_fmi_version_and_files_are_checked_whole() {
+    assert_eq!(FmiVersion::of("2.0"), Some(FmiVersion::V2));
+    assert_eq!(FmiVersion::of("3.0"), Some(FmiVersion::V3));
+    assert_eq!(FmiVersion::of("3.0.1"), Some(FmiVersion::V3));
+    assert_eq!(FmiVersion::of("1.0"), None);
+    assert_eq!(FmiVersion::of(""), None);
+    let e = fmu_binary::check_file(std::path::Path::new("/nonexistent/x.so"), FmiVersion::V2)
+        .unwrap_err();
+    assert!(e.starts_with("cannot be read: "), "{e}");
+    // this program, as a file: passes all but the exports, as its bytes do
+    let e = fmu_binary::check_file(&std::env::current_exe().unwrap(), FmiVersion::V2).unwrap_err();
+    assert!(e.starts_with("does not export 34 of the 34"), "{e}");
+}

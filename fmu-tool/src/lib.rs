@@ -184,22 +184,12 @@ impl Platform {
 
 pub use fmu_binary::{FMI2_CS_FUNCTIONS, FMI3_FUNCTIONS};
 
-/// The functions an FMU of version `face` must export.
-pub fn functions_for(face: Face) -> &'static [&'static str] {
-    match face {
-        Face::Fmi2 => &FMI2_CS_FUNCTIONS,
-        Face::Fmi3 => &FMI3_FUNCTIONS,
-    }
-}
-
 /// Check that `bytes` is a shared library of `platform`'s format and instruction set, whole
 /// (its size against its own headers), that exports all [`FMI2_CS_FUNCTIONS`] and all
 /// [`FMI3_FUNCTIONS`] (one binary serves both FMUs); the error names what is wrong.
 pub fn check_binary(platform: Platform, bytes: &[u8]) -> Result<(), String> {
-    let versions = FACES.map(|f| match f {
-        Face::Fmi2 => fmu_binary::FmiVersion::V2,
-        Face::Fmi3 => fmu_binary::FmiVersion::V3,
-    });
+    let versions =
+        FACES.map(|f| fmu_binary::FmiVersion::of(f.version()).expect("a face is FMI 2.0 or 3.0"));
     fmu_binary::check(bytes, platform.target(), &versions).map_err(|e| {
         if e.starts_with("does not export") {
             format!("{e}: build it with the crate's `export` feature")

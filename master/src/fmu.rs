@@ -343,11 +343,8 @@ impl Fmu {
         .map_err(|e| fail(format!("no binary for this platform: {e}")))?;
         // (relative to the extracted archive, as the crate's `binding` joins it)
         let lib = archive.join(lib);
-        let fmi = if version.starts_with("3.") {
-            fmu_binary::FmiVersion::V3
-        } else {
-            fmu_binary::FmiVersion::V2
-        };
+        let fmi = fmu_binary::FmiVersion::of(&version)
+            .ok_or_else(|| fail(format!("FMI {version}: neither 2.0 nor 3.0")))?;
         check_binary(&archive, &lib, fmi).map_err(fail)?;
         let by_name = vars
             .iter()
@@ -557,10 +554,7 @@ fn check_binary(archive: &Path, lib: &Path, fmi: fmu_binary::FmiVersion) -> Resu
             }
         ));
     }
-    let target = fmu_binary::Target::host()
-        .ok_or_else(|| "this platform has no FMI binary folder".to_string())?;
-    let bytes = std::fs::read(lib).map_err(|e| format!("cannot read {rel}: {e}"))?;
-    fmu_binary::check(&bytes, target, &[fmi]).map_err(|e| format!("its binary {rel} {e}"))
+    fmu_binary::check_file(lib, fmi).map_err(|e| format!("its binary {rel} {e}"))
 }
 
 /// Whether `path` is one of the FMUs scripts/build_fmus.sh packs (dist/ or dist/fmi3/).

@@ -180,20 +180,9 @@ impl NativeSession {
 #[pyfunction]
 fn check_binary(lib: std::path::PathBuf, fmi_version: &str) -> PyResult<()> {
     use pyo3::exceptions::PyValueError;
-    let v = match fmi_version {
-        "2.0" => fmu_binary::FmiVersion::V2,
-        "3.0" => fmu_binary::FmiVersion::V3,
-        _ => {
-            return Err(PyValueError::new_err(format!(
-                "FMI {fmi_version}: not 2.0 or 3.0"
-            )))
-        }
-    };
-    let target = fmu_binary::Target::host()
-        .ok_or_else(|| PyValueError::new_err("this platform has no FMI binary folder"))?;
-    let bytes =
-        std::fs::read(&lib).map_err(|e| PyValueError::new_err(format!("cannot read it: {e}")))?;
-    fmu_binary::check(&bytes, target, &[v]).map_err(PyValueError::new_err)
+    let v = fmu_binary::FmiVersion::of(fmi_version)
+        .ok_or_else(|| PyValueError::new_err(format!("FMI {fmi_version}: not 2.0 or 3.0")))?;
+    fmu_binary::check_file(&lib, v).map_err(PyValueError::new_err)
 }
 
 /// write_csv(path, columns, data): trajectory.csv of a table (data: 2-D float64, one row per

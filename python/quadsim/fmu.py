@@ -417,6 +417,8 @@ def check_binary(info: FMUInfo, lib: str):
     instruction set, size against its own headers, exports), so that a damaged binary is a
     message and not a SIGBUS of the process. Without quadsim_native only its presence is
     checked."""
+    if lib in _BINARIES_CHECKED:   # each extracted library once per process
+        return
     rel = os.path.relpath(lib, info.unzipdir)
     if not os.path.isfile(lib):
         d = os.path.join(info.unzipdir, "binaries")
@@ -431,6 +433,10 @@ def check_binary(info: FMUInfo, lib: str):
         native_check(lib, info.fmi_version)
     except ValueError as e:
         raise FMULoadError(f"{info.path}: its binary {rel} {e}") from None
+    _BINARIES_CHECKED.add(lib)
+
+
+_BINARIES_CHECKED: set = set()   # libraries check_binary found whole (an extraction never changes)
 
 
 _PREFLIGHTED: dict = {}

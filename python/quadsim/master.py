@@ -537,9 +537,9 @@ def write_outputs(res: Result, folder: Path, figures=True, csv=True, log=None):
     folder.parent.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
     if log is not None and csv and res.data.size > 1_000_000:
-        mb = res.data.size * 23 / 1e6 if len(res.data) else 0
-        log(f"{res.scenario['name']}: writing {final}/: trajectory.csv (about {mb:.0f} MB)"
-            + (", the figures" if figures else "") + ", summary.json")
+        rows, cols = res.data.shape
+        log(f"{res.scenario['name']}: writing {final}/: trajectory.csv ({rows} rows x {cols} "
+            "columns)" + (", the figures" if figures else "") + ", summary.json")
     tmp = Path(tempfile.mkdtemp(prefix=f".{folder.name}.partial-", dir=folder.parent))
     try:
         errors = []

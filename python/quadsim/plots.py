@@ -33,7 +33,8 @@ class _Cols:
 
 def _finish(fig, path, title):
     fig.suptitle(title)
-    # zlib level 1: a third faster to write than the default 6, files about 15 % larger
+    # zlib level 1, not the default 6: less time compressing; the paper mission's nine PNGs are
+    # 1.90 MB instead of 1.66 MB
     fig.savefig(path, dpi=110, pil_kwargs={"compress_level": 1})
     plt.close(fig)
     return path.name
