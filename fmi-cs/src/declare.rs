@@ -79,6 +79,18 @@ pub mod templates {
         }
     }
 
+    /// The time derivative of the continuous state `of` (Model Exchange): computed by the
+    /// layer from the model's derivatives when read; `.depends(..)` lists the inputs and
+    /// states it depends on.
+    pub const fn derivative(of: u32, unit: &'static str, description: &'static str) -> Var {
+        Var::derivative(0, "", of, unit, description)
+    }
+
+    /// An event indicator (Model Exchange): computed by the layer when read.
+    pub const fn event_indicator(description: &'static str) -> Var {
+        Var::event_indicator(0, "", description)
+    }
+
     /// A fixed Real parameter (`.tunable()` makes it tunable).
     pub const fn param(start: f64, unit: &'static str, description: &'static str) -> Var {
         Var::param(0, "", start, unit, description)

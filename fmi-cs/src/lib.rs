@@ -40,8 +40,8 @@ pub use face::Face;
 pub use instance::{Instance, Phase, Snapshot, Status};
 pub use log::{Log, LogStatus};
 pub use model::{
-    find_var, Capabilities, Causality, EnumType, Initial, LogCategory, Model, ModelError,
-    ModelInfo, Var, VarType, Variability,
+    event_indicators_of, find_var, states_of, Capabilities, Causality, EnumType, EventUpdate,
+    Initial, LogCategory, Model, ModelError, ModelInfo, Role, StepEnd, Var, VarType, Variability,
 };
 pub use values::Values;
 

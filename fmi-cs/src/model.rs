@@ -38,6 +38,21 @@ pub enum Initial {
     Calculated,
 }
 
+/// What a variable is to Model Exchange (the layer computes the last two on demand, from
+/// [`Model::derivatives`] and [`Model::event_indicators`]: a model never writes them).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Role {
+    /// A value the model or the master writes.
+    Plain,
+    /// The time derivative of the continuous state with value reference `of`: the states of
+    /// a model are the `of`s of its derivative variables, in table order (`ModelStructure`
+    /// `Derivatives`, `fmi2GetContinuousStates`' order).
+    Derivative { of: u32 },
+    /// An event indicator (FMI 3.0 `ModelStructure/EventIndicator`): the event indicators
+    /// of a model are its variables of this role, in table order.
+    EventIndicator,
+}
+
 /// The FMI base type of a variable. Enumerations name a [`EnumType`] of the model.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum VarType {
@@ -81,9 +96,13 @@ pub struct Var {
     /// `max` is a strict bound (`< max`), like [`Var::min_exclusive`].
     pub max_exclusive: bool,
     pub description: &'static str,
-    /// For outputs: the value references of the inputs it depends on directly (its
-    /// `ModelStructure/Outputs` dependencies). Empty: depends on the state only.
+    /// For outputs: the value references of the inputs it depends on directly, and (for a
+    /// model with continuous states) of the states it depends on (its `ModelStructure/Outputs`
+    /// dependencies). For derivatives: the inputs and states it depends on. Empty: depends on
+    /// neither (a state output, a discrete output, or a function of time only).
     pub depends_on: &'static [u32],
+    /// What the variable is to Model Exchange.
+    pub role: Role,
 }
 
 impl Var {
@@ -103,6 +122,7 @@ impl Var {
         max_exclusive: false,
         description: "",
         depends_on: &[],
+        role: Role::Plain,
     };
 
     /// A fixed Real parameter with a start value.
@@ -266,10 +286,48 @@ impl Var {
         self
     }
 
-    /// Builder: the inputs an output depends on directly (direct feedthrough).
+    /// Builder: the inputs an output depends on directly (direct feedthrough), and the
+    /// continuous states it (or a derivative) depends on.
     pub const fn depends(mut self, vrs: &'static [u32]) -> Var {
         self.depends_on = vrs;
         self
+    }
+
+    /// The time derivative `der(state)` of the continuous state `of`: a continuous local Real,
+    /// calculated, computed by the layer from [`Model::derivatives`] when read.
+    pub const fn derivative(
+        vr: u32,
+        name: &'static str,
+        of: u32,
+        unit: &'static str,
+        description: &'static str,
+    ) -> Var {
+        Var {
+            name,
+            vr,
+            causality: Causality::Local,
+            variability: Variability::Continuous,
+            initial: Some(Initial::Calculated),
+            unit: Some(unit),
+            description,
+            role: Role::Derivative { of },
+            ..Var::REAL
+        }
+    }
+
+    /// An event indicator: a continuous local Real (no unit), computed by the layer from
+    /// [`Model::event_indicators`] when read.
+    pub const fn event_indicator(vr: u32, name: &'static str, description: &'static str) -> Var {
+        Var {
+            name,
+            vr,
+            causality: Causality::Local,
+            variability: Variability::Continuous,
+            initial: Some(Initial::Calculated),
+            description,
+            role: Role::EventIndicator,
+            ..Var::REAL
+        }
     }
 }
 
@@ -309,6 +367,12 @@ pub struct Capabilities {
     /// `providesAdjointDerivatives` (FMI 3.0): [`Model::partial_derivative`] answers the
     /// Jacobian of the outputs with respect to the inputs.
     pub provides_directional_derivatives: bool,
+    /// Model Exchange (`<ModelExchange>` in both versions' XML, `fmi2ModelExchange` /
+    /// `fmi3InstantiateModelExchange`): the model answers the continuous-model methods of
+    /// [`Model`] (states, derivatives, event indicators, event update). Its states are the
+    /// `of`s of the table's [`Role::Derivative`] variables, its event indicators the
+    /// [`Role::EventIndicator`] ones.
+    pub model_exchange: bool,
 }
 
 impl Capabilities {
@@ -316,7 +380,33 @@ impl Capabilities {
     pub const NONE: Capabilities = Capabilities {
         max_output_derivative_order: 0,
         provides_directional_derivatives: false,
+        model_exchange: false,
     };
+}
+
+/// What an event update ([`Model::event_update`]) tells the master (FMI 2.0 `fmi2EventInfo`,
+/// FMI 3.0 `fmi3UpdateDiscreteStates`' outputs).
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct EventUpdate {
+    /// Another event iteration is needed at this instant (super-dense time).
+    pub discrete_states_need_update: bool,
+    /// The model cannot go on (a validity limit reached): the master ends the simulation.
+    pub terminate_simulation: bool,
+    /// The nominal values of the states changed.
+    pub nominals_changed: bool,
+    /// The values of the states changed (a reset): the master reads them again.
+    pub values_changed: bool,
+    /// The next time event, if any.
+    pub next_event_time: Option<f64>,
+}
+
+/// What a completed integrator step ([`Model::completed_integrator_step`]) tells the master.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub struct StepEnd {
+    /// The master enters event mode now (a step event).
+    pub enter_event_mode: bool,
+    /// The model cannot go on: the master ends the simulation.
+    pub terminate_simulation: bool,
 }
 
 /// How a model call failed.
@@ -425,6 +515,88 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
             "no partial derivatives (d {unknown} / d {known}): providesDirectionalDerivative = false"
         )))
     }
+
+    // ---------------------------------------------------------------- Model Exchange
+    // (called only when CAPABILITIES.model_exchange; `x`, `dx`, `z`, `nominal` have exactly
+    // as many elements as the table has derivative / event-indicator variables)
+
+    /// The continuous states now, in the order of the table's derivative variables.
+    fn continuous_states(&self, x: &mut [f64]) {
+        x.fill(0.0);
+    }
+
+    /// Set the continuous states (the master's integrator moved them; all finite, checked).
+    fn set_continuous_states(&mut self, x: &[f64]) {
+        let _ = x;
+    }
+
+    /// The nominal magnitudes of the states (positive): what an integrator scales its error
+    /// estimate with.
+    fn nominals(&self, nominal: &mut [f64]) {
+        nominal.fill(1.0);
+    }
+
+    /// The state derivatives at time `t`, the states and the values as they are now. Also
+    /// read in Co-Simulation (the `der(...)` variables at the communication point).
+    fn derivatives(&mut self, v: &Values, t: f64, dx: &mut [f64]) -> Result<(), ModelError> {
+        let _ = (v, t, dx);
+        Err(ModelError::error("the model has no continuous states"))
+    }
+
+    /// The event indicators at time `t` (a sign change between two points is a state event).
+    fn event_indicators(&mut self, v: &Values, t: f64, z: &mut [f64]) -> Result<(), ModelError> {
+        let _ = (v, t, z);
+        Err(ModelError::error("the model has no event indicators"))
+    }
+
+    /// Write every output at time `t` from the states and the inputs as they are now
+    /// (Model Exchange's outputs between events; discrete ones keep their values).
+    fn continuous_outputs(&mut self, v: &mut Values, t: f64) -> Result<(), ModelError> {
+        let _ = (v, t);
+        Err(ModelError::error("the model has no continuous outputs"))
+    }
+
+    /// The event at time `t` (event mode, `fmi2NewDiscreteStates` / `fmi3UpdateDiscreteStates`):
+    /// handle the time events due and the state events located, update the discrete states,
+    /// reset continuous ones, leave every output at `t`; say what changed and when the next
+    /// time event is. Also called once after initialization (the initial event).
+    fn event_update(
+        &mut self,
+        v: &mut Values,
+        t: f64,
+        log: &mut Log,
+    ) -> Result<EventUpdate, ModelError> {
+        let _ = (v, t, log);
+        Err(ModelError::error("the model has no events"))
+    }
+
+    /// After an integrator step accepted at `t` (`fmi2CompletedIntegratorStep`): validity
+    /// checks, step events.
+    fn completed_integrator_step(
+        &mut self,
+        v: &mut Values,
+        t: f64,
+        log: &mut Log,
+    ) -> Result<StepEnd, ModelError> {
+        let _ = (v, t, log);
+        Ok(StepEnd::default())
+    }
+}
+
+/// The value references of a table's continuous states, in order (the `of` of each
+/// [`Role::Derivative`] variable), and of their derivatives.
+pub fn states_of(vars: &[Var]) -> impl Iterator<Item = (u32, u32)> + '_ {
+    vars.iter().filter_map(|v| match v.role {
+        Role::Derivative { of } => Some((of, v.vr)),
+        _ => None,
+    })
+}
+
+/// The value references of a table's event indicators, in order.
+pub fn event_indicators_of(vars: &[Var]) -> impl Iterator<Item = u32> + '_ {
+    vars.iter()
+        .filter(|v| v.role == Role::EventIndicator)
+        .map(|v| v.vr)
 }
 
 /// The variable of a table with this name (the interface binds names, not value references).

@@ -33,6 +33,7 @@ impl Model for Plant {
     const CAPABILITIES: Capabilities = Capabilities {
         max_output_derivative_order: 2,
         provides_directional_derivatives: true,
+        model_exchange: false,
     };
 
     fn guid_cell() -> &'static fmi_cs::xml::GuidCells {

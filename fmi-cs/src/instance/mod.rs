@@ -311,10 +311,36 @@ impl<M: Model> Instance<M> {
                     ));
                 }
             }
-            for d in v.depends_on {
-                match vars.get(*d as usize) {
-                    Some(w) if w.causality == Causality::Input => {}
-                    _ => return Err(format!("{} depends on {} which is not an input", v.name, d)),
+            let is_state = |r: u32| crate::model::states_of(vars).any(|(s, _)| s == r);
+            for &d in v.depends_on {
+                match vars.get(d as usize) {
+                    Some(w) if w.causality == Causality::Input || is_state(d) => {}
+                    _ => {
+                        return Err(format!(
+                            "{} depends on {d} which is neither an input nor a state",
+                            v.name
+                        ))
+                    }
+                }
+            }
+            if let crate::model::Role::Derivative { of } = v.role {
+                match vars.get(of as usize) {
+                    Some(s)
+                        if s.ty == VarType::Real
+                            && s.variability == Variability::Continuous
+                            && matches!(s.causality, Causality::Output | Causality::Local) => {}
+                    _ => {
+                        return Err(format!(
+                            "{} is the derivative of {of}, which is not a continuous output or local Real",
+                            v.name
+                        ))
+                    }
+                }
+                if crate::model::states_of(&vars[..i]).any(|(s, _)| s == of) {
+                    return Err(format!(
+                        "{} is a second derivative variable of state {of}",
+                        v.name
+                    ));
                 }
             }
         }
