@@ -1,7 +1,7 @@
 //! [`export_fmi2!`](crate::export_fmi2): the `#[no_mangle]` FMI 2.0 symbols of a model crate,
 //! each a one-line call of the generic function of [`crate::abi`] for the model type.
 
-/// Emit every FMI 2.0 common and co-simulation entry point for model type `$model`.
+/// Emit every FMI 2.0 entry point (common, co-simulation, model exchange) for model type `$model`.
 ///
 /// Use once per cdylib, behind the crate's `export` feature.
 #[macro_export]
@@ -270,6 +270,75 @@ macro_rules! export_fmi2 {
                 v: *mut fmi2Boolean,
             ) -> fmi2Status {
                 unsafe { abi::get_boolean_status::<M>(c, k, v) }
+            }
+            // ---- Model Exchange (a co-simulation instance is refused, with the reason)
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2EnterEventMode(c: fmi2Component) -> fmi2Status {
+                unsafe { abi::enter_event_mode::<M>(c) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2NewDiscreteStates(
+                c: fmi2Component,
+                info: *mut fmi2EventInfo,
+            ) -> fmi2Status {
+                unsafe { abi::new_discrete_states::<M>(c, info) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2EnterContinuousTimeMode(c: fmi2Component) -> fmi2Status {
+                unsafe { abi::enter_continuous_time_mode::<M>(c) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2CompletedIntegratorStep(
+                c: fmi2Component,
+                np: fmi2Boolean,
+                enter: *mut fmi2Boolean,
+                term: *mut fmi2Boolean,
+            ) -> fmi2Status {
+                unsafe { abi::completed_integrator_step::<M>(c, np, enter, term) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetTime(c: fmi2Component, t: fmi2Real) -> fmi2Status {
+                unsafe { abi::set_time::<M>(c, t) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2SetContinuousStates(
+                c: fmi2Component,
+                x: *const fmi2Real,
+                nx: usize,
+            ) -> fmi2Status {
+                unsafe { abi::set_continuous_states::<M>(c, x, nx) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetDerivatives(
+                c: fmi2Component,
+                dx: *mut fmi2Real,
+                nx: usize,
+            ) -> fmi2Status {
+                unsafe { abi::get_derivatives::<M>(c, dx, nx) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetEventIndicators(
+                c: fmi2Component,
+                z: *mut fmi2Real,
+                ni: usize,
+            ) -> fmi2Status {
+                unsafe { abi::get_event_indicators::<M>(c, z, ni) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetContinuousStates(
+                c: fmi2Component,
+                x: *mut fmi2Real,
+                nx: usize,
+            ) -> fmi2Status {
+                unsafe { abi::get_continuous_states::<M>(c, x, nx) }
+            }
+            #[no_mangle]
+            pub unsafe extern "C" fn fmi2GetNominalsOfContinuousStates(
+                c: fmi2Component,
+                x: *mut fmi2Real,
+                nx: usize,
+            ) -> fmi2Status {
+                unsafe { abi::get_nominals_of_continuous_states::<M>(c, x, nx) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetStringStatus(

@@ -28,8 +28,8 @@ macro_rules! export_fmi3 {
                 unsafe { abi3::set_debug_logging::<M>(c, on, n, cats) }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3InstantiateModelExchange(_name: fmi3String, _token: fmi3String, _res: fmi3String, _vis: u8, _log: u8, env: fmi3InstanceEnvironment, lm: fmi3LogMessageCallback) -> fmi3Instance {
-                unsafe { abi3::unsupported::instantiate_other::<M>("fmi3InstantiateModelExchange", env, lm) }
+            pub unsafe extern "C" fn fmi3InstantiateModelExchange(name: fmi3String, token: fmi3String, res: fmi3String, vis: u8, log: u8, env: fmi3InstanceEnvironment, lm: fmi3LogMessageCallback) -> fmi3Instance {
+                unsafe { abi3::instantiate_model_exchange::<M>(name, token, res, vis, log, env, lm) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3InstantiateCoSimulation(name: fmi3String, token: fmi3String, res: fmi3String, vis: u8, log: u8, event_mode: u8, early: u8, req: *const fmi3ValueReference, n_req: usize, env: fmi3InstanceEnvironment, lm: fmi3LogMessageCallback, iu: fmi3IntermediateUpdateCallback) -> fmi3Instance {
@@ -61,7 +61,7 @@ macro_rules! export_fmi3 {
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3EnterEventMode(c: fmi3Instance) -> fmi3Status {
-                unsafe { abi3::unsupported::unsupported::<M>(c, "fmi3EnterEventMode", "hasEventMode = false") }
+                unsafe { abi3::exchange::enter_event_mode::<M>(c) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetFloat64(c: fmi3Instance, vr: *const fmi3ValueReference, nvr: usize, v: *mut f64, nv: usize) -> fmi3Status {
@@ -260,48 +260,48 @@ macro_rules! export_fmi3 {
                 unsafe { abi3::unsupported::unsupported::<M>(c, "fmi3EvaluateDiscreteStates", "providesEvaluateDiscreteStates = false") }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3UpdateDiscreteStates(c: fmi3Instance, _need_update: *mut u8, _terminate: *mut u8, _nominals_changed: *mut u8, _values_changed: *mut u8, _next_defined: *mut u8, _next_time: *mut f64) -> fmi3Status {
-                unsafe { abi3::unsupported::unsupported::<M>(c, "fmi3UpdateDiscreteStates", "hasEventMode = false") }
+            pub unsafe extern "C" fn fmi3UpdateDiscreteStates(c: fmi3Instance, need_update: *mut u8, terminate: *mut u8, nominals_changed: *mut u8, values_changed: *mut u8, next_defined: *mut u8, next_time: *mut f64) -> fmi3Status {
+                unsafe { abi3::exchange::update_discrete_states::<M>(c, need_update, terminate, nominals_changed, values_changed, next_defined, next_time) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3EnterContinuousTimeMode(c: fmi3Instance) -> fmi3Status {
-                unsafe { abi3::unsupported::unsupported::<M>(c, "fmi3EnterContinuousTimeMode", "co-simulation only (no model exchange)") }
+                unsafe { abi3::exchange::enter_continuous_time_mode::<M>(c) }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3CompletedIntegratorStep(c: fmi3Instance, _np: u8, _e: *mut u8, _t: *mut u8) -> fmi3Status {
-                unsafe { abi3::unsupported::unsupported::<M>(c, "fmi3CompletedIntegratorStep", "co-simulation only (no model exchange)") }
+            pub unsafe extern "C" fn fmi3CompletedIntegratorStep(c: fmi3Instance, np: u8, e: *mut u8, t: *mut u8) -> fmi3Status {
+                unsafe { abi3::exchange::completed_integrator_step::<M>(c, np, e, t) }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetTime(c: fmi3Instance, _t: f64) -> fmi3Status {
-                unsafe { abi3::unsupported::unsupported::<M>(c, "fmi3SetTime", "co-simulation only (no model exchange)") }
+            pub unsafe extern "C" fn fmi3SetTime(c: fmi3Instance, t: f64) -> fmi3Status {
+                unsafe { abi3::exchange::set_time::<M>(c, t) }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3SetContinuousStates(c: fmi3Instance, _x: *const f64, _n: usize) -> fmi3Status {
-                unsafe { abi3::unsupported::unsupported::<M>(c, "fmi3SetContinuousStates", "co-simulation only (no model exchange)") }
+            pub unsafe extern "C" fn fmi3SetContinuousStates(c: fmi3Instance, x: *const f64, n: usize) -> fmi3Status {
+                unsafe { abi3::exchange::set_continuous_states::<M>(c, x, n) }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives(c: fmi3Instance, _x: *mut f64, _n: usize) -> fmi3Status {
-                unsafe { abi3::unsupported::unsupported::<M>(c, "fmi3GetContinuousStateDerivatives", "co-simulation only (no model exchange)") }
+            pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives(c: fmi3Instance, x: *mut f64, n: usize) -> fmi3Status {
+                unsafe { abi3::exchange::get_continuous_state_derivatives::<M>(c, x, n) }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetEventIndicators(c: fmi3Instance, _x: *mut f64, _n: usize) -> fmi3Status {
-                unsafe { abi3::unsupported::unsupported::<M>(c, "fmi3GetEventIndicators", "co-simulation only (no model exchange)") }
+            pub unsafe extern "C" fn fmi3GetEventIndicators(c: fmi3Instance, x: *mut f64, n: usize) -> fmi3Status {
+                unsafe { abi3::exchange::get_event_indicators::<M>(c, x, n) }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetContinuousStates(c: fmi3Instance, _x: *mut f64, _n: usize) -> fmi3Status {
-                unsafe { abi3::unsupported::unsupported::<M>(c, "fmi3GetContinuousStates", "co-simulation only (no model exchange)") }
+            pub unsafe extern "C" fn fmi3GetContinuousStates(c: fmi3Instance, x: *mut f64, n: usize) -> fmi3Status {
+                unsafe { abi3::exchange::get_continuous_states::<M>(c, x, n) }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates(c: fmi3Instance, _x: *mut f64, _n: usize) -> fmi3Status {
-                unsafe { abi3::unsupported::unsupported::<M>(c, "fmi3GetNominalsOfContinuousStates", "co-simulation only (no model exchange)") }
+            pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates(c: fmi3Instance, x: *mut f64, n: usize) -> fmi3Status {
+                unsafe { abi3::exchange::get_nominals_of_continuous_states::<M>(c, x, n) }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(c: fmi3Instance, _n: *mut usize) -> fmi3Status {
-                unsafe { abi3::unsupported::unsupported::<M>(c, "fmi3GetNumberOfEventIndicators", "co-simulation only (no model exchange)") }
+            pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(c: fmi3Instance, n: *mut usize) -> fmi3Status {
+                unsafe { abi3::exchange::get_number_of::<M>(c, true, n) }
             }
             #[no_mangle]
-            pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates(c: fmi3Instance, _n: *mut usize) -> fmi3Status {
-                unsafe { abi3::unsupported::unsupported::<M>(c, "fmi3GetNumberOfContinuousStates", "co-simulation only (no model exchange)") }
+            pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates(c: fmi3Instance, n: *mut usize) -> fmi3Status {
+                unsafe { abi3::exchange::get_number_of::<M>(c, false, n) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3EnterStepMode(c: fmi3Instance) -> fmi3Status {

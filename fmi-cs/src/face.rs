@@ -105,7 +105,62 @@ const FMI3: Names = Names {
     deserialize_fmu_state: "fmi3DeserializeFMUState",
 };
 
+/// The standard's names of the Model Exchange functions (and of their array lengths).
+pub(crate) struct MeNames {
+    pub enter_event_mode: &'static str,
+    pub new_discrete_states: &'static str,
+    pub enter_continuous_time_mode: &'static str,
+    pub completed_integrator_step: &'static str,
+    pub set_time: &'static str,
+    pub set_continuous_states: &'static str,
+    pub get_derivatives: &'static str,
+    pub get_event_indicators: &'static str,
+    pub get_continuous_states: &'static str,
+    pub get_nominals: &'static str,
+    /// The name of the state-count argument.
+    pub nx: &'static str,
+    /// The name of the event-indicator-count argument.
+    pub ni: &'static str,
+}
+
+const ME2: MeNames = MeNames {
+    enter_event_mode: "fmi2EnterEventMode",
+    new_discrete_states: "fmi2NewDiscreteStates",
+    enter_continuous_time_mode: "fmi2EnterContinuousTimeMode",
+    completed_integrator_step: "fmi2CompletedIntegratorStep",
+    set_time: "fmi2SetTime",
+    set_continuous_states: "fmi2SetContinuousStates",
+    get_derivatives: "fmi2GetDerivatives",
+    get_event_indicators: "fmi2GetEventIndicators",
+    get_continuous_states: "fmi2GetContinuousStates",
+    get_nominals: "fmi2GetNominalsOfContinuousStates",
+    nx: "nx",
+    ni: "ni",
+};
+
+const ME3: MeNames = MeNames {
+    enter_event_mode: "fmi3EnterEventMode",
+    new_discrete_states: "fmi3UpdateDiscreteStates",
+    enter_continuous_time_mode: "fmi3EnterContinuousTimeMode",
+    completed_integrator_step: "fmi3CompletedIntegratorStep",
+    set_time: "fmi3SetTime",
+    set_continuous_states: "fmi3SetContinuousStates",
+    get_derivatives: "fmi3GetContinuousStateDerivatives",
+    get_event_indicators: "fmi3GetEventIndicators",
+    get_continuous_states: "fmi3GetContinuousStates",
+    get_nominals: "fmi3GetNominalsOfContinuousStates",
+    nx: "nContinuousStates",
+    ni: "nEventIndicators",
+};
+
 impl Face {
+    pub(crate) fn me_names(self) -> &'static MeNames {
+        match self {
+            Face::Fmi2 => &ME2,
+            Face::Fmi3 => &ME3,
+        }
+    }
+
     pub(crate) fn names(self) -> &'static Names {
         match self {
             Face::Fmi2 => &FMI2,

@@ -37,7 +37,7 @@ pub mod xml3;
 
 pub use declare::{FromSlot, Parameters, Wording};
 pub use face::Face;
-pub use instance::{Instance, Phase, Snapshot, Status};
+pub use instance::{Instance, Interface, Phase, Snapshot, Status};
 pub use log::{Log, LogStatus};
 pub use model::{
     event_indicators_of, find_var, states_of, Capabilities, Causality, EnumType, EventUpdate,

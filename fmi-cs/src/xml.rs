@@ -6,7 +6,10 @@ use quick_xml::Writer;
 use sha2::{Digest, Sha256};
 
 use crate::log::STANDARD_CATEGORIES;
-use crate::model::{Causality, EnumType, Initial, Model, Var, VarType, Variability};
+use crate::model::{
+    event_indicators_of, states_of, Causality, EnumType, Initial, Model, Role, Var, VarType,
+    Variability,
+};
 
 pub(crate) type W = Writer<Vec<u8>>;
 pub(crate) type Attrs = Vec<(&'static str, String)>;
@@ -158,6 +161,14 @@ fn write_variable<M: Model>(w: &mut W, v: &Var) -> io::Result<()> {
     if let Some(s) = v.start {
         t_attrs.push(("start", start_str(v, s)));
     }
+    if let Role::Derivative { of } = v.role {
+        // the state's ScalarVariable index (1-based)
+        t_attrs.push(("derivative", (of + 1).to_string()));
+    }
+    if is_state::<M>(v.vr) {
+        // Model Exchange: the FMU may reset the state at an event
+        t_attrs.push(("reinit", "true".into()));
+    }
     if !matches!(v.ty, VarType::Boolean) {
         if let Some(m) = v.min {
             t_attrs.push(("min", start_str(v, m)));
@@ -168,6 +179,25 @@ fn write_variable<M: Model>(w: &mut W, v: &Var) -> io::Result<()> {
     }
     let inner = |w: &mut W| elem(w, tag, &t_attrs, None);
     elem(w, "ScalarVariable", &attrs, Some(&inner))
+}
+
+/// Whether `vr` is a continuous state of `M` (a Model Exchange model's derivative names it).
+pub(crate) fn is_state<M: Model>(vr: u32) -> bool {
+    M::CAPABILITIES.model_exchange && states_of(M::VARIABLES).any(|(s, _)| s == vr)
+}
+
+/// The variables `ModelStructure/InitialUnknowns` lists: outputs (initial = calculated by
+/// default) and calculated parameters, and under Model Exchange the states and derivatives
+/// whose initial value is calculated.
+pub(crate) fn initial_unknowns<M: Model>() -> impl Iterator<Item = &'static Var> {
+    M::VARIABLES.iter().filter(|v| {
+        let calculated = v.initial != Some(Initial::Exact);
+        (v.causality == Causality::Output && calculated)
+            || v.causality == Causality::CalculatedParameter
+            || (M::CAPABILITIES.model_exchange
+                && calculated
+                && (matches!(v.role, Role::Derivative { .. }) || is_state::<M>(v.vr)))
+    })
 }
 
 /// Display units the FMUs offer for a unit (FMI 3.0 `DisplayUnit`): `(name, factor)`, the
@@ -292,9 +322,26 @@ fn write_md<M: Model>(guid: &str) -> io::Result<Vec<u8>> {
         ("version", info.version.into()),
         ("generationTool", "fmi-cs (quadrotor FMUs, Rust)".into()),
         ("variableNamingConvention", "flat".into()),
-        ("numberOfEventIndicators", "0".into()),
+        (
+            "numberOfEventIndicators",
+            event_indicators_of(vars).count().to_string(),
+        ),
     ];
     let body = |w: &mut W| -> io::Result<()> {
+        if M::CAPABILITIES.model_exchange {
+            let me: Attrs = vec![
+                ("modelIdentifier", info.model_identifier.into()),
+                ("needsExecutionTool", "false".into()),
+                ("completedIntegratorStepNotNeeded", "false".into()),
+                ("canBeInstantiatedOnlyOncePerProcess", "false".into()),
+                ("canNotUseMemoryManagementFunctions", "true".into()),
+                ("canGetAndSetFMUstate", "true".into()),
+                ("canSerializeFMUstate", "true".into()),
+                // the Jacobian of the derivatives is not offered (yet): false here
+                ("providesDirectionalDerivative", "false".into()),
+            ];
+            elem(w, "ModelExchange", &me, None)?;
+        }
         let cs: Attrs = vec![
             ("modelIdentifier", info.model_identifier.into()),
             ("needsExecutionTool", "false".into()),
@@ -376,15 +423,27 @@ fn write_md<M: Model>(guid: &str) -> io::Result<Vec<u8>> {
                 };
                 elem(w, "Outputs", &vec![], Some(&outs))?;
             }
-            // Initial unknowns: outputs (initial = calculated by default) and calculated
-            // parameters. No `dependencies` attribute: each may depend on every known.
-            let init: Vec<&Var> = vars
-                .iter()
-                .filter(|v| {
-                    (v.causality == Causality::Output && v.initial != Some(Initial::Exact))
-                        || v.causality == Causality::CalculatedParameter
-                })
-                .collect();
+            if M::CAPABILITIES.model_exchange {
+                let ders = |w: &mut W| -> io::Result<()> {
+                    for (_, d) in states_of(vars) {
+                        let v = &vars[d as usize];
+                        let deps: Vec<String> =
+                            v.depends_on.iter().map(|d| (d + 1).to_string()).collect();
+                        let mut a: Attrs = vec![
+                            ("index", (d + 1).to_string()),
+                            ("dependencies", deps.join(" ")),
+                        ];
+                        if !deps.is_empty() {
+                            a.push(("dependenciesKind", vec!["dependent"; deps.len()].join(" ")));
+                        }
+                        elem(w, "Unknown", &a, None)?;
+                    }
+                    Ok(())
+                };
+                elem(w, "Derivatives", &vec![], Some(&ders))?;
+            }
+            // Initial unknowns. No `dependencies` attribute: each may depend on every known.
+            let init: Vec<&Var> = initial_unknowns::<M>().collect();
             if !init.is_empty() {
                 let iu = |w: &mut W| -> io::Result<()> {
                     for v in &init {

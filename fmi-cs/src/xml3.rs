@@ -8,10 +8,13 @@ use std::io;
 
 use quick_xml::Writer;
 
-use crate::model::{time_vr, Causality, Initial, Model, Var, VarType, TIME};
+use crate::model::{
+    event_indicators_of, states_of, time_vr, Causality, Model, Role, Var, VarType, TIME,
+};
 use crate::xml::{
-    causality_str, elem, hash_guid, initial_str, real_str, start_str, type_attrs, variability_str,
-    write_items, write_log_categories, write_unit_definitions, Attrs, W,
+    causality_str, elem, hash_guid, initial_str, initial_unknowns, is_state, real_str, start_str,
+    type_attrs, variability_str, write_items, write_log_categories, write_unit_definitions, Attrs,
+    W,
 };
 
 fn write_variable<M: Model>(w: &mut W, v: &Var, vr: u32) -> io::Result<()> {
@@ -54,6 +57,13 @@ fn write_variable<M: Model>(w: &mut W, v: &Var, vr: u32) -> io::Result<()> {
     if let Some(s) = v.start {
         a.push(("start", start_str(v, s)));
     }
+    if let Role::Derivative { of } = v.role {
+        a.push(("derivative", of.to_string()));
+    }
+    if is_state::<M>(v.vr) {
+        // Model Exchange: the FMU may reset the state at an event
+        a.push(("reinit", "true".into()));
+    }
     elem(w, tag, &a, None)
 }
 
@@ -78,6 +88,22 @@ fn write_md<M: Model>(token: &str) -> io::Result<Vec<u8>> {
         ("variableNamingConvention", "flat".into()),
     ]);
     let body = |w: &mut W| -> io::Result<()> {
+        if M::CAPABILITIES.model_exchange {
+            let me: Attrs = vec![
+                ("modelIdentifier", info.model_identifier.into()),
+                ("needsExecutionTool", "false".into()),
+                ("canBeInstantiatedOnlyOncePerProcess", "false".into()),
+                ("canGetAndSetFMUState", "true".into()),
+                ("canSerializeFMUState", "true".into()),
+                // the Jacobian of the derivatives is not offered (yet): false here
+                ("providesDirectionalDerivatives", "false".into()),
+                ("providesAdjointDerivatives", "false".into()),
+                ("providesPerElementDependencies", "false".into()),
+                ("needsCompletedIntegratorStep", "true".into()),
+                ("providesEvaluateDiscreteStates", "false".into()),
+            ];
+            elem(w, "ModelExchange", &me, None)?;
+        }
         let cs: Attrs = vec![
             ("modelIdentifier", info.model_identifier.into()),
             ("needsExecutionTool", "false".into()),
@@ -161,14 +187,30 @@ fn write_md<M: Model>(token: &str) -> io::Result<Vec<u8>> {
                 }
                 elem(w, "Output", &a, None)?;
             }
-            // Initial unknowns: outputs (initial = calculated by default) and calculated
-            // parameters. No `dependencies` attribute: each may depend on every known.
-            for v in vars.iter().filter(|v| {
-                (v.causality == Causality::Output && v.initial != Some(Initial::Exact))
-                    || v.causality == Causality::CalculatedParameter
-            }) {
+            if M::CAPABILITIES.model_exchange {
+                for (_, d) in states_of(vars) {
+                    let v = &vars[d as usize];
+                    let deps: Vec<String> = v.depends_on.iter().map(|d| d.to_string()).collect();
+                    let mut a: Attrs = vec![
+                        ("valueReference", d.to_string()),
+                        ("dependencies", deps.join(" ")),
+                    ];
+                    if !deps.is_empty() {
+                        a.push(("dependenciesKind", vec!["dependent"; deps.len()].join(" ")));
+                    }
+                    elem(w, "ContinuousStateDerivative", &a, None)?;
+                }
+            }
+            // Initial unknowns. No `dependencies` attribute: each may depend on every known.
+            for v in initial_unknowns::<M>() {
                 let a: Attrs = vec![("valueReference", v.vr.to_string())];
                 elem(w, "InitialUnknown", &a, None)?;
+            }
+            if M::CAPABILITIES.model_exchange {
+                for vr in event_indicators_of(vars) {
+                    let a: Attrs = vec![("valueReference", vr.to_string())];
+                    elem(w, "EventIndicator", &a, None)?;
+                }
             }
             Ok(())
         };

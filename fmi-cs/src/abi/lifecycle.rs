@@ -10,7 +10,7 @@ use fmi_sys::fmi2::*;
 use super::{c_str, orphan, panic_message, status, with};
 use crate::face::Face;
 use crate::ffi::lifecycle::{free_instance_in, is_blank, register, set_debug_logging_in, BLANK};
-use crate::instance::Instance;
+use crate::instance::{Instance, Interface};
 use crate::log::{c_string, Log, LogStatus};
 use crate::model::Model;
 
@@ -103,12 +103,24 @@ pub unsafe fn instantiate<M: Model>(
             Ok(n) => n,
             Err(e) => return reject(format!("instanceName {e}")),
         };
-        if fmu_type != fmi2Type_fmi2CoSimulation {
-            return reject(format!(
-                "fmuType = {fmu_type}: {} supports co-simulation (fmi2CoSimulation = 1) only",
-                M::INFO.model_identifier
-            ));
-        }
+        let interface = match fmu_type {
+            t if t == fmi2Type_fmi2CoSimulation => Interface::CoSimulation,
+            t if t == fmi2Type_fmi2ModelExchange && M::CAPABILITIES.model_exchange => {
+                Interface::ModelExchange
+            }
+            t if t == fmi2Type_fmi2ModelExchange => {
+                return reject(format!(
+                    "fmuType = fmi2ModelExchange: {} supports co-simulation \
+                     (fmi2CoSimulation = 1) only",
+                    M::INFO.model_identifier
+                ))
+            }
+            t => {
+                return reject(format!(
+                    "fmuType = {t} is neither fmi2ModelExchange (0) nor fmi2CoSimulation (1)"
+                ))
+            }
+        };
         let ours = crate::xml::guid::<M>();
         // SAFETY: NULL or NUL-terminated.
         match unsafe { c_str(guid) } {
@@ -131,7 +143,7 @@ pub unsafe fn instantiate<M: Model>(
         if let Err(e) = Instance::<M>::check_table() {
             return reject(format!("the model's variable table is inconsistent: {e}"));
         }
-        let inst = Instance::<M>::new(name, log, logging_on != 0);
+        let inst = Instance::<M>::new_for(Face::Fmi2, interface, name, log, logging_on != 0);
         register(inst)
     }));
     r.unwrap_or_else(|p| {

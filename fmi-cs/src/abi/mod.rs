@@ -10,7 +10,7 @@
 //! One file per group of functions: [`lifecycle`] (instantiate, free, setup, initialization,
 //! terminate, reset, debug logging), [`values`] (get/set), [`step`] (doStep, cancelStep,
 //! status queries), [`fmu_state`] (get/set/free/serialize/deserialize FMU state),
-//! [`unsupported`] (derivatives). What FMI 3.0 shares with them (the component handle, panic
+//! [`exchange`] (Model Exchange), [`unsupported`] (input derivatives). What FMI 3.0 shares with them (the component handle, panic
 //! catching, array and string checks, the shared rules) is in [`crate::ffi`].
 
 use fmi_sys::fmi2::*;
@@ -32,6 +32,7 @@ macro_rules! simple {
     };
 }
 
+pub mod exchange;
 pub mod fmu_state;
 pub mod lifecycle;
 pub mod step;
@@ -39,6 +40,11 @@ pub mod unsupported;
 pub mod values;
 
 pub use crate::ffi::component::Component;
+pub use exchange::{
+    completed_integrator_step, enter_continuous_time_mode, enter_event_mode, get_continuous_states,
+    get_derivatives, get_event_indicators, get_nominals_of_continuous_states, new_discrete_states,
+    set_continuous_states, set_time,
+};
 pub use fmu_state::{
     deserialize_fmu_state, free_fmu_state, get_fmu_state, serialize_fmu_state,
     serialized_fmu_state_size, set_fmu_state,

@@ -21,10 +21,11 @@ use fmi_sys::fmi3::*;
 use crate::face::Face;
 use crate::ffi::component::Component;
 use crate::ffi::{c_str, orphan, panic_message, slice, slice_mut, status, with_face, ERROR};
-use crate::instance::{Instance, Status};
+use crate::instance::{Instance, Interface, Status};
 use crate::log::{c_string, Log, LogStatus};
 use crate::model::Model;
 
+pub mod exchange;
 pub mod unsupported;
 pub mod values;
 
@@ -92,7 +93,90 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
     log_message: fmi3LogMessageCallback,
     _intermediate_update: fmi3IntermediateUpdateCallback,
 ) -> fmi3Instance {
-    const F: &str = "fmi3InstantiateCoSimulation";
+    let refusal = if event_mode_used != 0 {
+        Some(format!(
+            "eventModeUsed = true, but {} has no event mode (hasEventMode = false)",
+            M::INFO.model_identifier
+        ))
+    } else if n_required_intermediate > 0 {
+        Some(format!(
+            "{n_required_intermediate} requiredIntermediateVariables, but {} provides no \
+             intermediate update (providesIntermediateUpdate = false)",
+            M::INFO.model_identifier
+        ))
+    } else {
+        None
+    };
+    // SAFETY: forwarded contract.
+    unsafe {
+        instantiate_in::<M>(
+            Interface::CoSimulation,
+            instance_name,
+            token,
+            resource_path,
+            logging_on,
+            env,
+            log_message,
+            refusal,
+        )
+    }
+}
+
+/// `fmi3InstantiateModelExchange` (a model that declares Model Exchange; others refuse).
+///
+/// # Safety
+/// Pointer arguments are NULL or valid as the FMI 3.0 standard requires.
+#[allow(clippy::too_many_arguments)]
+pub unsafe fn instantiate_model_exchange<M: Model>(
+    instance_name: fmi3String,
+    token: fmi3String,
+    resource_path: fmi3String,
+    _visible: u8,
+    logging_on: u8,
+    env: fmi3InstanceEnvironment,
+    log_message: fmi3LogMessageCallback,
+) -> fmi3Instance {
+    if !M::CAPABILITIES.model_exchange {
+        // SAFETY: forwarded contract.
+        return unsafe {
+            unsupported::instantiate_other::<M>("fmi3InstantiateModelExchange", env, log_message)
+        };
+    }
+    // SAFETY: forwarded contract.
+    unsafe {
+        instantiate_in::<M>(
+            Interface::ModelExchange,
+            instance_name,
+            token,
+            resource_path,
+            logging_on,
+            env,
+            log_message,
+            None,
+        )
+    }
+}
+
+/// What both instantiate functions check: the name, the token, the resource path, the
+/// table; `refusal` is the interface's own reason to refuse, if any.
+///
+/// # Safety
+/// Pointer arguments are NULL or valid as the FMI 3.0 standard requires.
+#[allow(clippy::too_many_arguments)]
+unsafe fn instantiate_in<M: Model>(
+    interface: Interface,
+    instance_name: fmi3String,
+    token: fmi3String,
+    resource_path: fmi3String,
+    logging_on: u8,
+    env: fmi3InstanceEnvironment,
+    log_message: fmi3LogMessageCallback,
+    refusal: Option<String>,
+) -> fmi3Instance {
+    let f = match interface {
+        Interface::CoSimulation => "fmi3InstantiateCoSimulation",
+        Interface::ModelExchange => "fmi3InstantiateModelExchange",
+    };
     let r = catch_unwind(AssertUnwindSafe(|| -> fmi3Instance {
         // FMI 3.0: logMessage may be NULL (no logging); rejections then go to stderr
         let mut log = match log_message {
@@ -105,9 +189,9 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
                 // whatever loggingOn says: "If a NULL pointer is returned, then instantiation
                 // failed. In that case, the FMU must call logMessage with detailed
                 // information about the reason" (2.3.1); there is no instance to be silent
-                log.instantiation_error(format_args!("{F}: {msg}; no instance created"));
+                log.instantiation_error(format_args!("{f}: {msg}; no instance created"));
             } else {
-                orphan(F, &format!("{msg}; no instance created"));
+                orphan(f, &format!("{msg}; no instance created"));
             }
             std::ptr::null_mut()
         };
@@ -137,27 +221,17 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
                 return reject(format!("resourcePath {e}"));
             }
         }
-        if event_mode_used != 0 {
-            return reject(format!(
-                "eventModeUsed = true, but {} has no event mode (hasEventMode = false)",
-                M::INFO.model_identifier
-            ));
-        }
-        if n_required_intermediate > 0 {
-            return reject(format!(
-                "{n_required_intermediate} requiredIntermediateVariables, but {} provides no \
-                 intermediate update (providesIntermediateUpdate = false)",
-                M::INFO.model_identifier
-            ));
+        if let Some(why) = refusal {
+            return reject(why);
         }
         if let Err(e) = Instance::<M>::check_table() {
             return reject(format!("the model's variable table is inconsistent: {e}"));
         }
-        let inst = Instance::<M>::new_in(FACE, name, log, logging_on != 0);
+        let inst = Instance::<M>::new_for(FACE, interface, name, log, logging_on != 0);
         crate::ffi::lifecycle::register(inst)
     }));
     r.unwrap_or_else(|p| {
-        orphan(F, &format!("internal error: {}", panic_message(&*p)));
+        orphan(f, &format!("internal error: {}", panic_message(&*p)));
         std::ptr::null_mut()
     })
 }
@@ -222,7 +296,8 @@ macro_rules! simple3 {
 }
 
 simple3!(
-    /// `fmi3ExitInitializationMode` (to step mode: event mode is never used).
+    /// `fmi3ExitInitializationMode` (Co-Simulation: to step mode, event mode is never used;
+    /// Model Exchange: to event mode).
     exit_initialization_mode, "fmi3ExitInitializationMode", exit_initialization_mode
 );
 simple3!(

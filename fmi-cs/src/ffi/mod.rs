@@ -97,13 +97,18 @@ fn panicked<M: Model>(
     ERROR
 }
 
-/// The standard's name of the length argument that goes with array argument `what`.
-fn count_name(what: &str) -> &'static str {
-    match what {
-        "categories" => "nCategories",
-        "serializedState" | "FMUstate" => "size",
-        "valueReferences" => "nValueReferences",
-        "values" => "nValues",
+/// The standard's name of the length argument that goes with array argument `what` in
+/// FMI version `face`.
+fn count_name(face: Face, what: &str) -> &'static str {
+    match (face, what) {
+        (_, "categories") => "nCategories",
+        (_, "serializedState" | "FMUstate") => "size",
+        (_, "valueReferences") => "nValueReferences",
+        (_, "values") => "nValues",
+        (Face::Fmi2, "x" | "derivatives" | "x_nominal") => "nx",
+        (Face::Fmi2, "eventIndicators") => "ni",
+        (Face::Fmi3, "continuousStates" | "derivatives" | "nominals") => "nContinuousStates",
+        (Face::Fmi3, "eventIndicators") => "nEventIndicators",
         _ => "nvr",
     }
 }
@@ -123,7 +128,7 @@ pub(crate) unsafe fn slice<'a, T, M: Model>(
         return Some(&[]);
     }
     if p.is_null() {
-        let count = count_name(what);
+        let count = count_name(inst.face, what);
         inst.fail(format_args!("{function}: {what} is NULL but {count} = {n}"));
         return None;
     }
@@ -144,7 +149,7 @@ pub(crate) unsafe fn slice_mut<'a, T, M: Model>(
         return Some(&mut []);
     }
     if p.is_null() {
-        let count = count_name(what);
+        let count = count_name(inst.face, what);
         inst.fail(format_args!("{function}: {what} is NULL but {count} = {n}"));
         return None;
     }

@@ -111,6 +111,15 @@ impl<M: Model> Instance<M> {
                 M::INFO.model_identifier
             ));
         }
+        if self.interface == Interface::ModelExchange {
+            // the Jacobian of the derivatives is not offered yet: the XML's ModelExchange
+            // element says providesDirectionalDerivative = false
+            return self.fail(format_args!(
+                "{f}: not supported by {} under Model Exchange (providesDirectionalDerivative = \
+                 false in its ModelExchange element; Co-Simulation provides it)",
+                M::INFO.model_identifier
+            ));
+        }
         let (n_seed, n_sens) = if adjoint {
             (unknowns.len(), knowns.len())
         } else {

@@ -1,7 +1,7 @@
 //! The fast paths' tables: per value reference what a get or a step-mode set checks, and
 //! the runs of slots a model call may write (backed up, restored, scanned for finiteness).
 
-use crate::model::{Causality, Var, VarType, Variability};
+use crate::model::{Causality, Role, Var, VarType, Variability};
 
 /// Per value reference, what the get and set fast paths check, in two compact arrays (built
 /// from the variable table at instantiation): the full checks of [`Instance::get_typed`] and
@@ -30,6 +30,10 @@ impl FastTable {
             .iter()
             .map(|v| {
                 let state_only = v.causality == Causality::Output && v.depends_on.is_empty();
+                if v.role != Role::Plain {
+                    // computed when read (derivatives, event indicators): never the fast path
+                    return 0;
+                }
                 type_bit(v.ty) | if state_only { STATE_ONLY } else { 0 }
             })
             .collect();
@@ -68,7 +72,7 @@ impl FastTable {
 /// Whether a model call may write `v`'s slot: every variable but the inputs and the
 /// parameters (which only the master sets, checked finite and in bounds by the set).
 pub(super) fn model_writes(v: &Var) -> bool {
-    !matches!(v.causality, Causality::Input | Causality::Parameter)
+    !matches!(v.causality, Causality::Input | Causality::Parameter) && v.role == Role::Plain
 }
 
 /// Runs of slots that cover every slot a model may write ([`model_writes`]), in order, none

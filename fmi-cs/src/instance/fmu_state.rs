@@ -11,6 +11,7 @@ impl<M: Model> Instance<M> {
         self.trace(format_args!("{f}()"));
         self.allowed(f, allowed::ANY)?;
         Ok(Snapshot {
+            interface: self.interface,
             phase: self.phase,
             model: self.model.clone(),
             values: self.values.as_slice().to_vec(),
@@ -32,6 +33,7 @@ impl<M: Model> Instance<M> {
         if let Err(st) = self.allowed(f, allowed::ANY) {
             return st;
         }
+        s.interface = self.interface;
         s.phase = self.phase;
         s.model.clone_from(&self.model);
         s.values.clear();
@@ -53,6 +55,12 @@ impl<M: Model> Instance<M> {
         self.trace(format_args!("{f}()"));
         if let Err(st) = self.allowed(f, allowed::ANY) {
             return st;
+        }
+        if s.interface != self.interface {
+            let (theirs, ours) = (s.interface, self.interface);
+            return self.fail(format_args!(
+                "{f}: the state was saved by a {theirs} instance; this one was instantiated for {ours}"
+            ));
         }
         if !self.values.replace(&s.values) {
             return self.fail(format_args!(

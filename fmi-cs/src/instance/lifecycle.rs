@@ -84,6 +84,10 @@ impl<M: Model> Instance<M> {
             return s;
         }
         match self.run_initialize() {
+            Ok(()) if self.interface == Interface::ModelExchange => {
+                self.enter_initial_event_mode();
+                Status::Ok
+            }
             Ok(()) => {
                 self.phase = Phase::StepComplete;
                 self.time = self.start_time;

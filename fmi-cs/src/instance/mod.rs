@@ -14,6 +14,7 @@ use crate::model::{Causality, Model, ModelError, Var, VarType, Variability};
 use crate::values::{check_value, Values};
 
 mod derivatives;
+mod exchange;
 mod fast;
 mod fmu_state;
 mod lifecycle;
@@ -44,10 +45,16 @@ pub enum Status {
 /// FMI 3.0 the standard's Terminated entered through fmi3Error (2.3.1: "If any function
 /// called in super state FMU State Settable returns fmi3Error, the FMU enters state
 /// Terminated"); the tables of `allowed` say what remains possible there.
+///
+/// Model Exchange adds its two states (FMI 2.0 3.2.3, FMI 3.0 3.2): `EventMode` (after
+/// initialization and at every event: discrete states updated, continuous ones reset) and
+/// `ContinuousTimeMode` (the master's integrator moves time and states between events).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Phase {
     Instantiated,
     InitializationMode,
+    EventMode,
+    ContinuousTimeMode,
     StepComplete,
     StepFailed,
     Terminated,
@@ -59,6 +66,8 @@ impl fmt::Display for Phase {
         let s = match self {
             Phase::Instantiated => "Instantiated",
             Phase::InitializationMode => "InitializationMode",
+            Phase::EventMode => "EventMode",
+            Phase::ContinuousTimeMode => "ContinuousTimeMode",
             Phase::StepComplete => "StepComplete",
             Phase::StepFailed => "StepFailed",
             Phase::Terminated => "Terminated",
@@ -79,6 +88,8 @@ pub(crate) mod allowed {
     pub const ANY: &[Phase] = &[
         Instantiated,
         InitializationMode,
+        EventMode,
+        ContinuousTimeMode,
         StepComplete,
         StepFailed,
         Terminated,
@@ -86,20 +97,62 @@ pub(crate) mod allowed {
     ];
     pub const GET: &[Phase] = &[
         InitializationMode,
+        EventMode,
+        ContinuousTimeMode,
         StepComplete,
         StepFailed,
         Terminated,
         Error,
     ];
-    pub const SET: &[Phase] = &[Instantiated, InitializationMode, StepComplete];
+    /// (Which variable may be set in which of these: [`super::Instance::settable`].)
+    pub const SET: &[Phase] = &[
+        Instantiated,
+        InitializationMode,
+        EventMode,
+        ContinuousTimeMode,
+        StepComplete,
+    ];
     pub const SETUP: &[Phase] = &[Instantiated];
     pub const EXIT_INIT: &[Phase] = &[InitializationMode];
-    pub const TERMINATE: &[Phase] = &[StepComplete, StepFailed];
+    pub const TERMINATE: &[Phase] = &[EventMode, ContinuousTimeMode, StepComplete, StepFailed];
     pub const DO_STEP: &[Phase] = &[StepComplete];
     pub const STATUS: &[Phase] = &[StepComplete, StepFailed, Terminated];
     /// fmi2GetRealOutputDerivatives (FMI 2.0 4.2.4: not in initialization mode, like a get
     /// after it) / fmi3GetOutputDerivatives (Step Mode and Terminated, FMI 3.0 2.3).
     pub const OUTPUT_DERIVATIVES: &[Phase] = &[StepComplete, StepFailed, Terminated, Error];
+
+    // Model Exchange (FMI 2.0 3.2.3's table, FMI 3.0 3.2's state machine)
+    /// fmi2EnterEventMode (FMI 2.0: from Event Mode too) / fmi3EnterEventMode.
+    pub fn enter_event_mode(face: Face) -> &'static [Phase] {
+        match face {
+            Face::Fmi2 => &[EventMode, ContinuousTimeMode],
+            Face::Fmi3 => &[ContinuousTimeMode],
+        }
+    }
+    pub const EVENT: &[Phase] = &[EventMode];
+    pub const CONTINUOUS: &[Phase] = &[ContinuousTimeMode];
+    pub const SET_TIME: &[Phase] = &[EventMode, ContinuousTimeMode];
+    /// fmi2GetEventIndicators, fmi2GetContinuousStates (FMI 2.0: initialization mode too);
+    /// FMI 3.0 the same and fmi3GetContinuousStateDerivatives; the error state keeps the
+    /// getters.
+    pub const GET_STATES: &[Phase] = &[
+        InitializationMode,
+        EventMode,
+        ContinuousTimeMode,
+        Terminated,
+        Error,
+    ];
+    /// fmi2GetDerivatives (not in initialization mode; FMI 3.0's is [`GET_STATES`]).
+    pub const GET_DERIVATIVES_2: &[Phase] = &[EventMode, ContinuousTimeMode, Terminated, Error];
+    /// fmi2GetNominalsOfContinuousStates (FMI 2.0: from instantiation on, not in
+    /// initialization mode); FMI 3.0's is [`GET_STATES`].
+    pub const GET_NOMINALS_2: &[Phase] = &[
+        Instantiated,
+        EventMode,
+        ContinuousTimeMode,
+        Terminated,
+        Error,
+    ];
 
     /// What a call refused in state `Error` is told: the error that brought the instance
     /// there (`cause`) and what it may still do (the tables above that hold `Error`).
@@ -118,9 +171,26 @@ pub(crate) mod allowed {
     }
 }
 
+/// The interface an instance was created for (`fmi2Type`; FMI 3.0's instantiate function).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Interface {
+    CoSimulation,
+    ModelExchange,
+}
+
+impl fmt::Display for Interface {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Interface::CoSimulation => "Co-Simulation",
+            Interface::ModelExchange => "Model Exchange",
+        })
+    }
+}
+
 /// Everything an FMU state (`fmi2GetFMUstate`) holds.
 #[derive(Clone, Serialize, Deserialize)]
 pub struct Snapshot<M> {
+    pub(crate) interface: Interface,
     pub(crate) phase: Phase,
     pub(crate) model: M,
     pub(crate) values: Vec<f64>,
@@ -143,6 +213,8 @@ pub struct Instance<M: Model> {
     /// The FMI version the instance was created through (names in messages, which entry
     /// points may address it).
     pub(crate) face: Face,
+    /// Co-Simulation or Model Exchange, fixed at instantiation.
+    pub(crate) interface: Interface,
     pub(crate) phase: Phase,
     pub(crate) model: M,
     backup: M,
@@ -177,6 +249,9 @@ pub struct Instance<M: Model> {
     /// Why the instance is in state `Error`: the message of the error that brought it there
     /// (told to every call refused there); `None` before an error and after a reset.
     error_cause: Option<String>,
+    /// Model Exchange: the states' and derivatives' value references (from the table) and
+    /// the scratch the lazily computed variables are filled from (allocated once).
+    pub(crate) me: exchange::MeTables,
 }
 
 /// The name of a variable's type in the standard `face` speaks (FMI 3.0: `Float64`, `Int32`).
@@ -244,7 +319,19 @@ impl<M: Model> Instance<M> {
     /// A freshly instantiated model speaking FMI version `face` (its messages name that
     /// standard's functions; under FMI 3.0 the independent variable `time` is readable at
     /// value reference [`crate::model::time_vr`]).
-    pub fn new_in(face: Face, name: &str, mut log: Log, logging_on: bool) -> Self {
+    pub fn new_in(face: Face, name: &str, log: Log, logging_on: bool) -> Self {
+        Self::new_for(face, Interface::CoSimulation, name, log, logging_on)
+    }
+
+    /// A freshly instantiated model for `interface` (Model Exchange only when the model
+    /// declares it: the entry points check [`crate::Capabilities::model_exchange`] first).
+    pub fn new_for(
+        face: Face,
+        interface: Interface,
+        name: &str,
+        mut log: Log,
+        logging_on: bool,
+    ) -> Self {
         log.at_instantiation(face, logging_on);
         let model = M::new();
         let values = Values::from_start(M::VARIABLES);
@@ -252,6 +339,7 @@ impl<M: Model> Instance<M> {
         Instance {
             name: name.to_string(),
             face,
+            interface,
             phase: Phase::Instantiated,
             backup: model.clone(),
             model,
@@ -271,6 +359,7 @@ impl<M: Model> Instance<M> {
             dirty: true,
             fast,
             error_cause: None,
+            me: exchange::MeTables::of(M::VARIABLES),
         }
     }
 
@@ -360,6 +449,11 @@ impl<M: Model> Instance<M> {
     /// The FMI version this instance speaks.
     pub fn face(&self) -> Face {
         self.face
+    }
+
+    /// The interface the instance was created for.
+    pub fn interface(&self) -> Interface {
+        self.interface
     }
 
     /// The current phase of the state machine.

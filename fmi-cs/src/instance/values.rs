@@ -29,6 +29,17 @@ impl<M: Model> Instance<M> {
                     return Err(self.fail(format_args!("{function}: {}", e.message)));
                 }
             }
+            Phase::EventMode | Phase::ContinuousTimeMode => {
+                // Model Exchange: the outputs at the time, states and inputs as set now
+                let t = self.time;
+                let r = self.run_model(
+                    || format!("the outputs at t = {t}"),
+                    |m, v, _log| m.continuous_outputs(v, t),
+                );
+                if let Err(e) = r {
+                    return Err(self.fail(format_args!("{function}: {}", e.message)));
+                }
+            }
             _ => {}
         }
         Ok(())
@@ -171,6 +182,11 @@ impl<M: Model> Instance<M> {
         if let Err(s) = self.refresh(function) {
             return s;
         }
+        if vrs.iter().any(|&vr| self.me.is_lazy(vr)) {
+            if let Err(s) = self.fill_lazy(function) {
+                return s;
+            }
+        }
         let n = M::VARIABLES.len();
         for (o, &vr) in out.iter_mut().zip(vrs) {
             // a value reference past the table is the FMI 3.0 `time` (checked above)
@@ -188,13 +204,20 @@ impl<M: Model> Instance<M> {
     pub(super) fn settable(&self, var: &Var) -> Result<(), String> {
         let phase = self.phase;
         let before_init = matches!(phase, Phase::Instantiated | Phase::InitializationMode);
+        // FMI 2.0 3.2.3 / FMI 3.0 3.2: in event mode inputs and tunable parameters, in
+        // continuous-time mode continuous Real inputs only
+        let at_point = matches!(phase, Phase::StepComplete | Phase::EventMode);
         let ok = match (var.causality, var.variability) {
             (_, Variability::Constant) => false,
             (Causality::Parameter, Variability::Fixed) => before_init,
-            (Causality::Parameter, Variability::Tunable) => {
-                before_init || phase == Phase::StepComplete
+            (Causality::Parameter, Variability::Tunable) => before_init || at_point,
+            (Causality::Input, v) => {
+                before_init
+                    || at_point
+                    || (phase == Phase::ContinuousTimeMode
+                        && v == Variability::Continuous
+                        && var.ty == VarType::Real)
             }
-            (Causality::Input, _) => before_init || phase == Phase::StepComplete,
             _ => false,
         };
         if ok {
@@ -214,6 +237,12 @@ impl<M: Model> Instance<M> {
             (_, Variability::Constant) => "a constant".to_string(),
             (Causality::Parameter, Variability::Fixed) => {
                 format!("a fixed parameter (settable only before {f})")
+            }
+            (Causality::Parameter, Variability::Tunable) => {
+                "a tunable parameter (settable in event mode, not between events)".to_string()
+            }
+            (Causality::Input, _) => {
+                "a discrete input (settable in event mode, not between events)".to_string()
             }
             (Causality::Output, _) => "an output".to_string(),
             (Causality::CalculatedParameter, _) => "a calculated parameter".to_string(),
