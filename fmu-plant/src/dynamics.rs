@@ -146,6 +146,18 @@ fn vertical_accel(p: &Params, cphi: f64, cth: f64, vz: f64, u_p: f64, d_z: f64) 
     cphi * cth * u_p / p.m - p.g - p.az / p.m * vz + d_z
 }
 
+/// The free vertical acceleration with the drag on the air-relative vertical velocity
+/// `vz - wind_z`: exactly (the same operations, the same bits) the `z_ddot` that
+/// [`derivatives_in_wind`] computes and hands to [`resting`] (Model Exchange's ground event
+/// indicator on the ground, and its lift-off test).
+#[inline]
+pub fn free_vertical_accel_in_wind(p: &Params, x: &State, u_p: f64, d_z: f64, wind_z: f64) -> f64 {
+    let (_, cphi) = libm::sincos(x[PHI]);
+    let (_, cth) = libm::sincos(x[THETA]);
+    // docs/model.md, Wind: the drag acts on the air-relative velocity vz - wind_z
+    vertical_accel(p, cphi, cth, x[VZ] - wind_z, u_p, d_z)
+}
+
 /// Whether the ground holds the vehicle: contact on, at or below z = 0, not rising, and the
 /// free vertical acceleration not lifting it (docs/model.md ground contact, as decided for the FMU).
 #[inline]

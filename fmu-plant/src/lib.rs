@@ -10,6 +10,7 @@
 //! - [`plant`]: [`Plant`], its state and step (RK4 between disturbance jumps, validity checks,
 //!   ground contact).
 //! - [`model`]: [`Plant`] implements [`fmi_cs::Model`].
+//! - [`continuous`]: Model Exchange: states, derivatives, event indicators, events.
 //! - [`dynamics`]: mixing, the derivative function, RK4.
 //! - [`disturbance`]: built-in profiles, random held samples, jump instants.
 //! - [`rotor`]: the rotor lag and the clamp warning.
@@ -20,6 +21,7 @@
 // expansion of another crate's macro, so they compile under this `forbid` (docs/fmi-layer.md).
 #![forbid(unsafe_code)]
 
+pub mod continuous;
 pub mod disturbance;
 pub mod dynamics;
 pub mod model;
@@ -28,6 +30,7 @@ pub mod rotor;
 pub mod sensor;
 pub mod variables;
 
+pub use continuous::{GROUND_TOL, N_EVENT_INDICATORS, N_STATES, PITCH_TOL};
 pub use model::LOG_CATEGORIES;
 pub use plant::{Plant, MAX_INTERNAL_STEPS, POSITION_BOUND, RATE_BOUND, VELOCITY_BOUND};
 pub use variables::{vr, PlantParameters, HOVER_OMEGA, MAX_SENSOR_DELAY_SAMPLES, VARIABLES};

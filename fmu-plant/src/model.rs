@@ -1,7 +1,9 @@
 //! The plant as an FMI model: [`Plant`] implements [`fmi_cs::Model`] (its description and
 //! log categories; initialization and step are in [`crate::plant`]).
 
-use fmi_cs::{Capabilities, Log, LogCategory, Model, ModelError, ModelInfo, Values, Var};
+use fmi_cs::{
+    Capabilities, EventUpdate, Log, LogCategory, Model, ModelError, ModelInfo, StepEnd, Values, Var,
+};
 
 use crate::plant::Plant;
 use crate::variables::VARIABLES;
@@ -29,11 +31,12 @@ impl Model for Plant {
         documentation_html: include_str!("doc.html"),
     };
     const VARIABLES: &'static [Var] = VARIABLES;
-    /// The first and second time derivatives of position and attitude (docs/interface.md).
+    /// The first and second time derivatives of position and attitude (docs/interface.md);
+    /// Model Exchange (its methods are in [`crate::continuous`]).
     const CAPABILITIES: Capabilities = Capabilities {
         max_output_derivative_order: 2,
         provides_directional_derivatives: true,
-        model_exchange: false,
+        model_exchange: true,
     };
 
     fn guid_cell() -> &'static fmi_cs::xml::GuidCells {
@@ -74,5 +77,49 @@ impl Model for Plant {
         known: u32,
     ) -> Result<f64, ModelError> {
         self.partial_derivative(v, unknown, known)
+    }
+
+    // ---- Model Exchange: crate::continuous -------------------------------------------------
+
+    fn continuous_states(&self, x: &mut [f64]) {
+        self.me_states(x)
+    }
+
+    fn set_continuous_states(&mut self, x: &[f64]) {
+        self.me_set_states(x)
+    }
+
+    fn nominals(&self, nominal: &mut [f64]) {
+        self.me_nominals(nominal)
+    }
+
+    fn derivatives(&mut self, v: &Values, t: f64, dx: &mut [f64]) -> Result<(), ModelError> {
+        self.me_derivatives(v, t, dx)
+    }
+
+    fn event_indicators(&mut self, v: &Values, t: f64, z: &mut [f64]) -> Result<(), ModelError> {
+        self.me_event_indicators(v, t, z)
+    }
+
+    fn continuous_outputs(&mut self, v: &mut Values, t: f64) -> Result<(), ModelError> {
+        self.me_continuous_outputs(v, t)
+    }
+
+    fn event_update(
+        &mut self,
+        v: &mut Values,
+        t: f64,
+        log: &mut Log,
+    ) -> Result<EventUpdate, ModelError> {
+        self.me_event_update(v, t, log)
+    }
+
+    fn completed_integrator_step(
+        &mut self,
+        _v: &mut Values,
+        t: f64,
+        log: &mut Log,
+    ) -> Result<StepEnd, ModelError> {
+        Ok(self.me_completed_integrator_step(t, log))
     }
 }

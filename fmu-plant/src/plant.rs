@@ -22,12 +22,12 @@ pub const VELOCITY_BOUND: f64 = 1e4;
 /// Divergence bound on the Euler-angle rates [rad/s].
 pub const RATE_BOUND: f64 = 1e4;
 
-fn name_of(r: u32) -> &'static str {
+pub(crate) fn name_of(r: u32) -> &'static str {
     VARIABLES[r as usize].name
 }
 
 /// The held inputs of a step: commanded rotor speeds and external disturbances.
-fn read_inputs(v: &Values) -> Result<([f64; 4], [f64; 6]), ModelError> {
+pub(crate) fn read_inputs(v: &Values) -> Result<([f64; 4], [f64; 6]), ModelError> {
     let mut w = [0.0; 4];
     for (wi, &r) in w.iter_mut().zip(&vr::OMEGAS) {
         *wi = finite_input(v, r)?;
@@ -48,7 +48,7 @@ struct Held {
 }
 
 /// The wind velocity held over a step (docs/model.md "Wind").
-fn read_wind(v: &Values) -> Result<[f64; 3], ModelError> {
+pub(crate) fn read_wind(v: &Values) -> Result<[f64; 3], ModelError> {
     let mut wind = [0.0; 3];
     for (w, &r) in wind.iter_mut().zip(&vr::WINDS) {
         *w = finite_input(v, r)?;
@@ -71,7 +71,7 @@ fn finite_input(v: &Values, r: u32) -> Result<f64, ModelError> {
 /// The (tunable) scales of the built-in profiles. They are declared without bounds, so the
 /// check of initialization (`fmi_cs::declare::check_parameter`) is finiteness only: done
 /// here inline, at every step (a test keeps the gains unbounded).
-fn read_gains(v: &Values) -> Result<[f64; 6], ModelError> {
+pub(crate) fn read_gains(v: &Values) -> Result<[f64; 6], ModelError> {
     let mut g = [0.0; 6];
     for (gi, &r) in g.iter_mut().zip(&vr::DIST_GAINS) {
         let x = v.real(r);
@@ -90,27 +90,47 @@ fn read_gains(v: &Values) -> Result<[f64; 6], ModelError> {
 /// Cloned (`clone_from`, which reuses the delay line's buffer) before every step and
 /// serialized with serde.
 #[derive(Debug, PartialEq, Serialize, Deserialize)]
+///
+/// The fields are visible to the crate: the Model Exchange side ([`crate::continuous`])
+/// works on the same state.
 pub struct Plant {
-    p: Params,
-    omega_max: f64,
-    max_internal_step: f64,
+    pub(crate) p: Params,
+    pub(crate) omega_max: f64,
+    pub(crate) max_internal_step: f64,
     /// Validity limit on |theta| [rad] (`max_pitch`).
-    max_pitch: f64,
+    pub(crate) max_pitch: f64,
     /// Paper order x1..x12.
-    x: State,
+    pub(crate) x: State,
     /// In contact with the ground (ground_contact on, z <= 0, vz <= 0).
-    on_ground: bool,
-    profiles: Profiles,
-    sensor: Sensor,
+    pub(crate) on_ground: bool,
+    pub(crate) profiles: Profiles,
+    pub(crate) sensor: Sensor,
     /// Rotor time constant [s] (`motor_tau`; 0: the clamped command is applied at once).
-    motor_tau: f64,
+    pub(crate) motor_tau: f64,
     /// The applied rotor speeds [rad/s]: the rotor state when `motor_tau > 0`, else the
-    /// clamped command of the last step.
-    w: [f64; 4],
+    /// clamped command of the last step (Co-Simulation). In Model Exchange the four rotor
+    /// states, integrated by the master (with `motor_tau = 0` they keep the clamped command
+    /// of initialization and the dynamics do not use them).
+    pub(crate) w: [f64; 4],
     /// Rate limiting of the clamp warning.
-    clamp: ClampWarner,
+    pub(crate) clamp: ClampWarner,
     /// The sensor delay (`sensor_delay_samples`).
-    delay: DelayLine,
+    pub(crate) delay: DelayLine,
+    /// The start time `t0` of the instance [s] (Model Exchange: the sensor's samples are
+    /// counted from it).
+    pub(crate) t0: f64,
+    /// Model Exchange: the time of the last event [s]. The discrete states (the held
+    /// disturbance samples, the `d_y` step, the end of the `d_z` ramp) change only at
+    /// events, so between events the disturbance is that of the segment starting here
+    /// (right-continuous profiles). Co-Simulation sets it to every communication point, so
+    /// that the derivatives read there are those of the step about to start.
+    pub(crate) me_segment_start: f64,
+    /// Model Exchange: sensor samples taken since `t0` (sample 0 is initialization's,
+    /// sample `k` is taken at `t0 + k sensor_period`).
+    pub(crate) sensor_k: u64,
+    /// Model Exchange: the sensor's sample period [s] (`sensor_period`; Co-Simulation
+    /// samples at every communication point and ignores it).
+    pub(crate) sensor_period: f64,
 }
 
 impl Clone for Plant {
@@ -137,6 +157,10 @@ impl Clone for Plant {
             w,
             clamp,
             delay,
+            t0,
+            me_segment_start,
+            sensor_k,
+            sensor_period,
         } = source;
         self.p = *p;
         self.omega_max = *omega_max;
@@ -150,6 +174,10 @@ impl Clone for Plant {
         self.w = *w;
         self.clamp = *clamp;
         self.delay.clone_from(delay);
+        self.t0 = *t0;
+        self.me_segment_start = *me_segment_start;
+        self.sensor_k = *sensor_k;
+        self.sensor_period = *sensor_period;
     }
 }
 
@@ -177,6 +205,10 @@ impl Plant {
             clamp: ClampWarner::default(),
             // the parameter check bounds it to 0..=MAX_SENSOR_DELAY_SAMPLES
             delay: DelayLine::new(usize::try_from(s.sensor_delay_samples).unwrap_or(0)),
+            t0,
+            me_segment_start: t0,
+            sensor_k: 0,
+            sensor_period: s.sensor_period,
         }
     }
 
@@ -203,7 +235,7 @@ impl Plant {
 
     /// The state outputs at a new communication point: also takes the measurement of this
     /// point into the delay line (call once per communication point).
-    fn write_state_outputs(&mut self, v: &mut Values) {
+    pub(crate) fn write_state_outputs(&mut self, v: &mut Values) {
         for (&r, &xi) in vr::STATE.iter().zip(&self.x) {
             v.set_real(r, xi);
         }
@@ -218,6 +250,14 @@ impl Plant {
             v.set_real(r, m);
         }
         v.set_bool(vr::ON_GROUND, self.on_ground);
+        self.write_rotor_locals(v);
+    }
+
+    /// The rotor-lag locals `omega1_rotor..omega4_rotor`: the rotor states `w`.
+    pub(crate) fn write_rotor_locals(&self, v: &mut Values) {
+        for (&r, &wi) in vr::ROTORS.iter().zip(&self.w) {
+            v.set_real(r, wi);
+        }
     }
 
     /// The outputs that depend directly on inputs: mixing of the applied speeds and the
@@ -225,14 +265,17 @@ impl Plant {
     pub(crate) fn write_input_outputs(&mut self, v: &mut Values, t: f64) -> Result<(), ModelError> {
         let (w_cmd, ext) = read_inputs(v)?;
         let gains = read_gains(v)?;
-        self.write_input_outputs_of(v, t, &w_cmd, &ext, &gains);
+        self.write_input_outputs_of(v, t, t, &w_cmd, &ext, &gains);
         Ok(())
     }
 
-    /// [`Self::write_input_outputs`] with the inputs already read (`read_inputs`, `read_gains`).
-    fn write_input_outputs_of(
+    /// [`Self::write_input_outputs`] with the inputs already read (`read_inputs`, `read_gains`),
+    /// the disturbance at `t` being that of the segment starting at `a` (Co-Simulation:
+    /// `a = t`, the step about to start; Model Exchange: the last event).
+    pub(crate) fn write_input_outputs_of(
         &mut self,
         v: &mut Values,
+        a: f64,
         t: f64,
         w_cmd: &[f64; 4],
         ext: &[f64; 6],
@@ -253,7 +296,7 @@ impl Plant {
             v.set_real(vr::FS[i], u.f[i]);
             v.set_real(vr::TAUS[i], u.tau[i]);
         }
-        let d = self.profiles.segment(t, gains, ext).at(t);
+        let d = self.profiles.segment(a, gains, ext).at(t);
         for (&r, di) in vr::DS.iter().zip(d) {
             v.set_real(r, di);
         }
@@ -354,7 +397,7 @@ impl Plant {
     }
 
     /// The rotor speeds applied now: the clamped command (`motor_tau = 0`) or the rotor state.
-    fn applied_now(&self, w_cmd: &[f64; 4]) -> [f64; 4] {
+    pub(crate) fn applied_now(&self, w_cmd: &[f64; 4]) -> [f64; 4] {
         if self.motor_tau > 0.0 {
             self.w
         } else {
@@ -371,7 +414,7 @@ impl Plant {
     /// Validity check after an internal step ending at `t`: a non-finite state, a state
     /// beyond its divergence bound, or |theta| at `max_pitch` discards the step (the layer
     /// rolls back to the last communication point, so the instance stays consistent).
-    fn check_state(&self, t: f64) -> Result<(), ModelError> {
+    pub(crate) fn check_state(&self, t: f64) -> Result<(), ModelError> {
         use dynamics as d;
         for (i, &xi) in self.x.iter().enumerate() {
             let (bound, unit) = match i {
@@ -401,10 +444,10 @@ impl Plant {
         }
         let theta = self.x[d::THETA];
         if theta.abs() >= self.max_pitch {
-            return Err(ModelError::discard(format!(
-                "state theta = {theta} rad at t = {t} s reached |theta| >= max_pitch = {} rad: \
-                 beyond the validity of the Euler-angle model (gimbal lock at pi/2)",
-                self.max_pitch
+            return Err(ModelError::discard(pitch_limit_message(
+                theta,
+                t,
+                self.max_pitch,
             )));
         }
         Ok(())
@@ -509,7 +552,10 @@ impl Plant {
         Ok(())
     }
 
-    /// Check the parameters and start values, set the state at `t0` and write every output.
+    /// Check the parameters and start values, set the state at `t0` and write every output
+    /// (initialization, shared by Co-Simulation and Model Exchange: it also sets the Model
+    /// Exchange bookkeeping, `me_segment_start = t0` and `sensor_k = 0` (sample 0 is taken
+    /// here), and writes the rotor locals).
     pub(crate) fn start(
         &mut self,
         v: &mut Values,
@@ -598,9 +644,20 @@ impl Plant {
         self.sensor.draw();
         self.write_state_outputs(v);
         // the inputs are those read at the start: the step writes outputs only
-        self.write_input_outputs_of(v, t_end, &w_cmd, &ext, &gains);
+        self.write_input_outputs_of(v, t_end, t_end, &w_cmd, &ext, &gains);
+        // the next step's segment starts here (the derivatives read at this point)
+        self.me_segment_start = t_end;
         Ok(())
     }
+}
+
+/// The message of a pitch at the validity limit `max_pitch` (Co-Simulation's discard, Model
+/// Exchange's termination).
+pub(crate) fn pitch_limit_message(theta: f64, t: f64, max_pitch: f64) -> String {
+    format!(
+        "state theta = {theta} rad at t = {t} s reached |theta| >= max_pitch = {max_pitch} rad: \
+         beyond the validity of the Euler-angle model (gimbal lock at pi/2)"
+    )
 }
 
 /// The warning of initialization when `omega_max` cannot lift the vehicle:

@@ -52,6 +52,12 @@ impl Sensor {
         }
     }
 
+    /// Whether the sensor adds no noise (both standard deviations 0): its measurement is the
+    /// true value exactly.
+    pub fn is_noiseless(&self) -> bool {
+        self.std_pos == 0.0 && self.std_att == 0.0
+    }
+
     /// The measurement of `truth = [x, y, z, phi, theta, psi]`: `truth + std N(0, 1)`; a zero
     /// standard deviation returns the true value exactly.
     pub fn measure(&self, truth: &[f64; 6]) -> [f64; 6] {
@@ -111,6 +117,11 @@ impl DelayLine {
             head: 0,
             filled: 0,
         }
+    }
+
+    /// The delay `N` in samples (communication points).
+    pub fn samples(&self) -> usize {
+        self.buf.len().saturating_sub(1)
     }
 
     /// Store the measurement `m` of this communication point and return the delayed one.

@@ -6,7 +6,7 @@
 //!
 //! Names are the contract of `docs/interface.md`. The defaults are Table 1 of the paper.
 
-use fmi_cs::{Causality, Var, Variability};
+use fmi_cs::{Causality, Initial, Var, Variability};
 
 use crate::dynamics::{Params, State};
 
@@ -18,10 +18,6 @@ pub const HOVER_OMEGA: f64 = 731.396797345863;
 /// plus the current one).
 pub const MAX_SENSOR_DELAY_SAMPLES: i32 = 1000;
 
-/// The four rotor-speed inputs (what the total thrust, the yaw torque and Omega_r depend on;
-/// each rotor's own outputs depend on its input only).
-const W: &[u32] = &vr::OMEGAS;
-
 /// A dimensionless, tunable scale of one built-in disturbance profile.
 const fn gain(description: &'static str) -> Var {
     Var {
@@ -32,6 +28,33 @@ const fn gain(description: &'static str) -> Var {
         ..Var::REAL
     }
 }
+
+/// A rotor-lag state `w_i` (docs/model.md "Rotor dynamics"): a continuous local Real, rad/s,
+/// calculated. Co-Simulation writes the plant's applied speeds into it at every
+/// communication point and at initialization; in Model Exchange it is a continuous state
+/// (the `of` of `der(omegaI_rotor)`).
+const fn rotor_state(description: &'static str) -> Var {
+    Var {
+        initial: Some(Initial::Calculated),
+        unit: Some("rad/s"),
+        description,
+        ..Var::REAL
+    }
+}
+
+/// The inputs and states every rotor-driven derivative and mixing output may depend on: the
+/// four commands (applied, clamped, when `motor_tau = 0`) and the four rotor states (applied
+/// when `motor_tau > 0`). Both regimes are listed: the structure is the union.
+const W_ALL: &[u32] = &[
+    vr::OMEGA1,
+    vr::OMEGA2,
+    vr::OMEGA3,
+    vr::OMEGA4,
+    vr::OMEGA1_ROTOR,
+    vr::OMEGA2_ROTOR,
+    vr::OMEGA3_ROTOR,
+    vr::OMEGA4_ROTOR,
+];
 
 fmi_cs::variables! {
     /// Value references, one per variable, in table order (numbered by [`fmi_cs::variables!`]).
@@ -66,6 +89,16 @@ fmi_cs::variables! {
         pub const STATE: [u32; 12] = [
             PHI, PHI_DOT, THETA, THETA_DOT, PSI, PSI_DOT, X, VX, Y, VY, Z, VZ,
         ];
+        /// The rotor-lag states `omega1_rotor..omega4_rotor` (Model Exchange states 13..16).
+        pub const ROTORS: [u32; 4] = [OMEGA1_ROTOR, OMEGA2_ROTOR, OMEGA3_ROTOR, OMEGA4_ROTOR];
+        /// The derivative variables, in state order (`vr::STATE`, then `vr::ROTORS`).
+        pub const DERS: [u32; 16] = [
+            DER_PHI, DER_PHI_DOT, DER_THETA, DER_THETA_DOT, DER_PSI, DER_PSI_DOT, DER_X, DER_VX,
+            DER_Y, DER_VY, DER_Z, DER_VZ, DER_OMEGA1_ROTOR, DER_OMEGA2_ROTOR, DER_OMEGA3_ROTOR,
+            DER_OMEGA4_ROTOR,
+        ];
+        /// The event indicators, in table order.
+        pub const EVENT_INDICATORS: [u32; 3] = [EVENT_GROUND, EVENT_PITCH_UP, EVENT_PITCH_DOWN];
         /// The initial-state parameters in the paper's state order.
         pub const STATE0: [u32; 12] = [
             PHI0, PHI_DOT0, THETA0, THETA_DOT0, PSI0, PSI_DOT0, X0, VX0, Y0, VY0, Z0, VZ0,
@@ -99,12 +132,12 @@ fmi_cs::variables! {
         THETA_DOT "theta_dot": output("rad/s", "True pitch-angle rate dtheta/dt (Euler-angle rate)"),
         PSI_DOT "psi_dot": output("rad/s", "True yaw-angle rate dpsi/dt (Euler-angle rate)"),
         // ---- outputs: sensor ----------------------------------------------------------------
-        MEAS_X "meas_x": output("m", "Measured x: true x + N(0, noise_std_pos) (seeded by noise_seed)"),
-        MEAS_Y "meas_y": output("m", "Measured y: true y + N(0, noise_std_pos) (seeded by noise_seed)"),
-        MEAS_Z "meas_z": output("m", "Measured z: true z + N(0, noise_std_pos) (seeded by noise_seed)"),
-        MEAS_PHI "meas_phi": output("rad", "Measured roll: true phi + N(0, noise_std_att) (seeded by noise_seed)"),
-        MEAS_THETA "meas_theta": output("rad", "Measured pitch: true theta + N(0, noise_std_att) (seeded by noise_seed)"),
-        MEAS_PSI "meas_psi": output("rad", "Measured yaw: true psi + N(0, noise_std_att) (seeded by noise_seed)"),
+        MEAS_X "meas_x": output("m", "Measured x: true x + N(0, noise_std_pos) (seeded by noise_seed)").depends(&[vr::X]),
+        MEAS_Y "meas_y": output("m", "Measured y: true y + N(0, noise_std_pos) (seeded by noise_seed)").depends(&[vr::Y]),
+        MEAS_Z "meas_z": output("m", "Measured z: true z + N(0, noise_std_pos) (seeded by noise_seed)").depends(&[vr::Z]),
+        MEAS_PHI "meas_phi": output("rad", "Measured roll: true phi + N(0, noise_std_att) (seeded by noise_seed)").depends(&[vr::PHI]),
+        MEAS_THETA "meas_theta": output("rad", "Measured pitch: true theta + N(0, noise_std_att) (seeded by noise_seed)").depends(&[vr::THETA]),
+        MEAS_PSI "meas_psi": output("rad", "Measured yaw: true psi + N(0, noise_std_att) (seeded by noise_seed)").depends(&[vr::PSI]),
         // ---- outputs: total disturbance acting on [t, t + h) -------------------------------
         D_X "d_x": output("m/s2", "Total x disturbance now acting: dist_gain_x sin(0.1 t) + d_ext_x").depends(&[vr::D_EXT_X]),
         D_Y "d_y": output("m/s2", "Total y disturbance now acting: dist_gain_y (1 for t >= 50 s) + d_ext_y").depends(&[vr::D_EXT_Y]),
@@ -113,19 +146,19 @@ fmi_cs::variables! {
         D_THETA "d_theta": output("rad/s2", "Total pitch disturbance now acting: dist_gain_theta U[-0.5, 0.5] held 15 s + d_ext_theta").depends(&[vr::D_EXT_THETA]),
         D_PSI "d_psi": output("rad/s2", "Total yaw disturbance now acting: dist_gain_psi band-limited white noise (power 0.05, Ts 1 s) + d_ext_psi").depends(&[vr::D_EXT_PSI]),
         // ---- outputs: mixing of the applied rotor speeds ------------------------------------
-        U_P "U_p": output("N", "Total thrust U_p = b (w1^2 + w2^2 + w3^2 + w4^2)").depends(W),
-        U_PHI "U_phi": output("N", "Roll input U_phi = b (w4^2 - w2^2) (roll torque l U_phi)").depends(&[vr::OMEGA2, vr::OMEGA4]),
-        U_THETA "U_theta": output("N", "Pitch input U_theta = b (w3^2 - w1^2) (pitch torque l U_theta)").depends(&[vr::OMEGA1, vr::OMEGA3]),
-        U_PSI "U_psi": output("N.m", "Yaw torque U_psi = d (w1^2 - w2^2 + w3^2 - w4^2)").depends(W),
-        OMEGA_R "Omega_r": output("rad/s", "Residual rotor speed Omega_r = w1 - w2 + w3 - w4 (gyroscopic term)").depends(W),
-        F1 "f1": output("N", "Rotor 1 thrust b w1^2").depends(&[vr::OMEGA1]),
-        F2 "f2": output("N", "Rotor 2 thrust b w2^2").depends(&[vr::OMEGA2]),
-        F3 "f3": output("N", "Rotor 3 thrust b w3^2").depends(&[vr::OMEGA3]),
-        F4 "f4": output("N", "Rotor 4 thrust b w4^2").depends(&[vr::OMEGA4]),
-        TAU1 "tau1": output("N.m", "Rotor 1 reaction torque d w1^2").depends(&[vr::OMEGA1]),
-        TAU2 "tau2": output("N.m", "Rotor 2 reaction torque d w2^2").depends(&[vr::OMEGA2]),
-        TAU3 "tau3": output("N.m", "Rotor 3 reaction torque d w3^2").depends(&[vr::OMEGA3]),
-        TAU4 "tau4": output("N.m", "Rotor 4 reaction torque d w4^2").depends(&[vr::OMEGA4]),
+        U_P "U_p": output("N", "Total thrust U_p = b (w1^2 + w2^2 + w3^2 + w4^2)").depends(W_ALL),
+        U_PHI "U_phi": output("N", "Roll input U_phi = b (w4^2 - w2^2) (roll torque l U_phi)").depends(&[vr::OMEGA2, vr::OMEGA4, vr::OMEGA2_ROTOR, vr::OMEGA4_ROTOR]),
+        U_THETA "U_theta": output("N", "Pitch input U_theta = b (w3^2 - w1^2) (pitch torque l U_theta)").depends(&[vr::OMEGA1, vr::OMEGA3, vr::OMEGA1_ROTOR, vr::OMEGA3_ROTOR]),
+        U_PSI "U_psi": output("N.m", "Yaw torque U_psi = d (w1^2 - w2^2 + w3^2 - w4^2)").depends(W_ALL),
+        OMEGA_R "Omega_r": output("rad/s", "Residual rotor speed Omega_r = w1 - w2 + w3 - w4 (gyroscopic term)").depends(W_ALL),
+        F1 "f1": output("N", "Rotor 1 thrust b w1^2").depends(&[vr::OMEGA1, vr::OMEGA1_ROTOR]),
+        F2 "f2": output("N", "Rotor 2 thrust b w2^2").depends(&[vr::OMEGA2, vr::OMEGA2_ROTOR]),
+        F3 "f3": output("N", "Rotor 3 thrust b w3^2").depends(&[vr::OMEGA3, vr::OMEGA3_ROTOR]),
+        F4 "f4": output("N", "Rotor 4 thrust b w4^2").depends(&[vr::OMEGA4, vr::OMEGA4_ROTOR]),
+        TAU1 "tau1": output("N.m", "Rotor 1 reaction torque d w1^2").depends(&[vr::OMEGA1, vr::OMEGA1_ROTOR]),
+        TAU2 "tau2": output("N.m", "Rotor 2 reaction torque d w2^2").depends(&[vr::OMEGA2, vr::OMEGA2_ROTOR]),
+        TAU3 "tau3": output("N.m", "Rotor 3 reaction torque d w3^2").depends(&[vr::OMEGA3, vr::OMEGA3_ROTOR]),
+        TAU4 "tau4": output("N.m", "Rotor 4 reaction torque d w4^2").depends(&[vr::OMEGA4, vr::OMEGA4_ROTOR]),
         // ---- parameters: Table 1 ------------------------------------------------------------
         MASS "mass": param(0.650, "kg", "Mass m (> 0)").gt(0.0),
         ARM_LENGTH "arm_length": param(0.235, "m", "Arm length l, centre of mass to rotor (> 0)").gt(0.0),
@@ -173,16 +206,49 @@ fmi_cs::variables! {
         ON_GROUND "on_ground": bool_output("True while the vehicle is in contact with the ground (ground_contact on, z <= 0, vz <= 0)"),
         MAX_PITCH "max_pitch": param(std::f64::consts::FRAC_PI_2, "rad", "Validity limit on |theta| (> 0): a step that reaches it is discarded (fmi2Discard); pi/2 is the gimbal lock of the Euler angles of eq. 1, a larger value lets the equations run past it").gt(0.0),
         // ---- actuators and sensor (issue 13): appended, so no earlier reference moves -------
-        OMEGA1_APPLIED "omega1_applied": output("rad/s", "Rotor 1 speed applied now: the clamped command (motor_tau = 0) or the lagged rotor state (motor_tau > 0)").depends(&[vr::OMEGA1]),
-        OMEGA2_APPLIED "omega2_applied": output("rad/s", "Rotor 2 speed applied now: the clamped command (motor_tau = 0) or the lagged rotor state (motor_tau > 0)").depends(&[vr::OMEGA2]),
-        OMEGA3_APPLIED "omega3_applied": output("rad/s", "Rotor 3 speed applied now: the clamped command (motor_tau = 0) or the lagged rotor state (motor_tau > 0)").depends(&[vr::OMEGA3]),
-        OMEGA4_APPLIED "omega4_applied": output("rad/s", "Rotor 4 speed applied now: the clamped command (motor_tau = 0) or the lagged rotor state (motor_tau > 0)").depends(&[vr::OMEGA4]),
+        OMEGA1_APPLIED "omega1_applied": output("rad/s", "Rotor 1 speed applied now: the clamped command (motor_tau = 0) or the lagged rotor state (motor_tau > 0)").depends(&[vr::OMEGA1, vr::OMEGA1_ROTOR]),
+        OMEGA2_APPLIED "omega2_applied": output("rad/s", "Rotor 2 speed applied now: the clamped command (motor_tau = 0) or the lagged rotor state (motor_tau > 0)").depends(&[vr::OMEGA2, vr::OMEGA2_ROTOR]),
+        OMEGA3_APPLIED "omega3_applied": output("rad/s", "Rotor 3 speed applied now: the clamped command (motor_tau = 0) or the lagged rotor state (motor_tau > 0)").depends(&[vr::OMEGA3, vr::OMEGA3_ROTOR]),
+        OMEGA4_APPLIED "omega4_applied": output("rad/s", "Rotor 4 speed applied now: the clamped command (motor_tau = 0) or the lagged rotor state (motor_tau > 0)").depends(&[vr::OMEGA4, vr::OMEGA4_ROTOR]),
         MOTOR_TAU "motor_tau": param(0.0, "s", "Rotor time constant tau (>= 0): tau w' = clamp(omega_cmd) - w; 0 applies the clamped command at once; rotors start at the clamped command of initialization").ge(0.0),
         SENSOR_DELAY_SAMPLES "sensor_delay_samples": int_param(0, "Sensor delay in communication points (0..1000): meas_* at point k is the measurement taken at point k - N; the first measurement is repeated until N points exist").range(0.0, MAX_SENSOR_DELAY_SAMPLES as f64),
         // ---- wind (issue 23): appended, so no earlier reference moves -----------------------
         WIND_X "wind_x": input(0.0, "m/s", "Wind velocity, x (inertial frame): the linear drag acts on vx - wind_x (0: still air, the paper's model)"),
         WIND_Y "wind_y": input(0.0, "m/s", "Wind velocity, y (inertial frame): the linear drag acts on vy - wind_y"),
         WIND_Z "wind_z": input(0.0, "m/s", "Wind velocity, z (inertial frame, up): the linear drag acts on vz - wind_z"),
+        // ---- Model Exchange: appended, so no earlier reference moves ----------------------
+        // The rotor-lag states. Co-Simulation writes the applied speeds into them at every
+        // communication point and at initialization.
+        OMEGA1_ROTOR "omega1_rotor": rotor_state("Rotor 1 speed state w1 of the lag tau w' = clamp(omega1) - w (docs/model.md, Rotor dynamics); Model Exchange: a continuous state; with motor_tau = 0 unused by the dynamics (derivative 0: it keeps its initial value, the clamped command of initialization)"),
+        OMEGA2_ROTOR "omega2_rotor": rotor_state("Rotor 2 speed state w2 of the lag tau w' = clamp(omega2) - w (docs/model.md, Rotor dynamics); Model Exchange: a continuous state; with motor_tau = 0 unused by the dynamics (derivative 0: it keeps its initial value, the clamped command of initialization)"),
+        OMEGA3_ROTOR "omega3_rotor": rotor_state("Rotor 3 speed state w3 of the lag tau w' = clamp(omega3) - w (docs/model.md, Rotor dynamics); Model Exchange: a continuous state; with motor_tau = 0 unused by the dynamics (derivative 0: it keeps its initial value, the clamped command of initialization)"),
+        OMEGA4_ROTOR "omega4_rotor": rotor_state("Rotor 4 speed state w4 of the lag tau w' = clamp(omega4) - w (docs/model.md, Rotor dynamics); Model Exchange: a continuous state; with motor_tau = 0 unused by the dynamics (derivative 0: it keeps its initial value, the clamped command of initialization)"),
+        // The state derivatives, in state order: the 12 rigid-body states in the paper's order
+        // (vr::STATE), then the 4 rotors. `.depends`: the inputs and states each one depends on
+        // structurally in flight, the union of both rotor regimes (commands when motor_tau = 0,
+        // rotor states when > 0), sorted by value reference; resting on the ground zeroes all
+        // of them (a piecewise-constant switch, not listed).
+        DER_PHI "der(phi)": derivative(vr::PHI, "rad/s", "Roll-angle rate dphi/dt = phi_dot (eq. 1: x1' = x2); 0 while resting on the ground").depends(&[vr::PHI_DOT]),
+        DER_PHI_DOT "der(phi_dot)": derivative(vr::PHI_DOT, "rad/s2", "Roll angular acceleration (eq. 1: phi_ddot = theta_dot psi_dot (Iy - Iz)/Ix + theta_dot Omega_r Jr/Ix + (l/Ix) U_phi + d_phi); 0 while resting on the ground").depends(&[vr::OMEGA1, vr::OMEGA2, vr::OMEGA3, vr::OMEGA4, vr::D_EXT_PHI, vr::THETA_DOT, vr::PSI_DOT, vr::OMEGA1_ROTOR, vr::OMEGA2_ROTOR, vr::OMEGA3_ROTOR, vr::OMEGA4_ROTOR]),
+        DER_THETA "der(theta)": derivative(vr::THETA, "rad/s", "Pitch-angle rate dtheta/dt = theta_dot (eq. 1: x3' = x4); 0 while resting on the ground").depends(&[vr::THETA_DOT]),
+        DER_THETA_DOT "der(theta_dot)": derivative(vr::THETA_DOT, "rad/s2", "Pitch angular acceleration (eq. 1: theta_ddot = phi_dot psi_dot (Iz - Ix)/Iy - phi_dot Omega_r Jr/Iy + (l/Iy) U_theta + d_theta); 0 while resting on the ground").depends(&[vr::OMEGA1, vr::OMEGA2, vr::OMEGA3, vr::OMEGA4, vr::D_EXT_THETA, vr::PHI_DOT, vr::PSI_DOT, vr::OMEGA1_ROTOR, vr::OMEGA2_ROTOR, vr::OMEGA3_ROTOR, vr::OMEGA4_ROTOR]),
+        DER_PSI "der(psi)": derivative(vr::PSI, "rad/s", "Yaw-angle rate dpsi/dt = psi_dot (eq. 1: x5' = x6); 0 while resting on the ground").depends(&[vr::PSI_DOT]),
+        DER_PSI_DOT "der(psi_dot)": derivative(vr::PSI_DOT, "rad/s2", "Yaw angular acceleration (eq. 1: psi_ddot = phi_dot theta_dot (Ix - Iy)/Iz + U_psi/Iz + d_psi); 0 while resting on the ground").depends(&[vr::OMEGA1, vr::OMEGA2, vr::OMEGA3, vr::OMEGA4, vr::D_EXT_PSI, vr::PHI_DOT, vr::THETA_DOT, vr::OMEGA1_ROTOR, vr::OMEGA2_ROTOR, vr::OMEGA3_ROTOR, vr::OMEGA4_ROTOR]),
+        DER_X "der(x)": derivative(vr::X, "m/s", "Velocity dx/dt = vx (eq. 1: x7' = x8); 0 while resting on the ground").depends(&[vr::VX]),
+        DER_VX "der(vx)": derivative(vr::VX, "m/s2", "Acceleration x (eq. 1: x_ddot = (cos phi sin theta cos psi + sin phi sin psi) U_p/m - (Ax/m) (vx - wind_x) + d_x); 0 while resting on the ground").depends(&[vr::OMEGA1, vr::OMEGA2, vr::OMEGA3, vr::OMEGA4, vr::D_EXT_X, vr::VX, vr::PHI, vr::THETA, vr::PSI, vr::WIND_X, vr::OMEGA1_ROTOR, vr::OMEGA2_ROTOR, vr::OMEGA3_ROTOR, vr::OMEGA4_ROTOR]),
+        DER_Y "der(y)": derivative(vr::Y, "m/s", "Velocity dy/dt = vy (eq. 1: x9' = x10); 0 while resting on the ground").depends(&[vr::VY]),
+        DER_VY "der(vy)": derivative(vr::VY, "m/s2", "Acceleration y (eq. 1: y_ddot = (cos phi sin theta sin psi - sin phi cos psi) U_p/m - (Ay/m) (vy - wind_y) + d_y); 0 while resting on the ground").depends(&[vr::OMEGA1, vr::OMEGA2, vr::OMEGA3, vr::OMEGA4, vr::D_EXT_Y, vr::VY, vr::PHI, vr::THETA, vr::PSI, vr::WIND_Y, vr::OMEGA1_ROTOR, vr::OMEGA2_ROTOR, vr::OMEGA3_ROTOR, vr::OMEGA4_ROTOR]),
+        DER_Z "der(z)": derivative(vr::Z, "m/s", "Velocity dz/dt = vz (eq. 1: x11' = x12); 0 while resting on the ground").depends(&[vr::VZ]),
+        DER_VZ "der(vz)": derivative(vr::VZ, "m/s2", "Acceleration z (eq. 1: z_ddot = (cos phi cos theta) U_p/m - g - (Az/m) (vz - wind_z) + d_z); 0 while resting on the ground").depends(&[vr::OMEGA1, vr::OMEGA2, vr::OMEGA3, vr::OMEGA4, vr::D_EXT_Z, vr::VZ, vr::PHI, vr::THETA, vr::WIND_Z, vr::OMEGA1_ROTOR, vr::OMEGA2_ROTOR, vr::OMEGA3_ROTOR, vr::OMEGA4_ROTOR]),
+        DER_OMEGA1_ROTOR "der(omega1_rotor)": derivative(vr::OMEGA1_ROTOR, "rad/s2", "Rotor 1 acceleration (docs/model.md, Rotor dynamics: tau w1' = clamp(omega1) - w1; 0 when motor_tau = 0)").depends(&[vr::OMEGA1, vr::OMEGA1_ROTOR]),
+        DER_OMEGA2_ROTOR "der(omega2_rotor)": derivative(vr::OMEGA2_ROTOR, "rad/s2", "Rotor 2 acceleration (docs/model.md, Rotor dynamics: tau w2' = clamp(omega2) - w2; 0 when motor_tau = 0)").depends(&[vr::OMEGA2, vr::OMEGA2_ROTOR]),
+        DER_OMEGA3_ROTOR "der(omega3_rotor)": derivative(vr::OMEGA3_ROTOR, "rad/s2", "Rotor 3 acceleration (docs/model.md, Rotor dynamics: tau w3' = clamp(omega3) - w3; 0 when motor_tau = 0)").depends(&[vr::OMEGA3, vr::OMEGA3_ROTOR]),
+        DER_OMEGA4_ROTOR "der(omega4_rotor)": derivative(vr::OMEGA4_ROTOR, "rad/s2", "Rotor 4 acceleration (docs/model.md, Rotor dynamics: tau w4' = clamp(omega4) - w4; 0 when motor_tau = 0)").depends(&[vr::OMEGA4, vr::OMEGA4_ROTOR]),
+        // The event indicators (Model Exchange state events).
+        EVENT_GROUND "event_ground": event_indicator("Ground contact: in flight z (touchdown when it reaches 0); on the ground the free vertical acceleration at rest, air-relative (lift-off when it becomes positive)"),
+        EVENT_PITCH_UP "event_pitch_up": event_indicator("Pitch validity: max_pitch - theta (the simulation terminates when it reaches 0)"),
+        EVENT_PITCH_DOWN "event_pitch_down": event_indicator("Pitch validity: max_pitch + theta (the simulation terminates when it reaches 0)"),
+        SENSOR_PERIOD "sensor_period": param(1e-3, "s", "Model Exchange only: the sensor's sample period (> 0): with noise or a delay, meas_* are sampled at t0 + k sensor_period and held between samples (sensor_delay_samples counts samples); an ideal sensor is continuous. Co-Simulation samples at every communication point and ignores it").gt(0.0),
     ];
 }
 
@@ -210,5 +276,7 @@ fmi_cs::parameters! {
         pub motor_tau: f64 = MOTOR_TAU,
         /// Sensor delay in communication points (0..=[`MAX_SENSOR_DELAY_SAMPLES`]).
         pub sensor_delay_samples: i32 = SENSOR_DELAY_SAMPLES,
+        /// Model Exchange: the sensor's sample period [s] (Co-Simulation ignores it).
+        pub sensor_period: f64 = SENSOR_PERIOD,
     }
 }

@@ -3,7 +3,8 @@
 #![allow(clippy::disallowed_methods)] // std's functions as independent references
 
 use fmi_cs::{
-    find_var, Causality, Log, LogStatus, Model, ModelError, Values, VarType, Variability,
+    find_var, states_of, Causality, Log, LogStatus, Model, ModelError, Role, Values, VarType,
+    Variability,
 };
 use fmu_plant::{vr, Plant, HOVER_OMEGA};
 
@@ -132,7 +133,10 @@ fn variable_table_is_consistent() {
             "{} twice",
             v.name
         );
-        if v.ty == VarType::Real && !v.name.starts_with("dist_gain_") {
+        if v.ty == VarType::Real
+            && !v.name.starts_with("dist_gain_")
+            && v.role != Role::EventIndicator
+        {
             let u = v.unit.unwrap_or_else(|| panic!("{} has no unit", v.name));
             let allowed = [
                 "m", "m/s", "m/s2", "rad", "rad/s", "rad/s2", "s", "kg", "kg.m2", "kg/s", "N",
@@ -143,14 +147,20 @@ fn variable_table_is_consistent() {
         if v.causality == Causality::Parameter && !v.name.starts_with("dist_gain_") {
             assert_eq!(v.variability, Variability::Fixed, "{}", v.name);
         }
+        // Model Exchange: an output or a derivative depends on inputs and states
+        let is_state = |r: u32| states_of(vars).any(|(s, _)| s == r);
         for &d in v.depends_on {
-            assert_eq!(
-                vars[d as usize].causality,
-                Causality::Input,
-                "{} depends on {d}",
+            assert!(
+                vars[d as usize].causality == Causality::Input || is_state(d),
+                "{} depends on {d}, neither an input nor a state",
                 v.name
             );
         }
+        assert!(
+            v.depends_on.windows(2).all(|w| w[0] < w[1]),
+            "{}: dependencies not sorted by value reference",
+            v.name
+        );
     }
     // The docs/interface.md contract, by causality.
     let check = |names: &[&str], c: Causality| {
@@ -255,29 +265,45 @@ fn variable_table_is_consistent() {
     for n in ["disturbance_seed", "noise_seed"] {
         assert_eq!(find_var(vars, n).unwrap().ty, VarType::Integer, "{n}");
     }
-    // the mixing's terms (docs/model.md, rotor mixing): exactly the inputs each one contains
+    // the mixing's terms (docs/model.md, rotor mixing): exactly the inputs each one contains,
+    // and the rotor states of the same rotors (applied when motor_tau > 0: a superset)
     let w = [vr::OMEGA1, vr::OMEGA2, vr::OMEGA3, vr::OMEGA4];
+    let r = [
+        vref("omega1_rotor"),
+        vref("omega2_rotor"),
+        vref("omega3_rotor"),
+        vref("omega4_rotor"),
+    ];
+    let all = [w[0], w[1], w[2], w[3], r[0], r[1], r[2], r[3]];
     for n in ["U_p", "U_psi", "Omega_r"] {
-        assert_eq!(find_var(vars, n).unwrap().depends_on, &w, "{n}");
+        assert_eq!(find_var(vars, n).unwrap().depends_on, &all, "{n}");
     }
-    assert_eq!(find_var(vars, "U_phi").unwrap().depends_on, &[w[1], w[3]]);
-    assert_eq!(find_var(vars, "U_theta").unwrap().depends_on, &[w[0], w[2]]);
+    assert_eq!(
+        find_var(vars, "U_phi").unwrap().depends_on,
+        &[w[1], w[3], r[1], r[3]]
+    );
+    assert_eq!(
+        find_var(vars, "U_theta").unwrap().depends_on,
+        &[w[0], w[2], r[0], r[2]]
+    );
     for (i, wi) in w.iter().enumerate() {
         for n in [
             format!("f{}", i + 1),
             format!("tau{}", i + 1),
             format!("omega{}_applied", i + 1),
         ] {
-            assert_eq!(find_var(vars, &n).unwrap().depends_on, &[*wi], "{n}");
+            assert_eq!(find_var(vars, &n).unwrap().depends_on, &[*wi, r[i]], "{n}");
         }
     }
     for c in ["x", "y", "z", "phi", "theta", "psi"] {
         let d = find_var(vars, &format!("d_{c}")).unwrap();
         assert_eq!(d.depends_on, &[vref(&format!("d_ext_{c}"))], "d_{c}");
-        assert!(find_var(vars, &format!("meas_{c}"))
-            .unwrap()
-            .depends_on
-            .is_empty());
+        // an ideal sensor is continuous in Model Exchange: its true state
+        assert_eq!(
+            find_var(vars, &format!("meas_{c}")).unwrap().depends_on,
+            &[vref(c)],
+            "meas_{c}"
+        );
     }
     for n in STATE {
         assert!(find_var(vars, n).unwrap().depends_on.is_empty(), "{n}");
@@ -386,6 +412,7 @@ fn parameter_reader_reads_the_declared_defaults() {
             "omega_max",
             "max_internal_step",
             "max_pitch",
+            "sensor_period",
         ]
         .contains(&n.name);
         assert_eq!(n.min, Some(0.0), "{}", n.name);
