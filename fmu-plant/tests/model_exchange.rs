@@ -718,3 +718,98 @@ fn the_clamp_warning_comes_at_events() {
         "{w:?}"
     );
 }
+
+/// The inputs and states a derivative or an output changes with, found by moving each one
+/// at a generic flight state (every coupling term nonzero), in both rotor regimes: the
+/// declared `.depends` is exactly their union.
+#[test]
+fn declared_dependencies_are_those_of_the_equations() {
+    use fmi_cs::{Causality, Role, VarType};
+    use std::collections::BTreeSet;
+    let vars = Plant::VARIABLES;
+    let states: Vec<u32> = states_of(vars).map(|(s, _)| s).collect();
+    let inputs: Vec<u32> = vars
+        .iter()
+        .filter(|v| v.causality == Causality::Input)
+        .map(|v| v.vr)
+        .collect();
+    // the outputs and derivatives to check (a state output is the state itself)
+    let checked: Vec<u32> = vars
+        .iter()
+        .filter(|v| {
+            matches!(v.role, Role::Derivative { .. })
+                || (v.causality == Causality::Output
+                    && v.ty == VarType::Real
+                    && !states.contains(&v.vr))
+        })
+        .map(|v| v.vr)
+        .collect();
+    let mut found: Vec<BTreeSet<u32>> = vec![BTreeSet::new(); vars.len()];
+    for tau in [0.0, 0.05] {
+        let mut me = Me::new(0.0, |v| {
+            set(v, "z0", 5.0);
+            set(v, "phi0", 0.1);
+            set(v, "theta0", -0.2);
+            set(v, "psi0", 0.3);
+            set(v, "phi_dot0", 0.2);
+            set(v, "theta_dot0", -0.3);
+            set(v, "psi_dot0", 0.4);
+            set(v, "vx0", 0.5);
+            set(v, "vy0", -0.6);
+            set(v, "vz0", 0.7);
+            set(v, "motor_tau", tau);
+            set(v, "disturbances", 0.0);
+            // Table 1 has Ix = Iy, which cancels phi_dot theta_dot in psi_ddot: the structure
+            // is that of Ix != Iy
+            set(v, "Iy", 8e-3);
+            set_omegas(v, [700.0, 710.0, 720.0, 730.0]);
+        });
+        // rotor states away from the commands
+        let mut x0 = me.x();
+        x0[12..].copy_from_slice(&[650.0, 660.0, 670.0, 680.0]);
+        me.set_x(&x0);
+        let eval = |me: &mut Me| -> Vec<f64> {
+            me.outputs();
+            let dx = me.der();
+            let mut vals = me.v.as_slice().to_vec();
+            for (k, d) in vr::DERS.iter().enumerate() {
+                vals[*d as usize] = dx[k];
+            }
+            vals
+        };
+        let base = eval(&mut me);
+        for &r in inputs.iter().chain(&states) {
+            let si = states.iter().position(|&s| s == r);
+            if let Some(i) = si {
+                let mut x = x0;
+                x[i] += 0.01;
+                me.set_x(&x);
+            } else {
+                let old = me.v.raw(r);
+                me.v.set_raw(r, old + 0.01);
+            }
+            let moved = eval(&mut me);
+            for &c in &checked {
+                if moved[c as usize] != base[c as usize] {
+                    found[c as usize].insert(r);
+                }
+            }
+            if si.is_some() {
+                me.set_x(&x0);
+            } else {
+                me.v.set_raw(r, me.v.raw(r) - 0.01);
+            }
+        }
+    }
+    for &c in &checked {
+        let declared: BTreeSet<u32> = vars[c as usize].depends_on.iter().copied().collect();
+        let names =
+            |s: &BTreeSet<u32>| -> Vec<&str> { s.iter().map(|&r| vars[r as usize].name).collect() };
+        assert_eq!(
+            names(&found[c as usize]),
+            names(&declared),
+            "{}",
+            vars[c as usize].name
+        );
+    }
+}
