@@ -420,6 +420,36 @@ mod tests {
     }
 
     #[test]
+    fn free_vertical_accel_in_wind_is_the_resting_test_s() {
+        // the very bits of derivatives_in_wind's z_ddot (in flight, where it is dx[VZ])
+        let u = mix(P.b, P.d, &[700.0, 710.0, 720.0, 730.0]);
+        for (k, wind_z) in [0.0, 0.3, -2.5].into_iter().enumerate() {
+            let kf = k as f64;
+            let x: State = [
+                0.1 + kf,
+                0.2,
+                -0.3 * kf,
+                0.4,
+                0.5,
+                0.6,
+                1.0,
+                2.0,
+                3.0,
+                4.0,
+                5.0,
+                -0.7 + kf,
+            ];
+            let d = [0.1, 0.2, 0.3 * kf, 0.4, 0.5, 0.6];
+            let dx = derivatives_in_wind(&P, &x, &u, &d, &[1.0, -1.0, wind_z]);
+            assert_eq!(
+                free_vertical_accel_in_wind(&P, &x, u.u_p, d[2], wind_z).to_bits(),
+                dx[VZ].to_bits(),
+                "case {k}"
+            );
+        }
+    }
+
+    #[test]
     fn rk4_exact_for_quadratic() {
         let p = Params { az: 0.0, ..*P };
         let mut x = [0.0; 12];

@@ -693,6 +693,31 @@ fn the_sampled_sensor_draws_the_co_simulation_noise() {
 }
 
 #[test]
+fn the_sampled_sensor_delay_counts_samples() {
+    // no noise but a delay of 2: sampled; meas at sample k is the truth of sample k - 2
+    // (the first sample's until two exist)
+    let mut me = Me::new(0.0, |v| {
+        set(v, "z0", 1.0);
+        set(v, "ground_contact", 0.0);
+        set(v, "disturbances", 0.0);
+        set(v, "sensor_delay_samples", 2.0);
+        set(v, "sensor_period", 0.01);
+        set_omegas(v, [HOVER_OMEGA * 1.05; 4]);
+    });
+    let mut truth = vec![me.get("z")];
+    assert_eq!(me.get("meas_z"), truth[0]);
+    for k in 1..=20usize {
+        let tk = k as f64 * 0.01;
+        assert_eq!(me.last.next_event_time, Some(tk));
+        me.run_to(tk, 1e-3, |_| {});
+        assert_eq!(me.t, tk);
+        truth.push(me.get("z"));
+        assert_eq!(me.get("meas_z"), truth[k.saturating_sub(2)], "sample {k}");
+    }
+    assert!(truth[20] > truth[0] + 1e-3, "it climbs");
+}
+
+#[test]
 fn an_ideal_sensor_is_continuous() {
     let mut me = Me::new(0.0, |v| set(v, "z0", 1.0));
     let mut x = me.x();
