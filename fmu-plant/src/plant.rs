@@ -22,7 +22,7 @@ pub const VELOCITY_BOUND: f64 = 1e4;
 /// Divergence bound on the Euler-angle rates [rad/s].
 pub const RATE_BOUND: f64 = 1e4;
 
-pub(crate) fn name_of(r: u32) -> &'static str {
+fn name_of(r: u32) -> &'static str {
     VARIABLES[r as usize].name
 }
 
@@ -89,10 +89,10 @@ pub(crate) fn read_gains(v: &Values) -> Result<[f64; 6], ModelError> {
 /// The plant's internal state (the FMU state together with the layer's value store).
 /// Cloned (`clone_from`, which reuses the delay line's buffer) before every step and
 /// serialized with serde.
-#[derive(Debug, PartialEq, Serialize, Deserialize)]
 ///
 /// The fields are visible to the crate: the Model Exchange side ([`crate::continuous`])
 /// works on the same state.
+#[derive(Debug, PartialEq, Serialize, Deserialize)]
 pub struct Plant {
     pub(crate) p: Params,
     pub(crate) omega_max: f64,
@@ -235,7 +235,7 @@ impl Plant {
 
     /// The state outputs at a new communication point: also takes the measurement of this
     /// point into the delay line (call once per communication point).
-    pub(crate) fn write_state_outputs(&mut self, v: &mut Values) {
+    fn write_state_outputs(&mut self, v: &mut Values) {
         for (&r, &xi) in vr::STATE.iter().zip(&self.x) {
             v.set_real(r, xi);
         }
