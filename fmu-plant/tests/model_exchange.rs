@@ -838,3 +838,31 @@ fn declared_dependencies_are_those_of_the_equations() {
         );
     }
 }
+
+#[test]
+fn the_fmu_state_keeps_the_model_exchange_bookkeeping() {
+    let mut me = Me::new(0.0, |v| {
+        set(v, "z0", 1.0);
+        set(v, "noise_std_pos", 0.01);
+        set(v, "sensor_period", 0.01);
+    });
+    me.run_to(0.05, 1e-3, |_| {});
+    // serde round trip (the layer's FMU state) and the layer's backup (clone_from)
+    let bytes = postcard::to_allocvec(&me.plant).unwrap();
+    let back: Plant = postcard::from_bytes(&bytes).unwrap();
+    assert_eq!(back, me.plant);
+    let mut copy = Plant::new();
+    copy.clone_from(&me.plant);
+    assert_eq!(copy, me.plant);
+    // and they go on alike: the same next sample, the same noise
+    let mut a = me.plant.clone();
+    let mut b = back;
+    let (mut va, mut vb) = (me.v.clone(), me.v.clone());
+    let mut log = Log::capture(Plant::INFO.log_categories);
+    let ea = a.event_update(&mut va, 0.06, &mut log).unwrap();
+    let eb = b.event_update(&mut vb, 0.06, &mut log).unwrap();
+    assert_eq!(ea, eb);
+    assert_eq!(ea.next_event_time, Some(0.07));
+    assert_eq!(va.as_slice(), vb.as_slice());
+    assert_ne!(va.real(vr::MEAS_Z), me.v.real(vr::MEAS_Z)); // a new sample was taken
+}
