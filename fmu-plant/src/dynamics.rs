@@ -146,6 +146,18 @@ fn vertical_accel(p: &Params, cphi: f64, cth: f64, vz: f64, u_p: f64, d_z: f64) 
     cphi * cth * u_p / p.m - p.g - p.az / p.m * vz + d_z
 }
 
+/// The free vertical acceleration with the drag on the air-relative vertical velocity
+/// `vz - wind_z`: exactly (the same operations, the same bits) the `z_ddot` that
+/// [`derivatives_in_wind`] computes and hands to [`resting`] (Model Exchange's ground event
+/// indicator on the ground, and its lift-off test).
+#[inline]
+pub fn free_vertical_accel_in_wind(p: &Params, x: &State, u_p: f64, d_z: f64, wind_z: f64) -> f64 {
+    let (_, cphi) = libm::sincos(x[PHI]);
+    let (_, cth) = libm::sincos(x[THETA]);
+    // docs/model.md, Wind: the drag acts on the air-relative velocity vz - wind_z
+    vertical_accel(p, cphi, cth, x[VZ] - wind_z, u_p, d_z)
+}
+
 /// Whether the ground holds the vehicle: contact on, at or below z = 0, not rising, and the
 /// free vertical acceleration not lifting it (docs/model.md ground contact, as decided for the FMU).
 #[inline]
@@ -405,6 +417,36 @@ mod tests {
         };
         let dx = derivatives(&p, &x, &mix(P.b, P.d, &[0.0; 4]), &[0.0; 6]);
         assert_eq!(dx[VZ], -P.g);
+    }
+
+    #[test]
+    fn free_vertical_accel_in_wind_is_the_resting_test_s() {
+        // the very bits of derivatives_in_wind's z_ddot (in flight, where it is dx[VZ])
+        let u = mix(P.b, P.d, &[700.0, 710.0, 720.0, 730.0]);
+        for (k, wind_z) in [0.0, 0.3, -2.5].into_iter().enumerate() {
+            let kf = k as f64;
+            let x: State = [
+                0.1 + kf,
+                0.2,
+                -0.3 * kf,
+                0.4,
+                0.5,
+                0.6,
+                1.0,
+                2.0,
+                3.0,
+                4.0,
+                5.0,
+                -0.7 + kf,
+            ];
+            let d = [0.1, 0.2, 0.3 * kf, 0.4, 0.5, 0.6];
+            let dx = derivatives_in_wind(&P, &x, &u, &d, &[1.0, -1.0, wind_z]);
+            assert_eq!(
+                free_vertical_accel_in_wind(&P, &x, u.u_p, d[2], wind_z).to_bits(),
+                dx[VZ].to_bits(),
+                "case {k}"
+            );
+        }
     }
 
     #[test]
