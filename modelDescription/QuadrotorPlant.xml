@@ -1,5 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="QuadrotorPlant" guid="{1d41c89e-98bb-bd4b-ccc1-843043c03a9e}" description="6-DOF quadrotor (paper eq. 1, Table 1): plus-configuration rotor mixing, gyroscopic term, linear drag, built-in and external disturbances, seeded sensor noise, ground contact; fixed-step RK4" author="" version="0.1.0" generationTool="fmi-cs (quadrotor FMUs, Rust)" variableNamingConvention="flat" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="QuadrotorPlant" guid="{18357ecf-be13-c91d-4931-791e174686ef}" description="6-DOF quadrotor (paper eq. 1, Table 1): plus-configuration rotor mixing, gyroscopic term, linear drag, built-in and external disturbances, seeded sensor noise, ground contact; Co-Simulation by fixed-step RK4, Model Exchange with ground contact and the pitch limit as state events, profile jumps and sensor samples as time events" author="" version="0.1.0" generationTool="fmi-cs (quadrotor FMUs, Rust)" variableNamingConvention="flat" numberOfEventIndicators="3">
+  <ModelExchange modelIdentifier="QuadrotorPlant" needsExecutionTool="false" completedIntegratorStepNotNeeded="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <CoSimulation modelIdentifier="QuadrotorPlant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="2" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="rad/s">
@@ -86,40 +87,40 @@
       <Real unit="rad/s2" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="x" valueReference="10" description="True position x (world frame)" causality="output" variability="continuous">
-      <Real unit="m"/>
+      <Real unit="m" reinit="true"/>
     </ScalarVariable>
     <ScalarVariable name="y" valueReference="11" description="True position y (world frame)" causality="output" variability="continuous">
-      <Real unit="m"/>
+      <Real unit="m" reinit="true"/>
     </ScalarVariable>
     <ScalarVariable name="z" valueReference="12" description="True position z (world frame, up; ground at z = 0)" causality="output" variability="continuous">
-      <Real unit="m"/>
+      <Real unit="m" reinit="true"/>
     </ScalarVariable>
     <ScalarVariable name="vx" valueReference="13" description="True velocity dx/dt" causality="output" variability="continuous">
-      <Real unit="m/s"/>
+      <Real unit="m/s" reinit="true"/>
     </ScalarVariable>
     <ScalarVariable name="vy" valueReference="14" description="True velocity dy/dt" causality="output" variability="continuous">
-      <Real unit="m/s"/>
+      <Real unit="m/s" reinit="true"/>
     </ScalarVariable>
     <ScalarVariable name="vz" valueReference="15" description="True velocity dz/dt" causality="output" variability="continuous">
-      <Real unit="m/s"/>
+      <Real unit="m/s" reinit="true"/>
     </ScalarVariable>
     <ScalarVariable name="phi" valueReference="16" description="True roll angle (ZYX Euler)" causality="output" variability="continuous">
-      <Real unit="rad"/>
+      <Real unit="rad" reinit="true"/>
     </ScalarVariable>
     <ScalarVariable name="theta" valueReference="17" description="True pitch angle (ZYX Euler)" causality="output" variability="continuous">
-      <Real unit="rad"/>
+      <Real unit="rad" reinit="true"/>
     </ScalarVariable>
     <ScalarVariable name="psi" valueReference="18" description="True yaw angle (ZYX Euler)" causality="output" variability="continuous">
-      <Real unit="rad"/>
+      <Real unit="rad" reinit="true"/>
     </ScalarVariable>
     <ScalarVariable name="phi_dot" valueReference="19" description="True roll-angle rate dphi/dt (Euler-angle rate)" causality="output" variability="continuous">
-      <Real unit="rad/s"/>
+      <Real unit="rad/s" reinit="true"/>
     </ScalarVariable>
     <ScalarVariable name="theta_dot" valueReference="20" description="True pitch-angle rate dtheta/dt (Euler-angle rate)" causality="output" variability="continuous">
-      <Real unit="rad/s"/>
+      <Real unit="rad/s" reinit="true"/>
     </ScalarVariable>
     <ScalarVariable name="psi_dot" valueReference="21" description="True yaw-angle rate dpsi/dt (Euler-angle rate)" causality="output" variability="continuous">
-      <Real unit="rad/s"/>
+      <Real unit="rad/s" reinit="true"/>
     </ScalarVariable>
     <ScalarVariable name="meas_x" valueReference="22" description="Measured x: true x + N(0, noise_std_pos) (seeded by noise_seed)" causality="output" variability="continuous">
       <Real unit="m"/>
@@ -343,6 +344,78 @@
     <ScalarVariable name="wind_z" valueReference="95" description="Wind velocity, z (inertial frame, up): the linear drag acts on vz - wind_z" causality="input" variability="continuous">
       <Real unit="m/s" start="0"/>
     </ScalarVariable>
+    <ScalarVariable name="omega1_rotor" valueReference="96" description="Rotor 1 speed state w1 of the lag tau w&apos; = clamp(omega1) - w (docs/model.md, Rotor dynamics); Model Exchange: a continuous state; with motor_tau = 0 unused by the dynamics (derivative 0: it keeps its initial value, the clamped command of initialization)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" reinit="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="omega2_rotor" valueReference="97" description="Rotor 2 speed state w2 of the lag tau w&apos; = clamp(omega2) - w (docs/model.md, Rotor dynamics); Model Exchange: a continuous state; with motor_tau = 0 unused by the dynamics (derivative 0: it keeps its initial value, the clamped command of initialization)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" reinit="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="omega3_rotor" valueReference="98" description="Rotor 3 speed state w3 of the lag tau w&apos; = clamp(omega3) - w (docs/model.md, Rotor dynamics); Model Exchange: a continuous state; with motor_tau = 0 unused by the dynamics (derivative 0: it keeps its initial value, the clamped command of initialization)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" reinit="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="omega4_rotor" valueReference="99" description="Rotor 4 speed state w4 of the lag tau w&apos; = clamp(omega4) - w (docs/model.md, Rotor dynamics); Model Exchange: a continuous state; with motor_tau = 0 unused by the dynamics (derivative 0: it keeps its initial value, the clamped command of initialization)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" reinit="true"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(phi)" valueReference="100" description="Roll-angle rate dphi/dt = phi_dot (eq. 1: x1&apos; = x2); 0 while resting on the ground" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="17"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(phi_dot)" valueReference="101" description="Roll angular acceleration (eq. 1: phi_ddot = theta_dot psi_dot (Iy - Iz)/Ix + theta_dot Omega_r Jr/Ix + (l/Ix) U_phi + d_phi); 0 while resting on the ground" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s2" derivative="20"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(theta)" valueReference="102" description="Pitch-angle rate dtheta/dt = theta_dot (eq. 1: x3&apos; = x4); 0 while resting on the ground" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="18"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(theta_dot)" valueReference="103" description="Pitch angular acceleration (eq. 1: theta_ddot = phi_dot psi_dot (Iz - Ix)/Iy - phi_dot Omega_r Jr/Iy + (l/Iy) U_theta + d_theta); 0 while resting on the ground" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s2" derivative="21"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(psi)" valueReference="104" description="Yaw-angle rate dpsi/dt = psi_dot (eq. 1: x5&apos; = x6); 0 while resting on the ground" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s" derivative="19"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(psi_dot)" valueReference="105" description="Yaw angular acceleration (eq. 1: psi_ddot = phi_dot theta_dot (Ix - Iy)/Iz + U_psi/Iz + d_psi); 0 while resting on the ground" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s2" derivative="22"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(x)" valueReference="106" description="Velocity dx/dt = vx (eq. 1: x7&apos; = x8); 0 while resting on the ground" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s" derivative="11"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(vx)" valueReference="107" description="Acceleration x (eq. 1: x_ddot = (cos phi sin theta cos psi + sin phi sin psi) U_p/m - (Ax/m) (vx - wind_x) + d_x); 0 while resting on the ground" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s2" derivative="14"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(y)" valueReference="108" description="Velocity dy/dt = vy (eq. 1: x9&apos; = x10); 0 while resting on the ground" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s" derivative="12"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(vy)" valueReference="109" description="Acceleration y (eq. 1: y_ddot = (cos phi sin theta sin psi - sin phi cos psi) U_p/m - (Ay/m) (vy - wind_y) + d_y); 0 while resting on the ground" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s2" derivative="15"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(z)" valueReference="110" description="Velocity dz/dt = vz (eq. 1: x11&apos; = x12); 0 while resting on the ground" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s" derivative="13"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(vz)" valueReference="111" description="Acceleration z (eq. 1: z_ddot = (cos phi cos theta) U_p/m - g - (Az/m) (vz - wind_z) + d_z); 0 while resting on the ground" causality="local" variability="continuous" initial="calculated">
+      <Real unit="m/s2" derivative="16"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(omega1_rotor)" valueReference="112" description="Rotor 1 acceleration (docs/model.md, Rotor dynamics: tau w1&apos; = clamp(omega1) - w1; 0 when motor_tau = 0)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s2" derivative="97"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(omega2_rotor)" valueReference="113" description="Rotor 2 acceleration (docs/model.md, Rotor dynamics: tau w2&apos; = clamp(omega2) - w2; 0 when motor_tau = 0)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s2" derivative="98"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(omega3_rotor)" valueReference="114" description="Rotor 3 acceleration (docs/model.md, Rotor dynamics: tau w3&apos; = clamp(omega3) - w3; 0 when motor_tau = 0)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s2" derivative="99"/>
+    </ScalarVariable>
+    <ScalarVariable name="der(omega4_rotor)" valueReference="115" description="Rotor 4 acceleration (docs/model.md, Rotor dynamics: tau w4&apos; = clamp(omega4) - w4; 0 when motor_tau = 0)" causality="local" variability="continuous" initial="calculated">
+      <Real unit="rad/s2" derivative="100"/>
+    </ScalarVariable>
+    <ScalarVariable name="event_ground" valueReference="116" description="Ground contact: in flight z (touchdown when it reaches 0); on the ground the free vertical acceleration at rest, air-relative (lift-off when it becomes positive)" causality="local" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="event_pitch_up" valueReference="117" description="Pitch validity: max_pitch - theta (the simulation terminates when it reaches 0)" causality="local" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="event_pitch_down" valueReference="118" description="Pitch validity: max_pitch + theta (the simulation terminates when it reaches 0)" causality="local" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="sensor_period" valueReference="119" description="Model Exchange only: the sensor&apos;s sample period (&gt; 0): with noise or a delay, meas_* are sampled at t0 + k sensor_period and held between samples (sensor_delay_samples counts samples); an ideal sensor is continuous. Co-Simulation samples at every communication point and ignores it" causality="parameter" variability="fixed">
+      <Real unit="s" start="0.001" min="0"/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -358,37 +431,55 @@
       <Unknown index="20" dependencies=""/>
       <Unknown index="21" dependencies=""/>
       <Unknown index="22" dependencies=""/>
-      <Unknown index="23" dependencies=""/>
-      <Unknown index="24" dependencies=""/>
-      <Unknown index="25" dependencies=""/>
-      <Unknown index="26" dependencies=""/>
-      <Unknown index="27" dependencies=""/>
-      <Unknown index="28" dependencies=""/>
+      <Unknown index="23" dependencies="11" dependenciesKind="dependent"/>
+      <Unknown index="24" dependencies="12" dependenciesKind="dependent"/>
+      <Unknown index="25" dependencies="13" dependenciesKind="dependent"/>
+      <Unknown index="26" dependencies="17" dependenciesKind="dependent"/>
+      <Unknown index="27" dependencies="18" dependenciesKind="dependent"/>
+      <Unknown index="28" dependencies="19" dependenciesKind="dependent"/>
       <Unknown index="29" dependencies="5" dependenciesKind="dependent"/>
       <Unknown index="30" dependencies="6" dependenciesKind="dependent"/>
       <Unknown index="31" dependencies="7" dependenciesKind="dependent"/>
       <Unknown index="32" dependencies="8" dependenciesKind="dependent"/>
       <Unknown index="33" dependencies="9" dependenciesKind="dependent"/>
       <Unknown index="34" dependencies="10" dependenciesKind="dependent"/>
-      <Unknown index="35" dependencies="1 2 3 4" dependenciesKind="dependent dependent dependent dependent"/>
-      <Unknown index="36" dependencies="2 4" dependenciesKind="dependent dependent"/>
-      <Unknown index="37" dependencies="1 3" dependenciesKind="dependent dependent"/>
-      <Unknown index="38" dependencies="1 2 3 4" dependenciesKind="dependent dependent dependent dependent"/>
-      <Unknown index="39" dependencies="1 2 3 4" dependenciesKind="dependent dependent dependent dependent"/>
-      <Unknown index="40" dependencies="1" dependenciesKind="dependent"/>
-      <Unknown index="41" dependencies="2" dependenciesKind="dependent"/>
-      <Unknown index="42" dependencies="3" dependenciesKind="dependent"/>
-      <Unknown index="43" dependencies="4" dependenciesKind="dependent"/>
-      <Unknown index="44" dependencies="1" dependenciesKind="dependent"/>
-      <Unknown index="45" dependencies="2" dependenciesKind="dependent"/>
-      <Unknown index="46" dependencies="3" dependenciesKind="dependent"/>
-      <Unknown index="47" dependencies="4" dependenciesKind="dependent"/>
+      <Unknown index="35" dependencies="1 2 3 4 97 98 99 100" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="36" dependencies="2 4 98 100" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="37" dependencies="1 3 97 99" dependenciesKind="dependent dependent dependent dependent"/>
+      <Unknown index="38" dependencies="1 2 3 4 97 98 99 100" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="39" dependencies="1 2 3 4 97 98 99 100" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="40" dependencies="1 97" dependenciesKind="dependent dependent"/>
+      <Unknown index="41" dependencies="2 98" dependenciesKind="dependent dependent"/>
+      <Unknown index="42" dependencies="3 99" dependenciesKind="dependent dependent"/>
+      <Unknown index="43" dependencies="4 100" dependenciesKind="dependent dependent"/>
+      <Unknown index="44" dependencies="1 97" dependenciesKind="dependent dependent"/>
+      <Unknown index="45" dependencies="2 98" dependenciesKind="dependent dependent"/>
+      <Unknown index="46" dependencies="3 99" dependenciesKind="dependent dependent"/>
+      <Unknown index="47" dependencies="4 100" dependenciesKind="dependent dependent"/>
       <Unknown index="86" dependencies=""/>
-      <Unknown index="88" dependencies="1" dependenciesKind="dependent"/>
-      <Unknown index="89" dependencies="2" dependenciesKind="dependent"/>
-      <Unknown index="90" dependencies="3" dependenciesKind="dependent"/>
-      <Unknown index="91" dependencies="4" dependenciesKind="dependent"/>
+      <Unknown index="88" dependencies="1 97" dependenciesKind="dependent dependent"/>
+      <Unknown index="89" dependencies="2 98" dependenciesKind="dependent dependent"/>
+      <Unknown index="90" dependencies="3 99" dependenciesKind="dependent dependent"/>
+      <Unknown index="91" dependencies="4 100" dependenciesKind="dependent dependent"/>
     </Outputs>
+    <Derivatives>
+      <Unknown index="101" dependencies="20" dependenciesKind="dependent"/>
+      <Unknown index="102" dependencies="1 2 3 4 8 21 22 97 98 99 100" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="103" dependencies="21" dependenciesKind="dependent"/>
+      <Unknown index="104" dependencies="1 2 3 4 9 20 22 97 98 99 100" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="105" dependencies="22" dependenciesKind="dependent"/>
+      <Unknown index="106" dependencies="1 2 3 4 10 20 21 97 98 99 100" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="107" dependencies="14" dependenciesKind="dependent"/>
+      <Unknown index="108" dependencies="1 2 3 4 5 14 17 18 19 94 97 98 99 100" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="109" dependencies="15" dependenciesKind="dependent"/>
+      <Unknown index="110" dependencies="1 2 3 4 6 15 17 18 19 95 97 98 99 100" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="111" dependencies="16" dependenciesKind="dependent"/>
+      <Unknown index="112" dependencies="1 2 3 4 7 16 17 18 96 97 98 99 100" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+      <Unknown index="113" dependencies="1 97" dependenciesKind="dependent dependent"/>
+      <Unknown index="114" dependencies="2 98" dependenciesKind="dependent dependent"/>
+      <Unknown index="115" dependencies="3 99" dependenciesKind="dependent dependent"/>
+      <Unknown index="116" dependencies="4 100" dependenciesKind="dependent dependent"/>
+    </Derivatives>
     <InitialUnknowns>
       <Unknown index="11"/>
       <Unknown index="12"/>
@@ -432,6 +523,26 @@
       <Unknown index="89"/>
       <Unknown index="90"/>
       <Unknown index="91"/>
+      <Unknown index="97"/>
+      <Unknown index="98"/>
+      <Unknown index="99"/>
+      <Unknown index="100"/>
+      <Unknown index="101"/>
+      <Unknown index="102"/>
+      <Unknown index="103"/>
+      <Unknown index="104"/>
+      <Unknown index="105"/>
+      <Unknown index="106"/>
+      <Unknown index="107"/>
+      <Unknown index="108"/>
+      <Unknown index="109"/>
+      <Unknown index="110"/>
+      <Unknown index="111"/>
+      <Unknown index="112"/>
+      <Unknown index="113"/>
+      <Unknown index="114"/>
+      <Unknown index="115"/>
+      <Unknown index="116"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -78,6 +78,21 @@ impl FmiVersion {
     }
 }
 
+/// The functions an FMI 2.0 Model Exchange FMU exports beyond the common ones of
+/// [`FMI2_CS_FUNCTIONS`] (FMI 2.0.x, section 3.2).
+pub const FMI2_ME_FUNCTIONS: [&str; 10] = [
+    "fmi2EnterEventMode",
+    "fmi2NewDiscreteStates",
+    "fmi2EnterContinuousTimeMode",
+    "fmi2CompletedIntegratorStep",
+    "fmi2SetTime",
+    "fmi2SetContinuousStates",
+    "fmi2GetDerivatives",
+    "fmi2GetEventIndicators",
+    "fmi2GetContinuousStates",
+    "fmi2GetNominalsOfContinuousStates",
+];
+
 /// Every function an FMI 2.0 co-simulation FMU must export (FMI 2.0.x, sections 2.1 and 4.2).
 pub const FMI2_CS_FUNCTIONS: [&str; 34] = [
     "fmi2GetTypesPlatform",
@@ -199,6 +214,20 @@ pub const FMI3_FUNCTIONS: [&str; 75] = [
 /// Check `bytes` as a shared library for `target` that exports every function of each of
 /// `versions`; the error says what is wrong in words (it follows the library's path).
 pub fn check(bytes: &[u8], target: Target, versions: &[FmiVersion]) -> Result<(), String> {
+    let wanted: Vec<(&str, &[&str])> = versions
+        .iter()
+        .map(|v| (v.label(), v.functions()))
+        .collect();
+    check_exports(bytes, target, &wanted)
+}
+
+/// [`check`] with the function lists given: `(label, functions)`, each list wholly exported
+/// (the label names it in the error: "FMI 2.0", "FMI 2.0 Model Exchange").
+pub fn check_exports(
+    bytes: &[u8],
+    target: Target,
+    wanted: &[(&str, &[&str])],
+) -> Result<(), String> {
     if bytes.is_empty() {
         return Err("is empty".into());
     }
@@ -268,8 +297,7 @@ pub fn check(bytes: &[u8], target: Target, versions: &[FmiVersion]) -> Result<()
             .collect(),
     };
     names.sort();
-    for v in versions {
-        let wanted = v.functions();
+    for (label, wanted) in wanted {
         let missing: Vec<&str> = wanted
             .iter()
             .copied()
@@ -280,7 +308,7 @@ pub fn check(bytes: &[u8], target: Target, versions: &[FmiVersion]) -> Result<()
                 "does not export {} of the {} FMI {} functions ({}{})",
                 missing.len(),
                 wanted.len(),
-                v.label(),
+                label,
                 missing[..missing.len().min(4)].join(", "),
                 if missing.len() > 4 { ", ..." } else { "" }
             ));

@@ -68,6 +68,9 @@ fn read_all(v: &Values) -> Result<Inputs, ModelError> {
     })
 }
 
+/// The nominal value of every rigid-body state ([`Plant::me_nominals`]).
+pub const RIGID_BODY_NOMINAL: f64 = 0.1;
+
 impl Plant {
     /// The continuous states: `x` (paper order), then the rotors `w`.
     pub(crate) fn me_states(&self, x: &mut [f64]) {
@@ -81,10 +84,14 @@ impl Plant {
         self.w.copy_from_slice(&x[12..N_STATES]);
     }
 
-    /// The states' nominal magnitudes: 1 for the rigid-body states, `omega_max` for the
-    /// rotors.
+    /// The states' nominal magnitudes (what an integrator scales its absolute tolerance by,
+    /// `atol = rtol nominal` in fmpy and fmusim): 0.1 for every rigid-body state (0.1 m, 0.1
+    /// m/s, 0.1 rad, 0.1 rad/s: the scale at which a flight is judged, millimetre tracking
+    /// errors and attitudes of a tenth of a radian; with 1 an importer's CVode at rtol 1e-8
+    /// drifts 5 um from the converged solution over the 10 s plant demo, with 0.1 0.2 um),
+    /// `omega_max` for the rotors.
     pub(crate) fn me_nominals(&self, nominal: &mut [f64]) {
-        nominal[..12].fill(1.0);
+        nominal[..12].fill(RIGID_BODY_NOMINAL);
         nominal[12..N_STATES].fill(self.omega_max);
     }
 

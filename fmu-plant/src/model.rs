@@ -20,7 +20,9 @@ impl Model for Plant {
         model_identifier: "QuadrotorPlant",
         description: "6-DOF quadrotor (paper eq. 1, Table 1): plus-configuration rotor mixing, \
                       gyroscopic term, linear drag, built-in and external disturbances, seeded \
-                      sensor noise, ground contact; fixed-step RK4",
+                      sensor noise, ground contact; Co-Simulation by fixed-step RK4, Model Exchange with \
+                      ground contact and the pitch limit as state events, profile jumps and \
+                      sensor samples as time events",
         author: "",
         version: env!("CARGO_PKG_VERSION"),
         enum_types: &[],

@@ -226,7 +226,7 @@ fn states_are_the_rigid_body_then_the_rotors() {
     }
     let mut n = [0.0; N_STATES];
     me.plant.nominals(&mut n);
-    assert_eq!(&n[..12], &[1.0; 12]);
+    assert_eq!(&n[..12], &[0.1; 12]);
     assert_eq!(&n[12..], &[1200.0; 4]);
     let mut y = x;
     y[X] = 3.5;

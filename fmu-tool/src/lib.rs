@@ -183,15 +183,23 @@ impl Platform {
     }
 }
 
-pub use fmu_binary::{FMI2_CS_FUNCTIONS, FMI3_FUNCTIONS};
+pub use fmu_binary::{FMI2_CS_FUNCTIONS, FMI2_ME_FUNCTIONS, FMI3_FUNCTIONS};
 
 /// Check that `bytes` is a shared library of `platform`'s format and instruction set, whole
-/// (its size against its own headers), that exports all [`FMI2_CS_FUNCTIONS`] and all
-/// [`FMI3_FUNCTIONS`] (one binary serves both FMUs); the error names what is wrong.
+/// (its size against its own headers), that exports all [`FMI2_CS_FUNCTIONS`],
+/// [`FMI2_ME_FUNCTIONS`] (`export_fmi2!` emits them for every model: a co-simulation one
+/// refuses them) and [`FMI3_FUNCTIONS`] (one binary serves both FMUs); the error names what is
+/// wrong.
 pub fn check_binary(platform: Platform, bytes: &[u8]) -> Result<(), String> {
-    let versions =
-        FACES.map(|f| fmu_binary::FmiVersion::of(f.version()).expect("a face is FMI 2.0 or 3.0"));
-    fmu_binary::check(bytes, platform.target(), &versions).map_err(|e| {
+    let mut wanted: Vec<(&str, &[&str])> = FACES
+        .iter()
+        .map(|f| {
+            let v = fmu_binary::FmiVersion::of(f.version()).expect("a face is FMI 2.0 or 3.0");
+            (v.label(), v.functions())
+        })
+        .collect();
+    wanted.push(("2.0 Model Exchange", &FMI2_ME_FUNCTIONS));
+    fmu_binary::check_exports(bytes, platform.target(), &wanted).map_err(|e| {
         if e.starts_with("does not export") {
             format!("{e}: build it with the crate's `export` feature")
         } else {

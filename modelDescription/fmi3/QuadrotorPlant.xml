@@ -1,5 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="3.0" modelName="QuadrotorPlant" instantiationToken="{15c7be2a-8c22-6aee-3f58-77b3f993128e}" description="6-DOF quadrotor (paper eq. 1, Table 1): plus-configuration rotor mixing, gyroscopic term, linear drag, built-in and external disturbances, seeded sensor noise, ground contact; fixed-step RK4" version="0.1.0" generationTool="fmi-cs (quadrotor FMUs, Rust)" variableNamingConvention="flat">
+<fmiModelDescription fmiVersion="3.0" modelName="QuadrotorPlant" instantiationToken="{0c246628-9cda-4094-5912-fa4c73d55315}" description="6-DOF quadrotor (paper eq. 1, Table 1): plus-configuration rotor mixing, gyroscopic term, linear drag, built-in and external disturbances, seeded sensor noise, ground contact; Co-Simulation by fixed-step RK4, Model Exchange with ground contact and the pitch limit as state events, profile jumps and sensor samples as time events" version="0.1.0" generationTool="fmi-cs (quadrotor FMUs, Rust)" variableNamingConvention="flat">
+  <ModelExchange modelIdentifier="QuadrotorPlant" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="false" providesAdjointDerivatives="false" providesPerElementDependencies="false" needsCompletedIntegratorStep="true" providesEvaluateDiscreteStates="false"/>
   <CoSimulation modelIdentifier="QuadrotorPlant" needsExecutionTool="false" canBeInstantiatedOnlyOncePerProcess="false" canGetAndSetFMUState="true" canSerializeFMUState="true" providesDirectionalDerivatives="true" providesAdjointDerivatives="true" providesPerElementDependencies="false" canHandleVariableCommunicationStepSize="true" maxOutputDerivativeOrder="2" providesIntermediateUpdate="false" mightReturnEarlyFromDoStep="false" canReturnEarlyAfterIntermediateUpdate="false" hasEventMode="false" providesEvaluateDiscreteStates="false"/>
   <UnitDefinitions>
     <Unit name="s">
@@ -77,7 +78,7 @@
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="120" stepSize="0.001"/>
   <ModelVariables>
-    <Float64 name="time" valueReference="96" description="Simulation time (the end of the last completed step)" causality="independent" variability="continuous" declaredType="s"/>
+    <Float64 name="time" valueReference="120" description="Simulation time (the end of the last completed step)" causality="independent" variability="continuous" declaredType="s"/>
     <Float64 name="omega1" valueReference="0" description="Rotor 1 speed command (+x arm; clamped to [0, omega_max])" causality="input" variability="continuous" declaredType="rad/s" start="731.396797345863"/>
     <Float64 name="omega2" valueReference="1" description="Rotor 2 speed command (-y arm; clamped to [0, omega_max])" causality="input" variability="continuous" declaredType="rad/s" start="731.396797345863"/>
     <Float64 name="omega3" valueReference="2" description="Rotor 3 speed command (-x arm; clamped to [0, omega_max])" causality="input" variability="continuous" declaredType="rad/s" start="731.396797345863"/>
@@ -88,18 +89,18 @@
     <Float64 name="d_ext_phi" valueReference="7" description="External roll angular-acceleration disturbance, added to the built-in profile" causality="input" variability="continuous" declaredType="rad/s2" start="0"/>
     <Float64 name="d_ext_theta" valueReference="8" description="External pitch angular-acceleration disturbance, added to the built-in profile" causality="input" variability="continuous" declaredType="rad/s2" start="0"/>
     <Float64 name="d_ext_psi" valueReference="9" description="External yaw angular-acceleration disturbance, added to the built-in profile" causality="input" variability="continuous" declaredType="rad/s2" start="0"/>
-    <Float64 name="x" valueReference="10" description="True position x (world frame)" causality="output" variability="continuous" declaredType="m"/>
-    <Float64 name="y" valueReference="11" description="True position y (world frame)" causality="output" variability="continuous" declaredType="m"/>
-    <Float64 name="z" valueReference="12" description="True position z (world frame, up; ground at z = 0)" causality="output" variability="continuous" declaredType="m"/>
-    <Float64 name="vx" valueReference="13" description="True velocity dx/dt" causality="output" variability="continuous" declaredType="m/s"/>
-    <Float64 name="vy" valueReference="14" description="True velocity dy/dt" causality="output" variability="continuous" declaredType="m/s"/>
-    <Float64 name="vz" valueReference="15" description="True velocity dz/dt" causality="output" variability="continuous" declaredType="m/s"/>
-    <Float64 name="phi" valueReference="16" description="True roll angle (ZYX Euler)" causality="output" variability="continuous" declaredType="rad"/>
-    <Float64 name="theta" valueReference="17" description="True pitch angle (ZYX Euler)" causality="output" variability="continuous" declaredType="rad"/>
-    <Float64 name="psi" valueReference="18" description="True yaw angle (ZYX Euler)" causality="output" variability="continuous" declaredType="rad"/>
-    <Float64 name="phi_dot" valueReference="19" description="True roll-angle rate dphi/dt (Euler-angle rate)" causality="output" variability="continuous" declaredType="rad/s"/>
-    <Float64 name="theta_dot" valueReference="20" description="True pitch-angle rate dtheta/dt (Euler-angle rate)" causality="output" variability="continuous" declaredType="rad/s"/>
-    <Float64 name="psi_dot" valueReference="21" description="True yaw-angle rate dpsi/dt (Euler-angle rate)" causality="output" variability="continuous" declaredType="rad/s"/>
+    <Float64 name="x" valueReference="10" description="True position x (world frame)" causality="output" variability="continuous" declaredType="m" reinit="true"/>
+    <Float64 name="y" valueReference="11" description="True position y (world frame)" causality="output" variability="continuous" declaredType="m" reinit="true"/>
+    <Float64 name="z" valueReference="12" description="True position z (world frame, up; ground at z = 0)" causality="output" variability="continuous" declaredType="m" reinit="true"/>
+    <Float64 name="vx" valueReference="13" description="True velocity dx/dt" causality="output" variability="continuous" declaredType="m/s" reinit="true"/>
+    <Float64 name="vy" valueReference="14" description="True velocity dy/dt" causality="output" variability="continuous" declaredType="m/s" reinit="true"/>
+    <Float64 name="vz" valueReference="15" description="True velocity dz/dt" causality="output" variability="continuous" declaredType="m/s" reinit="true"/>
+    <Float64 name="phi" valueReference="16" description="True roll angle (ZYX Euler)" causality="output" variability="continuous" declaredType="rad" reinit="true"/>
+    <Float64 name="theta" valueReference="17" description="True pitch angle (ZYX Euler)" causality="output" variability="continuous" declaredType="rad" reinit="true"/>
+    <Float64 name="psi" valueReference="18" description="True yaw angle (ZYX Euler)" causality="output" variability="continuous" declaredType="rad" reinit="true"/>
+    <Float64 name="phi_dot" valueReference="19" description="True roll-angle rate dphi/dt (Euler-angle rate)" causality="output" variability="continuous" declaredType="rad/s" reinit="true"/>
+    <Float64 name="theta_dot" valueReference="20" description="True pitch-angle rate dtheta/dt (Euler-angle rate)" causality="output" variability="continuous" declaredType="rad/s" reinit="true"/>
+    <Float64 name="psi_dot" valueReference="21" description="True yaw-angle rate dpsi/dt (Euler-angle rate)" causality="output" variability="continuous" declaredType="rad/s" reinit="true"/>
     <Float64 name="meas_x" valueReference="22" description="Measured x: true x + N(0, noise_std_pos) (seeded by noise_seed)" causality="output" variability="continuous" declaredType="m"/>
     <Float64 name="meas_y" valueReference="23" description="Measured y: true y + N(0, noise_std_pos) (seeded by noise_seed)" causality="output" variability="continuous" declaredType="m"/>
     <Float64 name="meas_z" valueReference="24" description="Measured z: true z + N(0, noise_std_pos) (seeded by noise_seed)" causality="output" variability="continuous" declaredType="m"/>
@@ -174,6 +175,30 @@
     <Float64 name="wind_x" valueReference="93" description="Wind velocity, x (inertial frame): the linear drag acts on vx - wind_x (0: still air, the paper&apos;s model)" causality="input" variability="continuous" declaredType="m/s" start="0"/>
     <Float64 name="wind_y" valueReference="94" description="Wind velocity, y (inertial frame): the linear drag acts on vy - wind_y" causality="input" variability="continuous" declaredType="m/s" start="0"/>
     <Float64 name="wind_z" valueReference="95" description="Wind velocity, z (inertial frame, up): the linear drag acts on vz - wind_z" causality="input" variability="continuous" declaredType="m/s" start="0"/>
+    <Float64 name="omega1_rotor" valueReference="96" description="Rotor 1 speed state w1 of the lag tau w&apos; = clamp(omega1) - w (docs/model.md, Rotor dynamics); Model Exchange: a continuous state; with motor_tau = 0 unused by the dynamics (derivative 0: it keeps its initial value, the clamped command of initialization)" causality="local" variability="continuous" declaredType="rad/s" initial="calculated" reinit="true"/>
+    <Float64 name="omega2_rotor" valueReference="97" description="Rotor 2 speed state w2 of the lag tau w&apos; = clamp(omega2) - w (docs/model.md, Rotor dynamics); Model Exchange: a continuous state; with motor_tau = 0 unused by the dynamics (derivative 0: it keeps its initial value, the clamped command of initialization)" causality="local" variability="continuous" declaredType="rad/s" initial="calculated" reinit="true"/>
+    <Float64 name="omega3_rotor" valueReference="98" description="Rotor 3 speed state w3 of the lag tau w&apos; = clamp(omega3) - w (docs/model.md, Rotor dynamics); Model Exchange: a continuous state; with motor_tau = 0 unused by the dynamics (derivative 0: it keeps its initial value, the clamped command of initialization)" causality="local" variability="continuous" declaredType="rad/s" initial="calculated" reinit="true"/>
+    <Float64 name="omega4_rotor" valueReference="99" description="Rotor 4 speed state w4 of the lag tau w&apos; = clamp(omega4) - w (docs/model.md, Rotor dynamics); Model Exchange: a continuous state; with motor_tau = 0 unused by the dynamics (derivative 0: it keeps its initial value, the clamped command of initialization)" causality="local" variability="continuous" declaredType="rad/s" initial="calculated" reinit="true"/>
+    <Float64 name="der(phi)" valueReference="100" description="Roll-angle rate dphi/dt = phi_dot (eq. 1: x1&apos; = x2); 0 while resting on the ground" causality="local" variability="continuous" declaredType="rad/s" initial="calculated" derivative="16"/>
+    <Float64 name="der(phi_dot)" valueReference="101" description="Roll angular acceleration (eq. 1: phi_ddot = theta_dot psi_dot (Iy - Iz)/Ix + theta_dot Omega_r Jr/Ix + (l/Ix) U_phi + d_phi); 0 while resting on the ground" causality="local" variability="continuous" declaredType="rad/s2" initial="calculated" derivative="19"/>
+    <Float64 name="der(theta)" valueReference="102" description="Pitch-angle rate dtheta/dt = theta_dot (eq. 1: x3&apos; = x4); 0 while resting on the ground" causality="local" variability="continuous" declaredType="rad/s" initial="calculated" derivative="17"/>
+    <Float64 name="der(theta_dot)" valueReference="103" description="Pitch angular acceleration (eq. 1: theta_ddot = phi_dot psi_dot (Iz - Ix)/Iy - phi_dot Omega_r Jr/Iy + (l/Iy) U_theta + d_theta); 0 while resting on the ground" causality="local" variability="continuous" declaredType="rad/s2" initial="calculated" derivative="20"/>
+    <Float64 name="der(psi)" valueReference="104" description="Yaw-angle rate dpsi/dt = psi_dot (eq. 1: x5&apos; = x6); 0 while resting on the ground" causality="local" variability="continuous" declaredType="rad/s" initial="calculated" derivative="18"/>
+    <Float64 name="der(psi_dot)" valueReference="105" description="Yaw angular acceleration (eq. 1: psi_ddot = phi_dot theta_dot (Ix - Iy)/Iz + U_psi/Iz + d_psi); 0 while resting on the ground" causality="local" variability="continuous" declaredType="rad/s2" initial="calculated" derivative="21"/>
+    <Float64 name="der(x)" valueReference="106" description="Velocity dx/dt = vx (eq. 1: x7&apos; = x8); 0 while resting on the ground" causality="local" variability="continuous" declaredType="m/s" initial="calculated" derivative="10"/>
+    <Float64 name="der(vx)" valueReference="107" description="Acceleration x (eq. 1: x_ddot = (cos phi sin theta cos psi + sin phi sin psi) U_p/m - (Ax/m) (vx - wind_x) + d_x); 0 while resting on the ground" causality="local" variability="continuous" declaredType="m/s2" initial="calculated" derivative="13"/>
+    <Float64 name="der(y)" valueReference="108" description="Velocity dy/dt = vy (eq. 1: x9&apos; = x10); 0 while resting on the ground" causality="local" variability="continuous" declaredType="m/s" initial="calculated" derivative="11"/>
+    <Float64 name="der(vy)" valueReference="109" description="Acceleration y (eq. 1: y_ddot = (cos phi sin theta sin psi - sin phi cos psi) U_p/m - (Ay/m) (vy - wind_y) + d_y); 0 while resting on the ground" causality="local" variability="continuous" declaredType="m/s2" initial="calculated" derivative="14"/>
+    <Float64 name="der(z)" valueReference="110" description="Velocity dz/dt = vz (eq. 1: x11&apos; = x12); 0 while resting on the ground" causality="local" variability="continuous" declaredType="m/s" initial="calculated" derivative="12"/>
+    <Float64 name="der(vz)" valueReference="111" description="Acceleration z (eq. 1: z_ddot = (cos phi cos theta) U_p/m - g - (Az/m) (vz - wind_z) + d_z); 0 while resting on the ground" causality="local" variability="continuous" declaredType="m/s2" initial="calculated" derivative="15"/>
+    <Float64 name="der(omega1_rotor)" valueReference="112" description="Rotor 1 acceleration (docs/model.md, Rotor dynamics: tau w1&apos; = clamp(omega1) - w1; 0 when motor_tau = 0)" causality="local" variability="continuous" declaredType="rad/s2" initial="calculated" derivative="96"/>
+    <Float64 name="der(omega2_rotor)" valueReference="113" description="Rotor 2 acceleration (docs/model.md, Rotor dynamics: tau w2&apos; = clamp(omega2) - w2; 0 when motor_tau = 0)" causality="local" variability="continuous" declaredType="rad/s2" initial="calculated" derivative="97"/>
+    <Float64 name="der(omega3_rotor)" valueReference="114" description="Rotor 3 acceleration (docs/model.md, Rotor dynamics: tau w3&apos; = clamp(omega3) - w3; 0 when motor_tau = 0)" causality="local" variability="continuous" declaredType="rad/s2" initial="calculated" derivative="98"/>
+    <Float64 name="der(omega4_rotor)" valueReference="115" description="Rotor 4 acceleration (docs/model.md, Rotor dynamics: tau w4&apos; = clamp(omega4) - w4; 0 when motor_tau = 0)" causality="local" variability="continuous" declaredType="rad/s2" initial="calculated" derivative="99"/>
+    <Float64 name="event_ground" valueReference="116" description="Ground contact: in flight z (touchdown when it reaches 0); on the ground the free vertical acceleration at rest, air-relative (lift-off when it becomes positive)" causality="local" variability="continuous" initial="calculated"/>
+    <Float64 name="event_pitch_up" valueReference="117" description="Pitch validity: max_pitch - theta (the simulation terminates when it reaches 0)" causality="local" variability="continuous" initial="calculated"/>
+    <Float64 name="event_pitch_down" valueReference="118" description="Pitch validity: max_pitch + theta (the simulation terminates when it reaches 0)" causality="local" variability="continuous" initial="calculated"/>
+    <Float64 name="sensor_period" valueReference="119" description="Model Exchange only: the sensor&apos;s sample period (&gt; 0): with noise or a delay, meas_* are sampled at t0 + k sensor_period and held between samples (sensor_delay_samples counts samples); an ideal sensor is continuous. Co-Simulation samples at every communication point and ignores it" causality="parameter" variability="fixed" declaredType="s" min="0" start="0.001"/>
   </ModelVariables>
   <ModelStructure>
     <Output valueReference="10" dependencies=""/>
@@ -188,36 +213,52 @@
     <Output valueReference="19" dependencies=""/>
     <Output valueReference="20" dependencies=""/>
     <Output valueReference="21" dependencies=""/>
-    <Output valueReference="22" dependencies=""/>
-    <Output valueReference="23" dependencies=""/>
-    <Output valueReference="24" dependencies=""/>
-    <Output valueReference="25" dependencies=""/>
-    <Output valueReference="26" dependencies=""/>
-    <Output valueReference="27" dependencies=""/>
+    <Output valueReference="22" dependencies="10" dependenciesKind="dependent"/>
+    <Output valueReference="23" dependencies="11" dependenciesKind="dependent"/>
+    <Output valueReference="24" dependencies="12" dependenciesKind="dependent"/>
+    <Output valueReference="25" dependencies="16" dependenciesKind="dependent"/>
+    <Output valueReference="26" dependencies="17" dependenciesKind="dependent"/>
+    <Output valueReference="27" dependencies="18" dependenciesKind="dependent"/>
     <Output valueReference="28" dependencies="4" dependenciesKind="dependent"/>
     <Output valueReference="29" dependencies="5" dependenciesKind="dependent"/>
     <Output valueReference="30" dependencies="6" dependenciesKind="dependent"/>
     <Output valueReference="31" dependencies="7" dependenciesKind="dependent"/>
     <Output valueReference="32" dependencies="8" dependenciesKind="dependent"/>
     <Output valueReference="33" dependencies="9" dependenciesKind="dependent"/>
-    <Output valueReference="34" dependencies="0 1 2 3" dependenciesKind="dependent dependent dependent dependent"/>
-    <Output valueReference="35" dependencies="1 3" dependenciesKind="dependent dependent"/>
-    <Output valueReference="36" dependencies="0 2" dependenciesKind="dependent dependent"/>
-    <Output valueReference="37" dependencies="0 1 2 3" dependenciesKind="dependent dependent dependent dependent"/>
-    <Output valueReference="38" dependencies="0 1 2 3" dependenciesKind="dependent dependent dependent dependent"/>
-    <Output valueReference="39" dependencies="0" dependenciesKind="dependent"/>
-    <Output valueReference="40" dependencies="1" dependenciesKind="dependent"/>
-    <Output valueReference="41" dependencies="2" dependenciesKind="dependent"/>
-    <Output valueReference="42" dependencies="3" dependenciesKind="dependent"/>
-    <Output valueReference="43" dependencies="0" dependenciesKind="dependent"/>
-    <Output valueReference="44" dependencies="1" dependenciesKind="dependent"/>
-    <Output valueReference="45" dependencies="2" dependenciesKind="dependent"/>
-    <Output valueReference="46" dependencies="3" dependenciesKind="dependent"/>
+    <Output valueReference="34" dependencies="0 1 2 3 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="35" dependencies="1 3 97 99" dependenciesKind="dependent dependent dependent dependent"/>
+    <Output valueReference="36" dependencies="0 2 96 98" dependenciesKind="dependent dependent dependent dependent"/>
+    <Output valueReference="37" dependencies="0 1 2 3 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="38" dependencies="0 1 2 3 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <Output valueReference="39" dependencies="0 96" dependenciesKind="dependent dependent"/>
+    <Output valueReference="40" dependencies="1 97" dependenciesKind="dependent dependent"/>
+    <Output valueReference="41" dependencies="2 98" dependenciesKind="dependent dependent"/>
+    <Output valueReference="42" dependencies="3 99" dependenciesKind="dependent dependent"/>
+    <Output valueReference="43" dependencies="0 96" dependenciesKind="dependent dependent"/>
+    <Output valueReference="44" dependencies="1 97" dependenciesKind="dependent dependent"/>
+    <Output valueReference="45" dependencies="2 98" dependenciesKind="dependent dependent"/>
+    <Output valueReference="46" dependencies="3 99" dependenciesKind="dependent dependent"/>
     <Output valueReference="85" dependencies=""/>
-    <Output valueReference="87" dependencies="0" dependenciesKind="dependent"/>
-    <Output valueReference="88" dependencies="1" dependenciesKind="dependent"/>
-    <Output valueReference="89" dependencies="2" dependenciesKind="dependent"/>
-    <Output valueReference="90" dependencies="3" dependenciesKind="dependent"/>
+    <Output valueReference="87" dependencies="0 96" dependenciesKind="dependent dependent"/>
+    <Output valueReference="88" dependencies="1 97" dependenciesKind="dependent dependent"/>
+    <Output valueReference="89" dependencies="2 98" dependenciesKind="dependent dependent"/>
+    <Output valueReference="90" dependencies="3 99" dependenciesKind="dependent dependent"/>
+    <ContinuousStateDerivative valueReference="100" dependencies="19" dependenciesKind="dependent"/>
+    <ContinuousStateDerivative valueReference="101" dependencies="0 1 2 3 7 20 21 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <ContinuousStateDerivative valueReference="102" dependencies="20" dependenciesKind="dependent"/>
+    <ContinuousStateDerivative valueReference="103" dependencies="0 1 2 3 8 19 21 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <ContinuousStateDerivative valueReference="104" dependencies="21" dependenciesKind="dependent"/>
+    <ContinuousStateDerivative valueReference="105" dependencies="0 1 2 3 9 19 20 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <ContinuousStateDerivative valueReference="106" dependencies="13" dependenciesKind="dependent"/>
+    <ContinuousStateDerivative valueReference="107" dependencies="0 1 2 3 4 13 16 17 18 93 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <ContinuousStateDerivative valueReference="108" dependencies="14" dependenciesKind="dependent"/>
+    <ContinuousStateDerivative valueReference="109" dependencies="0 1 2 3 5 14 16 17 18 94 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <ContinuousStateDerivative valueReference="110" dependencies="15" dependenciesKind="dependent"/>
+    <ContinuousStateDerivative valueReference="111" dependencies="0 1 2 3 6 15 16 17 95 96 97 98 99" dependenciesKind="dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent dependent"/>
+    <ContinuousStateDerivative valueReference="112" dependencies="0 96" dependenciesKind="dependent dependent"/>
+    <ContinuousStateDerivative valueReference="113" dependencies="1 97" dependenciesKind="dependent dependent"/>
+    <ContinuousStateDerivative valueReference="114" dependencies="2 98" dependenciesKind="dependent dependent"/>
+    <ContinuousStateDerivative valueReference="115" dependencies="3 99" dependenciesKind="dependent dependent"/>
     <InitialUnknown valueReference="10"/>
     <InitialUnknown valueReference="11"/>
     <InitialUnknown valueReference="12"/>
@@ -260,5 +301,28 @@
     <InitialUnknown valueReference="88"/>
     <InitialUnknown valueReference="89"/>
     <InitialUnknown valueReference="90"/>
+    <InitialUnknown valueReference="96"/>
+    <InitialUnknown valueReference="97"/>
+    <InitialUnknown valueReference="98"/>
+    <InitialUnknown valueReference="99"/>
+    <InitialUnknown valueReference="100"/>
+    <InitialUnknown valueReference="101"/>
+    <InitialUnknown valueReference="102"/>
+    <InitialUnknown valueReference="103"/>
+    <InitialUnknown valueReference="104"/>
+    <InitialUnknown valueReference="105"/>
+    <InitialUnknown valueReference="106"/>
+    <InitialUnknown valueReference="107"/>
+    <InitialUnknown valueReference="108"/>
+    <InitialUnknown valueReference="109"/>
+    <InitialUnknown valueReference="110"/>
+    <InitialUnknown valueReference="111"/>
+    <InitialUnknown valueReference="112"/>
+    <InitialUnknown valueReference="113"/>
+    <InitialUnknown valueReference="114"/>
+    <InitialUnknown valueReference="115"/>
+    <EventIndicator valueReference="116"/>
+    <EventIndicator valueReference="117"/>
+    <EventIndicator valueReference="118"/>
   </ModelStructure>
 </fmiModelDescription>
