@@ -11,8 +11,10 @@
 
 use std::cell::Cell;
 
-use fmi::fmi3::instance::InstanceCS;
+use fmi::fmi3::instance::{InstanceCS, InstanceME};
 use fmi::fmi3::{CoSimulation, Common, Fmi3Error, Fmi3Res, GetSet};
+use fmi::traits::FmiModelExchange;
+use fmi::EventFlags;
 
 use crate::{Slave, Status, Typed};
 
@@ -138,5 +140,153 @@ impl Slave for Fmi3Slave {
 
     fn terminate(&mut self) -> Status {
         fmi3_status(Common::terminate(self.calling()))
+    }
+}
+
+/// An FMI 3.0 Model Exchange instance as [`crate::MeSlave`] drives it (the caller noted for
+/// the log as [`Fmi3Slave`] does; start and stop time kept for
+/// `fmi3EnterInitializationMode`).
+pub struct Fmi3Me {
+    pub inst: InstanceME,
+    pub id: u64,
+    pub enum_vrs: Vec<u32>,
+    start: f64,
+    stop: Option<f64>,
+}
+
+impl Fmi3Me {
+    pub fn new(inst: InstanceME, id: u64, enum_vrs: Vec<u32>) -> Fmi3Me {
+        Fmi3Me {
+            inst,
+            id,
+            enum_vrs,
+            start: 0.0,
+            stop: None,
+        }
+    }
+
+    /// Note this instance as the caller (for the log) and give its instance.
+    #[inline]
+    pub fn calling(&mut self) -> &mut InstanceME {
+        let id = self.id;
+        CALLER.with(|c| c.set(id));
+        &mut self.inst
+    }
+}
+
+impl crate::MeInstance for Fmi3Me {
+    fn fmi3(&self) -> bool {
+        true
+    }
+
+    fn setup_experiment(&mut self, start: f64, stop: f64) -> Status {
+        self.start = start;
+        self.stop = Some(stop);
+        Status::Ok
+    }
+
+    fn set_start(&mut self, vr: u32, value: Typed) -> Status {
+        let is_enum = self.enum_vrs.contains(&vr);
+        let inst = self.calling();
+        fmi3_status(match value {
+            Typed::Real(x) => inst.set_float64(&[vr], &[x]),
+            Typed::Integer(i) if is_enum => inst.set_int64(&[vr], &[i64::from(i)]),
+            Typed::Integer(i) => inst.set_int32(&[vr], &[i]),
+            Typed::Boolean(b) => inst.set_boolean(&[vr], &[b]),
+        })
+    }
+
+    fn enter_initialization_mode(&mut self) -> Status {
+        let (start, stop) = (self.start, self.stop);
+        fmi3_status(Common::enter_initialization_mode(
+            self.calling(),
+            None,
+            start,
+            stop,
+        ))
+    }
+
+    fn exit_initialization_mode(&mut self) -> Status {
+        fmi3_status(Common::exit_initialization_mode(self.calling()))
+    }
+
+    #[inline]
+    fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Status {
+        fmi3_status(self.calling().get_float64(vrs, out))
+    }
+
+    #[inline]
+    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
+        fmi3_status(self.calling().set_float64(vrs, values))
+    }
+
+    fn terminate(&mut self) -> Status {
+        fmi3_status(Common::terminate(self.calling()))
+    }
+
+    fn enter_event_mode(&mut self) -> Status {
+        fmi3_status(FmiModelExchange::enter_event_mode(self.calling()))
+    }
+
+    fn enter_continuous_time_mode(&mut self) -> Status {
+        fmi3_status(FmiModelExchange::enter_continuous_time_mode(self.calling()))
+    }
+
+    fn update_discrete_states(&mut self, flags: &mut EventFlags) -> Status {
+        fmi3_status(FmiModelExchange::update_discrete_states(
+            self.calling(),
+            flags,
+        ))
+    }
+
+    fn completed_integrator_step(
+        &mut self,
+        enter_event: &mut bool,
+        terminate: &mut bool,
+    ) -> Status {
+        fmi3_status(FmiModelExchange::completed_integrator_step(
+            self.calling(),
+            true,
+            enter_event,
+            terminate,
+        ))
+    }
+
+    #[inline]
+    fn set_time(&mut self, t: f64) -> Status {
+        fmi3_status(FmiModelExchange::set_time(self.calling(), t))
+    }
+
+    fn get_states(&mut self, x: &mut [f64]) -> Status {
+        fmi3_status(FmiModelExchange::get_continuous_states(self.calling(), x))
+    }
+
+    #[inline]
+    fn set_states(&mut self, x: &[f64]) -> Status {
+        fmi3_status(FmiModelExchange::set_continuous_states(self.calling(), x))
+    }
+
+    #[inline]
+    fn get_derivatives(&mut self, dx: &mut [f64]) -> Status {
+        fmi3_status(FmiModelExchange::get_continuous_state_derivatives(
+            self.calling(),
+            dx,
+        ))
+    }
+
+    fn get_nominals(&mut self, nominals: &mut [f64]) -> Status {
+        fmi3_status(FmiModelExchange::get_nominals_of_continuous_states(
+            self.calling(),
+            nominals,
+        ))
+    }
+
+    #[inline]
+    fn get_event_indicators(&mut self, z: &mut [f64]) -> Status {
+        match FmiModelExchange::get_event_indicators(self.calling(), z) {
+            Ok(true) => Status::Ok,
+            Ok(false) => Status::Discard,
+            Err(e) => fmi3_status(Err(e)),
+        }
     }
 }

@@ -9,6 +9,9 @@
 //!   `fmi_cs::Instance<M>` (feature `fmi-cs`), the `fmi` crate's FMI 2.0 `InstanceCS` and its
 //!   FMI 3.0 instance ([`Fmi3Slave`], feature `fmi`); the benches implement it for their
 //!   C-ABI driver; [`Call`] and [`Status`] name the calls in either FMI version;
+//! - [`MeSlave`] (feature `fmi`): a Model Exchange instance of either version
+//!   ([`MeInstance`]) behind the same [`Slave`]: its `do_step` integrates the FMU's states
+//!   with a variable-step solver, events handled (the loop does not know);
 //! - [`run`]: initialization and the Gauss-Seidel or Jacobi loop of docs/system-format.md
 //!   ("The loop over N components"), the communication-point [`Clock`], external references,
 //!   the finiteness checks of the values read and the [`Failure`] that ends a run; an
@@ -32,6 +35,8 @@ mod fmi3_import;
 mod fmi_import;
 #[cfg(feature = "fmi-cs")]
 mod instance;
+#[cfg(feature = "fmi")]
+mod me;
 
 pub use clock::{Algorithm, Clock};
 pub use links::{Causality, Links, Port, VarType, Write};
@@ -40,8 +45,10 @@ pub use stepping::{run, Failure, Flow, Observer, Outcome, Setup};
 pub use system::{Component, Connection, ReferenceInputs, System, VarRef, NREF, SCENARIO_KEYS};
 
 #[cfg(feature = "fmi")]
-pub use fmi3_import::{fmi3_caller, fmi3_status, Fmi3Slave};
+pub use fmi3_import::{fmi3_caller, fmi3_status, Fmi3Me, Fmi3Slave};
 #[cfg(feature = "fmi")]
 pub use fmi_import::fmi_status;
 #[cfg(feature = "fmi-cs")]
 pub use instance::{links_of, port_of, typed_by_name};
+#[cfg(feature = "fmi")]
+pub use me::{MeInstance, MeSlave, MeStats, EVENT_RESOLUTION};

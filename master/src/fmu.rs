@@ -50,6 +50,72 @@ pub struct Var {
     pub range: (Option<f64>, Option<f64>),
 }
 
+/// What the Model Exchange interface of an FMU declares (its `<ModelExchange>` element and
+/// the sizes of its model structure).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct MeInfo {
+    /// Continuous states (FMI 2.0: `<Derivatives>` unknowns; FMI 3.0:
+    /// `<ContinuousStateDerivative>` elements).
+    pub states: usize,
+    /// Event indicators (FMI 2.0: `numberOfEventIndicators`; FMI 3.0: `<EventIndicator>`).
+    pub event_indicators: usize,
+    /// `fmi2CompletedIntegratorStep` / `fmi3CompletedIntegratorStep` must be called after
+    /// each accepted step (FMI 2.0: `completedIntegratorStepNotNeeded` false, its default;
+    /// FMI 3.0: `needsCompletedIntegratorStep` true; a master may call it anyway).
+    pub needs_completed_step: bool,
+}
+
+/// The Model Exchange interface of a modelDescription.xml, or None when it has none.
+fn me_info(xml: &str) -> Result<Option<MeInfo>, String> {
+    use quick_xml::events::Event;
+    let mut reader = quick_xml::Reader::from_str(xml);
+    let (mut me, mut needs, mut nz_attr) = (false, true, None);
+    let (mut states, mut indicators, mut in_derivatives) = (0usize, 0usize, false);
+    let flag = |e: &quick_xml::events::BytesStart, key: &str| -> Option<bool> {
+        e.try_get_attribute(key)
+            .ok()
+            .flatten()
+            .map(|a| a.value.as_ref() == b"true")
+    };
+    loop {
+        match reader.read_event().map_err(|e| e.to_string())? {
+            Event::Start(ref e) | Event::Empty(ref e) => match e.local_name().as_ref() {
+                b"fmiModelDescription" => {
+                    nz_attr = e
+                        .try_get_attribute("numberOfEventIndicators")
+                        .ok()
+                        .flatten()
+                        .and_then(|a| std::str::from_utf8(&a.value).ok()?.trim().parse().ok());
+                }
+                b"ModelExchange" => {
+                    me = true;
+                    if let Some(not_needed) = flag(e, "completedIntegratorStepNotNeeded") {
+                        needs = !not_needed;
+                    }
+                    if let Some(n) = flag(e, "needsCompletedIntegratorStep") {
+                        needs = n;
+                    }
+                }
+                b"Derivatives" => in_derivatives = true,
+                b"Unknown" if in_derivatives => states += 1,
+                b"ContinuousStateDerivative" => states += 1,
+                b"EventIndicator" => indicators += 1,
+                _ => {}
+            },
+            Event::End(ref e) if e.local_name().as_ref() == b"Derivatives" => {
+                in_derivatives = false
+            }
+            Event::Eof => break,
+            _ => {}
+        }
+    }
+    Ok(me.then_some(MeInfo {
+        states,
+        event_indicators: nz_attr.unwrap_or(indicators),
+        needs_completed_step: needs,
+    }))
+}
+
 /// The fmi crate's import of an FMU of either version.
 pub enum Import {
     V2(Fmi2Import),
@@ -69,6 +135,8 @@ pub struct Fmu {
     /// `logStatusError`), switched on after every instantiation and reset (FMI 3.0 section
     /// 2.3.1: with `loggingOn = false` an FMU never calls logMessage, not even for an error).
     pub status_categories: Vec<String>,
+    /// Its Model Exchange interface, when it has one.
+    pub me: Option<MeInfo>,
 }
 
 /// The FMI 3.0 log categories that carry a non-OK status.
@@ -265,6 +333,7 @@ impl Fmu {
             .map_err(|e| fail(format!("cannot read its modelDescription.xml: {e}")))?;
         let (var_types, type_items, ranges) =
             enumerations(&xml).map_err(|e| fail(format!("modelDescription.xml: {e}")))?;
+        let me = me_info(&xml).map_err(|e| fail(format!("modelDescription.xml: {e}")))?;
         let items_of = |name: &str| -> Vec<(String, i32)> {
             var_types
                 .get(name)
@@ -376,6 +445,7 @@ impl Fmu {
             by_name,
             model_identifier,
             status_categories,
+            me,
         })
     }
 

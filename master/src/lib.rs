@@ -34,12 +34,12 @@ mod tracking;
 
 pub use cosim::Typed;
 pub use error::Error;
-pub use fmu::{Fmu, Kind, Var};
+pub use fmu::{Fmu, Kind, MeInfo, Var};
 pub use fmulog::Message;
 pub use output::{
     summary_json, verdict_json, verdict_line, write_csv, write_outputs, write_table_csv,
 };
 pub use plan::{repo_root, Options};
-pub use scenario::{Algorithm, Clock, Limits, Reference, Scenario, Section, System};
+pub use scenario::{Algorithm, Clock, Interface, Limits, Reference, Scenario, Section, System};
 pub use stepping::{initialization_failure, run, Failure, Run, Session};
 pub use tracking::{tracking_from, Check, Tracking, Verdict, TRACKING_COLUMNS, TRACKING_FROM};

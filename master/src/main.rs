@@ -223,6 +223,22 @@ fn fly(scenario: &Scenario, cli: &Cli) -> Result<master::Run, master::Error> {
             run.warnings.iter().sum::<usize>(),
             each.join(", ")
         );
+        for ((n, st), itf) in run.names.iter().zip(&run.me_stats).zip(&run.interfaces) {
+            if let (Some(st), master::Interface::ModelExchange { tolerance }) = (st, itf) {
+                println!(
+                    "quadsim: {n} as Model Exchange (tolerance {tolerance:e}): {} solver steps \
+                     ({} rejected), {} derivative evaluations, events: {} input, {} time, {} \
+                     state, {} step",
+                    st.steps,
+                    st.rejected,
+                    st.evaluations,
+                    st.input_events,
+                    st.time_events,
+                    st.state_events,
+                    st.step_events
+                );
+            }
+        }
         println!("quadsim: {}: verdict: {verdict}", run.scenario.name);
     } else if !run.verdict().tracked() {
         eprintln!("quadsim: {}: verdict: {verdict}", run.scenario.name);

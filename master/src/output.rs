@@ -5,8 +5,10 @@
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
-use cosim::{fmi3_status, fmi_status, Call, Failure, Flow, Fmi3Slave, Observer, Slave, Status};
-use fmi::fmi2::instance::{Common, InstanceCS};
+use cosim::{
+    fmi3_status, fmi_status, Call, Failure, Flow, Fmi3Me, Fmi3Slave, Observer, Slave, Status,
+};
+use fmi::fmi2::instance::{Common, InstanceCS, InstanceME};
 use fmi::fmi3::GetSet;
 use serde_json::{json, Value};
 
@@ -16,7 +18,7 @@ use crate::{g17, Error, Kind, Reference, Run, Var};
 /// The Get calls that record outputs, for an instance of either FMI version: Real / Float64,
 /// Integer / Int32, Enumeration (fmi2GetInteger / fmi3GetInt64) and Boolean (fmi2Boolean /
 /// fmi3Boolean buffers: each version fills its own).
-pub(crate) trait ReadOutputs: Slave {
+pub(crate) trait ReadOutputs {
     fn read_reals(&mut self, vrs: &[u32], out: &mut [f64]) -> cosim::Status;
     fn read_ints(&mut self, vrs: &[u32], out: &mut [i32]) -> cosim::Status;
     fn read_enums(&mut self, vrs: &[u32], v2: &mut [i32], v3: &mut [i64]) -> cosim::Status;
@@ -43,25 +45,64 @@ impl ReadOutputs for Inst {
         match self {
             Inst::V2(i) => i.read_reals(vrs, out),
             Inst::V3(i) => i.read_reals(vrs, out),
+            Inst::Me2(m) => m.inst.read_reals(vrs, out),
+            Inst::Me3(m) => m.inst.read_reals(vrs, out),
         }
     }
     fn read_ints(&mut self, vrs: &[u32], out: &mut [i32]) -> cosim::Status {
         match self {
             Inst::V2(i) => i.read_ints(vrs, out),
             Inst::V3(i) => i.read_ints(vrs, out),
+            Inst::Me2(m) => m.inst.read_ints(vrs, out),
+            Inst::Me3(m) => m.inst.read_ints(vrs, out),
         }
     }
     fn read_enums(&mut self, vrs: &[u32], v2: &mut [i32], v3: &mut [i64]) -> cosim::Status {
         match self {
             Inst::V2(i) => i.read_enums(vrs, v2, v3),
             Inst::V3(i) => i.read_enums(vrs, v2, v3),
+            Inst::Me2(m) => m.inst.read_enums(vrs, v2, v3),
+            Inst::Me3(m) => m.inst.read_enums(vrs, v2, v3),
         }
     }
     fn read_bools(&mut self, vrs: &[u32], v2: &mut [i32], v3: &mut [bool]) -> cosim::Status {
         match self {
             Inst::V2(i) => i.read_bools(vrs, v2, v3),
             Inst::V3(i) => i.read_bools(vrs, v2, v3),
+            Inst::Me2(m) => m.inst.read_bools(vrs, v2, v3),
+            Inst::Me3(m) => m.inst.read_bools(vrs, v2, v3),
         }
+    }
+}
+
+/// The same Get calls on a Model Exchange instance (FMI 2.0).
+impl ReadOutputs for InstanceME {
+    fn read_reals(&mut self, vrs: &[u32], out: &mut [f64]) -> cosim::Status {
+        fmi_status(Common::get_real(self, vrs, out))
+    }
+    fn read_ints(&mut self, vrs: &[u32], out: &mut [i32]) -> cosim::Status {
+        fmi_status(self.get_integer(vrs, out))
+    }
+    fn read_enums(&mut self, vrs: &[u32], v2: &mut [i32], _: &mut [i64]) -> cosim::Status {
+        fmi_status(self.get_integer(vrs, v2))
+    }
+    fn read_bools(&mut self, vrs: &[u32], v2: &mut [i32], _: &mut [bool]) -> cosim::Status {
+        fmi_status(self.get_boolean(vrs, v2))
+    }
+}
+
+impl ReadOutputs for Fmi3Me {
+    fn read_reals(&mut self, vrs: &[u32], out: &mut [f64]) -> cosim::Status {
+        fmi3_status(self.calling().get_float64(vrs, out))
+    }
+    fn read_ints(&mut self, vrs: &[u32], out: &mut [i32]) -> cosim::Status {
+        fmi3_status(self.calling().get_int32(vrs, out))
+    }
+    fn read_enums(&mut self, vrs: &[u32], _: &mut [i32], v3: &mut [i64]) -> cosim::Status {
+        fmi3_status(self.calling().get_int64(vrs, v3))
+    }
+    fn read_bools(&mut self, vrs: &[u32], _: &mut [i32], v3: &mut [bool]) -> cosim::Status {
+        fmi3_status(self.calling().get_boolean(vrs, v3))
     }
 }
 
@@ -151,7 +192,7 @@ impl OutSet {
 
     /// Read every output and append them to `data`; a failed call: its status, the call
     /// and its arguments.
-    fn read_into<S: ReadOutputs>(
+    fn read_into<S: ReadOutputs + Slave>(
         &mut self,
         inst: &mut S,
         data: &mut Vec<f64>,
@@ -235,7 +276,11 @@ pub(crate) struct Recorder<'a> {
 
 impl Recorder<'_> {
     /// Append the row at `t`; a failed Get or a non-finite value ends the run.
-    fn record<S: ReadOutputs>(&mut self, t: f64, slaves: &mut [&mut S]) -> Result<(), Failure> {
+    fn record<S: ReadOutputs + Slave>(
+        &mut self,
+        t: f64,
+        slaves: &mut [&mut S],
+    ) -> Result<(), Failure> {
         let data = &mut self.data;
         let row_start = data.len();
         data.push(t);
@@ -278,7 +323,7 @@ impl Recorder<'_> {
     }
 }
 
-impl<S: ReadOutputs> Observer<S> for Recorder<'_> {
+impl<S: ReadOutputs + Slave> Observer<S> for Recorder<'_> {
     #[inline]
     fn observe(
         &mut self,
@@ -512,6 +557,10 @@ pub fn scenario_json(sc: &crate::Scenario) -> Value {
         sec.insert("parameters".into(), Value::Object(params));
         if let Some(p) = &section.preset {
             sec.insert("preset".into(), json!(p));
+        }
+        if let crate::Interface::ModelExchange { tolerance } = section.interface {
+            sec.insert("interface".into(), json!("model-exchange"));
+            sec.insert("tolerance".into(), json!(tolerance));
         }
         m.insert(name.clone(), Value::Object(sec));
     }

@@ -16,7 +16,8 @@ pub const DEFAULT_SYSTEM: &str = "systems/quadrotor.json";
 /// components take a `preset`.
 pub const PRESETS_MODEL: &str = "QuadrotorController";
 
-/// A component's section of a scenario: `<name>: {"parameters": {...}, "preset": ...}`.
+/// A component's section of a scenario: `<name>: {"parameters": {...}, "preset": ...,
+/// "interface": ..., "tolerance": ...}`.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Section {
     /// A preset of `fmu-controller/presets/<name>.json`, applied before `parameters` (only
@@ -24,6 +25,68 @@ pub struct Section {
     pub preset: Option<String>,
     /// Start values by name (JSON values, type-checked against modelDescription.xml).
     pub parameters: Vec<(String, Value)>,
+    /// The FMU interface the component flies with (`"interface"`).
+    pub interface: Interface,
+}
+
+/// `"interface"` of a component's section: the FMU's Co-Simulation (the default) or its
+/// Model Exchange integrated by the master (docs/scenario-format.md "Model Exchange").
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub enum Interface {
+    #[default]
+    CoSimulation,
+    /// The integrator's relative tolerance (`"tolerance"`; absolute: tolerance x nominal).
+    ModelExchange { tolerance: f64 },
+}
+
+/// The integrator's relative tolerance when `"tolerance"` is not given.
+pub const DEFAULT_TOLERANCE: f64 = 1e-8;
+
+/// The keys of every component's section (besides a `preset` of [`PRESETS_MODEL`]'s).
+pub const SECTION_KEYS: [&str; 3] = ["parameters", "interface", "tolerance"];
+
+impl Interface {
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Interface::CoSimulation => "co-simulation",
+            Interface::ModelExchange { .. } => "model-exchange",
+        }
+    }
+
+    /// `"interface"` and `"tolerance"` of the section `c` of component `name`.
+    fn parse(c: &Map<String, Value>, name: &str) -> Result<Interface, Error> {
+        let kind = match c.get("interface") {
+            None => "co-simulation",
+            Some(v) => as_str(v, &format!("{name}.interface"))?,
+        };
+        match kind {
+            "co-simulation" => {
+                if c.contains_key("tolerance") {
+                    return Err(err(format!(
+                        "{name}.tolerance: only a component with \"interface\": \"model-exchange\" \
+                         takes a tolerance (co-simulation: the FMU's own fixed-step solver)"
+                    )));
+                }
+                Ok(Interface::CoSimulation)
+            }
+            "model-exchange" => {
+                let tolerance = match c.get("tolerance") {
+                    None => DEFAULT_TOLERANCE,
+                    Some(v) => as_f64(v, &format!("{name}.tolerance"))?,
+                };
+                if !(tolerance > 0.0 && tolerance < 1.0) {
+                    return Err(err(format!(
+                        "{name}.tolerance must be > 0 and < 1 (the integrator's relative \
+                         tolerance), got {tolerance}"
+                    )));
+                }
+                Ok(Interface::ModelExchange { tolerance })
+            }
+            other => Err(err(format!(
+                "{name}.interface must be \"co-simulation\" or \"model-exchange\", got {other:?}"
+            ))),
+        }
+    }
 }
 
 /// The system file a scenario names: relative to the scenario file's folder `dir` (a dict's:
@@ -510,15 +573,18 @@ impl Scenario {
             let what = format!("\"{name}\"");
             let c = as_object(v, &what)?;
             if model == PRESETS_MODEL {
-                check_keys(c, &what, &["preset", "parameters"])?;
+                let mut known = vec!["preset"];
+                known.extend(SECTION_KEYS);
+                check_keys(c, &what, &known)?;
             } else if c.contains_key("preset") {
                 return Err(err(format!(
                     "{name}.preset: component {name} ({model}) has no presets (the presets of \
                      fmu-controller/presets are {PRESETS_MODEL}'s)"
                 )));
             } else {
-                check_keys(c, &what, &["parameters"])?;
+                check_keys(c, &what, &SECTION_KEYS)?;
             }
+            section.interface = Interface::parse(c, name)?;
             match c.get("preset") {
                 None | Some(Value::Null) => {}
                 Some(v) => section.preset = Some(as_str(v, &format!("{name}.preset"))?.to_string()),

@@ -9,8 +9,8 @@ use std::path::PathBuf;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
-use cosim::{Fmi3Slave, Links, Slave, Status, System};
-use fmi::fmi2::instance::{Common, InstanceCS};
+use cosim::{Fmi3Me, Fmi3Slave, Links, MeSlave, MeStats, Slave, Status, System};
+use fmi::fmi2::instance::{Common, InstanceCS, InstanceME};
 use fmi::fmi3::Fmi3Model;
 
 use crate::fmu::Import;
@@ -97,6 +97,10 @@ pub struct Run {
     pub identifiers: Vec<String>,
     /// The FMI versions (2 or 3) of the components.
     pub fmi_versions: Vec<u8>,
+    /// The interface each component flew with.
+    pub interfaces: Vec<crate::Interface>,
+    /// What the integrator did, for each component flown as Model Exchange.
+    pub me_stats: Vec<Option<MeStats>>,
 }
 
 impl Run {
@@ -132,12 +136,16 @@ impl Run {
 /// that their log lines stay apart.
 static SESSIONS: AtomicUsize = AtomicUsize::new(0);
 
-/// An instance of either FMI version (one per component of a session, never moved while
-/// flying: the variants' sizes do not matter). The loop steps them as `&mut [&mut Inst]`.
+/// An instance of either FMI version, Co-Simulation or Model Exchange (one per component of
+/// a session, never moved while flying: the variants' sizes do not matter). The loop steps
+/// them as `&mut [&mut Inst]`; a Model Exchange instance is stepped by [`MeSlave`], which
+/// integrates it (the loop does not know).
 #[allow(clippy::large_enum_variant)]
 pub(crate) enum Inst {
     V2(InstanceCS),
     V3(Fmi3Slave),
+    Me2(MeSlave<InstanceME>),
+    Me3(MeSlave<Fmi3Me>),
 }
 
 impl Inst {
@@ -146,73 +154,95 @@ impl Inst {
         match self {
             Inst::V2(i) => Common::reset(i).is_ok(),
             Inst::V3(s) => fmi::fmi3::Common::reset(s.calling()).is_ok(),
+            Inst::Me2(m) => Common::reset(&mut m.inst).is_ok(),
+            Inst::Me3(m) => fmi::fmi3::Common::reset(m.inst.calling()).is_ok(),
+        }
+    }
+
+    /// The interface of this instance: Model Exchange or not.
+    fn is_me(&self) -> bool {
+        matches!(self, Inst::Me2(_) | Inst::Me3(_))
+    }
+
+    /// A Model Exchange instance: its counters to zero and the tolerance of the next flight.
+    fn restart(&mut self, tolerance: f64) {
+        match self {
+            Inst::Me2(m) => m.restart(tolerance),
+            Inst::Me3(m) => m.restart(tolerance),
+            _ => {}
+        }
+    }
+
+    /// What the integrator did (Model Exchange only).
+    fn me_stats(&self) -> Option<MeStats> {
+        match self {
+            Inst::Me2(m) => Some(m.stats()),
+            Inst::Me3(m) => Some(m.stats()),
+            _ => None,
         }
     }
 
     /// FMI 3.0 with logging off: switch on the FMU's status categories, so that its warnings
     /// and errors reach the log (an FMU that refuses keeps its silence; nothing else changes).
     fn status_logging(&mut self, categories: &[String]) {
-        if let (Inst::V3(s), false) = (self, categories.is_empty()) {
-            let cats: Vec<&str> = categories.iter().map(String::as_str).collect();
-            let _ = fmi::fmi3::Common::set_debug_logging(s.calling(), true, &cats);
+        if categories.is_empty() {
+            return;
+        }
+        let cats: Vec<&str> = categories.iter().map(String::as_str).collect();
+        match self {
+            Inst::V3(s) => {
+                let _ = fmi::fmi3::Common::set_debug_logging(s.calling(), true, &cats);
+            }
+            Inst::Me3(m) => {
+                let _ = fmi::fmi3::Common::set_debug_logging(m.inst.calling(), true, &cats);
+            }
+            _ => {}
         }
     }
 }
 
+/// The loop's calls on the instance of any variant.
+macro_rules! each {
+    ($self:expr, $i:ident => $e:expr) => {
+        match $self {
+            Inst::V2($i) => $e,
+            Inst::V3($i) => $e,
+            Inst::Me2($i) => $e,
+            Inst::Me3($i) => $e,
+        }
+    };
+}
+
 impl Slave for Inst {
     fn fmi3(&self) -> bool {
-        matches!(self, Inst::V3(_))
+        matches!(self, Inst::V3(_) | Inst::Me3(_))
     }
     fn setup_experiment(&mut self, start: f64, stop: f64) -> Status {
-        match self {
-            Inst::V2(i) => Slave::setup_experiment(i, start, stop),
-            Inst::V3(i) => Slave::setup_experiment(i, start, stop),
-        }
+        each!(self, i => Slave::setup_experiment(i, start, stop))
     }
     fn set_start(&mut self, vr: u32, value: Typed) -> Status {
-        match self {
-            Inst::V2(i) => Slave::set_start(i, vr, value),
-            Inst::V3(i) => Slave::set_start(i, vr, value),
-        }
+        each!(self, i => Slave::set_start(i, vr, value))
     }
     fn enter_initialization_mode(&mut self) -> Status {
-        match self {
-            Inst::V2(i) => Slave::enter_initialization_mode(i),
-            Inst::V3(i) => Slave::enter_initialization_mode(i),
-        }
+        each!(self, i => Slave::enter_initialization_mode(i))
     }
     fn exit_initialization_mode(&mut self) -> Status {
-        match self {
-            Inst::V2(i) => Slave::exit_initialization_mode(i),
-            Inst::V3(i) => Slave::exit_initialization_mode(i),
-        }
+        each!(self, i => Slave::exit_initialization_mode(i))
     }
     #[inline(always)]
     fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Status {
-        match self {
-            Inst::V2(i) => Slave::get_real(i, vrs, out),
-            Inst::V3(i) => Slave::get_real(i, vrs, out),
-        }
+        each!(self, i => Slave::get_real(i, vrs, out))
     }
     #[inline(always)]
     fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
-        match self {
-            Inst::V2(i) => Slave::set_real(i, vrs, values),
-            Inst::V3(i) => Slave::set_real(i, vrs, values),
-        }
+        each!(self, i => Slave::set_real(i, vrs, values))
     }
     #[inline(always)]
     fn do_step(&mut self, t: f64, h: f64) -> Status {
-        match self {
-            Inst::V2(i) => Slave::do_step(i, t, h),
-            Inst::V3(i) => Slave::do_step(i, t, h),
-        }
+        each!(self, i => Slave::do_step(i, t, h))
     }
     fn terminate(&mut self) -> Status {
-        match self {
-            Inst::V2(i) => Slave::terminate(i),
-            Inst::V3(i) => Slave::terminate(i),
-        }
+        each!(self, i => Slave::terminate(i))
     }
 }
 
@@ -231,12 +261,20 @@ struct Slot {
 }
 
 impl Slot {
-    /// Ready for a flight: reset (`true`), or freed and made anew (`false`).
-    fn prepare(&mut self, logging: bool) -> Result<bool, Error> {
+    /// Ready for a flight with `interface`: reset (`true`), or freed and made anew
+    /// (`false`; also when the instance is of the other interface).
+    fn prepare(&mut self, logging: bool, interface: crate::Interface) -> Result<bool, Error> {
         fmulog::take(&self.name); // nothing before this flight belongs to it
+        let tolerance = match interface {
+            crate::Interface::ModelExchange { tolerance } => Some(tolerance),
+            crate::Interface::CoSimulation => None,
+        };
         if let (Some(inst), false) = (self.inst.as_mut(), self.errored) {
-            if inst.reset() {
+            if inst.is_me() == tolerance.is_some() && inst.reset() {
                 fmulog::take(&self.name);
+                if let Some(tol) = tolerance {
+                    inst.restart(tol);
+                }
                 if !logging {
                     inst.status_logging(&self.fmu.status_categories);
                 }
@@ -246,14 +284,41 @@ impl Slot {
         self.inst = None; // fmi2FreeInstance
         self.errored = false;
         fmulog::take(&self.name);
-        let made = match &self.fmu.import {
-            Import::V2(imp) => imp.instantiate_cs(&self.name, false, logging).map(Inst::V2),
-            Import::V3(imp) => {
+        let made = match (&self.fmu.import, tolerance, self.fmu.me) {
+            (Import::V2(imp), None, _) => {
+                imp.instantiate_cs(&self.name, false, logging).map(Inst::V2)
+            }
+            (Import::V3(imp), None, _) => {
                 let id = FMI3_IDS.fetch_add(1, Ordering::Relaxed);
                 fmulog::name_fmi3_instance(id, &self.name);
                 imp.instantiate_cs(&self.name, false, logging, false, false, &[])
                     .map(|i| Inst::V3(Fmi3Slave::new(i, id, self.fmu.enum_vrs())))
             }
+            (Import::V2(imp), Some(tol), Some(me)) => {
+                imp.instantiate_me(&self.name, false, logging).map(|i| {
+                    Inst::Me2(MeSlave::new(
+                        i,
+                        me.states,
+                        me.event_indicators,
+                        tol,
+                        me.needs_completed_step,
+                    ))
+                })
+            }
+            (Import::V3(imp), Some(tol), Some(me)) => {
+                let id = FMI3_IDS.fetch_add(1, Ordering::Relaxed);
+                fmulog::name_fmi3_instance(id, &self.name);
+                imp.instantiate_me(&self.name, false, logging).map(|i| {
+                    Inst::Me3(MeSlave::new(
+                        Fmi3Me::new(i, id, self.fmu.enum_vrs()),
+                        me.states,
+                        me.event_indicators,
+                        tol,
+                        me.needs_completed_step,
+                    ))
+                })
+            }
+            (_, Some(_), None) => return Err(self.no_me()),
         };
         match made {
             Ok(mut i) => {
@@ -269,10 +334,10 @@ impl Slot {
                     path: self.fmu.path.clone(),
                     msg: format!(
                         "{} failed (returned NULL){}",
-                        if self.fmu.fmi_version() == 3 {
-                            "fmi3InstantiateCoSimulation"
-                        } else {
-                            "fmi2Instantiate"
+                        match (self.fmu.fmi_version(), tolerance.is_some()) {
+                            (3, false) => "fmi3InstantiateCoSimulation",
+                            (3, true) => "fmi3InstantiateModelExchange",
+                            _ => "fmi2Instantiate",
                         },
                         fmulog::take(&self.name)
                             .messages
@@ -282,6 +347,22 @@ impl Slot {
                     ),
                 })
             }
+        }
+    }
+}
+
+impl Slot {
+    /// The refusal of `"interface": "model-exchange"` for an FMU without it.
+    fn no_me(&self) -> Error {
+        Error::Fmu {
+            path: self.fmu.path.clone(),
+            msg: format!(
+                "component {:?} asks for \"interface\": \"model-exchange\", but this FMU \
+                 ({}) has no ModelExchange interface (its modelDescription.xml has no \
+                 <ModelExchange> element); fly it as \"co-simulation\"",
+                self.fmu.role,
+                self.fmu.model_identifier()
+            ),
         }
     }
 }
@@ -477,9 +558,26 @@ impl Session {
         self.flights += 1;
         let t_run = Instant::now();
         let logging = self.opts.fmu_logging;
+        let interfaces: Vec<crate::Interface> = self
+            .system
+            .components
+            .iter()
+            .map(|c| {
+                plan.sc
+                    .section(&c.name)
+                    .map(|s| s.interface)
+                    .unwrap_or_default()
+            })
+            .collect();
+        // every refusal before any instance is made
+        for (slot, itf) in self.slots.iter().zip(&interfaces) {
+            if matches!(itf, crate::Interface::ModelExchange { .. }) && slot.fmu.me.is_none() {
+                return Err(slot.no_me());
+            }
+        }
         let mut reused = true;
-        for slot in &mut self.slots {
-            reused &= slot.prepare(logging)?;
+        for (slot, itf) in self.slots.iter_mut().zip(&interfaces) {
+            reused &= slot.prepare(logging, *itf)?;
         }
         let mut insts: Vec<&mut Inst> = self
             .slots
@@ -491,6 +589,7 @@ impl Session {
         let external = |t: f64| reference.eval(t);
         let external = reference.is_external().then_some(&external);
         let outcome = cosim::run(&setup, &mut insts, external, &mut rec);
+        let me_stats = insts.iter().map(|i| i.me_stats()).collect();
         drop(insts);
         let wall_time = t_run.elapsed();
         let logs: Vec<fmulog::Captured> =
@@ -568,6 +667,8 @@ impl Session {
                 .map(|s| s.fmu.model_identifier().to_string())
                 .collect(),
             fmi_versions: self.slots.iter().map(|s| s.fmu.fmi_version()).collect(),
+            interfaces,
+            me_stats,
         })
     }
 }
