@@ -392,7 +392,7 @@ impl<I: MeInstance> MeSlave<I> {
         });
         let tol = self.tolerance;
         let h0 = if self.h_last > 0.0 {
-            self.h_last.min(span)
+            (2.0 * self.h_last).min(span)
         } else {
             0.0
         };
@@ -416,9 +416,10 @@ impl<I: MeInstance> MeSlave<I> {
         );
         let result = solver.integrate();
         drop(solver);
-        let c = core.into_inner();
-        let (status, stop, t_a, last_h) = (c.status, c.stop, c.t_a, c.last_h);
-        drop(c);
+        let (status, stop, t_a, last_h) = {
+            let c = core.into_inner();
+            (c.status, c.stop, c.t_a, c.last_h)
+        };
         self.y = y_a;
         self.t = t_a;
         if last_h > 0.0 && stop == Stop::Reached {

@@ -34,7 +34,7 @@ mod tracking;
 
 pub use cosim::Typed;
 pub use error::Error;
-pub use fmu::{Fmu, Kind, MeInfo, Var};
+pub use fmu::{Fmu, Import, Kind, MeInfo, Var};
 pub use fmulog::Message;
 pub use output::{
     summary_json, verdict_json, verdict_line, write_csv, write_outputs, write_table_csv,

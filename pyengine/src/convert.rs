@@ -324,6 +324,24 @@ pub fn flight_dict(py: Python<'_>, flight: Flight) -> PyResult<Bound<'_, PyDict>
         first.set_item(role, fw)?;
     }
 
+    // what the integrator did, for each component flown as Model Exchange
+    let me = PyDict::new(py);
+    for (role, st) in run.names.iter().zip(&run.me_stats) {
+        if let Some(st) = st {
+            let m = PyDict::new(py);
+            m.set_item("steps", st.steps)?;
+            m.set_item("rejected", st.rejected)?;
+            m.set_item("evaluations", st.evaluations)?;
+            m.set_item("restarts", st.restarts)?;
+            m.set_item("input_events", st.input_events)?;
+            m.set_item("time_events", st.time_events)?;
+            m.set_item("state_events", st.state_events)?;
+            m.set_item("step_events", st.step_events)?;
+            me.set_item(role, m)?;
+        }
+    }
+    d.set_item("me_stats", me)?;
+
     let (nrows, ncols) = (run.nrows(), run.ncols());
     d.set_item("columns", &run.header)?;
     d.set_item("ok", run.failure.is_none())?;
