@@ -352,18 +352,17 @@ impl Slot {
 }
 
 impl Slot {
-    /// The refusal of `"interface": "model-exchange"` for an FMU without it.
+    /// The refusal of `"interface": "model-exchange"` for an FMU without it: a scenario
+    /// error (the key is refused), naming the FMU file, the component and the model.
     fn no_me(&self) -> Error {
-        Error::Fmu {
-            path: self.fmu.path.clone(),
-            msg: format!(
-                "component {:?} asks for \"interface\": \"model-exchange\", but this FMU \
-                 ({}) has no ModelExchange interface (its modelDescription.xml has no \
-                 <ModelExchange> element); fly it as \"co-simulation\"",
-                self.fmu.role,
-                self.fmu.model_identifier()
-            ),
-        }
+        Error::Scenario(format!(
+            "{}: component {:?} asks for \"interface\": \"model-exchange\", but this FMU ({}) \
+             has no ModelExchange interface (its modelDescription.xml has no <ModelExchange> \
+             element); fly it as \"co-simulation\"",
+            self.fmu.path.display(),
+            self.fmu.role,
+            self.fmu.model_identifier()
+        ))
     }
 }
 

@@ -114,8 +114,8 @@ fn model_exchange_for_the_controller_is_refused() {
         )
         .unwrap();
         match master::run(&sc, &options(version)) {
-            Err(Error::Fmu { path, msg }) => {
-                assert!(path.ends_with("QuadrotorController.fmu"), "{path:?}");
+            Err(Error::Scenario(msg)) => {
+                assert!(msg.contains("QuadrotorController.fmu: component"), "{msg}");
                 assert!(
                     msg.contains("\"controller\"")
                         && msg.contains("QuadrotorController")
@@ -155,9 +155,10 @@ fn the_interface_keys_are_checked() {
 
 /// The plant alone from the ground, rotor commands piecewise constant (0.9 hover speed:
 /// resting; 1.05 from 0.5 s: lift-off; 0.95 from 2 s: descent, touchdown near 4.96 s),
-/// stepped at 1 ms through `MeSlave` and as Co-Simulation: lift-off and touchdown are state
-/// events of the ME slave, and the positions agree to 1e-6 m throughout (vertical flight: both
-/// land at z = 0).
+/// stepped at 1 ms through `MeSlave` and as Co-Simulation: the touchdown is a state event of
+/// the ME slave, located by bisection (the lift-off happens in the event iteration of the input
+/// event at 0.5 s, where the commands jump), and the positions agree to 1e-6 m throughout
+/// (vertical flight: both land at z = 0).
 #[test]
 fn take_off_and_landing_through_the_me_slave() {
     for version in [2u8, 3] {
@@ -255,8 +256,10 @@ fn take_off_and_landing_through_the_me_slave() {
         assert!((4.9..5.0).contains(&landed), "touchdown at {landed}");
         assert_eq!(b[2], 0.0, "on the ground at the end");
         let st = me.stats();
-        // lift-off and touchdown (and the step off exactly z = 0: the indicator leaves 0)
-        assert!(st.state_events >= 2, "{st:?}");
+        // the touchdown, and the first step after the lift-off: event_ground is z = 0 exactly
+        // there (domain z <= 0) and z > 0 one step later, a change of domain by FMI's rule
+        // (CVode's root finding, fmpy's master, ignores a root at the start of an interval)
+        assert_eq!(st.state_events, 2, "{st:?}");
         cs.terminate();
         me.slave().terminate();
     }

@@ -30,13 +30,14 @@ from pathlib import Path
 from fmpy import calloc, extract, free, read_model_description
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import (
+    FMU2Model,
     FMU2Slave,
     fmi2CallbackAllocateMemoryTYPE,
     fmi2CallbackFreeMemoryTYPE,
     fmi2CallbackFunctions,
     fmi2CallbackLoggerTYPE,
 )
-from fmpy.fmi3 import FMU3Slave
+from fmpy.fmi3 import FMU3Model, FMU3Slave
 from fmpy.logging import addLoggerProxy
 
 STATUS_SUFFIXES = ["OK", "Warning", "Discard", "Error", "Fatal", "Pending"]
@@ -248,7 +249,7 @@ class Fmi2Api:
     Boolean), ``do_step(c, t, h, noSetFMUStatePriorToCurrentPoint) -> status`` (the raw
     functions themselves: no extra Python call per FMI call)."""
 
-    version, prefix, slave_class = "2.0", "fmi2", FMU2Slave
+    version, prefix, slave_class, model_class = "2.0", "fmi2", FMU2Slave, FMU2Model
     # kind -> (the type's name in the call, the C element type)
     TYPES = {"Real": ("Real", ctypes.c_double), "Integer": ("Integer", ctypes.c_int),
              "Enumeration": ("Integer", ctypes.c_int), "Boolean": ("Boolean", ctypes.c_int)}
@@ -310,7 +311,7 @@ class Fmi3Api:
     (``log_categories``, from the modelDescription) are switched on with fmi3SetDebugLogging,
     after the instantiation and after each fmi3Reset (which restores the instantiation's)."""
 
-    version, prefix, slave_class = "3.0", "fmi3", FMU3Slave
+    version, prefix, slave_class, model_class = "3.0", "fmi3", FMU3Slave, FMU3Model
     STATUS_CATEGORIES = ("logStatusWarning", "logStatusDiscard", "logStatusError")
     TYPES = {"Real": ("Float64", ctypes.c_double), "Integer": ("Int32", ctypes.c_int32),
              "Enumeration": ("Int64", ctypes.c_int64), "Boolean": ("Boolean", ctypes.c_bool)}
@@ -359,16 +360,24 @@ class Fmi3Api:
         name, ctype = self.TYPES[kind]
         return f"fmi3Set{name}", self._raw(f"fmi3Set{name}"), ctype
 
-    instantiate_name = "fmi3InstantiateCoSimulation"
+    @property
+    def instantiate_name(self):
+        return ("fmi3InstantiateModelExchange" if isinstance(self.fmu, FMU3Model)
+                else "fmi3InstantiateCoSimulation")
 
     def instantiate(self):
-        """fmi3InstantiateCoSimulation with this instance's logMessage callback (fmpy keeps
-        it alive; raises when it returns NULL)."""
+        """fmi3InstantiateCoSimulation (or, for a Model Exchange instance,
+        fmi3InstantiateModelExchange) with this instance's logMessage callback (fmpy keeps it
+        alive; raises when it returns NULL)."""
         logger = self.logger
-        self.fmu.instantiate(visible=False, loggingOn=False, eventModeUsed=False,
-                             earlyReturnAllowed=False,
-                             logMessage=lambda _env, status, category, message: logger.add(
-                                 status, _dec(category), _dec(message)))
+
+        def log(_env, status, category, message):
+            logger.add(status, _dec(category), _dec(message))
+        if isinstance(self.fmu, FMU3Model):
+            self.fmu.instantiate(visible=False, loggingOn=False, logMessage=log)
+        else:
+            self.fmu.instantiate(visible=False, loggingOn=False, eventModeUsed=False,
+                                 earlyReturnAllowed=False, logMessage=log)
         self.select_categories(self.fmu.component)
 
     def select_categories(self, c):
@@ -502,6 +511,8 @@ class Slave:
     ``f_get_real(c, vrs, n, buf)``, ``f_set_real(c, vrs, n, buf)``, ``f_do_step(c, t, h, 1)``,
     named ``n_get_real``, ``n_set_real``, ``n_do_step`` in error messages."""
 
+    model_exchange = False   # the instance's interface (MeSlave: Model Exchange)
+
     def __init__(self, info: FMUInfo, role: str, instance_name: str | None = None):
         self.info, self.role = info, role
         md = info.model_description
@@ -509,10 +520,12 @@ class Slave:
         self.logger = Logger(prefix=api_class.prefix)
         _COUNTER[0] += 1
         self.instance_name = instance_name or f"{role}-{_COUNTER[0]}"
-        ident = md.coSimulation.modelIdentifier
+        me = self.model_exchange
+        ident = (md.modelExchange if me else md.coSimulation).modelIdentifier
         lib = fmi2_library_path(info.unzipdir, ident) if api_class is Fmi2Api else None
         check_binary(info, lib or library_path(info))
-        self.fmu = api_class.slave_class(guid=md.guid, unzipDirectory=info.unzipdir,
+        fmu_class = api_class.model_class if me else api_class.slave_class
+        self.fmu = fmu_class(guid=md.guid, unzipDirectory=info.unzipdir,
                                          modelIdentifier=ident, instanceName=self.instance_name,
                                          **({"libraryPath": lib} if lib else {}))
         extra = {"log_categories": [c.name for c in md.logCategories]} \
@@ -644,3 +657,220 @@ class Slave:
     def do_step(self, t: float, h: float):
         self._check(self.n_do_step, f"(currentCommunicationPoint={t!r}, communicationStepSize={h!r})",
                     self.f_do_step, self.c, t, h, 1)
+
+
+DEFAULT_TOLERANCE = 1e-8   # the integrator's relative tolerance when a scenario gives none
+
+
+def _close(a: float, b: float) -> bool:
+    """Two times are the same instant (as fmpy's ME loop compares them)."""
+    return abs(a - b) <= 1e-12 * max(1.0, abs(a), abs(b))
+
+
+def _cvode_counters():
+    """CVodeGetNumSteps and CVodeGetNumRhsEvals of the SUNDIALS library fmpy ships (its
+    wrapper leaves them out)."""
+    from fmpy.sundials.libraries import sundials_cvode
+    fs = []
+    for name in ("CVodeGetNumSteps", "CVodeGetNumRhsEvals"):
+        fn = getattr(sundials_cvode, name)
+        fn.argtypes = [ctypes.c_void_p, ctypes.POINTER(ctypes.c_long)]
+        fn.restype = ctypes.c_int
+        fs.append(fn)
+    return fs
+
+
+def _cvode_set_stop_time():
+    """CVodeSetStopTime of the SUNDIALS library fmpy ships (its wrapper leaves it out)."""
+    from fmpy.sundials.libraries import sundials_cvode
+    from fmpy.sundials.sundials_types import sunrealtype
+    fn = sundials_cvode.CVodeSetStopTime
+    fn.argtypes = [ctypes.c_void_p, sunrealtype]
+    fn.restype = ctypes.c_int
+    return fn
+
+
+class _Held:
+    """The solver's input hook: the inputs are held over each communication step."""
+
+    def apply(self, *args, **kwargs):
+        pass
+
+
+class MeSlave(Slave):
+    """One Model Exchange instance of an FMU (FMI 2.0 ``FMU2Model`` or 3.0 ``FMU3Model``)
+    behind the step interface of :class:`Slave`: the loop calls ``f_do_step(c, t, h, 1)``,
+    ``f_get_real`` and ``f_set_real`` as for a co-simulation slave, and does not know
+    (docs/scenario-format.md "Model Exchange").
+
+    ``f_do_step`` integrates the FMU over ``[t, t + h]`` with fmpy's CVode wrapper
+    (``fmpy.sundials.CVodeSolver``: BDF, relative tolerance ``tolerance``, absolute tolerance
+    ``tolerance`` x the FMU's nominals, root finding on the event indicators), following the
+    event handling of fmpy's own ME loop (``fmpy.simulation.simulateME``): integration ends
+    at time events (``nextEventTime``) and at located state events, ``CompletedIntegratorStep``
+    after each solver call, then event mode, ``NewDiscreteStates`` / ``UpdateDiscreteStates``
+    until no new, continuous-time mode and a solver reset. ``f_set_real`` in continuous-time
+    mode (the inputs set at a communication point) is an external event: event mode first,
+    the event iteration at the next step. ``terminateSimulation`` ends the flight (status
+    :data:`TERMINATED`)."""
+
+    model_exchange = True
+    _set_stop = None   # CVodeSetStopTime, loaded with the first solver
+
+    def __init__(self, info: FMUInfo, role: str, instance_name: str | None = None):
+        super().__init__(info, role, instance_name)
+        md = info.model_description
+        self.tolerance = DEFAULT_TOLERANCE
+        self.nx = md.numberOfContinuousStates
+        self.nz = md.numberOfEventIndicators
+        self.needs_completed = bool(md.modelExchange.needsCompletedIntegratorStep)
+        self.is3 = self.api.version == "3.0"
+        self.mode = "setup"
+        self.time = 0.0
+        self.next_event = None
+        self.solver = None
+        self.stats = {}
+        raw_set = self.f_set_real
+        fmu = self.fmu
+
+        def set_real(c, vrs, n, buf):
+            if self.mode == "continuous":
+                # a continuous input changes at a sample instant: an external event
+                try:
+                    fmu.enterEventMode()
+                except FMICallException as e:
+                    return e.status
+                self.mode = "event"
+                self.stats["input_events"] += 1
+            return raw_set(c, vrs, n, buf)
+        self.f_set_real = set_real
+        self.f_do_step = self._do_step
+
+    def _reset_stats(self):
+        self.stats = dict(steps=0, evaluations=0, calls=0, input_events=0, time_events=0,
+                          state_events=0, step_events=0)
+
+    def _tally(self):
+        """Add the solver's counters since its last (re)initialization to the stats."""
+        if self.solver is None:
+            return
+        if not hasattr(MeSlave, "_counters"):
+            MeSlave._counters = _cvode_counters()
+        n = ctypes.c_long()
+        for key, fn in zip(("steps", "evaluations"), MeSlave._counters):
+            if fn(self.solver.cvode_mem, ctypes.byref(n)) == 0:
+                self.stats[key] += n.value
+
+    def me_stats(self) -> dict:
+        """What the integration of this flight did: CVode's steps and derivative
+        evaluations, solver calls, and the events by kind."""
+        saved = dict(self.stats)
+        self._tally()
+        out, self.stats = self.stats, saved
+        return out
+
+    def reset(self) -> bool:
+        self.solver = None
+        self.mode = "setup"
+        return super().reset()
+
+    def free_instance(self):
+        self.solver = None
+        super().free_instance()
+
+    def setup_experiment(self, start_time: float, stop_time: float):
+        self.time, self.next_event, self.mode = start_time, None, "setup"
+        self._reset_stats()
+        super().setup_experiment(start_time, stop_time)
+
+    def exit_initialization_mode(self):
+        super().exit_initialization_mode()
+        # the FMU is in event mode: the initial event iteration, continuous time, the solver
+        self.mode = "event"
+        st = self._event_iteration()
+        if st:
+            self.fail(self.api.prefix + ("UpdateDiscreteStates" if self.is3
+                                         else "NewDiscreteStates"), st)
+        from fmpy.sundials import CVodeSolver
+        if MeSlave._set_stop is None:
+            MeSlave._set_stop = _cvode_set_stop_time()
+        f = self.fmu
+        self.solver = CVodeSolver(
+            nx=self.nx, nz=self.nz, get_x=f.getContinuousStates, set_x=f.setContinuousStates,
+            get_dx=f.getContinuousStateDerivatives if self.is3 else f.getDerivatives,
+            get_z=f.getEventIndicators, get_nominals=f.getNominalsOfContinuousStates,
+            set_time=f.setTime, input=_Held(), startTime=self.time,
+            relativeTolerance=self.tolerance)
+
+    def _event_iteration(self) -> int:
+        """In event mode: NewDiscreteStates / UpdateDiscreteStates until no new, then
+        continuous-time mode; the status (TERMINATED for terminateSimulation)."""
+        f = self.fmu
+        try:
+            need, terminate = True, False
+            while need and not terminate:
+                r = f.updateDiscreteStates() if self.is3 else f.newDiscreteStates()
+                need, terminate = r[0], r[1]
+                self.next_event = r[5] if r[4] else None
+            if terminate:
+                self.mode = "terminated"
+                return TERMINATED
+            f.enterContinuousTimeMode()
+        except FMICallException as e:
+            return e.status
+        self.mode = "continuous"
+        return 0
+
+    def _do_step(self, c, t, h, _no_set_prior):
+        """Integrate over [t, t + h] (the raw step of the loop: a status as int)."""
+        if self.mode == "terminated":
+            return TERMINATED
+        f, solver = self.fmu, self.solver
+        set_stop = MeSlave._set_stop
+        try:
+            if self.mode == "event":
+                st = self._event_iteration()
+                if st:
+                    return st
+                self._tally()
+                solver.reset(self.time)
+            t_end = t + h
+            time = max(self.time, t)
+            while time < t_end and not _close(time, t_end):
+                t_next = t_end
+                te = self.next_event
+                if te is not None and t_next > te and not _close(t_next, te):
+                    t_next = te
+                time_event = te is not None and _close(t_next, te)
+                # CVode must not step past the end: the FMU's derivatives there may already be
+                # those after the event (a disturbance jump), and the interpolation back to
+                # t_next would carry them (fmpy's own loop lets CVode overshoot)
+                set_stop(solver.cvode_mem, t_next)
+                _, roots, time = solver.step(time, t_next)
+                state_event = bool(roots.any())   # (not CVode's return at the stop time)
+                self.stats["calls"] += 1
+                f.setTime(time)
+                step_event = False
+                if self.needs_completed:
+                    step_event, terminate = f.completedIntegratorStep()
+                    if terminate:
+                        self.mode = "terminated"
+                        return TERMINATED
+                time_event = time_event and _close(time, t_next)
+                if time_event or state_event or step_event:
+                    self.stats["time_events"] += time_event
+                    self.stats["state_events"] += bool(state_event)
+                    self.stats["step_events"] += bool(step_event)
+                    f.enterEventMode()
+                    self.mode = "event"
+                    st = self._event_iteration()
+                    if st:
+                        return st
+                    self._tally()
+                    solver.reset(time)
+            self.time = time
+            return 0
+        except FMICallException as e:
+            return e.status
+        except RuntimeError:   # CVode failed (its message is in solver.error_info)
+            return 3

@@ -22,7 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from . import scenario as sc
-from .fmu import FMUCallError, Slave, value_kind, vr_array
+from .fmu import FMUCallError, MeSlave, Slave, value_kind, vr_array
 from .metrics import VERDICT_COLUMNS, verdict
 from .system import SystemFileError, default as _default_system
 
@@ -44,6 +44,8 @@ class Result:
     out_dir: Path | None = None
     log: dict = field(default_factory=dict)   # role -> last log lines of the FMU (this flight)
     reused: bool = False                      # both instances were reset, not made, for it
+    # component -> what its integration did, for each component flown as Model Exchange
+    me_stats: dict = field(default_factory=dict)
 
     def column(self, name: str) -> np.ndarray:
         """One column by its CSV name (``time``, ``plant.x``, ``controller.ref_x`` ...)."""
@@ -162,6 +164,9 @@ class Session:
         self.files = sc.fmu_files({"fmi_version": fmi_version}, given, self.system)
         self.infos = sc.component_infos(self.system, self.files, workdir)
         self.slaves = {n: Slave(self.infos[n], n) for n in self.system.names}
+        # (component, interface) -> its instance: a scenario picks each component's interface
+        # (docs/scenario-format.md "Model Exchange"), the other instance waits
+        self._made = {(n, "co-simulation"): sl for n, sl in self.slaves.items()}
         # the plant and the controller by their old names (None when the system has none)
         self.pinfo, self.cinfo = self.infos.get("plant"), self.infos.get("controller")
         self.plant, self.ctrl = self.slaves.get("plant"), self.slaves.get("controller")
@@ -178,8 +183,25 @@ class Session:
         """Terminate (when healthy) and free every instance; unload the FMUs."""
         if not self.closed:
             self.closed = True
-            for slave in self.slaves.values():
+            for slave in self._made.values():
                 slave.terminate_and_free()
+
+    def _choose(self, s):
+        """Each component's instance for the scenario ``s``: Co-Simulation, or Model Exchange
+        (:class:`quadsim.fmu.MeSlave`, made at its first flight) where its section says
+        ``"interface": "model-exchange"``; refused (ScenarioError) for an FMU without it."""
+        kinds = {n: sc.interface_of(s, n) for n in self.system.names}
+        for n in kinds:
+            sc.check_interface(s, n, self.infos[n])
+        for n, (kind, tol) in kinds.items():
+            key = (n, kind)
+            if key not in self._made:
+                self._made[key] = (MeSlave if kind == "model-exchange" else Slave)(self.infos[n], n)
+            slave = self._made[key]
+            if tol is not None:
+                slave.tolerance = tol
+            self.slaves[n] = slave
+        self.plant, self.ctrl = self.slaves.get("plant"), self.slaves.get("controller")
 
     def _prepare(self) -> bool:
         """Every instance ready for a flight (reset or made anew); True when all were reset."""
@@ -235,6 +257,7 @@ class Session:
                                    f"this session holds {system.path}")
         values, _ = sc.resolve_system(s, infos=self.infos, system=system)
         rec_vars = self._recorded(outputs)
+        self._choose(s)
 
         h, t0, N = s["step"], s["start_time"], sc.n_steps(s)
         every = sc.output_every(s)
@@ -487,7 +510,9 @@ class Session:
             error = error_text(error, logs)
 
         res = Result(scenario=s, columns=columns, data=data[:rows], ok=error is None, error=error,
-                     log=logs, reused=reused)
+                     log=logs, reused=reused,
+                     me_stats={n: self.slaves[n].me_stats() for n in names
+                               if isinstance(self.slaves[n], MeSlave)})
         res.summary = flight_summary(
             res, recorded_all=outputs is None, error=err_detail or None, steps_planned=N,
             steps_done=N if error is None else max(k, 0), rows=rows, wall_time_s=wall,
@@ -633,7 +658,9 @@ def run_scenario(scenario, out_dir=None, progress=True, plant_fmu=None, controll
     ``engine``: "native" (the Rust loop, :class:`quadsim.native.NativeSession`), "fmpy" (this
     module's :class:`Session`) or None: native when the extension is installed, the FMUs are
     this repository's and it flies them and the system (:func:`engine_for`), else fmpy (with a
-    one-line note on stderr); both give the same result. engine="native" when it cannot be
+    one-line note on stderr); both give the same result (bit for bit; a component flown as Model
+    Exchange is integrated by each engine's own solver: docs/scenario-format.md "Model
+    Exchange"). engine="native" when it cannot be
     used raises :class:`quadsim.native.NativeUnavailable`.
     Raises :class:`ScenarioError` for a bad scenario; an FMU failure during the run does not
     raise: it ends the run, ``ok`` is False and ``error`` says which call failed, when, and what

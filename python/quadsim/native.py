@@ -193,7 +193,7 @@ class NativeSession:
         logs = r["log"]
         res = Result(scenario=s, columns=r["columns"], data=r["data"], ok=r["ok"],
                      error=None if err is None else error_text(err["message"], logs),
-                     log=logs, reused=r["reused"])
+                     log=logs, reused=r["reused"], me_stats=dict(r.get("me_stats", {})))
         fw = r["first_warnings"]
         res.summary = flight_summary(
             res, recorded_all=outputs is None, error=err, steps_planned=r["steps_planned"],

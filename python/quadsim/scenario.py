@@ -298,6 +298,49 @@ def system_of(s, default=None):
     return default if isinstance(default, _system.System) else _system.load(default)
 
 
+INTERFACES = ("co-simulation", "model-exchange")
+SECTION_KEYS = {"parameters", "interface", "tolerance"}   # of every component's section
+DEFAULT_TOLERANCE = 1e-8
+
+
+def _interface(name, sec, out):
+    """``interface`` and ``tolerance`` of the section ``sec`` of component ``name`` checked,
+    and kept in ``out`` only for model-exchange (docs/scenario-format.md "Model Exchange")."""
+    kind = sec.get("interface", "co-simulation")
+    if kind not in INTERFACES:
+        raise ScenarioError(f"{name}.interface must be \"co-simulation\" or \"model-exchange\", "
+                            f"got {json.dumps(kind)}")
+    if kind == "co-simulation":
+        if "tolerance" in sec:
+            raise ScenarioError(f"{name}.tolerance: only a component with \"interface\": "
+                                "\"model-exchange\" takes a tolerance (co-simulation: the FMU's "
+                                "own fixed-step solver)")
+        return
+    tol = _number(f"{name}.tolerance", sec.get("tolerance", DEFAULT_TOLERANCE))
+    if not 0.0 < tol < 1.0:
+        raise ScenarioError(f"{name}.tolerance must be > 0 and < 1 (the integrator's relative "
+                            f"tolerance), got {tol}")
+    out["interface"], out["tolerance"] = kind, tol
+
+
+def check_interface(s, name, info):
+    """Refuse ``"interface": "model-exchange"`` for component ``name`` when its FMU (``info``)
+    has no ModelExchange interface (the message names the FMU file, the component and the
+    model)."""
+    if interface_of(s, name)[0] == "model-exchange" \
+            and info.model_description.modelExchange is None:
+        raise ScenarioError(
+            f"{info.path}: component {name!r} asks for \"interface\": \"model-exchange\", but "
+            f"this FMU ({info.identifier}) has no ModelExchange interface (its "
+            "modelDescription.xml has no <ModelExchange> element); fly it as \"co-simulation\"")
+
+
+def interface_of(s, name) -> tuple:
+    """(interface, tolerance or None) of component ``name`` in a loaded scenario."""
+    sec = s.get(name, {})
+    return sec.get("interface", "co-simulation"), sec.get("tolerance")
+
+
 def _normalize(raw, stem, plant_fmu, controller_fmu, system=None, fmus=None, here=None):
     if isinstance(raw, dict) and "system" in raw:
         system = _system.load(find_system(raw["system"], here))
@@ -337,18 +380,20 @@ def _normalize(raw, stem, plant_fmu, controller_fmu, system=None, fmus=None, her
         s["system"] = str(system.path)
     for name in ["plant"] + [n for n in system.names if n not in ("plant", "controller")]:
         sec = raw.get(name, {})
-        _check_keys(name, sec, {"parameters"})
+        _check_keys(name, sec, SECTION_KEYS)
         pp = sec.get("parameters", {})
         if not isinstance(pp, dict):
             raise ScenarioError(f"{name}.parameters must be an object of name: value")
         s[name] = {"parameters": dict(pp)}
+        _interface(name, sec, s[name])
 
     ctrl = raw.get("controller", {})
-    _check_keys("controller", ctrl, {"preset", "parameters"})
+    _check_keys("controller", ctrl, {"preset"} | SECTION_KEYS)
     cp = ctrl.get("parameters", {})
     if not isinstance(cp, dict):
         raise ScenarioError("controller.parameters must be an object of name: value")
     s["controller"] = {"parameters": dict(cp)}
+    _interface("controller", ctrl, s["controller"])
     if ctrl.get("preset") is not None:
         load_preset(ctrl["preset"])  # exists and parses
         s["controller"]["preset"] = ctrl["preset"]
@@ -462,10 +507,13 @@ def resolve_system(s, files=None, infos=None, system=None):
     """The start values of every component: ({name: [(var, value)]}, {name: FMUInfo}), of the
     FMU files (``files``: name -> file) or of ``infos`` (from :func:`component_infos`).
     Each component's ``parameters``; the controller's preset first; the reference kind on the
-    system's selector last."""
+    system's selector last. A component asking for ``"interface": "model-exchange"`` whose FMU
+    has no ModelExchange interface is refused."""
     system = system_of(s, system)
     if infos is None:
         infos = component_infos(system, files)
+    for name in system.names:
+        check_interface(s, name, infos[name])
     values = {}
     for name in system.names:
         info = infos[name]
