@@ -14,7 +14,8 @@
 //!   the nominals when `nominalsOfContinuousStatesChanged`;
 //! - the solver is Dormand-Prince 5(4) of the `ode_solvers` crate ([`Dopri5`]) on the states
 //!   scaled by their nominals (`rtol = tolerance`, `atol = tolerance x nominal`, as fmpy's CVode),
-//!   restarted after every event (an event is a discontinuity);
+//!   restarted after every event (an event is a discontinuity), its first step twice the last
+//!   accepted one (at most the interval); on a stack vector ([`PADDED`]) for up to 32 states;
 //! - time events (`nextEventTime`) end an integration exactly there;
 //! - state events: a change of domain of an event indicator (`z > 0` to `z <= 0` or back)
 //!   between two accepted solver points is located by bisection, re-integrating from the
@@ -27,7 +28,7 @@
 use std::cell::RefCell;
 
 use fmi::EventFlags;
-use ode_solvers::{DVector, Dopri5, OutputType, System};
+use ode_solvers::{DVector, Dopri5, OutputType, SVector, System};
 
 use crate::{Slave, Status, Typed};
 
@@ -38,6 +39,12 @@ pub const EVENT_RESOLUTION: f64 = 1e-12;
 /// refuses steps near the resolution of the time), e.g. between a communication point and a
 /// time event an ulp after it.
 const TINY_SPAN: f64 = 1e-10;
+
+/// Up to this many states the solver works on a stack vector of this length, zero-padded
+/// (its arithmetic then allocates nothing): the padding has derivative 0 and error 0, and
+/// the tolerances are scaled by `sqrt(states / PADDED)` so that the solver's error norm
+/// (an RMS over the vector's length) is that of the states alone, step for step.
+pub const PADDED: usize = 32;
 
 /// Event iterations at one instant before the FMU is taken to be stuck.
 const MAX_EVENT_ITERATIONS: usize = 100;
@@ -158,74 +165,88 @@ impl<I: MeInstance> Core<'_, I> {
 /// The right-hand side and the accepted-step hook of the solver.
 struct Rhs<'c, 'a, I> {
     core: &'c RefCell<Core<'a, I>>,
+    /// The FMU's states: the first `nx` of the solver's vector (the rest is padding, 0).
+    nx: usize,
 }
 
 fn crossed(a: &[f64], b: &[f64]) -> bool {
     a.iter().zip(b).any(|(&a, &b)| (a > 0.0) != (b > 0.0))
 }
 
-impl<I: MeInstance> System<f64, DVector<f64>> for Rhs<'_, '_, I> {
-    fn system(&self, t: f64, y: &DVector<f64>, dy: &mut DVector<f64>) {
-        let mut c = self.core.borrow_mut();
-        if c.status != Status::Ok || !c.put(t, y.as_slice()) {
-            dy.fill(0.0);
-            return;
-        }
-        let s = c.inst.get_derivatives(dy.as_mut_slice());
-        if !c.check(s) {
-            dy.fill(0.0);
-            return;
-        }
-        for (d, &n) in dy.iter_mut().zip(c.nominal) {
-            *d /= n;
-        }
-    }
+/// The solver's callbacks for a state vector type: [`SVector`] of [`PADDED`] (no heap) for up
+/// to [`PADDED`] states, [`DVector`] beyond.
+macro_rules! rhs_for {
+    ($v:ty) => {
+        impl<I: MeInstance> System<f64, $v> for Rhs<'_, '_, I> {
+            fn system(&self, t: f64, y: &$v, dy: &mut $v) {
+                let nx = self.nx;
+                let mut c = self.core.borrow_mut();
+                dy.fill(0.0); // (the padding stays 0)
+                if c.status != Status::Ok || !c.put(t, &y.as_slice()[..nx]) {
+                    return;
+                }
+                let dy = &mut dy.as_mut_slice()[..nx];
+                let s = c.inst.get_derivatives(dy);
+                if !c.check(s) {
+                    dy.fill(0.0);
+                    return;
+                }
+                for (d, &n) in dy.iter_mut().zip(c.nominal) {
+                    *d /= n;
+                }
+            }
 
-    fn solout(&mut self, t: f64, y: &DVector<f64>, _dy: &DVector<f64>) -> bool {
-        let mut c = self.core.borrow_mut();
-        let c = &mut *c;
-        if c.status != Status::Ok {
-            return true;
-        }
-        c.last_h = t - c.t_a;
-        if !c.watch {
-            c.t_a = t;
-            c.y_a.copy_from_slice(y.as_slice());
-            return false;
-        }
-        if !c.put(t, y.as_slice()) {
-            return true;
-        }
-        let s = c.inst.get_event_indicators(c.z_b);
-        if !c.check(s) {
-            return true;
-        }
-        if crossed(c.z_a, c.z_b) {
-            c.y_b.copy_from_slice(y.as_slice());
-            c.stop = Stop::StateEvent { t_a: c.t_a, t_b: t };
-            return true;
-        }
-        c.t_a = t;
-        c.y_a.copy_from_slice(y.as_slice());
-        c.z_a.copy_from_slice(c.z_b);
-        if c.needs_completed {
-            let (mut enter, mut terminate) = (false, false);
-            let s = c.inst.completed_integrator_step(&mut enter, &mut terminate);
-            if !c.check(s) {
-                return true;
+            fn solout(&mut self, t: f64, y: &$v, _dy: &$v) -> bool {
+                let nx = self.nx;
+                let mut c = self.core.borrow_mut();
+                let c = &mut *c;
+                if c.status != Status::Ok {
+                    return true;
+                }
+                c.last_h = t - c.t_a;
+                if !c.watch {
+                    c.t_a = t;
+                    c.y_a.copy_from_slice(&y.as_slice()[..nx]);
+                    return false;
+                }
+                if !c.put(t, &y.as_slice()[..nx]) {
+                    return true;
+                }
+                let s = c.inst.get_event_indicators(c.z_b);
+                if !c.check(s) {
+                    return true;
+                }
+                if crossed(c.z_a, c.z_b) {
+                    c.y_b.copy_from_slice(&y.as_slice()[..nx]);
+                    c.stop = Stop::StateEvent { t_a: c.t_a, t_b: t };
+                    return true;
+                }
+                c.t_a = t;
+                c.y_a.copy_from_slice(&y.as_slice()[..nx]);
+                c.z_a.copy_from_slice(c.z_b);
+                if c.needs_completed {
+                    let (mut enter, mut terminate) = (false, false);
+                    let s = c.inst.completed_integrator_step(&mut enter, &mut terminate);
+                    if !c.check(s) {
+                        return true;
+                    }
+                    if terminate {
+                        c.stop = Stop::Terminate;
+                        return true;
+                    }
+                    if enter {
+                        c.stop = Stop::StepEvent(t);
+                        return true;
+                    }
+                }
+                false
             }
-            if terminate {
-                c.stop = Stop::Terminate;
-                return true;
-            }
-            if enter {
-                c.stop = Stop::StepEvent(t);
-                return true;
-            }
         }
-        false
-    }
+    };
 }
+
+rhs_for!(SVector<f64, PADDED>);
+rhs_for!(DVector<f64>);
 
 /// A Model Exchange instance stepped as a co-simulation slave (module documentation).
 pub struct MeSlave<I> {
@@ -374,7 +395,15 @@ impl<I: MeInstance> MeSlave<I> {
         }
         self.stats.restarts += 1;
         let mut y_a = std::mem::take(&mut self.y);
-        let y0 = DVector::from_column_slice(&y_a);
+        let nx = y_a.len();
+        let (mut small, mut large) = (None, None);
+        if nx <= PADDED {
+            let mut y0 = SVector::<f64, PADDED>::zeros();
+            y0.as_mut_slice()[..nx].copy_from_slice(&y_a);
+            small = Some(y0);
+        } else {
+            large = Some(DVector::from_column_slice(&y_a));
+        }
         let core = RefCell::new(Core {
             inst: &mut self.inst,
             nominal: &self.nominal,
@@ -390,32 +419,41 @@ impl<I: MeInstance> MeSlave<I> {
             stop: Stop::Reached,
             last_h: self.h_last,
         });
-        let tol = self.tolerance;
         let h0 = if self.h_last > 0.0 {
             (2.0 * self.h_last).min(span)
         } else {
             0.0
         };
-        let mut solver = Dopri5::from_param(
-            Rhs { core: &core },
-            t0,
-            t_end,
-            span,
-            y0,
-            tol,
-            tol,
-            0.9,
-            0.04,
-            0.2,
-            10.0,
-            span,
-            h0,
-            100_000,
-            1000,
-            OutputType::Sparse,
-        );
-        let result = solver.integrate();
-        drop(solver);
+        // Dormand-Prince with the crate's default controller (safety 0.9, beta 0.04, step
+        // factors 0.2 to 10), no step longer than the interval
+        macro_rules! dopri5 {
+            ($y0:expr, $tol:expr) => {
+                Dopri5::from_param(
+                    Rhs { core: &core, nx },
+                    t0,
+                    t_end,
+                    span,
+                    $y0,
+                    $tol,
+                    $tol,
+                    0.9,
+                    0.04,
+                    0.2,
+                    10.0,
+                    span,
+                    h0,
+                    100_000,
+                    1000,
+                    OutputType::Sparse,
+                )
+                .integrate()
+            };
+        }
+        let result = match (small, large) {
+            (Some(y0), _) => dopri5!(y0, self.tolerance * (nx as f64 / PADDED as f64).sqrt()),
+            (None, Some(y0)) => dopri5!(y0, self.tolerance),
+            (None, None) => unreachable!("one of the two vectors is made"),
+        };
         let (status, stop, t_a, last_h) = {
             let c = core.into_inner();
             (c.status, c.stop, c.t_a, c.last_h)
