@@ -6,8 +6,8 @@
 //!
 //! - **States**: the 12 rigid-body states in the paper's order (`vr::STATE`: `phi, phi_dot,
 //!   theta, theta_dot, psi, psi_dot, x, vx, y, vy, z, vz`), then the 4 rotor-lag states
-//!   `omega1_rotor..omega4_rotor` (`vr::ROTORS`). Nominals: 1 for the 12, `omega_max` for the
-//!   rotors. With `motor_tau = 0` the rotor states are unused by the dynamics: derivative 0,
+//!   `omega1_rotor..omega4_rotor` (`vr::ROTORS`). Nominals: 0.1 for the 12
+//!   ([`RIGID_BODY_NOMINAL`]), `omega_max` for the rotors. With `motor_tau = 0` the rotor states are unused by the dynamics: derivative 0,
 //!   they keep their initial value (the clamped command of initialization).
 //! - **Disturbance**: the discrete states (held random samples, the `d_y` step, the end of the
 //!   `d_z` ramp) change only at events; between events the disturbance at `t` is that of the
