@@ -18,12 +18,32 @@ import traceback
 import importlib
 
 MODULES = {"2": ("cases", "fmi2"), "3": ("cases3", "fmi3")}
+# the Model Exchange cases (ids me/...), merged into each version's table
+ME_MODULES = {"2": "cases_me", "3": "cases_me3"}
+
+
+class _Merged:
+    """A cases module whose ``cases()`` also holds the Model Exchange cases; every other
+    attribute (CORE_PREFIXES, helpers) is the base module's."""
+
+    def __init__(self, base, extra):
+        self._base, self._extra = base, extra
+
+    def cases(self):
+        out = dict(self._base.cases())
+        out.update(self._extra.cases())
+        return out
+
+    def __getattr__(self, name):
+        return getattr(self._base, name)
 
 
 def modules(version=None):
     """(cases module, bindings module) of FMI ``version`` ("2" or "3"; default $ABI_FMI or 2)."""
-    c, b = MODULES[str(version or os.environ.get("ABI_FMI", "2"))]
-    return importlib.import_module(c), importlib.import_module(b)
+    v = str(version or os.environ.get("ABI_FMI", "2"))
+    c, b = MODULES[v]
+    base = importlib.import_module(c)
+    return _Merged(base, importlib.import_module(ME_MODULES[v])), importlib.import_module(b)
 
 
 def run(ids, version=None):
