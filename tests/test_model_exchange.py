@@ -186,3 +186,145 @@ def test_a_noisy_sensor_samples_every_sensor_period(version):
     changes = me10["time"][1:][np.diff(me10["meas_x"]) != 0.0]
     assert len(changes) > 5
     assert np.allclose(np.round(changes / 0.01) * 0.01, changes, atol=1e-12), changes
+
+
+class MeInstance:
+    """The plant as an ME instance on fmpy's low-level API (FMU2Model / FMU3Model), in
+    continuous-time mode after the initial event."""
+
+    def __init__(self, version, **start):
+        from fmpy import extract
+        from fmpy.fmi2 import FMU2Model
+        from fmpy.fmi3 import FMU3Model
+        self.version = version
+        self.md = read_model_description(fmu(version))
+        self.dir = extract(fmu(version))
+        self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
+        args = dict(guid=self.md.guid, unzipDirectory=self.dir,
+                    modelIdentifier=self.md.modelExchange.modelIdentifier, instanceName="me")
+        if version == "2.0":
+            self.m = FMU2Model(**args)
+            self.m.instantiate()
+            self.m.setupExperiment(startTime=0.0)
+            self.m.enterInitializationMode()
+        else:
+            self.m = FMU3Model(**args)
+            self.m.instantiate()
+            self.m.enterInitializationMode(startTime=0.0)
+        for k, x in start.items():
+            if isinstance(x, bool):
+                self.m.setBoolean([self.vr[k]], [x])
+            else:
+                self._set_real([self.vr[k]], [float(x)])
+        self.m.exitInitializationMode()
+        if version == "2.0":
+            self.m.newDiscreteStates()
+        else:
+            self.m.updateDiscreteStates()
+        self.m.enterContinuousTimeMode()
+        self.nx = len(self.md.derivatives)
+        self.states = [d.variable.derivative.name for d in self.md.derivatives]
+        self.ders = [d.variable.name for d in self.md.derivatives]
+
+    def _set_real(self, vrs, xs):
+        (self.m.setReal if self.version == "2.0" else self.m.setFloat64)(vrs, xs)
+
+    def get(self, names):
+        g = self.m.getReal if self.version == "2.0" else self.m.getFloat64
+        return np.array(g([self.vr[n] for n in names]))
+
+    def x(self):
+        from ctypes import POINTER, c_double
+        x = np.zeros(self.nx)
+        self.m.getContinuousStates(x.ctypes.data_as(POINTER(c_double)), self.nx)
+        return x
+
+    def set_x(self, x):
+        from ctypes import POINTER, c_double
+        x = np.ascontiguousarray(x, dtype=np.float64)
+        self.m.setContinuousStates(x.ctypes.data_as(POINTER(c_double)), self.nx)
+
+    def set_input(self, name, value):
+        self._set_real([self.vr[name]], [value])
+
+    def jacobian(self, unknowns, knowns):
+        u, k = [self.vr[n] for n in unknowns], [self.vr[n] for n in knowns]
+        cols = []
+        for j in range(len(k)):
+            seed = [0.0] * len(k)
+            seed[j] = 1.0
+            cols.append(self.m.getDirectionalDerivative(u, k, seed))
+        return np.array(cols).T
+
+    def close(self):
+        import shutil
+        self.m.terminate()
+        self.m.freeInstance()
+        shutil.rmtree(self.dir, ignore_errors=True)
+
+
+@pytest.mark.parametrize("version", ["2.0", "3.0"])
+def test_me_jacobian_equals_central_differences_through_the_fmu(version):
+    """fmi2GetDirectionalDerivative / fmi3GetDirectionalDerivative under Model Exchange: the
+    Jacobian of the 16 derivatives (read as the der(...) variables) and of the position and
+    attitude outputs with respect to the 16 states and the rotor, disturbance and wind inputs,
+    against central differences through the FMU's own fmi2SetContinuousStates /
+    fmi2GetReal, at 20 random flying points (the Rust tests take 1 000 at the model's level)."""
+    rng = np.random.default_rng(20)
+    me = MeInstance(version, z0=5.0, disturbances=True, Iy=8.1e-3, motor_tau=0.05)
+    try:
+        inputs = ["omega1", "omega2", "omega3", "omega4", "d_ext_x", "d_ext_phi", "wind_x",
+                  "wind_z"]
+        unknowns = me.ders + ["x", "z", "phi", "U_p", "omega3_applied"]
+        for _ in range(20):
+            x = me.x()
+            x[:12] = np.concatenate([rng.uniform(-1, 1, 6), rng.uniform(-5, 5, 6)])
+            x[10] = rng.uniform(0.5, 10)   # z: flying
+            x[12:] = rng.uniform(300, 1200, 4)
+            me.set_x(x)
+            point = {n: rng.uniform(300, 1200) for n in inputs[:4]}
+            point.update({n: rng.uniform(-1, 1) for n in inputs[4:]})
+            for n, v in point.items():
+                me.set_input(n, v)
+            jac = me.jacobian(unknowns, me.states + inputs)
+            cols = []
+            for j, name in enumerate(me.states + inputs):
+                if j < me.nx:
+                    base = x[j]
+                    d = 1e-6 * max(1.0, abs(base))
+                    xp, xm = x.copy(), x.copy()
+                    xp[j] += d
+                    xm[j] -= d
+                    me.set_x(xp)
+                    up = me.get(unknowns)
+                    me.set_x(xm)
+                    down = me.get(unknowns)
+                    me.set_x(x)
+                else:
+                    base = point[name]
+                    d = 1e-6 * max(1.0, abs(base))
+                    me.set_input(name, base + d)
+                    up = me.get(unknowns)
+                    me.set_input(name, base - d)
+                    down = me.get(unknowns)
+                    me.set_input(name, base)
+                cols.append((up - down) / (2 * d))
+            fd = np.array(cols).T
+            scale = np.maximum(np.abs(jac), np.abs(fd))
+            assert np.all(np.abs(jac - fd) <= 1e-6 * scale + 1e-7), np.max(np.abs(jac - fd))
+            assert np.count_nonzero(jac) > 50
+    finally:
+        me.close()
+
+
+@pytest.mark.parametrize("version", ["2.0", "3.0"])
+def test_the_me_element_declares_the_jacobian(version):
+    import xml.etree.ElementTree as ET
+    import zipfile
+    with zipfile.ZipFile(fmu(version)) as z:
+        me = ET.fromstring(z.read("modelDescription.xml")).find("ModelExchange")
+    if version == "2.0":
+        assert me.get("providesDirectionalDerivative") == "true"
+    else:
+        assert me.get("providesDirectionalDerivatives") == "true"
+        assert me.get("providesAdjointDerivatives") == "true"

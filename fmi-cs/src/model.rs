@@ -499,12 +499,15 @@ pub trait Model: Clone + Send + Serialize + DeserializeOwned + 'static {
         )))
     }
 
-    /// The partial derivative `d unknown / d known` of the Real output `unknown` with respect to
-    /// the Real input `known` at the current time `t`, with the values as they are now (the
-    /// layer has checked both roles and brought the outputs up to date). Exact (from the model's
-    /// equations, never a finite difference); 0 where the output does not depend on the input.
+    /// The partial derivative `d unknown / d known` at the current time `t`, with the values
+    /// as they are now (the layer has checked both roles and brought the outputs up to date):
+    /// in Co-Simulation of the Real output `unknown` with respect to the Real input `known`;
+    /// under Model Exchange also of a derivative variable ([`Role::Derivative`]) and with
+    /// respect to a continuous state. Exact (from the model's equations, never a finite
+    /// difference); 0 where the unknown does not depend on the known. `&mut self` for the
+    /// model's caches only: a partial derivative changes no state.
     fn partial_derivative(
-        &self,
+        &mut self,
         v: &Values,
         t: f64,
         unknown: u32,

@@ -337,8 +337,10 @@ fn write_md<M: Model>(guid: &str) -> io::Result<Vec<u8>> {
                 ("canNotUseMemoryManagementFunctions", "true".into()),
                 ("canGetAndSetFMUstate", "true".into()),
                 ("canSerializeFMUstate", "true".into()),
-                // the Jacobian of the derivatives is not offered (yet): false here
-                ("providesDirectionalDerivative", "false".into()),
+                (
+                    "providesDirectionalDerivative",
+                    M::CAPABILITIES.provides_directional_derivatives.to_string(),
+                ),
             ];
             elem(w, "ModelExchange", &me, None)?;
         }

@@ -95,9 +95,14 @@ fn write_md<M: Model>(token: &str) -> io::Result<Vec<u8>> {
                 ("canBeInstantiatedOnlyOncePerProcess", "false".into()),
                 ("canGetAndSetFMUState", "true".into()),
                 ("canSerializeFMUState", "true".into()),
-                // the Jacobian of the derivatives is not offered (yet): false here
-                ("providesDirectionalDerivatives", "false".into()),
-                ("providesAdjointDerivatives", "false".into()),
+                (
+                    "providesDirectionalDerivatives",
+                    M::CAPABILITIES.provides_directional_derivatives.to_string(),
+                ),
+                (
+                    "providesAdjointDerivatives",
+                    M::CAPABILITIES.provides_directional_derivatives.to_string(),
+                ),
                 ("providesPerElementDependencies", "false".into()),
                 ("needsCompletedIntegratorStep", "true".into()),
                 ("providesEvaluateDiscreteStates", "false".into()),

@@ -314,3 +314,114 @@ impl Plant {
         }
     }
 }
+
+/// The true state a measured output reports (`meas_x` -> `x`, ...), in `vr::MEAS`'s order.
+const MEASURED: [u32; 6] = [vr::X, vr::Y, vr::Z, vr::PHI, vr::THETA, vr::PSI];
+
+impl Plant {
+    /// `d unknown / d known` for Model Exchange's Jacobian (docs/model-exchange.md "The
+    /// Jacobian"): `unknown` a derivative `der(...)` or a Real output, `known` a continuous
+    /// state or a Real input, at the states, inputs and time now. Exact: eq. 1 differentiated
+    /// ([`dynamics::derivatives_jvp`]), the rotor lag and the mixing differentiated; 0 where
+    /// the unknown does not depend on the known (and for every derivative while resting on
+    /// the ground). The clamp's slope is 1 inside `(0, omega_max)` and 0 where it clamps.
+    pub(crate) fn me_partial(
+        &mut self,
+        v: &Values,
+        t: f64,
+        unknown: u32,
+        known: u32,
+    ) -> Result<f64, ModelError> {
+        let i = read_all(v)?;
+        let lagged = self.motor_tau > 0.0;
+        let slope = |j: usize| {
+            let w = i.w_cmd[j];
+            if w > 0.0 && w < self.omega_max {
+                1.0
+            } else {
+                0.0
+            }
+        };
+        // the direction `known` moves: state, applied speeds, disturbance, wind, rotor target
+        let mut dt = dynamics::Tangent::default();
+        let mut dwa = [0.0; 4]; // d applied speed
+        let mut dtarget = [0.0; 4]; // d clamp(command)
+        let mut drotor = [0.0; 4]; // d rotor state
+        if let Some(k) = vr::STATE.iter().position(|&r| r == known) {
+            dt.x[k] = 1.0;
+        } else if let Some(j) = vr::ROTORS.iter().position(|&r| r == known) {
+            drotor[j] = 1.0;
+            if lagged {
+                dwa[j] = 1.0;
+            }
+        } else if let Some(j) = vr::OMEGAS.iter().position(|&r| r == known) {
+            dtarget[j] = slope(j);
+            if !lagged {
+                dwa[j] = slope(j);
+            }
+        } else if let Some(k) = vr::D_EXTS.iter().position(|&r| r == known) {
+            dt.dist[k] = 1.0;
+        } else if let Some(k) = vr::WINDS.iter().position(|&r| r == known) {
+            dt.wind[k] = 1.0;
+        } else {
+            return Err(ModelError::error(format!(
+                "{} is neither a continuous state nor an input of the plant",
+                crate::variables::VARIABLES[known as usize].name
+            )));
+        }
+        let wa = self.applied_now(&i.w_cmd);
+        // docs/model.md, Plant: rotor mixing, differentiated (d w^2 = 2 w dw)
+        dt.u = dynamics::mix_tangent(self.p.b, self.p.d, &wa, &dwa);
+        if let Some(k) = vr::DERS.iter().position(|&r| r == unknown) {
+            if k >= 12 {
+                let j = k - 12;
+                // docs/model.md, Rotor dynamics: tau w' = clamp(omega_cmd) - w
+                return Ok(if lagged {
+                    (dtarget[j] - drotor[j]) / self.motor_tau
+                } else {
+                    0.0
+                });
+            }
+            let u = mix(self.p.b, self.p.d, &wa);
+            let dist = self.me_disturbance(t, &i);
+            // docs/model.md, Dynamics (eq. 1), differentiated along the direction
+            return Ok(dynamics::derivatives_jvp(&self.p, &self.x, &u, &dist, &i.wind, &dt)[k]);
+        }
+        // outputs: the true state, the measurement, the disturbance, the mixing
+        if let Some(k) = vr::STATE.iter().position(|&r| r == unknown) {
+            return Ok(dt.x[k]);
+        }
+        if let Some(k) = vr::MEAS.iter().position(|&r| r == unknown) {
+            // an ideal sensor is the true state, continuously; a sampled one holds its sample
+            let s = vr::STATE
+                .iter()
+                .position(|&r| r == MEASURED[k])
+                .unwrap_or(0);
+            return Ok(if self.sensor_ideal() { dt.x[s] } else { 0.0 });
+        }
+        if let Some(k) = vr::DS.iter().position(|&r| r == unknown) {
+            return Ok(dt.dist[k]); // d_i = gain_i profile_i(t) + d_ext_i
+        }
+        let (b, d) = (self.p.b, self.p.d);
+        let own = |outs: &[u32; 4], f: &dyn Fn(usize) -> f64| {
+            outs.iter().position(|&r| r == unknown).map(f)
+        };
+        if let Some(x) = own(&vr::FS, &|j| 2.0 * b * wa[j] * dwa[j]) {
+            return Ok(x);
+        }
+        if let Some(x) = own(&vr::TAUS, &|j| 2.0 * d * wa[j] * dwa[j]) {
+            return Ok(x);
+        }
+        if let Some(x) = own(&vr::OMEGAS_APPLIED, &|j| dwa[j]) {
+            return Ok(x);
+        }
+        Ok(match unknown {
+            vr::U_P => dt.u[0],
+            vr::U_PHI => dt.u[1],
+            vr::U_THETA => dt.u[2],
+            vr::U_PSI => dt.u[3],
+            vr::OMEGA_R => dt.u[4],
+            _ => 0.0,
+        })
+    }
+}

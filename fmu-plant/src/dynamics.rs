@@ -217,6 +217,95 @@ pub fn derivatives_in_wind(
     ]
 }
 
+/// A direction for [`derivatives_jvp`]: how the state, the mixing, the disturbance and the
+/// wind move.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Tangent {
+    pub x: State,
+    /// `d U_p, d U_phi, d U_theta, d U_psi, d Omega_r`.
+    pub u: [f64; 5],
+    pub dist: [f64; 6],
+    pub wind: [f64; 3],
+}
+
+/// The mixing's tangent for applied speeds `w` moving by `dw` (eq. of [`mix`] differentiated:
+/// `d (w_j^2) = 2 w_j d w_j`).
+pub fn mix_tangent(b: f64, d: f64, w: &[f64; 4], dw: &[f64; 4]) -> [f64; 5] {
+    let dw2: [f64; 4] = std::array::from_fn(|j| 2.0 * w[j] * dw[j]);
+    [
+        b * (dw2[0] + dw2[1] + dw2[2] + dw2[3]),
+        b * (dw2[3] - dw2[1]),
+        b * (dw2[2] - dw2[0]),
+        d * (dw2[0] - dw2[1] + dw2[2] - dw2[3]),
+        dw[0] - dw[1] + dw[2] - dw[3],
+    ]
+}
+
+/// The Jacobian-vector product of [`derivatives_in_wind`]: how the state derivative moves
+/// along the direction `dt`, exact (eq. 1 differentiated by hand; 0 while resting on the
+/// ground, where the derivative is 0 around the point).
+pub fn derivatives_jvp(
+    p: &Params,
+    x: &State,
+    u: &Mixing,
+    dist: &[f64; 6],
+    wind: &[f64; 3],
+    dt: &Tangent,
+) -> State {
+    let (sphi, cphi) = libm::sincos(x[PHI]);
+    let (sth, cth) = libm::sincos(x[THETA]);
+    let z_ddot = vertical_accel(p, cphi, cth, x[VZ] - wind[2], u.u_p, dist[2]);
+    if resting(p, x, z_ddot) {
+        return [0.0; 12];
+    }
+    let (spsi, cpsi) = libm::sincos(x[PSI]);
+    let (phd, thd, psd) = (x[PHI_DOT], x[THETA_DOT], x[PSI_DOT]);
+    let d = &dt.x;
+    let (dphi, dphd, dth, dthd, dpsi, dpsd) = (
+        d[PHI],
+        d[PHI_DOT],
+        d[THETA],
+        d[THETA_DOT],
+        d[PSI],
+        d[PSI_DOT],
+    );
+    let [du_p, du_phi, du_theta, du_psi, d_om] = dt.u;
+    let (dd, dw) = (&dt.dist, &dt.wind);
+    let om = u.omega_r;
+    // d of phi_ddot = theta_dot psi_dot (Iy - Iz)/Ix + theta_dot Omega_r Jr/Ix + (l/Ix) U_phi + d_phi
+    let phi_ddot = (dthd * psd + thd * dpsd) * (p.iy - p.iz) / p.ix
+        + (dthd * om + thd * d_om) * p.jr / p.ix
+        + p.l / p.ix * du_phi
+        + dd[3];
+    // d of theta_ddot = phi_dot psi_dot (Iz - Ix)/Iy - phi_dot Omega_r Jr/Iy + (l/Iy) U_theta + d_theta
+    let theta_ddot = (dphd * psd + phd * dpsd) * (p.iz - p.ix) / p.iy
+        - (dphd * om + phd * d_om) * p.jr / p.iy
+        + p.l / p.iy * du_theta
+        + dd[4];
+    // d of psi_ddot = phi_dot theta_dot (Ix - Iy)/Iz + (1/Iz) U_psi + d_psi
+    let psi_ddot = (dphd * thd + phd * dthd) * (p.ix - p.iy) / p.iz + du_psi / p.iz + dd[5];
+    let up_m = u.u_p / p.m;
+    // d of x_ddot = (cos phi sin theta cos psi + sin phi sin psi) U_p/m - (Ax/m)(vx - w_x) + d_x
+    let ax = cphi * sth * cpsi + sphi * spsi;
+    let dax = (-sphi * sth * cpsi + cphi * spsi) * dphi
+        + cphi * cth * cpsi * dth
+        + (-cphi * sth * spsi + sphi * cpsi) * dpsi;
+    let x_ddot = dax * up_m + ax * du_p / p.m - p.ax / p.m * (d[VX] - dw[0]) + dd[0];
+    // d of y_ddot = (cos phi sin theta sin psi - sin phi cos psi) U_p/m - (Ay/m)(vy - w_y) + d_y
+    let ay = cphi * sth * spsi - sphi * cpsi;
+    let day = (-sphi * sth * spsi - cphi * cpsi) * dphi
+        + cphi * cth * spsi * dth
+        + (cphi * sth * cpsi + sphi * spsi) * dpsi;
+    let y_ddot = day * up_m + ay * du_p / p.m - p.ay / p.m * (d[VY] - dw[1]) + dd[1];
+    // d of z_ddot = cos phi cos theta U_p/m - g - (Az/m)(vz - w_z) + d_z
+    let daz = -sphi * cth * dphi - cphi * sth * dth;
+    let z_ddot = daz * up_m + cphi * cth * du_p / p.m - p.az / p.m * (d[VZ] - dw[2]) + dd[2];
+    [
+        dphd, phi_ddot, dthd, theta_ddot, dpsd, psi_ddot, d[VX], x_ddot, d[VY], y_ddot, d[VZ],
+        z_ddot,
+    ]
+}
+
 #[inline]
 fn axpy(x: &State, a: f64, k: &State) -> State {
     let mut out = *x;

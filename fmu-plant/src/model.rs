@@ -72,13 +72,21 @@ impl Model for Plant {
     }
 
     fn partial_derivative(
-        &self,
+        &mut self,
         v: &Values,
-        _t: f64,
+        t: f64,
         unknown: u32,
         known: u32,
     ) -> Result<f64, ModelError> {
-        self.partial_derivative(v, unknown, known)
+        use crate::variables::vr;
+        if vr::DERS.contains(&unknown) || vr::STATE.contains(&known) || vr::ROTORS.contains(&known)
+        {
+            // Model Exchange's Jacobian (derivatives, or with respect to a state)
+            self.me_partial(v, t, unknown, known)
+        } else {
+            // outputs with respect to inputs (both interfaces)
+            Plant::partial_derivative(self, v, unknown, known)
+        }
     }
 
     // ---- Model Exchange: crate::continuous -------------------------------------------------

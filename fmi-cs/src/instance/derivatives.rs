@@ -111,15 +111,6 @@ impl<M: Model> Instance<M> {
                 M::INFO.model_identifier
             ));
         }
-        if self.interface == Interface::ModelExchange {
-            // the Jacobian of the derivatives is not offered yet: the XML's ModelExchange
-            // element says providesDirectionalDerivative = false
-            return self.fail(format_args!(
-                "{f}: not supported by {} under Model Exchange (providesDirectionalDerivative = \
-                 false in its ModelExchange element; Co-Simulation provides it)",
-                M::INFO.model_identifier
-            ));
-        }
         let (n_seed, n_sens) = if adjoint {
             (unknowns.len(), knowns.len())
         } else {
@@ -134,22 +125,38 @@ impl<M: Model> Instance<M> {
                 sensitivity.len()
             ));
         }
+        // Co-Simulation: outputs by inputs; Model Exchange: outputs and derivatives by inputs
+        // and continuous states (FMI 2.0 2.1.9, FMI 3.0 2.2.11)
+        let me = self.interface == Interface::ModelExchange;
         for (what, list, causality) in [
             ("unknowns", unknowns, Causality::Output),
             ("knowns", knowns, Causality::Input),
         ] {
             for (k, &vr) in list.iter().enumerate() {
                 let ok = M::VARIABLES.get(vr as usize).is_some_and(|v| {
-                    v.vr == vr && v.causality == causality && v.ty == VarType::Real
+                    let extra = me
+                        && if causality == Causality::Output {
+                            matches!(v.role, crate::model::Role::Derivative { .. })
+                        } else {
+                            self.me.states.contains(&vr)
+                        };
+                    v.vr == vr && v.ty == VarType::Real && (v.causality == causality || extra)
                 });
                 if !ok {
-                    let role = if causality == Causality::Output {
-                        "output"
+                    let role = match (causality == Causality::Output, me) {
+                        (true, false) => "Real output",
+                        (false, false) => "Real input",
+                        (true, true) => "Real output or state derivative",
+                        (false, true) => "Real input or continuous state",
+                    };
+                    let which = if me {
+                        "model exchange: the Jacobian of the derivatives and outputs with \
+                         respect to the states and inputs"
                     } else {
-                        "input"
+                        "co-simulation: the Jacobian of the outputs with respect to the inputs"
                     };
                     return self.fail(format_args!(
-                        "{f}: value reference {vr} ({what}[{k}]) is not a Real {role} of {}                          (co-simulation: the Jacobian of the outputs with respect to the inputs)",
+                        "{f}: value reference {vr} ({what}[{k}]) is not a {role} of {} ({which})",
                         M::INFO.model_identifier
                     ));
                 }
@@ -159,7 +166,10 @@ impl<M: Model> Instance<M> {
         if let Err(s) = self.refresh(f) {
             return s;
         }
-        let t = self.model_time;
+        let t = match self.interface {
+            Interface::ModelExchange => self.time,
+            Interface::CoSimulation => self.model_time,
+        };
         sensitivity.iter_mut().for_each(|x| *x = 0.0);
         for (i, &u) in unknowns.iter().enumerate() {
             for (j, &k) in knowns.iter().enumerate() {
