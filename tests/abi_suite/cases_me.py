@@ -353,9 +353,26 @@ def matrix_functions(F: Face):
     return F.ME + common
 
 
+def me_capabilities(F: Face) -> dict:
+    """The attributes of the plant's <ModelExchange> element (the directional and adjoint
+    derivatives are declared there, apart from Co-Simulation's)."""
+    import xml.etree.ElementTree as ET
+    root = ET.parse(os.path.join(F.fmu().dir, "modelDescription.xml")).getroot()
+    return dict(root.find("ModelExchange").attrib)
+
+
+def differentiable(F: Face, fn: str) -> bool:
+    cap = me_capabilities(F)
+    return {"fmi2GetDirectionalDerivative": cap.get("providesDirectionalDerivative"),
+            "fmi3GetDirectionalDerivative": cap.get("providesDirectionalDerivatives"),
+            "fmi3GetAdjointDerivative": cap.get("providesAdjointDerivatives")}.get(fn) == "true"
+
+
 def matrix_kinds(F: Face, fn: str):
     if fn in F.ME:
         return [None]
+    if fn in S.DIRECTIONAL:
+        return ["differentiable" if differentiable(F, fn) else None]
     if F.v == "2":
         if fn == "fmi2SetReal":
             return ["input", "tunable", "fixed", "output", "empty"]
@@ -365,7 +382,7 @@ def matrix_kinds(F: Face, fn: str):
             return ["empty"]
         return [None]
     kinds = F.base.matrix_kinds("plant", fn)
-    return [None if k == "differentiable" else k for k in kinds]
+    return [None if k == "differentiable" else k for k in kinds]   # CS's output derivatives
 
 
 def case_state(v, state, fn, kind=None):

@@ -183,7 +183,19 @@ def _is_setter(fn: str) -> bool:
         + NO_VARIABLE_TYPES3
 
 
+# fmi2GetDirectionalDerivative of an FMU whose <ModelExchange> declares
+# providesDirectionalDerivative = true: the table's row (initializationMode, eventMode,
+# continuousTimeMode, terminated, error; as fmi2GetReal); FMI 3.0 fmi3GetDirectionalDerivative /
+# fmi3GetAdjointDerivative with providesDirectionalDerivatives / providesAdjointDerivatives:
+# Initialization Mode, Event Mode, Continuous-Time Mode, Terminated (2.3; Error is Terminated)
+DIFFERENTIABLE = {INIT, EVENT, CT, TERM, ERR}
+DIRECTIONAL = ("fmi2GetDirectionalDerivative", "fmi3GetDirectionalDerivative",
+               "fmi3GetAdjointDerivative")
+
+
 def allowed(version: str, fn: str, state: str, set_kind: str | None = None) -> bool:
+    if fn in DIRECTIONAL and set_kind == "differentiable":
+        return state in DIFFERENTIABLE
     if _is_setter(fn):
         kind = set_kind or "input"
         if fn[7:] in ("Integer", "Boolean", "String", "Int32", "Int64") and kind == "input":
