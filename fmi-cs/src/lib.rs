@@ -19,6 +19,7 @@
 pub mod abi;
 pub mod abi3;
 pub mod clock;
+pub mod continuous;
 pub mod declare;
 mod export;
 mod export3;

@@ -106,10 +106,9 @@ impl Model for Ball {
         self.outputs(v);
         Ok(())
     }
-    fn do_step(&mut self, _: &mut Values, _: f64, _: f64, _: &mut Log) -> Result<(), ModelError> {
-        Err(ModelError::error(
-            "the ball is Model Exchange only in these tests",
-        ))
+    /// Co-Simulation from the Model Exchange side: the layer's fixed-step RK4 with events.
+    fn do_step(&mut self, v: &mut Values, t: f64, h: f64, log: &mut Log) -> Result<(), ModelError> {
+        fmi_cs::continuous::rk4_step(self, v, t, h, 1e-4, 2, 1, log)
     }
     fn continuous_states(&self, x: &mut [f64]) {
         x.copy_from_slice(&[self.h, self.v]);
@@ -665,5 +664,63 @@ fn fmi3_model_exchange_face() {
         );
         abi3::free_instance::<Ball>(cs);
         let _: fmi3Status = OK;
+    }
+}
+
+/// Co-Simulation built by the layer from the ball's Model Exchange side
+/// (`fmi_cs::continuous::rk4_step`, substeps of 0.1 ms, 10 ms communication steps): each
+/// bounce located to the substep in which `h` crosses 0: never early, late by at most one
+/// substep plus what the earlier late bounces add (a bounce late by `d` starts a flight `2 e d`
+/// longer: 0.4 ms for the first three), every tick of the time events counted.
+#[test]
+fn co_simulation_from_the_model_exchange_side() {
+    use fmi_cs::abi;
+    let msgs = Messages::new();
+    let c = common::instantiate_model::<Ball>(&msgs);
+    assert!(!c.is_null());
+    // SAFETY: live instance; arrays sized as passed.
+    unsafe {
+        assert_eq!(
+            abi::set_debug_logging::<Ball>(c, 1, 0, std::ptr::null()),
+            OK
+        );
+        abi::setup_experiment::<Ball>(c, 0, 0.0, 0.0, 0, 0.0);
+        abi::enter_initialization_mode::<Ball>(c);
+        assert_eq!(abi::exit_initialization_mode::<Ball>(c), OK);
+        let h = 0.01;
+        for k in 0..125 {
+            assert_eq!(
+                abi::do_step::<Ball>(c, k as f64 * h, h, 1),
+                OK,
+                "{:?}",
+                msgs.all()
+            );
+        }
+        let mut ticks = [0.0];
+        assert_eq!(
+            abi::get_real::<Ball>(c, &vr::TICKS, 1, ticks.as_mut_ptr()),
+            OK
+        );
+        assert_eq!(ticks[0], 5.0, "time events at 0.25 .. 1.25 s");
+        abi::free_instance::<Ball>(c);
+    }
+    let bounces: Vec<f64> = msgs
+        .all()
+        .iter()
+        .filter_map(|(_, _, m)| m.strip_prefix("bounce at t = ").map(|t| t.parse().unwrap()))
+        .collect();
+    let (g, e, h0) = (9.81_f64, 0.5_f64, 1.0_f64);
+    let v1 = (2.0 * g * h0).sqrt();
+    let closed = [
+        (2.0 * h0 / g).sqrt(),
+        (2.0 * h0 / g).sqrt() + 2.0 * e * v1 / g,
+        (2.0 * h0 / g).sqrt() + 2.0 * (e + e * e) * v1 / g,
+    ];
+    assert!(bounces.len() >= 3, "{bounces:?}");
+    for (b, x) in bounces.iter().zip(&closed) {
+        assert!(
+            *b >= *x - 1e-9 && b - x < 4e-4,
+            "bounce at {b}, closed form {x}"
+        );
     }
 }
