@@ -23,6 +23,16 @@
 #                binary and another instance's FMU state), and with --python the FMI 3.0 core
 #                cases (cases3.CORE_PREFIXES).
 #   --both       FMI 2.0 and FMI 3.0, one after the other (one total).
+#   --me-only    only the Model Exchange driver(s) below.
+#   --no-me      without them.
+#
+# Model Exchange: when the plant is among the FMUs, also the C driver
+# tests/abi_suite/memcheck_driver_me.c (N cycles of the plant instantiated for Model Exchange
+# through fmi2Instantiate(fmi2ModelExchange) / fmi3InstantiateModelExchange: initialization,
+# the event iteration, explicit-Euler integration with event indicators, time and state events
+# and the touchdown's event update, FMU states in event and continuous-time mode, ME misuse,
+# reset, free, every ME entry point on the freed instance), one run per FMI version ("ME
+# driver ..." lines).
 #
 # valgrind: --leak-check=full --errors-for-leak-kinds=definite,indirect. Installs the Debian
 # package valgrind with apt-get when it is missing (root). Prints one JSON line per run and
@@ -43,6 +53,7 @@ fmu_kind() {
 }
 
 N=10000; PYTHON_CASES=0; C_DRIVER=1; IDS=(QuadrotorPlant QuadrotorController QuadrotorWind)
+ME_DRIVER=1
 next_only=0
 VERSIONS=(2)
 next_cycles=0
@@ -58,6 +69,8 @@ for a in "$@"; do
         --python-only) PYTHON_CASES=1; C_DRIVER=0 ;;
         --fmi3) VERSIONS=(3) ;;
         --both) VERSIONS=(2 3) ;;
+        --me-only) C_DRIVER=0; PYTHON_CASES=0; ME_DRIVER=1 ;;
+        --no-me) ME_DRIVER=0 ;;
         ''|*[!0-9]*) log "unknown argument $a"; exit 2 ;;
         *) N="$a" ;;
     esac
@@ -126,6 +139,34 @@ print(md.token, md.by_name['time'].vr, fmi3.fmi2_guid('$id') or '')")
         echo "$line"
         results+=("$line")
         if [ $rc -ne 0 ]; then status=1; tail -20 "$WORK/fmi3-$id.err" >&2; fi
+    done
+fi
+
+# Model Exchange (the plant only: the controller and the wind are Co-Simulation only)
+if [ "$ME_DRIVER" = 1 ] && [[ " ${IDS[*]} " == *" QuadrotorPlant "* ]]; then
+    gcc -O1 -g -Wall -Wextra -o "$WORK/driver_me" tests/abi_suite/memcheck_driver_me.c -ldl -lm
+    for v in "${VERSIONS[@]}"; do
+        id=QuadrotorPlant
+        if [ "$v" = 2 ]; then
+            dir="$WORK/fmus/$id"; so="$dir/binaries/linux64/$id.so"; res="file://$dir/resources"
+            key="$("$PY" -c "import xml.etree.ElementTree as E; print(E.parse('$dir/modelDescription.xml').getroot().get('guid'))")"
+            run="ME driver $id"
+        else
+            dir="$WORK/fmus3/$id"; so="$dir/binaries/x86_64-linux/$id.so"; res="$dir/resources/"
+            key="$("$PY" -c "import xml.etree.ElementTree as E; print(E.parse('$dir/modelDescription.xml').getroot().get('instantiationToken'))")"
+            run="ME driver FMI 3.0 $id"
+        fi
+        t0=$SECONDS
+        set +e
+        drv="$("${VG[@]}" --xml-file="$WORK/me$v.xml" "$WORK/driver_me" "$v" "$so" "$key" "$res" \
+            "$N" 2>"$WORK/me$v.err")"
+        rc=$?
+        set -e
+        vg="$("$PY" tests/abi_suite/vgparse.py "$WORK/me$v.xml")"
+        line="{\"run\": \"$run\", \"cycles\": $N, \"rc\": $rc, \"seconds\": $((SECONDS - t0)), \"driver\": ${drv:-null}, \"valgrind\": $vg}"
+        echo "$line"
+        results+=("$line")
+        if [ $rc -ne 0 ]; then status=1; grep -v '^\[fmi-cs\]' "$WORK/me$v.err" | tail -20 >&2; fi
     done
 fi
 
