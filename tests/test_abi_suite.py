@@ -9,8 +9,11 @@ dead pytest:
     $ABI_HYPOTHESIS_EXAMPLES examples per FMU, 200 by default);
   - N instances in N threads give the same bits as one after another;
   - a short valgrind memcheck of the three FMUs (plant, controller, wind: C driver,
-    $ABI_MEMCHECK_CYCLES cycles each, 1000 by default) and of the core cases when valgrind is
-    installed: invalid accesses 0, bytes lost 0.
+    $ABI_MEMCHECK_CYCLES cycles each, 1000 by default), of the plant as Model Exchange
+    (memcheck_driver_me.c) and of the core cases when valgrind is installed: invalid accesses
+    0, bytes lost 0.
+The Model Exchange cases (me/...) are in suite.py's table too; tests/test_abi_suite_me.py
+asserts on them.
 """
 
 from __future__ import annotations
@@ -88,6 +91,9 @@ def test_memcheck_short():
     assert p.returncode == 0 and total, p.stdout[-4000:] + p.stderr[-4000:]
     assert {r["run"] for r in runs if r["run"].startswith("C driver")} == {
         f"C driver {fid}" for fid in ("QuadrotorPlant", "QuadrotorController", "QuadrotorWind")}
+    # the plant's Model Exchange driver (memcheck_driver_me.c) runs with it
+    me = [r for r in runs if r["run"] == "ME driver QuadrotorPlant"]
+    assert me and me[0]["driver"]["failures"] == 0 and me[0]["driver"]["events"] > 0, runs
     t = json.loads(total[-1])["memcheck_total"]
     assert t == {"invalid_accesses": 0, "definitely_lost_bytes": 0, "indirectly_lost_bytes": 0,
                  "other_errors": 0}, t

@@ -96,6 +96,8 @@ def test_abi3_memcheck_short():
     total = [ln for ln in p.stdout.splitlines() if ln.startswith('{"memcheck_total"')]
     assert p.returncode == 0 and total, p.stdout[-4000:] + p.stderr[-4000:]
     assert len([r for r in runs if r["run"].startswith("C driver FMI 3.0")]) == 3, runs
+    me = [r for r in runs if r["run"] == "ME driver FMI 3.0 QuadrotorPlant"]   # Model Exchange
+    assert me and me[0]["driver"]["failures"] == 0 and me[0]["driver"]["events"] > 0, runs
     assert all(r["driver"]["failures"] == 0 for r in runs if r.get("driver")), runs
     py = [r for r in runs if r["run"] == "python FMI 3.0 core cases"]
     assert py and py[0]["cases"] > 1100 and py[0]["case_failures"] == 0, py

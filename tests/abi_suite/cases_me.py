@@ -27,6 +27,7 @@ case).
 from __future__ import annotations
 
 import ctypes as C
+import functools
 import math
 import os
 import random
@@ -353,12 +354,16 @@ def matrix_functions(F: Face):
     return F.ME + common
 
 
+@functools.lru_cache(maxsize=None)
+def _me_capabilities(path: str) -> tuple:
+    import xml.etree.ElementTree as ET
+    return tuple(ET.parse(path).getroot().find("ModelExchange").attrib.items())
+
+
 def me_capabilities(F: Face) -> dict:
     """The attributes of the plant's <ModelExchange> element (the directional and adjoint
     derivatives are declared there, apart from Co-Simulation's)."""
-    import xml.etree.ElementTree as ET
-    root = ET.parse(os.path.join(F.fmu().dir, "modelDescription.xml")).getroot()
-    return dict(root.find("ModelExchange").attrib)
+    return dict(_me_capabilities(os.path.join(F.fmu().dir, "modelDescription.xml")))
 
 
 def differentiable(F: Face, fn: str) -> bool:
@@ -835,9 +840,10 @@ def case_flight(v, variant):
 def build(v: str) -> dict[str, tuple]:
     F = face(v)
     out: dict[str, tuple] = {}
+    kinds = {fn: matrix_kinds(F, fn) for fn in matrix_functions(F)}
     for state in S.STATES:
         for fn in matrix_functions(F):
-            for kind in matrix_kinds(F, fn):
+            for kind in kinds[fn]:
                 cid = f"me/plant/state/{state}/{fn}" + (f"/{kind}" if kind else "")
                 out[cid] = (case_state, v, state, fn, kind)
     for key in FMUS:

@@ -22,6 +22,10 @@ MODULES = {"2": ("cases", "fmi2"), "3": ("cases3", "fmi3")}
 ME_MODULES = {"2": "cases_me", "3": "cases_me3"}
 
 
+# the merged tables, built once per process (suite.py's forked children inherit the parent's)
+_TABLES: dict = {}
+
+
 class _Merged:
     """A cases module whose ``cases()`` also holds the Model Exchange cases; every other
     attribute (CORE_PREFIXES, helpers) is the base module's."""
@@ -30,9 +34,12 @@ class _Merged:
         self._base, self._extra = base, extra
 
     def cases(self):
-        out = dict(self._base.cases())
-        out.update(self._extra.cases())
-        return out
+        key = self._base.__name__
+        if key not in _TABLES:
+            out = dict(self._base.cases())
+            out.update(self._extra.cases())
+            _TABLES[key] = out
+        return _TABLES[key]
 
     def __getattr__(self, name):
         return getattr(self._base, name)
