@@ -30,7 +30,7 @@ PY = sys.executable
 sys.path.insert(0, str(SUITE))
 
 GROUPS = {"state", "cs_refuses", "instantiate_me", "null_array", "wrong_n", "nonfinite",
-          "component", "fmustate", "flight"}
+          "component", "fmustate", "flight", "discard"}
 
 
 @pytest.fixture(scope="module", autouse=True)

@@ -16,8 +16,11 @@ Groups (per FMI version):
                                    components on every ME function
   me/plant/fmustate/<variant>      FMU state get/set/serialize in event and continuous-time
                                    mode; an ME state refused by a CS instance
-  me/plant/flight/<variant>        hover for 1 s by explicit Euler through the C ABI; a drop
-                                   from z0 = 0.2 m landed by the event update
+  me/plant/flight/<variant>        hover for 1 s by explicit Euler through the C ABI (the
+                                   sampled sensor's time events); a drop from z0 = 0.2 m
+                                   landed by the event update; the disturbance profile's time
+                                   events; the pitch limit ending the run (terminateSimulation)
+  me/plant/discard/<how>           a non-finite derivative: Discard, the instance usable
 
 Every call answered with Error on a live instance must have delivered a log line with status
 Error naming the function (the bindings' ``Inst.call`` records violations; runner.py fails the
@@ -833,7 +836,99 @@ def case_flight(v, variant):
         t2, x2, ev2 = integrate(F, i, t, t + 0.1, 1e-3, info)
         check(x2[IZ] == 0.0, f"sank into the ground: z = {x2[IZ]}")
         return {"touchdown_t": t, "z_before": x[IZ], "z_after": xl[IZ]}
+    if variant == "disturbance_time_events":
+        # disturbances on, noise off: the profile jumps are the only time events (1 s apart)
+        i = F.drive(INIT, z0=1.0)
+        F.eq(i.call(F.N["exit"]), 0, "exit initialization")
+        info = F.event_iteration(i)
+        check(info[4] and info[5] > 0, f"no next time event after initialization: {info}")
+        first = info[5]
+        F.eq(i.call(F.N["enter_ct"]), 0, "enter continuous-time mode")
+        t, x, events = integrate(F, i, 0.0, 2.5, 1e-3, info)
+        times = [e["t"] for e in events if e["time_event"]]
+        check(times and times[0] == first, f"time events at {times[:5]}, the first announced "
+                                           f"at {first}")
+        check(all(math.isfinite(v) for v in x), f"states {x}")
+        return {"time_events": times, "t_end": t}
+    if variant == "pitch_limit":
+        # a pitch torque from hover: theta reaches max_pitch; the run must end with
+        # terminateSimulation (the event update at event_pitch_up's crossing, or the
+        # completed step's validity check |theta| < max_pitch), a warning naming it
+        i = F.drive(INIT, disturbances=False, z0=5.0, d_ext_theta=20.0)
+        F.eq(i.call(F.N["exit"]), 0, "exit initialization")
+        info = F.event_iteration(i)
+        F.eq(i.call(F.N["enter_ct"]), 0, "enter continuous-time mode")
+        ith = STATE_NAMES.index("theta")
+        st, x = F.get(i, "x")
+        st, z = F.get(i, "z")
+        t, h, how = 0.0, 1e-3, None
+        while t < 2.0 and how is None:
+            st, dx = F.get(i, "dx")
+            F.eq(st, 0, f"derivatives at t = {t}")
+            x = [xi + h * di for xi, di in zip(x, dx)]
+            t += h
+            F.eq(F.set_time(i, t), 0, "set time")
+            F.eq(F.set_x(i, x), 0, "set states")
+            st, zn = F.get(i, "z")
+            F.eq(st, 0, "event indicators")
+            st, enter, term = F.completed(i)
+            F.eq(st, 0, f"completed integrator step at t = {t}")
+            if term:
+                how = "completed step"
+            elif (z[1] > 0) != (zn[1] > 0) or enter:
+                F.eq(i.call(F.N["enter_event"]), 0, "enter event mode")
+                st, info = F.update(i)
+                F.eq(st, 0, "the event update at the pitch limit")
+                check(info[1] == 1, f"no terminateSimulation at the pitch limit: {info}, "
+                                    f"theta = {x[ith]}")
+                how = "event update"
+            z = zn
+        check(how is not None, f"theta = {x[ith]} at t = {t}: no pitch limit")
+        max_pitch = math.pi / 2
+        check(x[ith] >= max_pitch * (1 - 1e-9) and x[ith] - max_pitch < 0.1,
+              f"terminated at theta = {x[ith]}")
+        warn = [m.message for m in i.messages if m.status == 1]
+        check(any("pitch" in w.lower() or "theta" in w for w in warn),
+              f"no warning naming the pitch limit: {warn[-3:]}")
+        F.eq(F.terminate(i), 0, "terminate after terminateSimulation")
+        check(F.phase(i) == TERM, "not Terminated")
+        return {"t": t, "theta": x[ith], "by": how, "warning": warn[-1][:160]}
     raise KeyError(variant)
+
+
+def case_discard(v, which):
+    """A non-finite derivative (the rates at 1e200: the gyroscopic products overflow) is
+    Discard naming the variable, with a log line of status Discard (FMI 2.0 2.1.3: for Model
+    Exchange fmi2Discard tells the integrator to retry with a smaller step; docs/
+    model-exchange.md: "A non-finite derivative or indicator is fmi2Discard ... naming the
+    variable"), through fmi2GetDerivatives and through a getter of the der() variable alike;
+    the instance stays in ContinuousTimeMode and goes on with finite states."""
+    F = face(v)
+    i = F.drive(CT, z0=1.0)
+    st, x = F.get(i, "x")
+    for k in ("phi_dot", "theta_dot", "psi_dot"):
+        x[STATE_NAMES.index(k)] = 1e200
+    F.eq(F.set_x(i, x), 0, "set huge (finite) rates")
+    n0 = len(i.messages)
+    if which == "derivatives":
+        st, dx = F.get(i, "dx")
+        fn = F.N["dx"]
+    else:   # a getter of the derivative variable: fmi2GetReal(der(phi_dot))
+        fn = "fmi2GetReal" if v == "2" else "fmi3GetFloat64"
+        st, dx = i.get_reals(["der(phi_dot)"])
+    F.eq(st, DISCARD, f"{fn} with non-finite derivatives")
+    disc = [m for m in i.messages[n0:] if m.status == DISCARD]
+    check(disc and fn in disc[0].message and "der(" in disc[0].message,
+          f"no Discard log line naming {fn} and the derivative: "
+          f"{[(m.status, m.message) for m in i.messages[n0:]]}")
+    check(F.phase(i) == CT, f"after the Discard: {F.phase(i)}, expected {CT}")
+    F.eq(F.set_x(i, X_VALID), 0, "finite states again")
+    st, dx = F.get(i, "dx")
+    F.eq(st, 0, "derivatives after the retry")
+    return {"returned": F.sname(DISCARD), "log": disc[0].message[:200]}
+
+
+DISCARD = 2
 
 
 # ------------------------------------------------------------------------- the table
@@ -886,8 +981,10 @@ def build(v: str) -> dict[str, tuple]:
                     "cs_refuses_serialized_me_state", "me_refuses_cs_state",
                     "restore_after_error"):
         out[f"me/plant/fmustate/{variant}"] = (case_fmustate, v, variant)
-    for variant in ("hover", "drop"):
+    for variant in ("hover", "drop", "disturbance_time_events", "pitch_limit"):
         out[f"me/plant/flight/{variant}"] = (case_flight, v, variant)
+    for which in ("derivatives", "getter"):
+        out[f"me/plant/discard/{which}"] = (case_discard, v, which)
     return out
 
 
