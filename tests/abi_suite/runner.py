@@ -41,6 +41,11 @@ class _Merged:
             _TABLES[key] = out
         return _TABLES[key]
 
+    @property
+    def CORE_PREFIXES(self):  # noqa: N802 - the modules' name
+        """The cases run under valgrind (scripts/memcheck.sh --python): both modules'."""
+        return tuple(self._base.CORE_PREFIXES) + tuple(self._extra.CORE_PREFIXES)
+
     def __getattr__(self, name):
         return getattr(self._base, name)
 
