@@ -66,7 +66,7 @@ for a in "$@"; do
         --cycles=*) N="${a#--cycles=}" ;;
         --only) next_only=1 ;;
         --python) PYTHON_CASES=1 ;;
-        --python-only) PYTHON_CASES=1; C_DRIVER=0 ;;
+        --python-only) PYTHON_CASES=1; C_DRIVER=0; ME_DRIVER=0 ;;
         --fmi3) VERSIONS=(3) ;;
         --both) VERSIONS=(2 3) ;;
         --me-only) C_DRIVER=0; PYTHON_CASES=0; ME_DRIVER=1 ;;
