@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="QuadrotorPlant" guid="{8528af17-c935-a1a6-10c4-77037add5566}" description="6-DOF quadrotor (paper eq. 1, Table 1): plus-configuration rotor mixing, gyroscopic term, linear drag, built-in and external disturbances, seeded sensor noise, ground contact; Co-Simulation by fixed-step RK4, Model Exchange with ground contact and the pitch limit as state events, profile jumps and sensor samples as time events" author="" version="0.1.0" generationTool="fmi-cs (quadrotor FMUs, Rust)" variableNamingConvention="flat" numberOfEventIndicators="3">
+<fmiModelDescription fmiVersion="2.0" modelName="QuadrotorPlant" guid="{16004ae2-b9e2-51ea-0325-fcfe31fb1dba}" description="6-DOF quadrotor (paper eq. 1, Table 1): plus-configuration rotor mixing, gyroscopic term, linear drag, built-in and external disturbances, seeded sensor noise, ground contact; Co-Simulation by fixed-step RK4, Model Exchange with ground contact and the pitch limit as state events, profile jumps and sensor samples as time events" author="" version="0.1.0" generationTool="fmi-cs (quadrotor FMUs, Rust)" variableNamingConvention="flat" numberOfEventIndicators="3">
   <ModelExchange modelIdentifier="QuadrotorPlant" needsExecutionTool="false" completedIntegratorStepNotNeeded="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <CoSimulation modelIdentifier="QuadrotorPlant" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="2" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
@@ -408,10 +408,10 @@
       <Real/>
     </ScalarVariable>
     <ScalarVariable name="event_pitch_up" valueReference="117" description="Pitch validity: max_pitch - theta (the simulation terminates when it reaches 0)" causality="local" variability="continuous" initial="calculated">
-      <Real/>
+      <Real unit="rad"/>
     </ScalarVariable>
     <ScalarVariable name="event_pitch_down" valueReference="118" description="Pitch validity: max_pitch + theta (the simulation terminates when it reaches 0)" causality="local" variability="continuous" initial="calculated">
-      <Real/>
+      <Real unit="rad"/>
     </ScalarVariable>
     <ScalarVariable name="sensor_period" valueReference="119" description="Model Exchange only: the sensor&apos;s sample period (&gt; 0): with noise or a delay, meas_* are sampled at t0 + k sensor_period and held between samples (sensor_delay_samples counts samples); an ideal sensor is continuous. Co-Simulation samples at every communication point and ignores it" causality="parameter" variability="fixed">
       <Real unit="s" start="0.001" min="0"/>

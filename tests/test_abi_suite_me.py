@@ -27,7 +27,6 @@ import pytest
 ROOT = Path(__file__).resolve().parent.parent
 SUITE = ROOT / "tests" / "abi_suite"
 PY = sys.executable
-sys.path.insert(0, str(SUITE))
 
 GROUPS = {"state", "cs_refuses", "instantiate_me", "null_array", "wrong_n", "nonfinite",
           "component", "fmustate", "flight", "discard"}

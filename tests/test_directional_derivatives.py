@@ -82,13 +82,15 @@ def test_jacobian_equals_central_differences_at_random_points(version, motor_tau
             nonzero |= J != 0
             assert np.array_equal(J == 0, np.abs(F) < 1e-9), "zero pattern differs"
         assert worst < 1e-6, f"largest relative difference {worst:.2e}"
-        # the declared dependencies (ModelStructure) are the Jacobian's non-zero pattern
+        # the declared dependencies on inputs (ModelStructure; the ones on continuous states
+        # are Model Exchange's, tests/test_model_exchange.py) are the Jacobian's pattern
         md = read_model_description(FMUS[version])
         declared = np.zeros_like(nonzero)
         for o in md.outputs:
             if o.variable.name in outputs:
                 for d in o.dependencies or []:
-                    declared[outputs.index(o.variable.name), INPUTS.index(d.name)] = True
+                    if d.causality == "input":
+                        declared[outputs.index(o.variable.name), INPUTS.index(d.name)] = True
         if motor_tau == 0.0:
             assert np.array_equal(nonzero, declared), [
                 (outputs[i], INPUTS[j], bool(declared[i, j]))

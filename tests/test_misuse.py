@@ -9,11 +9,16 @@ from __future__ import annotations
 
 import ctypes
 import math
+from pathlib import Path
 
 import pytest
 from fmpy.fmi2 import fmi2Error, fmi2Real, fmi2ValueReference
 
 from fmu_helpers import Slave, expect_error, STATUS
+
+ROOT = Path(__file__).resolve().parent.parent
+# Loggers handed to FMUs in this module (see the Model Exchange test)
+_KEEP_ALIVE: list = []
 
 W0 = math.sqrt(0.650 * 9.81 / (4 * 2.980e-6))
 
@@ -137,17 +142,30 @@ def test_wrong_guid_is_logged(plant_dir, plant_md):
     assert any("guid" in m.message.lower() for m in lg.errors()), f"message does not mention the GUID: {lg}"
 
 
-def test_model_exchange_is_refused(plant_dir, plant_md):
-    """The FMU is co-simulation only: fmi2Instantiate(fmi2ModelExchange) returns NULL."""
+def test_model_exchange_is_refused_by_the_controller_and_offered_by_the_plant(plant_dir, plant_md):
+    """The controller is co-simulation only: fmi2Instantiate(fmi2ModelExchange) returns NULL
+    with the reason; the plant is also a Model Exchange FMU: an instance."""
+    from fmpy import extract, read_model_description
     from fmu_helpers import Logger
     from fmpy.fmi2 import FMU2Slave
-    lg = Logger()
-    fmu = FMU2Slave(guid=plant_md.guid, unzipDirectory=plant_dir,
-                    modelIdentifier=plant_md.coSimulation.modelIdentifier, instanceName="me")
-    try:
-        comp = fmu.fmi2Instantiate(b"me", 0, plant_md.guid.encode(), b"file:///tmp",
-                                   ctypes.byref(lg.callbacks), 0, 0)
-        assert not comp, "fmi2Instantiate(fmi2ModelExchange) returned an instance"
-    finally:
-        fmu.freeLibrary()
+    ctrl = ROOT / "dist" / "QuadrotorController.fmu"
+    cmd = read_model_description(str(ctrl))
+    for md, d, offered in [(plant_md, plant_dir, True), (cmd, extract(str(ctrl)), False)]:
+        lg = Logger()
+        # fmpy's logger proxy keeps the last Python logger in one global slot: a Logger
+        # collected while an FMU may still log through it would be called freed
+        _KEEP_ALIVE.append(lg)
+        fmu = FMU2Slave(guid=md.guid, unzipDirectory=d,
+                        modelIdentifier=md.coSimulation.modelIdentifier, instanceName="me")
+        try:
+            comp = fmu.fmi2Instantiate(b"me", 0, md.guid.encode(), b"file:///tmp",
+                                       ctypes.byref(lg.callbacks), 0, 0)
+            if offered:
+                assert comp, f"the plant refused fmi2ModelExchange: {lg}"
+                fmu.fmi2FreeInstance(comp)
+            else:
+                assert not comp, "the controller returned a Model Exchange instance"
+                assert "supports co-simulation (fmi2CoSimulation = 1) only" in str(lg), str(lg)
+        finally:
+            fmu.freeLibrary()
 

@@ -90,7 +90,9 @@ def test_model_description_header(plant_md):
     assert md.fmiVersion == "2.0"
     assert md.coSimulation is not None, "no CoSimulation element"
     assert md.coSimulation.modelIdentifier == "QuadrotorPlant"
-    assert md.modelExchange is None
+    # the plant is also a Model Exchange FMU (docs/model-exchange.md), of the same binary
+    assert md.modelExchange is not None
+    assert md.modelExchange.modelIdentifier == md.coSimulation.modelIdentifier
     assert md.coSimulation.canGetAndSetFMUstate, "canGetAndSetFMUstate must be true"
     assert md.coSimulation.canSerializeFMUstate, "canSerializeFMUstate must be true"
     assert md.guid
@@ -125,8 +127,10 @@ def test_initial_rate_parameters(plant_md):
 def test_every_variable_has_description_and_every_real_a_unit(plant_md):
     dimensionless = {n for n, (_, _, u) in EXPECTED.items() if u == "-"}
     no_desc = [v.name for v in plant_md.modelVariables if not v.description]
+    # event_ground is z in flight and an acceleration on the ground: only its sign matters
     no_unit = [v.name for v in plant_md.modelVariables
-               if v.type == "Real" and not v.unit and v.name not in dimensionless]
+               if v.type == "Real" and not v.unit and v.name not in dimensionless
+               and v.name != "event_ground"]
     assert not no_desc, f"variables without a description: {no_desc}"
     assert not no_unit, f"Real variables without a unit: {no_unit}"
 

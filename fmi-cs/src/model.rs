@@ -280,6 +280,12 @@ impl Var {
         self
     }
 
+    /// Builder: the unit (for templates that take none, such as an event indicator's).
+    pub const fn unit(mut self, unit: &'static str) -> Var {
+        self.unit = Some(unit);
+        self
+    }
+
     /// Builder: make a parameter tunable (settable at communication points).
     pub const fn tunable(mut self) -> Var {
         self.variability = Variability::Tunable;

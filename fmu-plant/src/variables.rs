@@ -246,8 +246,8 @@ fmi_cs::variables! {
         DER_OMEGA4_ROTOR "der(omega4_rotor)": derivative(vr::OMEGA4_ROTOR, "rad/s2", "Rotor 4 acceleration (docs/model.md, Rotor dynamics: tau w4' = clamp(omega4) - w4; 0 when motor_tau = 0)").depends(&[vr::OMEGA4, vr::OMEGA4_ROTOR]),
         // The event indicators (Model Exchange state events).
         EVENT_GROUND "event_ground": event_indicator("Ground contact: in flight z (touchdown when it reaches 0); on the ground the free vertical acceleration at rest, air-relative (lift-off when it becomes positive)"),
-        EVENT_PITCH_UP "event_pitch_up": event_indicator("Pitch validity: max_pitch - theta (the simulation terminates when it reaches 0)"),
-        EVENT_PITCH_DOWN "event_pitch_down": event_indicator("Pitch validity: max_pitch + theta (the simulation terminates when it reaches 0)"),
+        EVENT_PITCH_UP "event_pitch_up": event_indicator("Pitch validity: max_pitch - theta (the simulation terminates when it reaches 0)").unit("rad"),
+        EVENT_PITCH_DOWN "event_pitch_down": event_indicator("Pitch validity: max_pitch + theta (the simulation terminates when it reaches 0)").unit("rad"),
         SENSOR_PERIOD "sensor_period": param(1e-3, "s", "Model Exchange only: the sensor's sample period (> 0): with noise or a delay, meas_* are sampled at t0 + k sensor_period and held between samples (sensor_delay_samples counts samples); an ideal sensor is continuous. Co-Simulation samples at every communication point and ignores it").gt(0.0),
     ];
 }

@@ -365,6 +365,12 @@ def case_instantiate(key, variant):
             check(any(m.status == ERROR for m in i.messages), "no log message")
         return {"returned": "NULL"}
     i = Inst(f, **kw)
+    if variant == "model_exchange" and fmu_md(key).has_model_exchange:
+        # the plant is also a Model Exchange FMU (cases_me.py flies it): an instance
+        check(bool(i.c), f"fmi2Instantiate(fmi2ModelExchange) returned NULL: "
+                         f"{[m.message for m in i.messages]}")
+        i.free()
+        return {"returned": "instance (Model Exchange)"}
     if expect_null:
         check(not i.c, f"fmi2Instantiate({variant}) returned an instance, expected NULL")
         errs = [m for m in i.messages if m.status == ERROR and m.category == "logStatusError"
@@ -749,8 +755,12 @@ def case_fmustate(key, variant):
         vr = i.fmu.md.by_name[out_name].vr
         # the value store: varint(n) then n f64 LE, one per variable (values.rs); rebuild it
         # from reads and find it in the payload
+        # (up to the first derivative: the derivatives and event indicators of Model Exchange
+        # are computed when read, their slots in a state are not what a read returns)
         allv = []
         for var in i.fmu.md.variables:
+            if var.name.startswith("der("):
+                break
             allv.append(float(i.get(var.name)[1]))
         block = b"".join(struct.pack("<d", y) for y in allv)
         k = p.find(block)

@@ -493,6 +493,11 @@ def case_instantiate(key, variant):
             c = f.fn("fmi3InstantiateScheduledExecution")(
                 b"x", f.token.encode(), f.resource_path.encode(), 0, 0, None, lg, None, None,
                 None)
+        if variant.startswith("model_exchange") and f.md.has_model_exchange:
+            # the plant is also a Model Exchange FMU (cases_me3.py flies it): an instance
+            check(bool(c), f"{variant}: NULL, expected a Model Exchange instance")
+            f.fn("fmi3FreeInstance")(c)
+            return {"returned": "instance (Model Exchange)"}
         check(not c, f"{variant}: an instance was returned, expected NULL")
         if not variant.endswith("null_logger"):
             errs = [m for m in i.messages if m.status == ERROR]
@@ -1016,6 +1021,11 @@ def case_fmustate(key, variant):
         _, p, _ = fmi3.split_state(data)
         model_vars = [x for x in i.fmu.md.variables if x.name != "time"]
         model_vars.sort(key=lambda x: x.vr)
+        # up to the first derivative: Model Exchange's derivatives and event indicators are
+        # computed when read, their slots in a state are not what a read returns
+        first_der = next((n for n, x in enumerate(model_vars) if x.name.startswith("der(")),
+                         len(model_vars))
+        model_vars = model_vars[:first_der]
         block = b"".join(struct.pack("<d", float(i.get(x.name)[1])) for x in model_vars)
         k = p.find(block)
         check(k >= 0 and p.find(block, k + 1) < 0, "could not locate the value block")

@@ -159,6 +159,7 @@ def read_description(path: str) -> Description:
     cs = root.find("CoSimulation")
     d.max_output_derivative_order = int(cs.get("maxOutputDerivativeOrder", "0"))
     d.provides_directional_derivative = cs.get("providesDirectionalDerivative") == "true"
+    d.has_model_exchange = root.find("ModelExchange") is not None
     return d
 
 

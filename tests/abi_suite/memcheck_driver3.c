@@ -18,7 +18,8 @@
  *   reading the freed memory), and every 16th cycle also with a pointer into the middle of a
  *   live handle, with random pointers, with a live FMI 2.0 instance of the same binary
  *   (FMI2_GUID given) and with an FMU state of another instance.
- * Every cycle also calls fmi3InstantiateModelExchange / ScheduledExecution (NULL).
+ * Every cycle also calls fmi3InstantiateModelExchange (an instance for the plant, freed at once;
+ * NULL for the others) and fmi3InstantiateScheduledExecution (NULL).
  * Exit code 0 when every status was the expected one.
  */
 #include <dlfcn.h>
@@ -236,7 +237,11 @@ int main(int argc, char **argv) {
     for (long cycle = 0; cycle < n; cycle++) {
         char name[64];
         snprintf(name, sizeof name, "mem%%d_%ld", cycle); /* a '%' in the instance name */
-        CHECK(fmi3InstantiateModelExchange(name, token, res, 0, 0, NULL, logger) == NULL);
+        /* the plant is also a Model Exchange FMU (memcheck_driver_me.c flies it); the others
+           refuse */
+        fmi3Instance me = fmi3InstantiateModelExchange(name, token, res, 0, 0, NULL, logger);
+        CHECK(plant ? me != NULL : me == NULL);
+        if (me) fmi3FreeInstance(me);
         CHECK(fmi3InstantiateScheduledExecution(name, token, res, 0, 0, NULL, logger, NULL, NULL, NULL) == NULL);
         CHECK(fmi3InstantiateCoSimulation(name, token, res, 0, 0, 1, 0, NULL, 0, NULL, logger, NULL) == NULL);
         fmi3Instance c = fmi3InstantiateCoSimulation(name, token, res, 0, cycle % 97 == 0, 0,

@@ -340,8 +340,14 @@ static int misuse(const Config *g, int r, const char *lib) {
     c = m.instantiate("wrong", fmi2CoSimulation, "{00000000-0000-0000-0000-000000000000}", NULL,
                       &callbacks, 0, 0);
     check(c == NULL, "wrong GUID: fmi2Instantiate returns NULL");
+    /* model exchange: the plant offers it (an instance, freed at once), the controller not */
     c = m.instantiate("me", fmi2ModelExchange, g->guid[r], NULL, &callbacks, 0, 0);
-    check(c == NULL, "model-exchange type: fmi2Instantiate returns NULL");
+    if (r == 0) {
+        check(c != NULL, "model-exchange type: the plant's fmi2Instantiate returns an instance");
+        if (c) m.free_instance(c);
+    } else {
+        check(c == NULL, "model-exchange type: the controller's fmi2Instantiate returns NULL");
+    }
 
     /* calls in the wrong state: fmi2Error, and the instance is in the error state (FMI 2.0
      * 2.1.3): only getters, fmi2SetDebugLogging, the FMU-state functions, fmi2Reset and

@@ -49,7 +49,7 @@ fn status_unavailable<M: Model>(
 ) -> fmi2Status {
     if let Err(s) = comp
         .inst
-        .allowed(function, crate::instance::allowed::STATUS)
+        .allowed_cs(function, crate::instance::allowed::STATUS)
     {
         return status(s);
     }

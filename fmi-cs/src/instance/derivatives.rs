@@ -17,7 +17,7 @@ impl<M: Model> Instance<M> {
         if self.log.calls_enabled() {
             self.trace(format_args!("{f}(vr={vrs:?}, order={orders:?})"));
         }
-        if let Err(s) = self.allowed(f, allowed::OUTPUT_DERIVATIVES) {
+        if let Err(s) = self.allowed_cs(f, allowed::OUTPUT_DERIVATIVES) {
             return s;
         }
         // the outputs a derivative reads (of inputs set since the step) brought up to date

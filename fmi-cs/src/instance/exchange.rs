@@ -125,6 +125,12 @@ impl<M: Model> Instance<M> {
                 }
                 Ok(())
             }
+            // a numerical failure (a non-finite derivative): as fmi2GetDerivatives answers it,
+            // fmi2Discard, the instance usable
+            Err(e) if e.discard => {
+                self.log.discard(format_args!("{function}: {}", e.message));
+                Err(Status::Discard)
+            }
             Err(e) => Err(self.fail(format_args!("{function}: {}", e.message))),
         };
         self.me.scratch_dx = dx;

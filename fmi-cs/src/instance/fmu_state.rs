@@ -101,7 +101,10 @@ impl<M: Model> Instance<M> {
         self.trace(format_args!("{f}({} bytes)", bytes.len()));
         self.allowed(f, allowed::ANY)?;
         match crate::state::decode::<M>(bytes) {
-            Ok(s) => Ok(s),
+            Ok(s) => match s.consistency() {
+                Ok(()) => Ok(s),
+                Err(e) => Err(self.fail(format_args!("{f}: {e}"))),
+            },
             Err(e) => Err(self.fail(format_args!("{f}: {e}"))),
         }
     }

@@ -53,12 +53,12 @@ pub enum Status {
 pub enum Phase {
     Instantiated,
     InitializationMode,
-    EventMode,
-    ContinuousTimeMode,
     StepComplete,
     StepFailed,
     Terminated,
     Error,
+    EventMode,
+    ContinuousTimeMode,
 }
 
 impl fmt::Display for Phase {
@@ -190,7 +190,6 @@ impl fmt::Display for Interface {
 /// Everything an FMU state (`fmi2GetFMUstate`) holds.
 #[derive(Clone, Serialize, Deserialize)]
 pub struct Snapshot<M> {
-    pub(crate) interface: Interface,
     pub(crate) phase: Phase,
     pub(crate) model: M,
     pub(crate) values: Vec<f64>,
@@ -202,6 +201,34 @@ pub struct Snapshot<M> {
     pub(crate) tolerance: Option<f64>,
     pub(crate) last_successful_time: f64,
     pub(crate) dirty: bool,
+    /// Last, so that the fields before keep their place in a serialized state.
+    pub(crate) interface: Interface,
+}
+
+impl<M> Snapshot<M> {
+    /// A state's phase must be one of its interface's (a forged or damaged state that passes
+    /// the checksum is refused here): Co-Simulation has no event or continuous-time mode,
+    /// Model Exchange no step modes.
+    pub(crate) fn consistency(&self) -> Result<(), String> {
+        let ok = !matches!(
+            (self.interface, self.phase),
+            (
+                Interface::CoSimulation,
+                Phase::EventMode | Phase::ContinuousTimeMode
+            ) | (
+                Interface::ModelExchange,
+                Phase::StepComplete | Phase::StepFailed
+            )
+        );
+        if ok {
+            Ok(())
+        } else {
+            Err(format!(
+                "the state's phase {} is not one of a {} instance",
+                self.phase, self.interface
+            ))
+        }
+    }
 }
 
 /// Relative tolerance for matching the communication point with the end of the last step.
@@ -508,6 +535,19 @@ impl<M: Model> Instance<M> {
         } else {
             self.refuse(function)
         }
+    }
+
+    /// [`Instance::allowed`] for a Co-Simulation function (doStep, the status queries, the
+    /// output derivatives): a Model Exchange instance is refused first, with the reason (FMI
+    /// 2.0 3.2.3's table has no row for them).
+    pub(crate) fn allowed_cs(&mut self, function: &str, phases: &[Phase]) -> Result<(), Status> {
+        if self.interface == Interface::ModelExchange {
+            return Err(self.fail(format_args!(
+                "{function}: the instance was instantiated for Model Exchange; this function \
+                 belongs to Co-Simulation"
+            )));
+        }
+        self.allowed(function, phases)
     }
 
     /// [`Instance::allowed`]'s error: the state, and in state `Error` why and what remains.

@@ -14,7 +14,7 @@ impl<M: Model> Instance<M> {
                 "{f}(currentCommunicationPoint={t}, communicationStepSize={h})"
             ));
         }
-        if let Err(s) = self.allowed(f, allowed::DO_STEP) {
+        if let Err(s) = self.allowed_cs(f, allowed::DO_STEP) {
             return s;
         }
         if !t.is_finite() || !h.is_finite() {
@@ -91,13 +91,13 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2GetRealStatus`: only `fmi2LastSuccessfulTime`.
     pub fn last_successful_time(&mut self) -> Result<f64, Status> {
-        self.allowed("fmi2GetRealStatus", allowed::STATUS)?;
+        self.allowed_cs("fmi2GetRealStatus", allowed::STATUS)?;
         Ok(self.last_successful_time)
     }
 
     /// `fmi2GetBooleanStatus(fmi2Terminated)`: true after a step was discarded.
     pub fn terminated(&mut self) -> Result<bool, Status> {
-        self.allowed("fmi2GetBooleanStatus", allowed::STATUS)?;
+        self.allowed_cs("fmi2GetBooleanStatus", allowed::STATUS)?;
         Ok(self.phase == Phase::StepFailed)
     }
 }
