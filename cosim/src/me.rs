@@ -555,7 +555,10 @@ impl<I: MeInstance> MeSlave<I> {
         let t_end = t + h;
         // the loop's point (an FMU time an ulp ahead of it after a time event stays)
         self.t = self.t.max(t);
+        // events at one instant in a row (an FMU that keeps asking for the same time event)
+        let mut stuck = 0;
         loop {
+            let t_before = self.t;
             let (t_stop, timed) = match self.next_event {
                 Some(te) if te <= t_end + TINY_SPAN => (te.min(t_end).max(self.t), true),
                 _ => (t_end, false),
@@ -613,6 +616,10 @@ impl<I: MeInstance> MeSlave<I> {
             }
             if self.t >= t_end {
                 return Status::Ok;
+            }
+            stuck = if self.t > t_before { 0 } else { stuck + 1 };
+            if stuck >= MAX_EVENT_ITERATIONS {
+                return Status::Error;
             }
         }
     }
