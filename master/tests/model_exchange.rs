@@ -2,8 +2,9 @@
 //! against the same binary's Co-Simulation (its fixed-step RK4 at 1 ms, converged there to
 //! 1e-13 m: tests/test_model_exchange.py), on the packed FMUs (`dist/`, made by
 //! `scripts/build_fmus.sh`; missing FMUs fail these tests): the paper mission in the closed
-//! loop in both FMI versions, the refusal of Model Exchange for the controller, and the plant
-//! alone through the ME slave from the ground (take-off, landing: two state events).
+//! loop in both FMI versions, the refusal of Model Exchange for the controller, the plant alone
+//! through the ME slave from the ground (take-off, landing: a state event), and the pitch limit's
+//! terminateSimulation ending the ME flight as CS's discard ends it.
 
 use std::path::PathBuf;
 
@@ -153,6 +154,135 @@ fn the_interface_keys_are_checked() {
     );
 }
 
+/// The hover rotor speed (Table 1: mass, gravity, thrust coefficient).
+fn w0() -> f64 {
+    (0.650f64 * 9.81 / (4.0 * 2.980e-6)).sqrt()
+}
+
+/// What a flight of the plant alone did, CS and ME side by side.
+struct Alone {
+    /// Max |d| of x, y, z over the points both completed.
+    max_d: f64,
+    /// The ME flight's z at each completed point.
+    z: Vec<f64>,
+    /// Where each flight ended early: (point, status) of the step that did not return OK.
+    end_cs: Option<(usize, Status)>,
+    end_me: Option<(usize, Status)>,
+    stats: cosim::MeStats,
+}
+
+/// The plant alone (FMI `version`) with start values `starts` and rotor commands `w(t)`,
+/// stepped at 1 ms for `n` points as Co-Simulation and through `MeSlave` (tolerance `tol`).
+fn fly_alone(
+    version: u8,
+    starts: &[(&str, serde_json::Value)],
+    w: impl Fn(f64) -> [f64; 4],
+    n: usize,
+    tol: f64,
+) -> Alone {
+    let path = dist(version).join("QuadrotorPlant.fmu");
+    let fmu = Fmu::load("plant", &path).expect("plant");
+    let me_info = fmu.me.expect("the plant has Model Exchange");
+    assert_eq!((me_info.states, me_info.event_indicators), (16, 3));
+    let vr = |n: &str| fmu.var(n).unwrap_or_else(|| panic!("{n}")).vr;
+    let omegas = ["omega1", "omega2", "omega3", "omega4"].map(vr);
+    let outs = ["x", "y", "z"].map(vr);
+    let starts: Vec<_> = starts
+        .iter()
+        .map(|(n, v)| fmu.typed(n, v, "test").unwrap())
+        .collect();
+    let (nx, nz, needs) = (
+        me_info.states,
+        me_info.event_indicators,
+        me_info.needs_completed_step,
+    );
+    let (mut cs, mut me): (Box<dyn Slave>, Box<dyn StatsSlave>) = match &fmu.import {
+        Import::V2(imp) => (
+            Box::new(imp.instantiate_cs("cs", false, false).unwrap()),
+            Box::new(MeSlave::new(
+                imp.instantiate_me("me", false, false).unwrap(),
+                nx,
+                nz,
+                tol,
+                needs,
+            )),
+        ),
+        Import::V3(imp) => {
+            use fmi::fmi3::Fmi3Model;
+            let cs = imp
+                .instantiate_cs("cs", false, false, false, false, &[])
+                .unwrap();
+            let me = imp.instantiate_me("me", false, false).unwrap();
+            (
+                Box::new(cosim::Fmi3Slave::new(cs, 1001, vec![])),
+                Box::new(MeSlave::new(
+                    cosim::Fmi3Me::new(me, 1002, vec![]),
+                    nx,
+                    nz,
+                    tol,
+                    needs,
+                )),
+            )
+        }
+    };
+    let h = 1e-3;
+    for s in [&mut *cs as &mut dyn Slave, me.slave()] {
+        assert_eq!(s.setup_experiment(0.0, n as f64 * h), Status::Ok);
+        for &(vr, v) in &starts {
+            assert_eq!(s.set_start(vr, v), Status::Ok);
+        }
+        assert_eq!(s.set_real(&omegas, &w(0.0)), Status::Ok);
+        assert_eq!(s.enter_initialization_mode(), Status::Ok);
+        assert_eq!(s.exit_initialization_mode(), Status::Ok);
+    }
+    let mut out = Alone {
+        max_d: 0.0,
+        z: vec![],
+        end_cs: None,
+        end_me: None,
+        stats: Default::default(),
+    };
+    let (mut a, mut b) = ([0.0; 3], [0.0; 3]);
+    for k in 0..n {
+        let t = k as f64 * h;
+        if out.end_cs.is_none() {
+            assert_eq!(cs.set_real(&omegas, &w(t)), Status::Ok);
+            match cs.do_step(t, h) {
+                Status::Ok => assert_eq!(cs.get_real(&outs, &mut a), Status::Ok),
+                s => out.end_cs = Some((k, s)),
+            }
+        }
+        if out.end_me.is_none() {
+            let m = me.slave();
+            assert_eq!(m.set_real(&omegas, &w(t)), Status::Ok);
+            match m.do_step(t, h) {
+                Status::Ok => {
+                    assert_eq!(m.get_real(&outs, &mut b), Status::Ok);
+                    out.z.push(b[2]);
+                }
+                s => out.end_me = Some((k, s)),
+            }
+        }
+        if out.end_cs.is_some() || out.end_me.is_some() {
+            if out.end_cs.is_some() && out.end_me.is_some() {
+                break;
+            }
+            continue;
+        }
+        for i in 0..3 {
+            out.max_d = out.max_d.max((a[i] - b[i]).abs());
+        }
+    }
+    out.stats = me.stats();
+    if out.end_cs.is_none() {
+        cs.terminate();
+    }
+    if out.end_me.is_none() {
+        me.slave().terminate();
+    }
+    out
+}
+
 /// The plant alone from the ground, rotor commands piecewise constant (0.9 hover speed:
 /// resting; 1.05 from 0.5 s: lift-off; 0.95 from 2 s: descent, touchdown near 4.96 s),
 /// stepped at 1 ms through `MeSlave` and as Co-Simulation: the touchdown is a state event of
@@ -161,107 +291,84 @@ fn the_interface_keys_are_checked() {
 /// (vertical flight: both land at z = 0).
 #[test]
 fn take_off_and_landing_through_the_me_slave() {
+    let level = |t: f64| {
+        [w0() * if t < 0.5 {
+            0.9
+        } else if t < 2.0 {
+            1.05
+        } else {
+            0.95
+        }; 4]
+    };
+    let starts = [
+        ("disturbances", json!(false)),
+        ("x0", json!(0.0)),
+        ("y0", json!(0.0)),
+        ("z0", json!(0.0)),
+    ];
     for version in [2u8, 3] {
-        let path = dist(version).join("QuadrotorPlant.fmu");
-        let fmu = Fmu::load("plant", &path).expect("plant");
-        let me_info = fmu.me.expect("the plant has Model Exchange");
-        assert_eq!((me_info.states, me_info.event_indicators), (16, 3));
-        let w0 = (0.650f64 * 9.81 / (4.0 * 2.980e-6)).sqrt();
-        let level = |t: f64| {
-            w0 * if t < 0.5 {
-                0.9
-            } else if t < 2.0 {
-                1.05
-            } else {
-                0.95
-            }
-        };
-        let vr = |n: &str| fmu.var(n).unwrap_or_else(|| panic!("{n}")).vr;
-        let omegas = ["omega1", "omega2", "omega3", "omega4"].map(vr);
-        let outs = ["x", "y", "z", "vz"].map(vr);
-        let starts: Vec<_> = [
-            ("disturbances", json!(false)),
-            ("x0", json!(0.0)),
-            ("y0", json!(0.0)),
-            ("z0", json!(0.0)),
-        ]
-        .iter()
-        .map(|(n, v)| fmu.typed(n, v, "test").unwrap())
-        .collect();
-        let (mut cs, mut me): (Box<dyn Slave>, Box<dyn StatsSlave>) = match &fmu.import {
-            Import::V2(imp) => (
-                Box::new(imp.instantiate_cs("cs", false, false).unwrap()),
-                Box::new(MeSlave::new(
-                    imp.instantiate_me("me", false, false).unwrap(),
-                    16,
-                    3,
-                    1e-8,
-                    true,
-                )),
-            ),
-            Import::V3(imp) => {
-                use fmi::fmi3::Fmi3Model;
-                (
-                    Box::new(cosim::Fmi3Slave::new(
-                        imp.instantiate_cs("cs", false, false, false, false, &[])
-                            .unwrap(),
-                        1001,
-                        vec![],
-                    )),
-                    Box::new(MeSlave::new(
-                        cosim::Fmi3Me::new(
-                            imp.instantiate_me("me", false, false).unwrap(),
-                            1002,
-                            vec![],
-                        ),
-                        16,
-                        3,
-                        1e-8,
-                        true,
-                    )),
-                )
-            }
-        };
-        let (h, n) = (1e-3, 6000);
-        for s in [&mut *cs as &mut dyn Slave, me.slave()] {
-            assert_eq!(s.setup_experiment(0.0, n as f64 * h), Status::Ok);
-            for &(vr, v) in &starts {
-                assert_eq!(s.set_start(vr, v), Status::Ok);
-            }
-            assert_eq!(s.set_real(&omegas, &[level(0.0); 4]), Status::Ok);
-            assert_eq!(s.enter_initialization_mode(), Status::Ok);
-            assert_eq!(s.exit_initialization_mode(), Status::Ok);
-        }
-        let (mut a, mut b) = ([0.0; 4], [0.0; 4]);
-        let (mut max_d, mut z_max, mut landed_at) = (0.0f64, 0.0f64, None);
-        for k in 0..n {
-            let t = k as f64 * h;
-            for s in [&mut *cs as &mut dyn Slave, me.slave()] {
-                assert_eq!(s.set_real(&omegas, &[level(t); 4]), Status::Ok);
-                assert_eq!(s.do_step(t, h), Status::Ok, "t = {t}");
-            }
-            assert_eq!(cs.get_real(&outs, &mut a), Status::Ok);
-            assert_eq!(me.slave().get_real(&outs, &mut b), Status::Ok);
-            for i in 0..3 {
-                max_d = max_d.max((a[i] - b[i]).abs());
-            }
-            z_max = z_max.max(b[2]);
-            if t > 2.0 && b[2] == 0.0 && landed_at.is_none() {
-                landed_at = Some(t + h);
-            }
-        }
+        let r = fly_alone(version, &starts, level, 6000, 1e-8);
+        assert!(r.end_cs.is_none() && r.end_me.is_none());
+        let z_max = r.z.iter().cloned().fold(0.0, f64::max);
         assert!(z_max > 0.5, "it flew: z max {z_max}");
-        assert!(max_d < 1e-6, "FMI {version}: max |d position| {max_d} m");
-        let landed = landed_at.expect("it landed");
+        assert!(
+            r.max_d < 1e-6,
+            "FMI {version}: max |d position| {} m",
+            r.max_d
+        );
+        let landed = (2000..6000).find(|&k| r.z[k] == 0.0).expect("it landed") as f64 * 1e-3;
         assert!((4.9..5.0).contains(&landed), "touchdown at {landed}");
-        assert_eq!(b[2], 0.0, "on the ground at the end");
-        let st = me.stats();
+        assert_eq!(*r.z.last().unwrap(), 0.0, "on the ground at the end");
         // the touchdown, and the first step after the lift-off: event_ground is z = 0 exactly
         // there (domain z <= 0) and z > 0 one step later, a change of domain by FMI's rule
         // (CVode's root finding, fmpy's master, ignores a root at the start of an interval)
-        assert_eq!(st.state_events, 2, "{st:?}");
-        cs.terminate();
-        me.slave().terminate();
+        assert_eq!(r.stats.state_events, 2, "{:?}", r.stats);
+    }
+}
+
+/// terminateSimulation ends the flight as a discarded step does: open loop from 5 km up with
+/// the disturbances on (held random samples: time events), the roll doublet of the plant demo
+/// (omega4 +1 and omega2 -1 rad/s for 0.5 s at 2 s, then the opposite), the held pitch
+/// disturbance turns the vehicle over until |theta| reaches max_pitch near 5.76 s: CS
+/// discards the step that reaches it, the ME slave's event update asks to terminate and its
+/// step returns Discard, within one communication step of each other; until then the
+/// positions agree to 1e-6 m (tolerance 1e-10, as tests/test_model_exchange.py).
+#[test]
+fn the_pitch_limit_ends_the_me_flight_as_a_discard() {
+    let doublet = |t: f64| {
+        let d = if (2.0..2.5).contains(&t) {
+            1.0
+        } else if (2.5..3.0).contains(&t) {
+            -1.0
+        } else {
+            0.0
+        };
+        let w = w0();
+        [w, w - d, w, w + d]
+    };
+    let starts = [
+        ("disturbances", json!(true)),
+        ("x0", json!(0.0)),
+        ("y0", json!(0.0)),
+        ("z0", json!(5000.0)),
+    ];
+    for version in [2u8, 3] {
+        let r = fly_alone(version, &starts, doublet, 20_000, 1e-10);
+        let (k_cs, s_cs) = r.end_cs.expect("CS reaches the pitch limit");
+        let (k_me, s_me) = r.end_me.expect("ME reaches the pitch limit");
+        assert_eq!((s_cs, s_me), (Status::Discard, Status::Discard));
+        assert!((5000..6500).contains(&k_me), "ended at point {k_me}");
+        assert!(k_cs.abs_diff(k_me) <= 1, "CS at {k_cs}, ME at {k_me}");
+        assert!(
+            r.max_d < 1e-6,
+            "FMI {version}: max |d position| {} m",
+            r.max_d
+        );
+        assert!(
+            r.stats.state_events >= 1 && r.stats.time_events >= 5,
+            "{:?}",
+            r.stats
+        );
     }
 }
 
