@@ -842,9 +842,9 @@ class MeSlave(Slave):
                 if te is not None and t_next > te and not _close(t_next, te):
                     t_next = te
                 time_event = te is not None and _close(t_next, te)
-                # CVode must not step past the end: the FMU's derivatives there may already be
-                # those after the event (a disturbance jump), and the interpolation back to
-                # t_next would carry them (fmpy's own loop lets CVode overshoot)
+                # CVode does not step past the interval's end (fmpy's own loop lets it overshoot
+                # and interpolate back): past it the held inputs are the next interval's, and
+                # an FMU whose derivatives change at a time event would be evaluated after it
                 set_stop(solver.cvode_mem, t_next)
                 _, roots, time = solver.step(time, t_next)
                 state_event = bool(roots.any())   # (not CVode's return at the stop time)
