@@ -174,7 +174,7 @@ def test_fmi2_plant_with_fmi3_controller(sessions):
     s2, _ = sessions
     s = _scenario(file="figure_eight.json", duration=5.0)
     with Session(FMI2[0], FMI3[1]) as mixed:
-        assert (mixed.plant.fmi_version, mixed.ctrl.fmi_version) == ("2.0", "3.0")
+        assert (mixed.slaves["plant"].fmi_version, mixed.slaves["controller"].fmi_version) == ("2.0", "3.0")
         b = mixed.fly(copy.deepcopy(s))
     a = s2.fly(copy.deepcopy(s))
     assert b.ok, b.error
@@ -329,12 +329,12 @@ def test_terminate_simulation_after_ok_ends_the_flight():
     assert status_name(TERMINATED, "fmi3") == "fmi3OK with terminateSimulation"
 
     with Session(*FMI3) as s:
-        step = s.plant.f_do_step
+        step = s.slaves["plant"].f_do_step
 
         def terminating_step(c, t, h, no_set_prior):   # the plant asks to stop at t = 0.1
             st = step(c, t, h, no_set_prior)
             return TERMINATED if st == 0 and t >= 0.1 - 1e-12 else st
-        s.plant.f_do_step = terminating_step
+        s.slaves["plant"].f_do_step = terminating_step
         r = s.fly(_scenario(duration=1.0))
     assert not r.ok
     e = r.summary["error"]

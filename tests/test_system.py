@@ -101,7 +101,7 @@ def test_csv_columns_follow_the_system():
     the two-FMU system exactly the columns of before (plant, then controller)."""
     with Session() as s:
         cols2 = s.columns()
-        pinfo, cinfo = s.pinfo, s.cinfo
+        pinfo, cinfo = s.infos["plant"], s.infos["controller"]
     assert cols2 == (["time"] + [f"plant.{v.name}" for v in pinfo.outputs]
                      + [f"controller.{v.name}" for v in cinfo.outputs])
     with Session(system=WIND_SYSTEM) as s:

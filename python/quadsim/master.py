@@ -26,10 +26,6 @@ from .fmu import FMUCallError, MeSlave, Slave, value_kind, vr_array
 from .metrics import VERDICT_COLUMNS, verdict
 from .system import SystemFileError, default as _default_system
 
-# The default system's connections as name lists (the outputs' side), as they were before
-# the system descriptions
-PLANT_TO_CONTROLLER = [a for a, _ in _default_system().links("plant", "controller")]
-CONTROLLER_TO_PLANT = [a for a, _ in _default_system().links("controller", "plant")]
 REFERENCE_INPUTS = [v for _, v in _default_system().reference_inputs]
 
 
@@ -167,9 +163,6 @@ class Session:
         # (component, interface) -> its instance: a scenario picks each component's interface
         # (docs/scenario-format.md "Model Exchange"), the other instance waits
         self._made = {(n, "co-simulation"): sl for n, sl in self.slaves.items()}
-        # the plant and the controller by their old names (None when the system has none)
-        self.pinfo, self.cinfo = self.infos.get("plant"), self.infos.get("controller")
-        self.plant, self.ctrl = self.slaves.get("plant"), self.slaves.get("controller")
         self.flights = 0
         self.closed = False
 
@@ -201,7 +194,6 @@ class Session:
             if tol is not None:
                 slave.tolerance = tol
             self.slaves[n] = slave
-        self.plant, self.ctrl = self.slaves.get("plant"), self.slaves.get("controller")
 
     def _prepare(self) -> bool:
         """Every instance ready for a flight (reset or made anew); True when all were reset."""
