@@ -70,52 +70,64 @@ impl Fmi3Slave {
     }
 }
 
+/// The calls [`Fmi3Slave`] and [`Fmi3Me`] share (both hold an instance with `calling()`,
+/// `start`, `stop` and `enum_vrs`), written once for both impls below.
+macro_rules! common_calls3 {
+    () => {
+        fn setup_experiment(&mut self, start: f64, stop: f64) -> Status {
+            // given to fmi3EnterInitializationMode
+            self.start = start;
+            self.stop = Some(stop);
+            Status::Ok
+        }
+
+        fn set_start(&mut self, vr: u32, value: Typed) -> Status {
+            let is_enum = self.enum_vrs.contains(&vr);
+            let inst = self.calling();
+            fmi3_status(match value {
+                Typed::Real(x) => inst.set_float64(&[vr], &[x]),
+                Typed::Integer(i) if is_enum => inst.set_int64(&[vr], &[i64::from(i)]),
+                Typed::Integer(i) => inst.set_int32(&[vr], &[i]),
+                Typed::Boolean(b) => inst.set_boolean(&[vr], &[b]),
+            })
+        }
+
+        fn enter_initialization_mode(&mut self) -> Status {
+            let (start, stop) = (self.start, self.stop);
+            fmi3_status(Common::enter_initialization_mode(
+                self.calling(),
+                None,
+                start,
+                stop,
+            ))
+        }
+
+        fn exit_initialization_mode(&mut self) -> Status {
+            fmi3_status(Common::exit_initialization_mode(self.calling()))
+        }
+
+        #[inline]
+        fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Status {
+            fmi3_status(self.calling().get_float64(vrs, out))
+        }
+
+        #[inline]
+        fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
+            fmi3_status(self.calling().set_float64(vrs, values))
+        }
+
+        fn terminate(&mut self) -> Status {
+            fmi3_status(Common::terminate(self.calling()))
+        }
+    };
+}
+
 impl Slave for Fmi3Slave {
     fn fmi3(&self) -> bool {
         true
     }
 
-    fn setup_experiment(&mut self, start: f64, stop: f64) -> Status {
-        // given to fmi3EnterInitializationMode
-        self.start = start;
-        self.stop = Some(stop);
-        Status::Ok
-    }
-
-    fn set_start(&mut self, vr: u32, value: Typed) -> Status {
-        let is_enum = self.enum_vrs.contains(&vr);
-        let inst = self.calling();
-        fmi3_status(match value {
-            Typed::Real(x) => inst.set_float64(&[vr], &[x]),
-            Typed::Integer(i) if is_enum => inst.set_int64(&[vr], &[i64::from(i)]),
-            Typed::Integer(i) => inst.set_int32(&[vr], &[i]),
-            Typed::Boolean(b) => inst.set_boolean(&[vr], &[b]),
-        })
-    }
-
-    fn enter_initialization_mode(&mut self) -> Status {
-        let (start, stop) = (self.start, self.stop);
-        fmi3_status(Common::enter_initialization_mode(
-            self.calling(),
-            None,
-            start,
-            stop,
-        ))
-    }
-
-    fn exit_initialization_mode(&mut self) -> Status {
-        fmi3_status(Common::exit_initialization_mode(self.calling()))
-    }
-
-    #[inline]
-    fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Status {
-        fmi3_status(self.calling().get_float64(vrs, out))
-    }
-
-    #[inline]
-    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
-        fmi3_status(self.calling().set_float64(vrs, values))
-    }
+    common_calls3!();
 
     #[inline]
     fn do_step(&mut self, t: f64, h: f64) -> Status {
@@ -136,10 +148,6 @@ impl Slave for Fmi3Slave {
             Status::Ok if terminate || early => Status::Discard,
             s => s,
         }
-    }
-
-    fn terminate(&mut self) -> Status {
-        fmi3_status(Common::terminate(self.calling()))
     }
 }
 
@@ -179,50 +187,7 @@ impl crate::MeInstance for Fmi3Me {
         true
     }
 
-    fn setup_experiment(&mut self, start: f64, stop: f64) -> Status {
-        self.start = start;
-        self.stop = Some(stop);
-        Status::Ok
-    }
-
-    fn set_start(&mut self, vr: u32, value: Typed) -> Status {
-        let is_enum = self.enum_vrs.contains(&vr);
-        let inst = self.calling();
-        fmi3_status(match value {
-            Typed::Real(x) => inst.set_float64(&[vr], &[x]),
-            Typed::Integer(i) if is_enum => inst.set_int64(&[vr], &[i64::from(i)]),
-            Typed::Integer(i) => inst.set_int32(&[vr], &[i]),
-            Typed::Boolean(b) => inst.set_boolean(&[vr], &[b]),
-        })
-    }
-
-    fn enter_initialization_mode(&mut self) -> Status {
-        let (start, stop) = (self.start, self.stop);
-        fmi3_status(Common::enter_initialization_mode(
-            self.calling(),
-            None,
-            start,
-            stop,
-        ))
-    }
-
-    fn exit_initialization_mode(&mut self) -> Status {
-        fmi3_status(Common::exit_initialization_mode(self.calling()))
-    }
-
-    #[inline]
-    fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Status {
-        fmi3_status(self.calling().get_float64(vrs, out))
-    }
-
-    #[inline]
-    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
-        fmi3_status(self.calling().set_float64(vrs, values))
-    }
-
-    fn terminate(&mut self) -> Status {
-        fmi3_status(Common::terminate(self.calling()))
-    }
+    common_calls3!();
 
     fn enter_event_mode(&mut self) -> Status {
         fmi3_status(FmiModelExchange::enter_event_mode(self.calling()))

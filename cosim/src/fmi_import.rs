@@ -21,44 +21,52 @@ pub fn fmi_status(r: Result<Fmi2Res, Fmi2Error>) -> Status {
     }
 }
 
+/// The calls a co-simulation and a model-exchange instance share (both `Common`), written
+/// once for both impls below.
+macro_rules! common_calls {
+    () => {
+        fn setup_experiment(&mut self, start: f64, stop: f64) -> Status {
+            fmi_status(Common::setup_experiment(self, None, start, Some(stop)))
+        }
+
+        fn set_start(&mut self, vr: u32, value: Typed) -> Status {
+            fmi_status(match value {
+                Typed::Real(x) => Common::set_real(self, &[vr], &[x]),
+                Typed::Integer(i) => Common::set_integer(self, &[vr], &[i]),
+                Typed::Boolean(b) => Common::set_boolean(self, &[vr], &[b as i32]),
+            })
+        }
+
+        fn enter_initialization_mode(&mut self) -> Status {
+            fmi_status(Common::enter_initialization_mode(self))
+        }
+
+        fn exit_initialization_mode(&mut self) -> Status {
+            fmi_status(Common::exit_initialization_mode(self))
+        }
+
+        #[inline]
+        fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Status {
+            fmi_status(Common::get_real(self, vrs, out))
+        }
+
+        #[inline]
+        fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
+            fmi_status(Common::set_real(self, vrs, values))
+        }
+
+        fn terminate(&mut self) -> Status {
+            fmi_status(Common::terminate(self))
+        }
+    };
+}
+
 impl Slave for InstanceCS {
-    fn setup_experiment(&mut self, start: f64, stop: f64) -> Status {
-        fmi_status(Common::setup_experiment(self, None, start, Some(stop)))
-    }
-
-    fn set_start(&mut self, vr: u32, value: Typed) -> Status {
-        fmi_status(match value {
-            Typed::Real(x) => Common::set_real(self, &[vr], &[x]),
-            Typed::Integer(i) => Common::set_integer(self, &[vr], &[i]),
-            Typed::Boolean(b) => Common::set_boolean(self, &[vr], &[b as i32]),
-        })
-    }
-
-    fn enter_initialization_mode(&mut self) -> Status {
-        fmi_status(Common::enter_initialization_mode(self))
-    }
-
-    fn exit_initialization_mode(&mut self) -> Status {
-        fmi_status(Common::exit_initialization_mode(self))
-    }
-
-    #[inline]
-    fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Status {
-        fmi_status(Common::get_real(self, vrs, out))
-    }
-
-    #[inline]
-    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
-        fmi_status(Common::set_real(self, vrs, values))
-    }
+    common_calls!();
 
     #[inline]
     fn do_step(&mut self, t: f64, h: f64) -> Status {
         fmi_status(CoSimulation::do_step(self, t, h, true))
-    }
-
-    fn terminate(&mut self) -> Status {
-        fmi_status(Common::terminate(self))
     }
 }
 
@@ -77,39 +85,7 @@ impl crate::MeInstance for InstanceME {
         false
     }
 
-    fn setup_experiment(&mut self, start: f64, stop: f64) -> Status {
-        fmi_status(Common::setup_experiment(self, None, start, Some(stop)))
-    }
-
-    fn set_start(&mut self, vr: u32, value: Typed) -> Status {
-        fmi_status(match value {
-            Typed::Real(x) => Common::set_real(self, &[vr], &[x]),
-            Typed::Integer(i) => Common::set_integer(self, &[vr], &[i]),
-            Typed::Boolean(b) => Common::set_boolean(self, &[vr], &[b as i32]),
-        })
-    }
-
-    fn enter_initialization_mode(&mut self) -> Status {
-        fmi_status(Common::enter_initialization_mode(self))
-    }
-
-    fn exit_initialization_mode(&mut self) -> Status {
-        fmi_status(Common::exit_initialization_mode(self))
-    }
-
-    #[inline]
-    fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Status {
-        fmi_status(Common::get_real(self, vrs, out))
-    }
-
-    #[inline]
-    fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Status {
-        fmi_status(Common::set_real(self, vrs, values))
-    }
-
-    fn terminate(&mut self) -> Status {
-        fmi_status(Common::terminate(self))
-    }
+    common_calls!();
 
     fn enter_event_mode(&mut self) -> Status {
         fmi_status(FmiModelExchange::enter_event_mode(self))

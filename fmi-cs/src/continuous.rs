@@ -33,6 +33,19 @@ pub const TIME_EVENT_RTOL: f64 = 1e-12;
 /// Room for the states and indicators of a model on the stack (no allocation per step).
 const MAX: usize = 64;
 
+/// Number of equal substeps of at most `max_step` covering `len` (>= 1; an exact multiple
+/// that floating point puts a hair above an integer does not get an extra step).
+pub fn substeps(len: f64, max_step: f64) -> u64 {
+    let r = len / max_step;
+    // ceil with a relative slack of 1e-9: len = 7e-3, max_step = 1e-3 gives r = 7.000000000000001
+    let n = (r - 1e-9 * r.max(1.0)).ceil();
+    if n >= 1.0 {
+        n as u64
+    } else {
+        1
+    }
+}
+
 /// Whether the sign of an event indicator changed between two points (FMI: `z > 0` against
 /// `z <= 0`).
 fn crossed(a: &[f64], b: &[f64]) -> bool {
@@ -78,13 +91,7 @@ pub fn rk4_step<M: Model>(
             _ => t_end,
         };
         let len = b - a;
-        let r = len / max_step;
-        let steps = (r.ceil() as u64).max(1);
-        let steps = if steps > 1 && (r - (steps - 1) as f64) < 1e-9 {
-            steps - 1
-        } else {
-            steps
-        };
+        let steps = substeps(len, max_step);
         let dt = len / steps as f64;
         m.event_indicators(v, a, &mut z0[..n_indicators])?;
         for i in 0..steps {

@@ -67,6 +67,21 @@ fn write_variable<M: Model>(w: &mut W, v: &Var, vr: u32) -> io::Result<()> {
     elem(w, tag, &a, None)
 }
 
+/// The attributes the `ModelExchange` and `CoSimulation` elements share, in FMI 3.0's order.
+fn interface_attrs<M: Model>() -> Attrs {
+    let d = M::CAPABILITIES.provides_directional_derivatives.to_string();
+    vec![
+        ("modelIdentifier", M::INFO.model_identifier.into()),
+        ("needsExecutionTool", "false".into()),
+        ("canBeInstantiatedOnlyOncePerProcess", "false".into()),
+        ("canGetAndSetFMUState", "true".into()),
+        ("canSerializeFMUState", "true".into()),
+        ("providesDirectionalDerivatives", d.clone()),
+        ("providesAdjointDerivatives", d),
+        ("providesPerElementDependencies", "false".into()),
+    ]
+}
+
 fn write_md<M: Model>(token: &str) -> io::Result<Vec<u8>> {
     let info = M::INFO;
     let vars = M::VARIABLES;
@@ -89,41 +104,15 @@ fn write_md<M: Model>(token: &str) -> io::Result<Vec<u8>> {
     ]);
     let body = |w: &mut W| -> io::Result<()> {
         if M::CAPABILITIES.model_exchange {
-            let me: Attrs = vec![
-                ("modelIdentifier", info.model_identifier.into()),
-                ("needsExecutionTool", "false".into()),
-                ("canBeInstantiatedOnlyOncePerProcess", "false".into()),
-                ("canGetAndSetFMUState", "true".into()),
-                ("canSerializeFMUState", "true".into()),
-                (
-                    "providesDirectionalDerivatives",
-                    M::CAPABILITIES.provides_directional_derivatives.to_string(),
-                ),
-                (
-                    "providesAdjointDerivatives",
-                    M::CAPABILITIES.provides_directional_derivatives.to_string(),
-                ),
-                ("providesPerElementDependencies", "false".into()),
+            let mut me = interface_attrs::<M>();
+            me.extend([
                 ("needsCompletedIntegratorStep", "true".into()),
                 ("providesEvaluateDiscreteStates", "false".into()),
-            ];
+            ]);
             elem(w, "ModelExchange", &me, None)?;
         }
-        let cs: Attrs = vec![
-            ("modelIdentifier", info.model_identifier.into()),
-            ("needsExecutionTool", "false".into()),
-            ("canBeInstantiatedOnlyOncePerProcess", "false".into()),
-            ("canGetAndSetFMUState", "true".into()),
-            ("canSerializeFMUState", "true".into()),
-            (
-                "providesDirectionalDerivatives",
-                M::CAPABILITIES.provides_directional_derivatives.to_string(),
-            ),
-            (
-                "providesAdjointDerivatives",
-                M::CAPABILITIES.provides_directional_derivatives.to_string(),
-            ),
-            ("providesPerElementDependencies", "false".into()),
+        let mut cs = interface_attrs::<M>();
+        cs.extend([
             ("canHandleVariableCommunicationStepSize", "true".into()),
             (
                 "maxOutputDerivativeOrder",
@@ -134,7 +123,7 @@ fn write_md<M: Model>(token: &str) -> io::Result<Vec<u8>> {
             ("canReturnEarlyAfterIntermediateUpdate", "false".into()),
             ("hasEventMode", "false".into()),
             ("providesEvaluateDiscreteStates", "false".into()),
-        ];
+        ]);
         elem(w, "CoSimulation", &cs, None)?;
 
         write_unit_definitions(w, vars, &[TIME], true)?;

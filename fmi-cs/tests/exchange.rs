@@ -357,6 +357,37 @@ fn derivative_and_indicator_variables_are_computed_when_read() {
     }
 }
 
+/// Where [`reset_to`] drives an ME instance.
+#[derive(PartialEq, PartialOrd)]
+enum To {
+    Init,
+    Event,
+    Continuous,
+}
+
+/// Reset the ME ball `c` and drive it to `to`, every call OK (the initial event iteration on
+/// the way to continuous-time mode).
+///
+/// # Safety
+/// `c` is a live ME instance of `Ball`.
+unsafe fn reset_to(c: fmi2Component, to: To) {
+    use fmi_cs::abi;
+    // SAFETY: the caller's contract.
+    unsafe {
+        assert_eq!(abi::reset::<Ball>(c), OK);
+        assert_eq!(abi::setup_experiment::<Ball>(c, 0, 0.0, 0.0, 0, 0.0), OK);
+        assert_eq!(abi::enter_initialization_mode::<Ball>(c), OK);
+        if to >= To::Event {
+            assert_eq!(abi::exit_initialization_mode::<Ball>(c), OK);
+        }
+        if to >= To::Continuous {
+            let mut info = fmi2EventInfo::default();
+            assert_eq!(abi::new_discrete_states::<Ball>(c, &mut info), OK);
+            assert_eq!(abi::enter_continuous_time_mode::<Ball>(c), OK);
+        }
+    }
+}
+
 /// Each Model Exchange function is refused outside the states the standard allows it in, on
 /// a co-simulation instance, with a wrong array length and with a non-finite state, naming
 /// the function and the reason.
@@ -381,72 +412,42 @@ fn model_exchange_functions_follow_the_state_machine() {
         assert_eq!(x, [1.0, 10.0]);
         assert_eq!(abi::set_time::<Ball>(c, 1.0), ERROR);
         assert!(msgs.contains("fmi2SetTime: not allowed in state Instantiated"));
-        abi::reset::<Ball>(c);
-        abi::setup_experiment::<Ball>(c, 0, 0.0, 0.0, 0, 0.0);
-        abi::enter_initialization_mode::<Ball>(c);
+        reset_to(c, To::Init);
         // fmi2GetDerivatives is not allowed in initialization mode (FMI 2.0 3.2.3)
         assert_eq!(abi::get_derivatives::<Ball>(c, x.as_mut_ptr(), 2), ERROR);
-        abi::reset::<Ball>(c);
-        abi::setup_experiment::<Ball>(c, 0, 0.0, 0.0, 0, 0.0);
-        abi::enter_initialization_mode::<Ball>(c);
+        reset_to(c, To::Init);
         assert_eq!(abi::get_continuous_states::<Ball>(c, x.as_mut_ptr(), 2), OK);
         assert_eq!(x, [1.0, 0.0]);
         assert_eq!(abi::exit_initialization_mode::<Ball>(c), OK);
         // event mode: no states set, no doStep
         assert_eq!(abi::set_continuous_states::<Ball>(c, x.as_ptr(), 2), ERROR);
         assert!(msgs.contains("fmi2SetContinuousStates: not allowed in state EventMode"));
-        abi::reset::<Ball>(c);
-        abi::setup_experiment::<Ball>(c, 0, 0.0, 0.0, 0, 0.0);
-        abi::enter_initialization_mode::<Ball>(c);
-        abi::exit_initialization_mode::<Ball>(c);
+        reset_to(c, To::Event);
         assert_eq!(abi::do_step::<Ball>(c, 0.0, 0.1, 1), ERROR);
-        abi::reset::<Ball>(c);
-        abi::setup_experiment::<Ball>(c, 0, 0.0, 0.0, 0, 0.0);
-        abi::enter_initialization_mode::<Ball>(c);
-        abi::exit_initialization_mode::<Ball>(c);
+        reset_to(c, To::Event);
         assert_eq!(abi::new_discrete_states::<Ball>(c, &mut info), OK);
         assert_eq!(abi::enter_continuous_time_mode::<Ball>(c), OK);
         // continuous-time mode: wrong lengths, NaN, NULL
         assert_eq!(abi::set_continuous_states::<Ball>(c, x.as_ptr(), 3), ERROR);
         assert!(msgs.contains("fmi2SetContinuousStates: nx = 3, but the model has 2"));
-        abi::reset::<Ball>(c);
-        abi::setup_experiment::<Ball>(c, 0, 0.0, 0.0, 0, 0.0);
-        abi::enter_initialization_mode::<Ball>(c);
-        abi::exit_initialization_mode::<Ball>(c);
-        abi::new_discrete_states::<Ball>(c, &mut info);
-        abi::enter_continuous_time_mode::<Ball>(c);
+        reset_to(c, To::Continuous);
         let bad = [f64::NAN, 0.0];
         assert_eq!(
             abi::set_continuous_states::<Ball>(c, bad.as_ptr(), 2),
             ERROR
         );
         assert!(msgs.contains("x[0] (h) = NaN is not finite"));
-        abi::reset::<Ball>(c);
-        abi::setup_experiment::<Ball>(c, 0, 0.0, 0.0, 0, 0.0);
-        abi::enter_initialization_mode::<Ball>(c);
-        abi::exit_initialization_mode::<Ball>(c);
-        abi::new_discrete_states::<Ball>(c, &mut info);
-        abi::enter_continuous_time_mode::<Ball>(c);
+        reset_to(c, To::Continuous);
         assert_eq!(
             abi::get_derivatives::<Ball>(c, std::ptr::null_mut(), 2),
             ERROR
         );
         assert!(msgs.contains("fmi2GetDerivatives: derivatives is NULL but nx = 2"));
-        abi::reset::<Ball>(c);
-        abi::setup_experiment::<Ball>(c, 0, 0.0, 0.0, 0, 0.0);
-        abi::enter_initialization_mode::<Ball>(c);
-        abi::exit_initialization_mode::<Ball>(c);
-        abi::new_discrete_states::<Ball>(c, &mut info);
-        abi::enter_continuous_time_mode::<Ball>(c);
+        reset_to(c, To::Continuous);
         assert_eq!(abi::new_discrete_states::<Ball>(c, &mut info), ERROR);
         assert!(msgs.contains("fmi2NewDiscreteStates: not allowed in state ContinuousTimeMode"));
         // terminate from continuous-time mode, then only the getters remain
-        abi::reset::<Ball>(c);
-        abi::setup_experiment::<Ball>(c, 0, 0.0, 0.0, 0, 0.0);
-        abi::enter_initialization_mode::<Ball>(c);
-        abi::exit_initialization_mode::<Ball>(c);
-        abi::new_discrete_states::<Ball>(c, &mut info);
-        abi::enter_continuous_time_mode::<Ball>(c);
+        reset_to(c, To::Continuous);
         assert_eq!(abi::terminate::<Ball>(c), OK);
         assert_eq!(abi::get_derivatives::<Ball>(c, x.as_mut_ptr(), 2), OK);
         assert_eq!(abi::enter_event_mode::<Ball>(c), ERROR);

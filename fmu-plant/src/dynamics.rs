@@ -355,18 +355,8 @@ pub fn rk4_step_stages(
     out
 }
 
-/// Number of equal substeps of at most `max_step` covering `len` (>= 1; an exact multiple
-/// that floating point puts a hair above an integer does not get an extra step).
-pub fn substeps(len: f64, max_step: f64) -> u64 {
-    let r = len / max_step;
-    // ceil with a relative slack of 1e-9: len = 7e-3, max_step = 1e-3 gives r = 7.000000000000001
-    let n = (r - 1e-9 * r.max(1.0)).ceil();
-    if n >= 1.0 {
-        n as u64
-    } else {
-        1
-    }
-}
+/// The substep rule of Co-Simulation: the layer's own, for every continuous model.
+pub use fmi_cs::continuous::substeps;
 
 #[cfg(test)]
 #[allow(clippy::disallowed_methods, clippy::disallowed_types)] // std's functions as independent references

@@ -25,99 +25,73 @@ pub(crate) trait ReadOutputs {
     fn read_bools(&mut self, vrs: &[u32], v2: &mut [i32], v3: &mut [bool]) -> cosim::Status;
 }
 
-impl ReadOutputs for InstanceCS {
-    fn read_reals(&mut self, vrs: &[u32], out: &mut [f64]) -> cosim::Status {
-        fmi_status(Common::get_real(self, vrs, out))
-    }
-    fn read_ints(&mut self, vrs: &[u32], out: &mut [i32]) -> cosim::Status {
-        fmi_status(self.get_integer(vrs, out))
-    }
-    fn read_enums(&mut self, vrs: &[u32], v2: &mut [i32], _: &mut [i64]) -> cosim::Status {
-        fmi_status(self.get_integer(vrs, v2))
-    }
-    fn read_bools(&mut self, vrs: &[u32], v2: &mut [i32], _: &mut [bool]) -> cosim::Status {
-        fmi_status(self.get_boolean(vrs, v2))
+/// [`ReadOutputs`] for the FMI 2.0 instances (co-simulation and model exchange: both `Common`).
+macro_rules! read_outputs_fmi2 {
+    ($($t:ty),*) => {$(
+        impl ReadOutputs for $t {
+            fn read_reals(&mut self, vrs: &[u32], out: &mut [f64]) -> cosim::Status {
+                fmi_status(Common::get_real(self, vrs, out))
+            }
+            fn read_ints(&mut self, vrs: &[u32], out: &mut [i32]) -> cosim::Status {
+                fmi_status(self.get_integer(vrs, out))
+            }
+            fn read_enums(&mut self, vrs: &[u32], v2: &mut [i32], _: &mut [i64]) -> cosim::Status {
+                fmi_status(self.get_integer(vrs, v2))
+            }
+            fn read_bools(&mut self, vrs: &[u32], v2: &mut [i32], _: &mut [bool]) -> cosim::Status {
+                fmi_status(self.get_boolean(vrs, v2))
+            }
+        }
+    )*};
+}
+
+/// [`ReadOutputs`] for the FMI 3.0 instances (each noted as the caller for the log).
+macro_rules! read_outputs_fmi3 {
+    ($($t:ty),*) => {$(
+        impl ReadOutputs for $t {
+            fn read_reals(&mut self, vrs: &[u32], out: &mut [f64]) -> cosim::Status {
+                fmi3_status(self.calling().get_float64(vrs, out))
+            }
+            fn read_ints(&mut self, vrs: &[u32], out: &mut [i32]) -> cosim::Status {
+                fmi3_status(self.calling().get_int32(vrs, out))
+            }
+            fn read_enums(&mut self, vrs: &[u32], _: &mut [i32], v3: &mut [i64]) -> cosim::Status {
+                fmi3_status(self.calling().get_int64(vrs, v3))
+            }
+            fn read_bools(&mut self, vrs: &[u32], _: &mut [i32], v3: &mut [bool]) -> cosim::Status {
+                fmi3_status(self.calling().get_boolean(vrs, v3))
+            }
+        }
+    )*};
+}
+
+read_outputs_fmi2!(InstanceCS, InstanceME);
+read_outputs_fmi3!(Fmi3Slave, Fmi3Me);
+
+impl Inst {
+    /// The instance whatever its version and interface, to read outputs from.
+    fn reader(&mut self) -> &mut dyn ReadOutputs {
+        match self {
+            Inst::V2(i) => i,
+            Inst::V3(i) => i,
+            Inst::Me2(m) => &mut m.inst,
+            Inst::Me3(m) => &mut m.inst,
+        }
     }
 }
 
 impl ReadOutputs for Inst {
     fn read_reals(&mut self, vrs: &[u32], out: &mut [f64]) -> cosim::Status {
-        match self {
-            Inst::V2(i) => i.read_reals(vrs, out),
-            Inst::V3(i) => i.read_reals(vrs, out),
-            Inst::Me2(m) => m.inst.read_reals(vrs, out),
-            Inst::Me3(m) => m.inst.read_reals(vrs, out),
-        }
+        self.reader().read_reals(vrs, out)
     }
     fn read_ints(&mut self, vrs: &[u32], out: &mut [i32]) -> cosim::Status {
-        match self {
-            Inst::V2(i) => i.read_ints(vrs, out),
-            Inst::V3(i) => i.read_ints(vrs, out),
-            Inst::Me2(m) => m.inst.read_ints(vrs, out),
-            Inst::Me3(m) => m.inst.read_ints(vrs, out),
-        }
+        self.reader().read_ints(vrs, out)
     }
     fn read_enums(&mut self, vrs: &[u32], v2: &mut [i32], v3: &mut [i64]) -> cosim::Status {
-        match self {
-            Inst::V2(i) => i.read_enums(vrs, v2, v3),
-            Inst::V3(i) => i.read_enums(vrs, v2, v3),
-            Inst::Me2(m) => m.inst.read_enums(vrs, v2, v3),
-            Inst::Me3(m) => m.inst.read_enums(vrs, v2, v3),
-        }
+        self.reader().read_enums(vrs, v2, v3)
     }
     fn read_bools(&mut self, vrs: &[u32], v2: &mut [i32], v3: &mut [bool]) -> cosim::Status {
-        match self {
-            Inst::V2(i) => i.read_bools(vrs, v2, v3),
-            Inst::V3(i) => i.read_bools(vrs, v2, v3),
-            Inst::Me2(m) => m.inst.read_bools(vrs, v2, v3),
-            Inst::Me3(m) => m.inst.read_bools(vrs, v2, v3),
-        }
-    }
-}
-
-/// The same Get calls on a Model Exchange instance (FMI 2.0).
-impl ReadOutputs for InstanceME {
-    fn read_reals(&mut self, vrs: &[u32], out: &mut [f64]) -> cosim::Status {
-        fmi_status(Common::get_real(self, vrs, out))
-    }
-    fn read_ints(&mut self, vrs: &[u32], out: &mut [i32]) -> cosim::Status {
-        fmi_status(self.get_integer(vrs, out))
-    }
-    fn read_enums(&mut self, vrs: &[u32], v2: &mut [i32], _: &mut [i64]) -> cosim::Status {
-        fmi_status(self.get_integer(vrs, v2))
-    }
-    fn read_bools(&mut self, vrs: &[u32], v2: &mut [i32], _: &mut [bool]) -> cosim::Status {
-        fmi_status(self.get_boolean(vrs, v2))
-    }
-}
-
-impl ReadOutputs for Fmi3Me {
-    fn read_reals(&mut self, vrs: &[u32], out: &mut [f64]) -> cosim::Status {
-        fmi3_status(self.calling().get_float64(vrs, out))
-    }
-    fn read_ints(&mut self, vrs: &[u32], out: &mut [i32]) -> cosim::Status {
-        fmi3_status(self.calling().get_int32(vrs, out))
-    }
-    fn read_enums(&mut self, vrs: &[u32], _: &mut [i32], v3: &mut [i64]) -> cosim::Status {
-        fmi3_status(self.calling().get_int64(vrs, v3))
-    }
-    fn read_bools(&mut self, vrs: &[u32], _: &mut [i32], v3: &mut [bool]) -> cosim::Status {
-        fmi3_status(self.calling().get_boolean(vrs, v3))
-    }
-}
-
-impl ReadOutputs for Fmi3Slave {
-    fn read_reals(&mut self, vrs: &[u32], out: &mut [f64]) -> cosim::Status {
-        fmi3_status(self.calling().get_float64(vrs, out))
-    }
-    fn read_ints(&mut self, vrs: &[u32], out: &mut [i32]) -> cosim::Status {
-        fmi3_status(self.calling().get_int32(vrs, out))
-    }
-    fn read_enums(&mut self, vrs: &[u32], _: &mut [i32], v3: &mut [i64]) -> cosim::Status {
-        fmi3_status(self.calling().get_int64(vrs, v3))
-    }
-    fn read_bools(&mut self, vrs: &[u32], _: &mut [i32], v3: &mut [bool]) -> cosim::Status {
-        fmi3_status(self.calling().get_boolean(vrs, v3))
+        self.reader().read_bools(vrs, v2, v3)
     }
 }
 

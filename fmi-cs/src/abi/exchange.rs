@@ -5,7 +5,11 @@
 
 use fmi_sys::fmi2::*;
 
-use super::{slice, slice_mut, status, with, ERROR};
+use super::{status, with};
+use crate::face::Face;
+use crate::ffi::{array_in, array_out};
+
+const FACE: Face = Face::Fmi2;
 use crate::model::Model;
 
 simple!(
@@ -102,14 +106,10 @@ pub unsafe fn set_continuous_states<M: Model>(
     x: *const fmi2Real,
     nx: usize,
 ) -> fmi2Status {
-    const F: &str = "fmi2SetContinuousStates";
     // SAFETY: forwarded contract.
     unsafe {
-        with::<M>(c, F, |comp| {
-            let Some(x) = slice(&mut comp.inst, F, "x", x, nx) else {
-                return ERROR;
-            };
-            status(comp.inst.set_continuous_states(x))
+        array_in::<M>(FACE, c, "fmi2SetContinuousStates", "x", x, nx, |i, x| {
+            i.set_continuous_states(x)
         })
     }
 }
@@ -124,14 +124,7 @@ macro_rules! array_getter {
         /// `c` may be any value (checked); the array is NULL or holds `n` writable values.
         pub unsafe fn $name<M: Model>(c: fmi2Component, out: *mut fmi2Real, n: usize) -> fmi2Status {
             // SAFETY: forwarded contract.
-            unsafe {
-                with::<M>(c, $fname, |comp| {
-                    let Some(out) = slice_mut(&mut comp.inst, $fname, $what, out, n) else {
-                        return ERROR;
-                    };
-                    status(comp.inst.$method(out))
-                })
-            }
+            unsafe { array_out::<M>(FACE, c, $fname, $what, out, n, |i, o| i.$method(o)) }
         }
     };
 }

@@ -8,7 +8,8 @@
 use fmi_sys::fmi3::*;
 
 use super::with3;
-use crate::ffi::{slice, slice_mut, status, ERROR};
+use crate::face::Face;
+use crate::ffi::{array_in, array_out, status};
 use crate::instance::{Interface, Status};
 use crate::model::Model;
 
@@ -151,15 +152,17 @@ pub unsafe fn set_continuous_states<M: Model>(
     x: *const f64,
     n: usize,
 ) -> fmi3Status {
-    const F: &str = "fmi3SetContinuousStates";
     // SAFETY: forwarded contract.
     unsafe {
-        with3::<M>(c, F, |comp| {
-            let Some(x) = slice(&mut comp.inst, F, "continuousStates", x, n) else {
-                return ERROR;
-            };
-            status(comp.inst.set_continuous_states(x))
-        })
+        array_in::<M>(
+            Face::Fmi3,
+            c,
+            "fmi3SetContinuousStates",
+            "continuousStates",
+            x,
+            n,
+            |i, x| i.set_continuous_states(x),
+        )
     }
 }
 
@@ -172,14 +175,7 @@ macro_rules! array_getter3 {
         /// `c` may be any value; the array is NULL or holds `n` writable values.
         pub unsafe fn $name<M: Model>(c: fmi3Instance, out: *mut f64, n: usize) -> fmi3Status {
             // SAFETY: forwarded contract.
-            unsafe {
-                with3::<M>(c, $fname, |comp| {
-                    let Some(out) = slice_mut(&mut comp.inst, $fname, $what, out, n) else {
-                        return ERROR;
-                    };
-                    status(comp.inst.$method(out))
-                })
-            }
+            unsafe { array_out::<M>(Face::Fmi3, c, $fname, $what, out, n, |i, o| i.$method(o)) }
         }
     };
 }

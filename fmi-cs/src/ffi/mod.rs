@@ -157,6 +157,55 @@ pub(crate) unsafe fn slice_mut<'a, T, M: Model>(
     Some(unsafe { std::slice::from_raw_parts_mut(p, n) })
 }
 
+/// A Model Exchange call that fills an array of `n` values (states, derivatives, event
+/// indicators, nominals) through either face: the handle and the pointer checked, then `get`.
+///
+/// # Safety
+/// `c` may be any value (checked); `out` is NULL or holds `n` writable values.
+pub(crate) unsafe fn array_out<M: Model>(
+    face: Face,
+    c: fmi2Component,
+    function: &str,
+    what: &str,
+    out: *mut f64,
+    n: usize,
+    get: impl FnOnce(&mut Instance<M>, &mut [f64]) -> Status,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        with_face::<M>(face, c, function, |comp| {
+            let Some(out) = slice_mut(&mut comp.inst, function, what, out, n) else {
+                return ERROR;
+            };
+            status(get(&mut comp.inst, out))
+        })
+    }
+}
+
+/// [`array_out`]'s counterpart for a call that reads an array of `n` values (the states).
+///
+/// # Safety
+/// `c` may be any value (checked); `x` is NULL or holds `n` values.
+pub(crate) unsafe fn array_in<M: Model>(
+    face: Face,
+    c: fmi2Component,
+    function: &str,
+    what: &str,
+    x: *const f64,
+    n: usize,
+    set: impl FnOnce(&mut Instance<M>, &[f64]) -> Status,
+) -> fmi2Status {
+    // SAFETY: forwarded contract.
+    unsafe {
+        with_face::<M>(face, c, function, |comp| {
+            let Some(x) = slice(&mut comp.inst, function, what, x, n) else {
+                return ERROR;
+            };
+            status(set(&mut comp.inst, x))
+        })
+    }
+}
+
 /// A Rust string from a C string; `Err` says why not.
 ///
 /// # Safety

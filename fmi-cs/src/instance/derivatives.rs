@@ -166,10 +166,7 @@ impl<M: Model> Instance<M> {
         if let Err(s) = self.refresh(f) {
             return s;
         }
-        let t = match self.interface {
-            Interface::ModelExchange => self.time,
-            Interface::CoSimulation => self.model_time,
-        };
+        let t = self.model_now();
         sensitivity.iter_mut().for_each(|x| *x = 0.0);
         for (i, &u) in unknowns.iter().enumerate() {
             for (j, &k) in knowns.iter().enumerate() {

@@ -63,7 +63,7 @@ fn not_model_exchange(function: &str) -> String {
 
 impl<M: Model> Instance<M> {
     /// The time the model computes at: Model Exchange's set time, Co-Simulation's own clock.
-    fn model_now(&self) -> f64 {
+    pub(super) fn model_now(&self) -> f64 {
         match self.interface {
             Interface::ModelExchange => self.time,
             Interface::CoSimulation => self.model_time,
