@@ -3,12 +3,12 @@
 #
 #   phase 1, the figures (a few minutes on a fresh 2-core machine):
 #     setup.sh host            libclang-dev, gcc, .venv with the pinned requirements, quadsim
+#                              and quadsim_native (the scenario, metrics and verdict)
 #     build_fmus.sh            the FMUs with the host's binary only (linux64; FMU_SKIP_CROSS=1)
 #     fly.py --engine fmpy     out/paper_mission/: trajectory.csv, summary.json, the figures
 #     demo_plant.py            out/plant_demo/: plant_demo.csv, plant_demo.png
 #   phase 2, the rest (skipped with QUADSIM_FIGURES_ONLY=1):
-#     setup.sh                 valgrind, the cross toolchains (win64, aarch64-linux), the
-#                              native engine quadsim_native
+#     setup.sh                 valgrind, the cross toolchains (win64, aarch64-linux)
 #     cargo build -p master    target/release/quadsim, the Rust master
 #     build_fmus.sh            the same dist/ files again, now with linux64, win64 and
 #                              aarch64-linux binaries (plant, controller, wind), and both SSPs

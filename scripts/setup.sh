@@ -3,7 +3,8 @@
 #
 #   bash scripts/setup.sh         everything: what main.sh, test.sh and CI need
 #   bash scripts/setup.sh host    only what building the host's FMUs (linux64) and flying them
-#                                 with the fmpy master need: scripts/main.sh's first phase
+#                                 with the fmpy master need (quadsim_native included: it holds
+#                                 the scenario, metrics and verdict): main.sh's first phase
 #
 #  - libclang-dev (fmi-sys runs bindgen at build time) and gcc, via apt when missing;
 #    valgrind for the memory checks;
@@ -17,7 +18,9 @@
 #  - .venv at the repository root with the pinned requirements.txt (Python 3.11), and the
 #    project's Python package `quadsim` (pyproject.toml, python/quadsim) installed into it in
 #    editable mode, with its console commands (quadsim-fly, quadsim-compare, ...).
-#  - the native engine quadsim_native (pip install ./pyengine: PyO3 + maturin) into .venv.
+#  - the native module quadsim_native (pip install ./pyengine: PyO3 + maturin) into .venv: the
+#    flight contract (scenario, start values, metrics, verdict) every Python master reads, and
+#    the native engine; quadsim does not import without it.
 #
 # The venv is reinstalled only when requirements.txt changed: its sha256 is kept in
 # .venv/.requirements.sha256 after a successful install.
@@ -31,7 +34,7 @@ log() { printf '[setup] %s\n' "$*"; }
 MODE="${1:-all}"
 case "$MODE" in
     all) ;;
-    host) FMU_SKIP_WIN64=1; FMU_SKIP_AARCH64=1; QUADSIM_SKIP_NATIVE=1 ;;
+    host) FMU_SKIP_WIN64=1; FMU_SKIP_AARCH64=1 ;;
     *) echo "usage: bash scripts/setup.sh [host]" >&2; exit 2 ;;
 esac
 if [ "${FMU_SKIP_CROSS:-0}" = 1 ]; then FMU_SKIP_WIN64=1; FMU_SKIP_AARCH64=1; fi
@@ -178,7 +181,8 @@ fi
 # --- the native engine (quadsim_native, crate pyengine/) -----------------------------------
 # Built by maturin (pinned in pyengine/pyproject.toml) from the Rust master's loop; rebuilt
 # only when its sources changed: the sha256 of every file it is built from is kept in
-# .venv/.pyengine.sha256 after a successful install. QUADSIM_SKIP_NATIVE=1 skips it.
+# .venv/.pyengine.sha256 after a successful install. QUADSIM_SKIP_NATIVE=1 skips it (quadsim
+# then does not import: only for a machine that builds FMUs and flies no Python master).
 NSTAMP="$VENV/.pyengine.sha256"
 if [ "${QUADSIM_SKIP_NATIVE:-0}" = 1 ]; then
     log "native engine: skipped (QUADSIM_SKIP_NATIVE=1)"

@@ -26,8 +26,8 @@ from quadsim.master import Session
 
 ROOT = Path(__file__).resolve().parent.parent
 PY = sys.executable
-FMI2 = sc.DEFAULT_FMUS["2.0"]
-FMI3 = sc.DEFAULT_FMUS["3.0"]
+FMI2 = tuple(sc.fmu_files({}).values())                      # (plant, controller)
+FMI3 = tuple(sc.fmu_files({"fmi_version": "3.0"}).values())
 IDS = ("QuadrotorPlant", "QuadrotorController")
 # the FMI 2.0 type of a variable and the FMI 3.0 type of the same variable
 TYPES_3 = {"Real": "Float64", "Integer": "Int32", "Boolean": "Boolean",
@@ -217,10 +217,14 @@ def test_failures_end_the_flight_as_under_fmi2(sessions):
 
 # ---- fmi_version: which pair flies ------------------------------------------------------------
 def test_fmi_version_picks_the_default_pair():
-    assert sc.fmu_pair(_scenario()) == FMI2
-    assert sc.fmu_pair(_scenario(fmi_version="2.0")) == FMI2
-    assert sc.fmu_pair(_scenario(fmi_version="3.0")) == FMI3
-    assert sc.fmu_pair(_scenario(fmi_version="3.0"), plant_fmu=FMI2[0]) == (FMI2[0], FMI3[1])
+    def pair(s, **given):
+        return tuple(sc.fmu_files(s, given).values())
+    assert FMI2 == (ROOT / "dist" / "QuadrotorPlant.fmu", ROOT / "dist" / "QuadrotorController.fmu")
+    assert FMI3 == tuple(ROOT / "dist" / "fmi3" / f.name for f in FMI2)
+    assert pair(_scenario()) == FMI2
+    assert pair(_scenario(fmi_version="2.0")) == FMI2
+    assert pair(_scenario(fmi_version="3.0")) == FMI3
+    assert pair(_scenario(fmi_version="3.0"), plant=FMI2[0]) == (FMI2[0], FMI3[1])
     assert "fmi_version" not in _scenario()          # kept only when given
     assert _scenario(fmi_version="3.0")["fmi_version"] == "3.0"
 
@@ -289,7 +293,7 @@ def test_cli_fmi_version_flies_the_fmi3_pair(tmp_path):
 # ---- (c): bad values are refused ----------------------------------------------------------------
 @pytest.mark.parametrize("value", ["4.0", "3", 3.0, 2, None, "fmi3", ["3.0"]])
 def test_unknown_fmi_version_is_refused(value):
-    with pytest.raises(ScenarioError, match=r'fmi_version: .* is not one of "2.0", "3.0"'):
+    with pytest.raises(ScenarioError, match=r'"fmi_version" must be (a string|"2.0" or "3.0"), got'):
         load_scenario({"name": "bad", "fmi_version": value})
     with pytest.raises(ScenarioError, match="fmi_version"):
         run_scenario({"name": "bad", "fmi_version": value}, progress=False, engine="fmpy")
@@ -301,7 +305,7 @@ def test_cli_refuses_an_unknown_fmi_version_without_a_traceback(tmp_path):
     fly = [PY, str(ROOT / "scripts" / "fly.py"), "--no-figures", "--out", str(tmp_path)]
     p = subprocess.run(fly + [str(bad)], capture_output=True, text=True)
     assert p.returncode == 2
-    assert 'fmi_version: "4.0" is not one of "2.0", "3.0"' in p.stderr
+    assert '"fmi_version" must be "2.0" or "3.0", got "4.0"' in p.stderr
     assert str(bad) in p.stderr and "Traceback" not in p.stderr
     p = subprocess.run(fly + ["--fmi-version", "4.0", str(sc.SCENARIOS / "short_hover.json")],
                        capture_output=True, text=True)

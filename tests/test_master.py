@@ -54,24 +54,24 @@ def test_defaults():
 
 
 @pytest.mark.parametrize("scenario, message", [
-    ({"durration": 5.0}, "unknown key(s) 'durration'"),
-    ({"plant": {"parameter": {}}}, "plant: unknown key(s) 'parameter'"),
-    ({"controller": {"parameters": {"lamda_x": 5.0}}}, "no variable named 'lamda_x' (did you mean lambda_x"),
-    ({"plant": {"parameters": {"mass_kg": 1.0}}}, "QuadrotorPlant has no variable named 'mass_kg'"),
-    ({"plant": {"parameters": {"disturbances": 1}}}, "is a Boolean: write true or false"),
-    ({"plant": {"parameters": {"mass": "heavy"}}}, "plant.parameters.mass must be a number"),
-    ({"plant": {"parameters": {"x": 1.0}}}, "'x' is a output of QuadrotorPlant, not a parameter"),
+    ({"durration": 5.0}, 'unknown key "durration" in the scenario'),
+    ({"plant": {"parameter": {}}}, 'unknown key "parameter" in "plant" (did you mean parameters?)'),
+    ({"controller": {"parameters": {"lamda_x": 5.0}}}, 'has no variable "lamda_x" (did you mean lambda_x'),
+    ({"plant": {"parameters": {"mass_kg": 1.0}}}, 'QuadrotorPlant plant has no variable "mass_kg" (did you mean mass?)'),
+    ({"plant": {"parameters": {"disturbances": 1}}}, "disturbances is a Boolean: give true or false, got 1"),
+    ({"plant": {"parameters": {"mass": "heavy"}}}, 'plant.parameters: mass is a Real, got "heavy"'),
+    ({"plant": {"parameters": {"x": 1.0}}}, "plant.x has causality output; only parameters and inputs take start values"),
     ({"plant": {"parameters": {"omega1": 700.0}}}, "an input the master drives every step"),
-    ({"controller": {"parameters": {"control_law": "lqr"}}}, "'lqr' is not an item of ControlLaw"),
+    ({"controller": {"parameters": {"control_law": "lqr"}}}, 'control_law has no item "lqr" (items: backstepping = 1, pid = 2)'),
     ({"controller": {"parameters": {"reference": 2}}}, "chosen by the scenario's \"reference\" key"),
-    ({"controller": {"preset": "tabel2"}}, "no preset 'tabel2'"),
-    ({"algorithm": "newton"}, "is not one of gauss-seidel, jacobi"),
-    ({"step": 0.0}, "step must be > 0"),
+    ({"controller": {"preset": "tabel2"}}, 'controller.preset "tabel2": no file'),
+    ({"algorithm": "newton"}, 'unknown algorithm "newton": expected "gauss-seidel" or "jacobi"'),
+    ({"step": 0.0}, '"step" must be > 0'),
     ({"duration": 1.0005}, "not a whole number of steps"),
-    ({"reference": {"kind": "spiral"}}, "unknown kind \"spiral\""),
-    ({"reference": {"kind": "figure_eight"}}, "needs \"center\""),
-    ({"reference": {"kind": "figure_eight", "center": [0, 2, 1], "radius": 2}}, "unknown key(s) 'radius'"),
-    ({"reference": {"kind": "table", "points": [[0, 0, 2, 1, 0], [0, 1, 2, 1, 0]]}}, "must increase strictly"),
+    ({"reference": {"kind": "spiral"}}, 'unknown reference kind "spiral"'),
+    ({"reference": {"kind": "figure_eight"}}, 'figure_eight" needs "center"'),
+    ({"reference": {"kind": "figure_eight", "center": [0, 2, 1], "radius": 2}}, 'unknown key "radius" in "reference"'),
+    ({"reference": {"kind": "table", "points": [[0, 0, 2, 1, 0], [0, 1, 2, 1, 0]]}}, "must have strictly increasing t"),
     ({"reference": {"kind": "table", "points": [[0, 0, 2, 1]]}}, "must be [t, x, y, z, psi]"),
 ])
 def test_scenario_errors(scenario, message):
@@ -101,7 +101,7 @@ def test_cli_reports_a_user_mistake_without_a_traceback(tmp_path):
     bad.write_text("{not json")
     p = subprocess.run([PY, str(ROOT / "scripts" / "fly.py"), "--out", str(tmp_path), str(bad)],
                        capture_output=True, text=True)
-    assert p.returncode == 2 and "not valid JSON" in p.stderr and "Traceback" not in p.stderr
+    assert p.returncode == 2 and "invalid JSON" in p.stderr and "Traceback" not in p.stderr
 
 
 # ---- failing runs -------------------------------------------------------------------------

@@ -123,7 +123,7 @@ def test_model_exchange_for_the_controller_is_refused(tmp_path):
     with Session(plant, ctrl) as f, pytest.raises(sc.ScenarioError) as e:
         f.fly(s)
     msg = str(e.value)
-    assert "QuadrotorController.fmu" in msg and "'controller'" in msg \
+    assert "QuadrotorController.fmu" in msg and '"controller"' in msg \
         and "no ModelExchange" in msg, msg
     if native.available():
         with native.NativeSession(plant, ctrl) as n, pytest.raises(sc.ScenarioError) as e:

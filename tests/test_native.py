@@ -29,7 +29,7 @@ if not native.available():
         pytest.fail(msg, pytrace=False)
     pytest.skip(msg, allow_module_level=True)
 
-PLANT, CONTROLLER = sc.PLANT_FMU, sc.CONTROLLER_FMU
+PLANT, CONTROLLER = sc.fmu_files({}).values()   # (systems/quadrotor.json: plant, controller)
 
 
 @pytest.fixture(scope="module")

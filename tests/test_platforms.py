@@ -94,7 +94,8 @@ def work(tmp_path_factory):
 
     s = sc.load_scenario(str(ROOT / "scenarios" / "paper_mission.json"))
     s = dict(s, duration=SECONDS)
-    pvals, cvals, pinfo, cinfo = sc.resolve(s, FMUS["plant"], FMUS["controller"])
+    values, infos = sc.resolve_system(s, dict(FMUS))
+    (pvals, cvals), (pinfo, cinfo) = values.values(), infos.values()   # (plant, controller)
     assert s["algorithm"] == "gauss-seidel" and s.get("clock", "exact") == "exact"
     assert sc.output_every(s) == 1 and s["reference"]["kind"] == "paper_helix"
     assert sc.reference_function(s["reference"]) is None, "the importer has no external reference"

@@ -212,7 +212,7 @@ def test_a_session_of_the_wind_system_flies_a_scenario_without_the_key():
     with Session(system=WIND_SYSTEM) as s:
         res = s.fly(dict(copy.deepcopy(BASE), duration=0.5, wind={"parameters": CALM}))
         assert res.ok and "wind.wind_x" in res.columns
-        with pytest.raises(sc.ScenarioError, match="has no variable named 'nope'"):
+        with pytest.raises(sc.ScenarioError, match='QuadrotorWind wind has no variable "nope"'):
             s.fly(dict(copy.deepcopy(BASE), duration=0.5, wind={"parameters": {"nope": 1}}))
 
 
@@ -231,19 +231,19 @@ def test_scenario_system_key_and_component_sections(tmp_path):
     f.write_text(json.dumps({"system": "systems/quadrotor_wind.json", "duration": 1.0}))
     assert sc.load_scenario(f)["system"] == str(WIND_SYSTEM)
     # unknown keys still refused; a section of a component the system does not have too
-    with pytest.raises(sc.ScenarioError, match="unknown key.*'wind'"):
+    with pytest.raises(sc.ScenarioError, match='unknown key "wind"'):
         sc.load_scenario({"wind": {"parameters": {}}})
-    with pytest.raises(sc.ScenarioError, match="unknown key.*'gust'"):
+    with pytest.raises(sc.ScenarioError, match='unknown key "gust"'):
         sc.load_scenario({"system": str(WIND_SYSTEM), "gust": {}})
-    with pytest.raises(sc.ScenarioError, match=r"wind: unknown key\(s\) 'preset'"):
+    with pytest.raises(sc.ScenarioError, match=r'wind.preset: component wind \(QuadrotorWind\) has no presets'):
         sc.load_scenario({"system": str(WIND_SYSTEM), "wind": {"preset": "default"}})
     # parameters checked against the wind FMU's modelDescription, as the plant's are
-    with pytest.raises(sc.ScenarioError, match="wind.parameters.mean_wind_speed = -1.0 is below "
+    with pytest.raises(sc.ScenarioError, match="wind.parameters: mean_wind_speed = -1 is below "
                                                "its minimum 0"):
         sc.load_scenario({"system": str(WIND_SYSTEM), "wind": {"parameters": {"mean_wind_speed": -1}}})
-    with pytest.raises(sc.ScenarioError, match="'hurricane' is not an item of"):
+    with pytest.raises(sc.ScenarioError, match='intensity has no item "hurricane"'):
         sc.load_scenario({"system": str(WIND_SYSTEM), "wind": {"parameters": {"intensity": "hurricane"}}})
-    with pytest.raises(sc.ScenarioError, match="'z' is an input the master drives every step"):
+    with pytest.raises(sc.ScenarioError, match='"z" is an input the master drives every step'):
         sc.load_scenario({"system": str(WIND_SYSTEM), "wind": {"parameters": {"z": 3.0}}})
     with pytest.raises(sc.ScenarioError, match="system: nowhere.json does not exist"):
         sc.load_scenario({"system": "nowhere.json"})
@@ -288,7 +288,7 @@ def test_cli_fmu_option_flies_three_fmus(tmp_path):
                      (["--fmu", "gust=x.fmu"], "no such component in"),
                      (["--fmu", f"plant={DIST / 'QuadrotorPlant.fmu'}", "--plant",
                        DIST / "QuadrotorPlant.fmu"], "both given"),
-                     (["--fmu", f"wind={DIST / 'QuadrotorPlant.fmu'}"], "is model QuadrotorWind: is it the wind?")):
+                     (["--fmu", f"wind={DIST / 'QuadrotorPlant.fmu'}"], "is model QuadrotorWind, but this FMU is QuadrotorPlant: is it the wind?")):
         r = _fly_cli(*bad, "--out", tmp_path / "out", s, cwd=tmp_path)
         assert r.returncode == 2, (bad, r.stderr)
         assert "Traceback" not in r.stderr and msg in r.stderr, (bad, r.stderr)
@@ -301,7 +301,7 @@ def _bad_system(d):
     out = []
     v = copy.deepcopy(good)
     v["wires"] = []
-    out.append(("unknown key", v, "unknown key(s) 'wires'"))
+    out.append(("unknown key", v, 'unknown key "wires"'))
     v = copy.deepcopy(good)
     v["connections"].append(["gust.wind_x", "plant.wind_x"])
     out.append(("unknown component", v, "names no component of the system"))
@@ -313,13 +313,13 @@ def _bad_system(d):
     out.append(("not an output", v, "wind.z is not an output of QuadrotorWind"))
     v = copy.deepcopy(good)
     v["components"].append({"name": "plant", "model": "QuadrotorPlant"})
-    out.append(("duplicate name", v, "duplicate component name 'plant'"))
+    out.append(("duplicate name", v, 'duplicate component name "plant"'))
     v = copy.deepcopy(good)
     v["components"][0]["kind"] = "fmu"
-    out.append(("unknown component key", v, "components[0]: unknown key(s) 'kind'"))
+    out.append(("unknown component key", v, 'components[0]: unknown key "kind"'))
     v = copy.deepcopy(good)
     v["connections"][3] = ["plant.z", "wind.nope"]
-    out.append(("unknown variable", v, "QuadrotorWind has no variable 'nope'"))
+    out.append(("unknown variable", v, 'QuadrotorWind has no variable "nope"'))
     return out
 
 

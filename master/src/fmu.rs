@@ -507,20 +507,13 @@ impl Fmu {
     pub fn typed(&self, name: &str, value: &Value, origin: &str) -> Result<(u32, Typed), Error> {
         let bad = |msg: String| Error::Parameter(format!("{origin}: {msg}"));
         let v = self.var(name).ok_or_else(|| {
-            let mut close: Vec<&str> = self
-                .vars
-                .iter()
-                .filter(|v| matches!(v.causality, Causality::Parameter | Causality::Input))
-                .map(|v| v.name.as_str())
-                .filter(|n| n.contains(name) || name.contains(*n))
-                .take(5)
-                .collect();
-            close.sort_unstable();
-            let hint = if close.is_empty() {
-                String::new()
-            } else {
-                format!(" (did you mean one of: {}?)", close.join(", "))
-            };
+            let hint = crate::scenario::did_you_mean(
+                name,
+                self.vars
+                    .iter()
+                    .filter(|v| matches!(v.causality, Causality::Parameter | Causality::Input))
+                    .map(|v| v.name.as_str()),
+            );
             bad(format!(
                 "{} {} has no variable {name:?}{hint}",
                 self.model_identifier(),

@@ -3,11 +3,11 @@
 
 use std::path::{Path, PathBuf};
 
-use serde_json::{Map, Value};
+use serde_json::{json, Map, Value};
 
 use crate::Error;
 
-pub use cosim::{Algorithm, Clock, System};
+pub use cosim::{Algorithm, Clock, System, SCENARIO_KEYS};
 
 /// The system a scenario without the key `system` flies (relative to the repository).
 pub const DEFAULT_SYSTEM: &str = "systems/quadrotor.json";
@@ -299,6 +299,8 @@ pub struct Scenario {
     /// `fmi_version`: which FMUs fly by default, 2 (`"2.0"`, `dist/<id>.fmu`) or 3 (`"3.0"`,
     /// `dist/fmi3/<id>.fmu`).
     pub fmi_version: u8,
+    /// The file says `fmi_version` (kept in [`Scenario::to_json`] only then).
+    pub fmi_version_given: bool,
 }
 
 impl Scenario {
@@ -324,6 +326,7 @@ impl Scenario {
             reference: Reference::PaperHelix,
             limits: Limits::default(),
             fmi_version: 2,
+            fmi_version_given: false,
         }
     }
 
@@ -340,17 +343,49 @@ fn err(msg: String) -> Error {
     Error::Scenario(msg)
 }
 
-fn check_keys(obj: &Map<String, Value>, what: &str, known: &[&str]) -> Result<(), Error> {
-    for k in obj.keys() {
-        if known.contains(&k.as_str()) {
-            continue;
-        }
-        return Err(err(format!(
-            "unknown key {k:?} in {what} (known keys: {})",
-            known.join(", ")
-        )));
+/// The names of `known` close to `name` (a typo's), best first, at most 3.
+pub fn close_matches<'a>(name: &str, known: impl IntoIterator<Item = &'a str>) -> Vec<&'a str> {
+    let mut scored: Vec<(f64, &str)> = known
+        .into_iter()
+        .map(|k| (strsim::normalized_damerau_levenshtein(name, k), k))
+        .filter(|(s, _)| *s >= 0.5)
+        .collect();
+    scored.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(b.1)));
+    scored.into_iter().take(3).map(|(_, k)| k).collect()
+}
+
+/// " (did you mean a, b?)" for the names of `known` close to `name`, else "".
+pub fn did_you_mean<'a>(name: &str, known: impl IntoIterator<Item = &'a str>) -> String {
+    let close = close_matches(name, known);
+    if close.is_empty() {
+        String::new()
+    } else {
+        format!(" (did you mean {}?)", close.join(", "))
     }
-    Ok(())
+}
+
+fn check_keys(obj: &Map<String, Value>, what: &str, known: &[&str]) -> Result<(), Error> {
+    let unknown: Vec<&String> = obj
+        .keys()
+        .filter(|k| !known.contains(&k.as_str()))
+        .collect();
+    if unknown.is_empty() {
+        return Ok(());
+    }
+    let hints: String = unknown
+        .iter()
+        .map(|k| did_you_mean(k, known.iter().copied()))
+        .collect();
+    Err(err(format!(
+        "unknown key{} {} in {what}{hints} (known keys: {})",
+        if unknown.len() > 1 { "s" } else { "" },
+        unknown
+            .iter()
+            .map(|k| format!("{k:?}"))
+            .collect::<Vec<_>>()
+            .join(", "),
+        known.join(", ")
+    )))
 }
 
 fn as_object<'a>(v: &'a Value, what: &str) -> Result<&'a Map<String, Value>, Error> {
@@ -377,7 +412,8 @@ fn parameters(v: &Value, what: &str) -> Result<Vec<(String, Value)>, Error> {
         .collect())
 }
 
-fn parse_reference(v: &Value) -> Result<Reference, Error> {
+/// A scenario's `"reference"` object (docs/scenario-format.md).
+pub fn parse_reference(v: &Value) -> Result<Reference, Error> {
     let obj = as_object(v, "\"reference\"")?;
     let kind = as_str(
         obj.get("kind")
@@ -472,6 +508,15 @@ fn parse_reference(v: &Value) -> Result<Reference, Error> {
 impl Scenario {
     /// Read a scenario file; the name defaults to the file name without `.json`.
     pub fn from_path(path: impl AsRef<Path>) -> Result<Scenario, Error> {
+        Scenario::from_path_on(path, None)
+    }
+
+    /// [`Scenario::from_path`] with `default` the system when the file has no `system`
+    /// (`None`: `systems/quadrotor.json`).
+    pub fn from_path_on(
+        path: impl AsRef<Path>,
+        default: Option<System>,
+    ) -> Result<Scenario, Error> {
         let path = path.as_ref();
         let text = std::fs::read_to_string(path).map_err(|e| Error::Io {
             path: path.to_path_buf(),
@@ -484,7 +529,7 @@ impl Scenario {
             .unwrap_or_else(|| "scenario".into());
         let v: Value = serde_json::from_str(&text)
             .map_err(|e| Error::Scenario(format!("{}: invalid JSON: {e}", path.display())))?;
-        Scenario::from_json_in(&v, &stem, path.parent())
+        Scenario::from_json_on(&v, &stem, path.parent(), default)
             .map_err(|e| Error::Scenario(format!("{}: {}", path.display(), e.message())))
     }
 
@@ -507,10 +552,22 @@ impl Scenario {
         default_name: &str,
         dir: Option<&Path>,
     ) -> Result<Scenario, Error> {
+        Scenario::from_json_on(v, default_name, dir, None)
+    }
+
+    /// [`Scenario::from_json_in`] with `default` the system of a scenario without the key
+    /// `system` (`None`: `systems/quadrotor.json`).
+    pub fn from_json_on(
+        v: &Value,
+        default_name: &str,
+        dir: Option<&Path>,
+        default: Option<System>,
+    ) -> Result<Scenario, Error> {
         let obj = as_object(v, "the scenario")?;
-        let system = match obj.get("system") {
-            None => default_system()?,
-            Some(v) => {
+        let system = match (obj.get("system"), default) {
+            (None, Some(d)) => d,
+            (None, None) => default_system()?,
+            (Some(v), _) => {
                 let given = as_str(v, "\"system\"")?;
                 System::from_path(find_system(given, dir)?)
                     .map_err(|e| err(format!("system: {e}")))?
@@ -597,6 +654,7 @@ impl Scenario {
             s.reference = parse_reference(v)?;
         }
         if let Some(v) = obj.get("fmi_version") {
+            s.fmi_version_given = true;
             s.fmi_version = match as_str(v, "\"fmi_version\"")? {
                 "2.0" => 2,
                 "3.0" => 3,
@@ -652,4 +710,104 @@ impl Scenario {
             Some(dt) => ((dt / self.step).round() as u64).max(1),
         }
     }
+}
+
+impl Reference {
+    /// The reference as a normalized scenario writes it, every default filled in.
+    pub fn to_json(&self) -> Value {
+        match self {
+            Reference::PaperHelix => json!({"kind": "paper_helix"}),
+            Reference::Hover => json!({"kind": "hover"}),
+            Reference::FigureEight {
+                center,
+                a,
+                b,
+                period,
+                climb,
+                psi,
+            } => json!({"kind": "figure_eight", "center": center, "a": a, "b": b,
+                        "period": period, "climb": climb, "psi": psi}),
+            Reference::Table { points } => json!({"kind": "table", "points": points}),
+        }
+    }
+}
+
+impl Limits {
+    /// The limits as a normalized scenario writes them (`null`: not checked).
+    pub fn to_json(&self) -> Value {
+        json!({"after": self.after, "max_position_error": self.max_position_error,
+               "max_rmse": self.max_rmse,
+               "max_saturation_fraction": self.max_saturation_fraction})
+    }
+}
+
+impl Scenario {
+    /// The scenario normalized (docs/scenario-format.md), every default filled in: the dict
+    /// the Python masters fly (`quadsim.scenario.load_scenario`) and that
+    /// [`Scenario::from_json`] reads back as the same scenario. `fmi_version` and `system`
+    /// are written only when the file gives them (`system` as the absolute path of the
+    /// system file); a section per component of the system, `interface` and `tolerance` only
+    /// for Model Exchange.
+    pub fn to_json(&self) -> Value {
+        let mut m = Map::new();
+        m.insert("name".into(), json!(self.name));
+        if let Some(d) = &self.description {
+            m.insert("description".into(), json!(d));
+        }
+        m.insert("duration".into(), json!(self.duration));
+        m.insert("start_time".into(), json!(self.start_time));
+        m.insert("step".into(), json!(self.step));
+        m.insert("algorithm".into(), json!(self.algorithm.as_str()));
+        m.insert("clock".into(), json!(self.clock.as_str()));
+        if self.fmi_version_given {
+            let v = if self.fmi_version == 3 { "3.0" } else { "2.0" };
+            m.insert("fmi_version".into(), json!(v));
+        }
+        m.insert(
+            "output_interval".into(),
+            json!(self.output_interval.unwrap_or(self.step)),
+        );
+        if self.system_given {
+            let p = Path::new(&self.system.source);
+            let abs = std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf());
+            m.insert("system".into(), json!(abs.display().to_string()));
+        }
+        for (name, sec) in &self.sections {
+            let mut s = Map::new();
+            let params: Map<String, Value> = sec.parameters.iter().cloned().collect();
+            s.insert("parameters".into(), Value::Object(params));
+            if let Some(p) = &sec.preset {
+                s.insert("preset".into(), json!(p));
+            }
+            if let Interface::ModelExchange { tolerance } = sec.interface {
+                s.insert("interface".into(), json!("model-exchange"));
+                s.insert("tolerance".into(), json!(tolerance));
+            }
+            m.insert(name.clone(), Value::Object(s));
+        }
+        m.insert("reference".into(), self.reference.to_json());
+        m.insert("limits".into(), self.limits.to_json());
+        Value::Object(m)
+    }
+}
+
+/// A scenario file as given: the path when it is a file, else (relative) the repository's
+/// file of that path, so that `scenarios/paper_mission.json` works from any folder.
+pub fn find_scenario(given: &Path) -> Result<PathBuf, Error> {
+    if given.is_file() {
+        return Ok(given.to_path_buf());
+    }
+    let in_repo = crate::repo_root().join(given);
+    if !given.is_absolute() && in_repo.is_file() {
+        return Ok(in_repo);
+    }
+    Err(err(if given.is_absolute() {
+        format!("scenario file {} does not exist", given.display())
+    } else {
+        format!(
+            "scenario file {} does not exist (nor {})",
+            given.display(),
+            in_repo.display()
+        )
+    }))
 }

@@ -516,11 +516,10 @@ impl Session {
         Ok(header)
     }
 
-    /// Fly a scenario (the command-line overrides of the session's options applied).
-    /// Setup problems (a bad scenario or parameter, an unknown output, a failed
-    /// instantiation, a scenario of another system) are `Err`; a non-OK FMI status ends the
-    /// flight and is reported in [`Run::failure`], with the rows recorded until then.
-    pub fn fly(&mut self, scenario: &Scenario, outputs: Option<&[String]>) -> Result<Run, Error> {
+    /// The plan of `scenario` on this session's FMUs, and each component's interface: every
+    /// refusal (another system, a start value of a wrong name, type or range, a preset, an
+    /// interface the FMU does not offer) before any instance is made.
+    fn plan(&self, scenario: &Scenario) -> Result<(Plan, Vec<crate::Interface>), Error> {
         if scenario.system_given && !scenario.system.same_loop(&self.system) {
             return Err(Error::Scenario(format!(
                 "the scenario flies the system {}, this session flies {}",
@@ -531,6 +530,49 @@ impl Session {
         sc.system = self.system.clone(); // (the same loop, or the scenario named none)
         let fmus: Vec<&Fmu> = self.slots.iter().map(|s| &s.fmu).collect();
         let plan = Plan::new(sc, &self.opts, &self.system, &fmus)?;
+        let interfaces: Vec<crate::Interface> = self
+            .system
+            .components
+            .iter()
+            .map(|c| {
+                plan.sc
+                    .section(&c.name)
+                    .map(|s| s.interface)
+                    .unwrap_or_default()
+            })
+            .collect();
+        for (slot, itf) in self.slots.iter().zip(&interfaces) {
+            if matches!(itf, crate::Interface::ModelExchange { .. }) && slot.fmu.me.is_none() {
+                return Err(slot.no_me());
+            }
+        }
+        Ok((plan, interfaces))
+    }
+
+    /// `scenario` checked against this session's FMUs without flying it ([`Session::fly`]'s
+    /// refusals) and its start values as set: per component in the system's order, (name,
+    /// value) of its preset, then its parameters, then the reference selector.
+    pub fn start_values(&self, scenario: &Scenario) -> Result<Vec<Vec<(String, Typed)>>, Error> {
+        let (plan, _) = self.plan(scenario)?;
+        Ok(plan
+            .names
+            .into_iter()
+            .zip(plan.starts)
+            .map(|(names, starts)| {
+                names
+                    .into_iter()
+                    .zip(starts.into_iter().map(|(_, t)| t))
+                    .collect()
+            })
+            .collect())
+    }
+
+    /// Fly a scenario (the command-line overrides of the session's options applied).
+    /// Setup problems (a bad scenario or parameter, an unknown output, a failed
+    /// instantiation, a scenario of another system) are `Err`; a non-OK FMI status ends the
+    /// flight and is reported in [`Run::failure`], with the rows recorded until then.
+    pub fn fly(&mut self, scenario: &Scenario, outputs: Option<&[String]>) -> Result<Run, Error> {
+        let (plan, interfaces) = self.plan(scenario)?;
         let links = &self.links;
         let setup = plan.setup(links);
 
@@ -557,23 +599,6 @@ impl Session {
         self.flights += 1;
         let t_run = Instant::now();
         let logging = self.opts.fmu_logging;
-        let interfaces: Vec<crate::Interface> = self
-            .system
-            .components
-            .iter()
-            .map(|c| {
-                plan.sc
-                    .section(&c.name)
-                    .map(|s| s.interface)
-                    .unwrap_or_default()
-            })
-            .collect();
-        // every refusal before any instance is made
-        for (slot, itf) in self.slots.iter().zip(&interfaces) {
-            if matches!(itf, crate::Interface::ModelExchange { .. }) && slot.fmu.me.is_none() {
-                return Err(slot.no_me());
-            }
-        }
         let mut reused = true;
         for (slot, itf) in self.slots.iter_mut().zip(&interfaces) {
             reused &= slot.prepare(logging, *itf)?;

@@ -19,6 +19,7 @@
 
 mod convert;
 mod engine;
+mod scenario;
 
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
@@ -34,7 +35,7 @@ fn py_err(e: EngineError) -> PyErr {
 }
 
 /// Run `f`, turning a panic into a RuntimeError (a panic must not unwind into Python).
-fn guarded<T>(what: &str, f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
+pub(crate) fn guarded<T>(what: &str, f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
     match std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)) {
         Ok(r) => r,
         Err(p) => Err(PyRuntimeError::new_err(format!(
@@ -253,6 +254,7 @@ fn quadsim_native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<NativeSession>()?;
     m.add_function(wrap_pyfunction!(check_binary, m)?)?;
     m.add_function(wrap_pyfunction!(write_csv, m)?)?;
+    scenario::register(m)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -151,7 +151,9 @@ def main(argv=None) -> int:
         return 2
     try:
         scenarios = [(label, load_scenario(sc.SCENARIOS / f)) for label, f in RUNS]
-        pairs = {s["name"]: sc.fmu_pair(s, args.plant, args.controller) for _, s in scenarios}
+        pairs = {s["name"]: tuple(sc.fmu_files(s, {"plant": args.plant,
+                                                   "controller": args.controller}).values())
+                 for _, s in scenarios}
         for f in {f for pair in pairs.values() for f in pair}:
             preflight(f)   # a broken FMU is bad input: one message, nothing flown
     except (ScenarioError, FMULoadError) as e:

@@ -182,10 +182,9 @@ class Session:
     def _choose(self, s):
         """Each component's instance for the scenario ``s``: Co-Simulation, or Model Exchange
         (:class:`quadsim.fmu.MeSlave`, made at its first flight) where its section says
-        ``"interface": "model-exchange"``; refused (ScenarioError) for an FMU without it."""
+        ``"interface": "model-exchange"`` (an FMU without it was refused by
+        :func:`quadsim.scenario.resolve_system`)."""
         kinds = {n: sc.interface_of(s, n) for n in self.system.names}
-        for n in kinds:
-            sc.check_interface(s, n, self.infos[n])
         for n, (kind, tol) in kinds.items():
             key = (n, kind)
             if key not in self._made:

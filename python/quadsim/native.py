@@ -121,7 +121,7 @@ class NativeSession:
     :class:`NativeUnavailable` when the extension is not installed, :class:`ScenarioError` for
     a bad system or a file that is not its component's FMU."""
 
-    def __init__(self, plant_fmu=sc.PLANT_FMU, controller_fmu=sc.CONTROLLER_FMU, workdir=None,
+    def __init__(self, plant_fmu=None, controller_fmu=None, workdir=None,
                  *, system=None, fmus=None):
         ext = require()
         # (workdir: the fmpy Session's extraction folder; the native import unzips the FMUs
@@ -204,8 +204,7 @@ class NativeSession:
         return res
 
 
-def session(engine, plant_fmu=sc.PLANT_FMU, controller_fmu=sc.CONTROLLER_FMU, workdir=None,
-            note=None):
+def session(engine, plant_fmu=None, controller_fmu=None, workdir=None, note=None):
     """A session of ``engine``: "native", "fmpy", or None (native when the extension imports
     and flies the FMUs (ours, see :func:`refuses`), else fmpy, with a one-line ``note``).
     engine="native" when it cannot be used raises :class:`NativeUnavailable`."""
@@ -216,8 +215,11 @@ def session(engine, plant_fmu=sc.PLANT_FMU, controller_fmu=sc.CONTROLLER_FMU, wo
     return Session(plant_fmu, controller_fmu, workdir)
 
 
-def resolve_engine(engine, plant_fmu=sc.PLANT_FMU, controller_fmu=sc.CONTROLLER_FMU, note=None):
+def resolve_engine(engine, plant_fmu=None, controller_fmu=None, note=None):
     """"native" or "fmpy" for the engine asked for (None: the default, see :func:`session`)."""
+    default = sc.fmu_files({})
+    plant_fmu = default["plant"] if plant_fmu is None else plant_fmu
+    controller_fmu = default["controller"] if controller_fmu is None else controller_fmu
     if engine not in (None, "native", "fmpy"):
         raise ValueError(f"engine must be \"native\" or \"fmpy\", got {engine!r}")
     if engine == "fmpy":

@@ -16,6 +16,8 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from ._native import native as _native
+
 ROOT = Path(__file__).resolve().parents[2]
 SYSTEMS = ROOT / "systems"
 DEFAULT = SYSTEMS / "quadrotor.json"
@@ -25,8 +27,7 @@ COMPONENT_KEYS = {"name", "model", "fmu"}
 REFERENCE_KEYS = {"inputs", "selector"}
 NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 # names a component may not take: the scenario's own keys (a section per component name)
-RESERVED = {"name", "description", "duration", "start_time", "step", "algorithm", "clock",
-            "output_interval", "reference", "limits", "fmi_version", "system", "time"}
+RESERVED = set(_native.SCENARIO_KEYS) | {"time"}   # (the Rust master's cosim::SCENARIO_KEYS)
 
 
 class SystemFileError(ValueError):

@@ -22,8 +22,9 @@ from . import grid as gridmod
 from . import rng
 
 ROOT = _sc.ROOT
-PLANT_FMU = _sc.PLANT_FMU
-CONTROLLER_FMU = _sc.CONTROLLER_FMU
+# the files of the default system (systems/quadrotor.json) when a campaign names none
+PLANT_FMU = _sc.fmu_files({})["plant"]
+CONTROLLER_FMU = _sc.fmu_files({})["controller"]
 PRESETS = _sc.PRESETS
 FORMAT = 2   # of the chunk files; a change makes old chunks stale
 
