@@ -20,12 +20,13 @@ import json, sys
 import quadsim_native
 from quadsim import scenario as sc
 from quadsim.metrics import FLIGHT_COLUMNS
-s = sc.load_scenario("scenarios/paper_mission.json", plant_fmu=None, controller_fmu=None)
+s = sc.load_scenario("scenarios/paper_mission.json", check=False)
 s = {k: v for k, v in s.items() if k != "fmi_version"}
 s["duration"] = float(sys.argv[1])
 d = sys.argv[2]
-ns = quadsim_native.NativeSession(f"{d}/QuadrotorPlant.fmu", f"{d}/QuadrotorController.fmu",
-                                  str(sc.PRESETS))
+ns = quadsim_native.NativeSession(fmus={"plant": f"{d}/QuadrotorPlant.fmu",
+                                        "controller": f"{d}/QuadrotorController.fmu"},
+                                  presets_dir=str(sc.PRESETS))
 r = ns.fly(json.dumps(s), list(FLIGHT_COLUMNS))
 assert r["ok"] and r["rows"] == round(s["duration"] / s["step"]) + 1, (r["ok"], r["rows"])
 ns.close()

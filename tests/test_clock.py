@@ -101,9 +101,9 @@ def test_one_fmu_alone_is_the_same_on_every_clock(model):
 
 
 def _fly_columns(engine, clock, duration, file="paper_mission.json"):
-    s = sc.load_scenario(sc.SCENARIOS / file, None, None)
+    s = sc.load_scenario(sc.SCENARIOS / file, check=False)
     s.update(clock=clock, duration=duration)
-    s = sc.load_scenario(s, None, None)
+    s = sc.load_scenario(s, check=False)
     r = engine.fly(copy.deepcopy(s))
     assert r.ok, r.error
     return r
@@ -111,8 +111,8 @@ def _fly_columns(engine, clock, duration, file="paper_mission.json"):
 
 @pytest.fixture(scope="module")
 def engines():
-    native = NativeSession(DIST / "QuadrotorPlant.fmu", DIST / "QuadrotorController.fmu")
-    py = Session(DIST / "QuadrotorPlant.fmu", DIST / "QuadrotorController.fmu")
+    native = NativeSession()   # (systems/quadrotor.json, the FMUs of dist/)
+    py = Session()
     yield native, py
     native.close()
     py.close()

@@ -40,9 +40,9 @@ class Flights:
 
     def __getitem__(self, name):
         if name not in self.done:
-            s = load_scenario(SCENARIOS / f"{name}.json", *self.fmus)
-            res = run_scenario(s, out_dir=None, progress=False, plant_fmu=self.fmus[0],
-                               controller_fmu=self.fmus[1])
+            fmus = dict(zip(("plant", "controller"), self.fmus))
+            s = load_scenario(SCENARIOS / f"{name}.json", fmus=fmus)
+            res = run_scenario(s, out_dir=None, progress=False, fmus=fmus)
             assert res.ok, f"{name} failed: {res.error}"
             self.done[name] = res
         return self.done[name]

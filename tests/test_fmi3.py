@@ -29,6 +29,11 @@ PY = sys.executable
 FMI2 = tuple(sc.fmu_files({}).values())                      # (plant, controller)
 FMI3 = tuple(sc.fmu_files({"fmi_version": "3.0"}).values())
 IDS = ("QuadrotorPlant", "QuadrotorController")
+
+
+def pair(files) -> dict:
+    """The fmus= of (plant file, controller file)."""
+    return dict(zip(("plant", "controller"), files))
 # the FMI 2.0 type of a variable and the FMI 3.0 type of the same variable
 TYPES_3 = {"Real": "Float64", "Integer": "Int32", "Boolean": "Boolean",
            "Enumeration": "Enumeration"}
@@ -45,14 +50,14 @@ def fmus():
 @pytest.fixture(scope="module")
 def sessions():
     """An fmpy Session on the FMI 2.0 pair and one on the FMI 3.0 pair."""
-    with Session(*FMI2) as s2, Session(*FMI3) as s3:
+    with Session(pair(FMI2)) as s2, Session(pair(FMI3)) as s3:
         yield s2, s3
 
 
 def _scenario(file=None, **changes):
-    s = load_scenario(sc.SCENARIOS / file, None, None) if file else {}
+    s = load_scenario(sc.SCENARIOS / file, check=False) if file else {}
     s.update(changes)
-    return load_scenario(s, None, None)
+    return load_scenario(s, check=False)
 
 
 def assert_same_flight(a, b, versions=("2.0", "3.0")):
@@ -131,7 +136,7 @@ def test_paper_mission_full_120s_is_the_fmi2_flight(sessions):
     """The paper mission, all 120 s at 1 ms, on both pairs: every output bit for bit (an fmpy
     flight takes about 7 s on either pair)."""
     s2, s3 = sessions
-    s = load_scenario(sc.SCENARIOS / "paper_mission.json", None, None)
+    s = load_scenario(sc.SCENARIOS / "paper_mission.json", check=False)
     t0 = time.perf_counter()
     a = s2.fly(copy.deepcopy(s))
     t1 = time.perf_counter()
@@ -173,7 +178,7 @@ def test_scenario_is_the_fmi2_flight(key, sessions):
 def test_fmi2_plant_with_fmi3_controller(sessions):
     s2, _ = sessions
     s = _scenario(file="figure_eight.json", duration=5.0)
-    with Session(FMI2[0], FMI3[1]) as mixed:
+    with Session({"plant": FMI2[0], "controller": FMI3[1]}) as mixed:
         assert (mixed.slaves["plant"].fmi_version, mixed.slaves["controller"].fmi_version) == ("2.0", "3.0")
         b = mixed.fly(copy.deepcopy(s))
     a = s2.fly(copy.deepcopy(s))
@@ -231,11 +236,11 @@ def test_fmi_version_picks_the_default_pair():
 
 def test_explicit_fmus_win_over_fmi_version():
     """A 3.0 scenario flown on the FMI 2.0 files given: they fly, as FMI 2.0 (fmi2Discard)."""
-    res = run_scenario({**DIVERGING, "fmi_version": "3.0"}, progress=False, plant_fmu=FMI2[0],
-                       controller_fmu=FMI2[1], engine="fmpy")
-    assert not res.ok and res.summary["error"]["status"] == "fmi2Discard"
-    res = run_scenario({**DIVERGING, "fmi_version": "2.0"}, progress=False, plant_fmu=FMI3[0],
+    res = run_scenario({**DIVERGING, "fmi_version": "3.0"}, progress=False, fmus=pair(FMI2),
                        engine="fmpy")
+    assert not res.ok and res.summary["error"]["status"] == "fmi2Discard"
+    res = run_scenario({**DIVERGING, "fmi_version": "2.0"}, progress=False,
+                       fmus={"plant": FMI3[0]}, engine="fmpy")
     assert not res.ok and res.summary["error"]["status"] == "fmi3Discard"
 
 
@@ -249,11 +254,8 @@ def test_run_scenario_flies_a_3_0_scenario_with_the_default_engine(sessions, cap
     assert res.ok, res.error
     assert res.scenario["fmi_version"] == "3.0"
     assert res.columns == ref.columns and res.data.tobytes() == ref.data.tobytes()
-    why = native.refuses(*FMI3)
-    if native.available() and why is not None:   # a build of the native engine without FMI 3.0
-        assert f"quadsim: {why}: flying with the fmpy engine" in capsys.readouterr().err
-        with pytest.raises(native.NativeUnavailable, match="FMI 3.0"):
-            run_scenario({**s, "fmi_version": "3.0"}, progress=False, engine="native")
+    assert native.refuses(pair(FMI3)) is None     # (the native engine flies FMI 3.0)
+    assert "fmpy engine" not in capsys.readouterr().err
 
 
 @pytest.mark.skipif(not native.available(), reason="quadsim_native is not installed "
@@ -261,7 +263,7 @@ def test_run_scenario_flies_a_3_0_scenario_with_the_default_engine(sessions, cap
 def test_native_engine_flies_a_scenario_that_names_fmi_2_0(sessions):
     s2, _ = sessions
     s = _scenario(duration=2.0, fmi_version="2.0")
-    with native.NativeSession(*FMI2) as n:
+    with native.NativeSession(pair(FMI2)) as n:
         a = n.fly(copy.deepcopy(s))
     b = s2.fly(copy.deepcopy(s))
     assert a.ok, a.error
@@ -332,7 +334,7 @@ def test_terminate_simulation_after_ok_ends_the_flight():
     assert api.do_step(None, 0.5, 0.1, True) == TERMINATED
     assert status_name(TERMINATED, "fmi3") == "fmi3OK with terminateSimulation"
 
-    with Session(*FMI3) as s:
+    with Session(pair(FMI3)) as s:
         step = s.slaves["plant"].f_do_step
 
         def terminating_step(c, t, h, no_set_prior):   # the plant asks to stop at t = 0.1

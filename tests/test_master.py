@@ -246,7 +246,7 @@ def test_a_session_flies_many_scenarios_as_fresh_runs(hover_run):
     from fmu_helpers import bits
     from quadsim.master import Session
     fresh, _ = hover_run
-    with Session(PLANT, CONTROLLER) as s:
+    with Session({"plant": PLANT, "controller": CONTROLLER}) as s:
         a = s.fly(SCENARIOS / "short_hover.json")
         b = s.fly(DIVERGING)                                               # fmi2Discard
         c = s.fly(hover(name="bad_eps", controller={"parameters": {"eps_z": 0.0}}))  # fmi2Error

@@ -121,7 +121,8 @@ def _run_rust(binary, scenario, tmp: Path):
 def _run_fmpy(quadsim, scenario, tmp: Path):
     out = tmp / "fmpy"
     res = quadsim.run_scenario(copy.deepcopy(scenario), out_dir=out, progress=False,
-                               plant_fmu=PLANT_FMU, controller_fmu=CONTROLLER_FMU, figures=False)
+                               fmus={"plant": PLANT_FMU, "controller": CONTROLLER_FMU},
+                               figures=False)
     assert res.ok, res.error
     path = out / scenario["name"] / "trajectory.csv"
     return (*_read_csv(path), path, res.summary)

@@ -72,9 +72,9 @@ def flights(version, duration):
     need_native()
     plant, ctrl = FMUS[version]
     cs, me = scenario("paper_mission.json", duration), scenario("paper_mission_me.json", duration)
-    with Session(plant, ctrl) as f:
+    with Session({"plant": plant, "controller": ctrl}) as f:
         f_cs, f_me = f.fly(cs), f.fly(me)
-    with native.NativeSession(plant, ctrl) as n:
+    with native.NativeSession({"plant": plant, "controller": ctrl}) as n:
         n_cs, n_me = n.fly(cs), n.fly(me)
     for r in (f_cs, f_me, n_cs, n_me):
         assert r.ok, r.error
@@ -120,13 +120,15 @@ def refused_scenario(tmp_path):
 def test_model_exchange_for_the_controller_is_refused(tmp_path):
     plant, ctrl = FMUS["2.0"]
     s = json.loads(refused_scenario(tmp_path).read_text())
-    with Session(plant, ctrl) as f, pytest.raises(sc.ScenarioError) as e:
+    with Session({"plant": plant, "controller": ctrl}) as f, \
+            pytest.raises(sc.ScenarioError) as e:
         f.fly(s)
     msg = str(e.value)
     assert "QuadrotorController.fmu" in msg and '"controller"' in msg \
         and "no ModelExchange" in msg, msg
     if native.available():
-        with native.NativeSession(plant, ctrl) as n, pytest.raises(sc.ScenarioError) as e:
+        with native.NativeSession({"plant": plant, "controller": ctrl}) as n, \
+                pytest.raises(sc.ScenarioError) as e:
             n.fly(s)
         msg = str(e.value)
         assert "QuadrotorController.fmu" in msg and '"controller"' in msg \
@@ -213,7 +215,7 @@ def test_the_interface_keys_are_checked():
                       ({"plant": {"tolerance": 1e-6}}, "plant.tolerance"),
                       ({"controller": {"interface": 2}}, "controller.interface")):
         with pytest.raises(sc.ScenarioError, match=what.replace(".", r"\.")):
-            sc.load_scenario(copy.deepcopy(raw), None, None)
-    s = sc.load_scenario({"plant": {"interface": "model-exchange"}}, None, None)
+            sc.load_scenario(copy.deepcopy(raw), check=False)
+    s = sc.load_scenario({"plant": {"interface": "model-exchange"}}, check=False)
     assert sc.interface_of(s, "plant") == ("model-exchange", 1e-8)
     assert sc.interface_of(s, "controller") == ("co-simulation", None)

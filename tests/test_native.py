@@ -29,7 +29,8 @@ if not native.available():
         pytest.fail(msg, pytrace=False)
     pytest.skip(msg, allow_module_level=True)
 
-PLANT, CONTROLLER = sc.fmu_files({}).values()   # (systems/quadrotor.json: plant, controller)
+PAIR = sc.fmu_files({})                  # systems/quadrotor.json's files: plant, controller
+PLANT, CONTROLLER = PAIR["plant"], PAIR["controller"]
 
 
 @pytest.fixture(scope="module")
@@ -37,14 +38,14 @@ def sessions():
     for p in (PLANT, CONTROLLER):
         if not p.is_file():
             pytest.fail(f"{p} is missing: run scripts/build_fmus.sh first", pytrace=False)
-    with native.NativeSession(PLANT, CONTROLLER) as n, Session(PLANT, CONTROLLER) as f:
+    with native.NativeSession(PAIR) as n, Session(PAIR) as f:
         yield n, f
 
 
 def _scenario(file=None, **changes):
-    s = sc.load_scenario(sc.SCENARIOS / file, None, None) if file else {}
+    s = sc.load_scenario(sc.SCENARIOS / file, check=False) if file else {}
     s.update(changes)
-    return sc.load_scenario(s, None, None)
+    return sc.load_scenario(s, check=False)
 
 
 def _strip(summary):
@@ -165,18 +166,20 @@ def test_fmu_error_reinstantiates(sessions):
 def test_missing_file():
     import quadsim_native
     with pytest.raises(ValueError, match="does not exist"):
-        quadsim_native.NativeSession("/nonexistent/plant.fmu", str(CONTROLLER))
+        quadsim_native.NativeSession(fmus={"plant": "/nonexistent/plant.fmu"})
     with pytest.raises(sc.ScenarioError, match="does not exist"):
-        native.NativeSession("/nonexistent/plant.fmu", CONTROLLER)
+        native.NativeSession({"plant": "/nonexistent/plant.fmu"})
 
 
 def test_not_an_fmu(tmp_path):
     junk = tmp_path / "junk.fmu"
     junk.write_bytes(b"this is not a zip archive")
     with pytest.raises(sc.ScenarioError, match="cannot be read as an FMU"):
-        native.NativeSession(junk, CONTROLLER)
+        native.NativeSession({"plant": junk})
     with pytest.raises(sc.ScenarioError, match="is it the plant"):
-        native.NativeSession(CONTROLLER, CONTROLLER)
+        native.NativeSession({"plant": CONTROLLER})
+    with pytest.raises(TypeError, match="fmus is a dict of FMU files by component name"):
+        native.NativeSession(PLANT)   # a path alone: which component is it?
 
 
 def test_unknown_output_and_bad_scenario(sessions):
@@ -188,7 +191,7 @@ def test_unknown_output_and_bad_scenario(sessions):
     with pytest.raises(sc.ScenarioError, match="no variable"):
         n.fly(_scenario(duration=1.0, plant={"parameters": {"no_such_parameter": 1.0}}))
     import quadsim_native
-    raw = quadsim_native.NativeSession(str(PLANT), str(CONTROLLER))
+    raw = quadsim_native.NativeSession(fmus={"plant": str(PLANT), "controller": str(CONTROLLER)})
     with pytest.raises(ValueError, match="bad scenario"):
         raw.fly({"duration": -1.0})
     with pytest.raises(ValueError, match="bad scenario"):
@@ -209,7 +212,7 @@ def test_closed_session():
     with pytest.raises(RuntimeError, match="closed"):
         s.fly(_scenario(duration=1.0))
     import quadsim_native
-    with quadsim_native.NativeSession(str(PLANT), str(CONTROLLER)) as raw:
+    with quadsim_native.NativeSession() as raw:
         pass
     assert raw.closed
     with pytest.raises(RuntimeError, match="closed"):
@@ -224,7 +227,9 @@ def test_engine_choice(tmp_path):
     a = quadsim.run_scenario(s, progress=False, engine="native")
     b = quadsim.run_scenario(s, progress=False, engine="fmpy")
     assert a.data.tobytes() == b.data.tobytes()
-    assert native.resolve_engine(None) == "native"
+    from quadsim.master import engine_for
+    default = sc.system_of({})
+    assert engine_for(None, default, PAIR) == "native"
     with pytest.raises(ValueError, match="engine must be"):
         quadsim.run_scenario(s, progress=False, engine="rust")
     other = tmp_path / "other.fmu"
@@ -233,10 +238,11 @@ def test_engine_choice(tmp_path):
         z.writestr("modelDescription.xml", '<fmiModelDescription><CoSimulation '
                    'modelIdentifier="Other"/></fmiModelDescription>')
     notes = []
-    assert native.resolve_engine(None, other, CONTROLLER, note=notes.append) == "fmpy"
+    theirs = {"plant": other, "controller": CONTROLLER}
+    assert engine_for(None, default, theirs, note=notes.append) == "fmpy"
     assert len(notes) == 1 and "fmpy" in notes[0]
-    with pytest.raises(native.NativeUnavailable, match="this repository's FMUs"):
-        native.resolve_engine("native", other, CONTROLLER)
+    with pytest.raises(native.NativeUnavailable, match="this repository's models"):
+        engine_for("native", default, theirs)
 
 
 # ---- campaigns -----------------------------------------------------------------------------

@@ -216,8 +216,8 @@ def test_every_platform_flies_the_paper_mission_bit_for_bit_like_linux64(work, l
 
 def test_linux64_importer_equals_the_fmpy_master(work, linux64_flight):
     """The C loop is the loop of docs/scenario-format.md: the fmpy master's numbers, exactly."""
-    res = run_scenario(work["scenario"], out_dir=None, progress=False, plant_fmu=FMUS["plant"],
-                       controller_fmu=FMUS["controller"], figures=False, csv=False)
+    res = run_scenario(work["scenario"], out_dir=None, progress=False, fmus=dict(FMUS),
+                       figures=False, csv=False)
     assert res.ok, res.error
     lin = linux64_flight[1]
     assert res.data.shape == lin.shape

@@ -72,8 +72,8 @@ def libcosim_runs(ssp):
 @pytest.fixture(scope="module")
 def ssp_session(extracted):
     """One quadsim session on the SSP's FMUs for all the runs below (fmi2Reset between them)."""
-    with Session(extracted / "resources" / "QuadrotorPlant.fmu",
-                 extracted / "resources" / "QuadrotorController.fmu") as s:
+    with Session({"plant": extracted / "resources" / "QuadrotorPlant.fmu",
+                  "controller": extracted / "resources" / "QuadrotorController.fmu"}) as s:
         yield s
 
 

@@ -190,11 +190,12 @@ def test_fmi2_wind_with_fmi3_plant_and_controller_gives_the_same_bits():
 
 
 def test_session_shorthands_and_the_fmus_mapping():
-    """Session(plant, controller) and run_scenario(plant_fmu=, controller_fmu=) are the
-    components named plant and controller; fmus= names any component; a name that is no
-    component is refused."""
+    """fmus= names any component (the others fly the system's files); a name that is no
+    component is refused, a path alone too (which component is it?)."""
     p, c = DIST / "fmi3" / "QuadrotorPlant.fmu", DIST / "fmi3" / "QuadrotorController.fmu"
-    with Session(p, c, system=WIND_SYSTEM) as s:
+    with pytest.raises(TypeError, match="fmus is a dict"):
+        Session(p)
+    with Session({"plant": p, "controller": c}, system=WIND_SYSTEM) as s:
         assert s.files["plant"] == p and s.files["controller"] == c
         assert s.files["wind"] == DIST / "QuadrotorWind.fmu"
     with Session(system=WIND_SYSTEM, fmi_version="3.0") as s:
@@ -358,10 +359,7 @@ def test_the_default_system_named_explicitly_flies_as_without_the_key():
 
 def _native_flies_systems():
     from quadsim import native
-    from quadsim.master import _native_refuses_system
-    if not native.available():
-        return "the native engine (quadsim_native) is not installed"
-    return _native_refuses_system(systems.load(WIND_SYSTEM), sc.fmu_files(_scenario(CALM)))
+    return native.refuses(sc.fmu_files(_scenario(CALM)))   # (None: the wind system's are ours)
 
 
 @pytest.mark.parametrize("algorithm", ["gauss-seidel", "jacobi"])
@@ -369,9 +367,7 @@ def test_native_engine_flies_the_three_fmu_system_as_fmpy(algorithm):
     """The native engine (quadsim.native.NativeSession(system=...), the Rust side's
     N-component loop) and this fmpy loop fly the wind system to the same bits (moderate
     turbulence); the default engine picks native for it."""
-    why = _native_flies_systems()
-    if why is not None:
-        pytest.skip(f"no native three-FMU loop to compare with: {why}")
+    assert _native_flies_systems() is None
     from quadsim.master import engine_for
     s = _scenario(MODERATE, algorithm=algorithm)
     a = run_scenario(s, out_dir=None, progress=False, figures=False, csv=False, engine="native")
@@ -388,11 +384,8 @@ def test_engine_choice_for_a_three_fmu_system(tmp_path):
     s = tmp_path / "w.json"
     s.write_text(json.dumps(_scenario(CALM, duration=0.2, name="w", limits=NO_LIMITS)))
     r = _fly_cli("--engine", "native", "--out", tmp_path / "out", s, cwd=tmp_path)
-    if _native_flies_systems() is None:
-        assert r.returncode == 0, r.stderr
-    else:
-        assert r.returncode == 2 and "Traceback" not in r.stderr
-        assert "use engine=\"fmpy\"" in r.stderr, r.stderr
+    assert _native_flies_systems() is None
+    assert r.returncode == 0, r.stderr
     r = _fly_cli("--out", tmp_path / "out2", s, cwd=tmp_path)
     assert r.returncode == 0, r.stderr
     a = (tmp_path / "out2" / "w" / "trajectory.csv").read_bytes()

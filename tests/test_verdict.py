@@ -116,11 +116,11 @@ def _same_verdict(a, b):
 
 # ---- the format ---------------------------------------------------------------------------
 def test_limits_defaults_and_overrides():
-    s = load_scenario({"duration": 1.0}, plant_fmu=None, controller_fmu=None)
+    s = load_scenario({"duration": 1.0}, check=False)
     assert s["limits"] == {"after": 2.0, "max_position_error": 1.0, "max_rmse": 0.5,
                            "max_saturation_fraction": 0.2}
     s = load_scenario({"duration": 1.0, "limits": {"max_rmse": None, "after": 0}},
-                      plant_fmu=None, controller_fmu=None)
+                      check=False)
     assert s["limits"]["max_rmse"] is None and s["limits"]["after"] == 0.0
     assert s["limits"]["max_position_error"] == 1.0
 
@@ -136,7 +136,7 @@ def test_limits_defaults_and_overrides():
 def test_bad_limits_are_refused_by_both_masters(limits, words, rust_master, tmp_path):
     s = {"name": "bad_limits", "duration": 1.0, "limits": limits}
     with pytest.raises(ScenarioError, match=words):
-        load_scenario(s, plant_fmu=None, controller_fmu=None)
+        load_scenario(s, check=False)
     p, _ = _fly_fmpy(tmp_path, s)
     assert p.returncode == 2 and words in p.stderr and "Traceback" not in p.stderr
     p, _ = _fly_rust(rust_master, tmp_path, s)
@@ -236,7 +236,7 @@ def test_every_shipped_scenario_is_tracked(path, rust_master, tmp_path):
     masters agree on the verdict in test_masters_agree.py)."""
     p = subprocess.run([str(rust_master), "--quiet", "--out", str(tmp_path), str(path)],
                        cwd=ROOT, capture_output=True, text=True)
-    s = load_scenario(path, plant_fmu=None, controller_fmu=None)
+    s = load_scenario(path, check=False)
     (tmp_path / s["name"] / "trajectory.csv").unlink(missing_ok=True)   # (200 MB)
     assert p.returncode == 0, p.stderr
     v = json.loads((tmp_path / s["name"] / "summary.json").read_text())["verdict"]

@@ -3,7 +3,7 @@
 //!
 //! ```python
 //! from quadsim_native import NativeSession
-//! with NativeSession("dist/QuadrotorPlant.fmu", "dist/QuadrotorController.fmu") as s:
+//! with NativeSession() as s:                # systems/quadrotor.json, the FMUs of dist/
 //!     r = s.fly(scenario_dict)          # a normalized quadsim scenario (or its JSON text)
 //!     r["columns"], r["data"], r["ok"], r["error"], r["log"], r["warnings"], r["reused"]
 //! # any system description (docs/system-format.md), FMU files by component name:
@@ -50,12 +50,11 @@ pub(crate) fn guarded<T>(what: &str, f: impl FnOnce() -> PyResult<T>) -> PyResul
 /// fmi2Reset; an instance whose last call returned fmi2Error or fmi2Fatal, or whose reset
 /// failed, is freed and made anew).
 ///
-/// `NativeSession(plant_fmu=None, controller_fmu=None, presets_dir=None, system=None,
-/// fmus=None)`: `system` is the system description (default: the repository's
-/// `systems/quadrotor.json`), `fmus` a dict component name -> FMU file (a component not in
-/// it flies the system's file, else `dist/<model>.fmu`); `plant_fmu` and `controller_fmu`
-/// are `fmus["plant"]` and `fmus["controller"]`. `presets_dir` is the folder of the
-/// controller presets `<name>.json` (default: the repository's `fmu-controller/presets`). A
+/// `NativeSession(system=None, fmus=None, presets_dir=None)`: `system` is the system
+/// description (default: the repository's `systems/quadrotor.json`), `fmus` a dict component
+/// name -> FMU file (a component not in it flies the system's file, else
+/// `dist/<model>.fmu`). `presets_dir` is the folder of the presets `<name>.json` (default:
+/// the repository's `fmu-controller/presets`). A
 /// missing file, a bad system or an FMU that is not its component's model raises ValueError.
 #[pyclass(module = "quadsim_native")]
 struct NativeSession {
@@ -74,25 +73,16 @@ impl NativeSession {
 #[pymethods]
 impl NativeSession {
     #[new]
-    #[pyo3(signature = (plant_fmu=None, controller_fmu=None, presets_dir=None, system=None, fmus=None))]
+    #[pyo3(signature = (system=None, fmus=None, presets_dir=None))]
     fn new(
         py: Python<'_>,
-        plant_fmu: Option<std::path::PathBuf>,
-        controller_fmu: Option<std::path::PathBuf>,
-        presets_dir: Option<std::path::PathBuf>,
         system: Option<std::path::PathBuf>,
         fmus: Option<std::collections::BTreeMap<String, std::path::PathBuf>>,
+        presets_dir: Option<std::path::PathBuf>,
     ) -> PyResult<Self> {
         guarded("NativeSession()", || {
-            let mut files: Vec<(String, std::path::PathBuf)> =
+            let files: Vec<(String, std::path::PathBuf)> =
                 fmus.unwrap_or_default().into_iter().collect();
-            // the two shorthands (the names of systems/quadrotor.json's components)
-            for (name, f) in [("plant", plant_fmu), ("controller", controller_fmu)] {
-                if let Some(f) = f {
-                    files.retain(|(n, _)| n != name);
-                    files.push((name.to_string(), f));
-                }
-            }
             let engine = py
                 .allow_threads(|| Engine::start(files, system, presets_dir))
                 .map_err(py_err)?;

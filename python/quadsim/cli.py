@@ -123,7 +123,7 @@ def main(argv=None, prog="quadsim-fly") -> int:
     named = {}     # flight name -> the file that gave it
     try:
         for p in paths:
-            s = sc.load_scenario(p, plant_fmu=None, controller_fmu=None)
+            s = sc.load_scenario(p, check=False)
             if s["name"] in named:
                 raise ScenarioError(
                     f"{named[s['name']]} and {p} both name their flight {s['name']!r}: their "

@@ -143,18 +143,19 @@ def main(argv=None) -> int:
     p.add_argument("--controller", type=Path, default=None,
                    help="controller FMU (default: dist/QuadrotorController.fmu)")
     args = p.parse_args(argv)
-    from .native import NativeUnavailable, resolve_engine
+    from .master import engine_for
+    from .native import NativeUnavailable
+    given = {"plant": args.plant, "controller": args.controller}   # (the two options' components)
     try:
-        args.engine = resolve_engine(args.engine, note=lambda m: print(m, file=sys.stderr))
+        args.engine = engine_for(args.engine, sc.system_of({}), sc.fmu_files({}, given),
+                                 note=lambda m: print(m, file=sys.stderr))
     except NativeUnavailable as e:
         print(f"error: {e}", file=sys.stderr)
         return 2
     try:
         scenarios = [(label, load_scenario(sc.SCENARIOS / f)) for label, f in RUNS]
-        pairs = {s["name"]: tuple(sc.fmu_files(s, {"plant": args.plant,
-                                                   "controller": args.controller}).values())
-                 for _, s in scenarios}
-        for f in {f for pair in pairs.values() for f in pair}:
+        files = {s["name"]: sc.fmu_files(s, given) for _, s in scenarios}
+        for f in {f for fs in files.values() for f in fs.values()}:
             preflight(f)   # a broken FMU is bad input: one message, nothing flown
     except (ScenarioError, FMULoadError) as e:
         print(f"error: {e}", file=sys.stderr)
@@ -163,10 +164,9 @@ def main(argv=None) -> int:
     folder.mkdir(parents=True, exist_ok=True)
     rows, summaries = [], {}
     for label, s in scenarios:
-        plant, controller = pairs[s["name"]]
         res = run_scenario(s, out_dir=args.out if args.write_runs else None,
                            progress=not args.no_progress, engine=args.engine,
-                           plant_fmu=plant, controller_fmu=controller)
+                           fmus=files[s["name"]])
         print(f"{label}: {'ok' if res.ok else 'FAILED'} "
               f"({res.summary['wall_time_s']:.1f} s wall)", file=sys.stderr)
         rows.append(row_of(label, res))

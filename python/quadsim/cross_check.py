@@ -85,7 +85,7 @@ def record_closed_loop(dist: Path, duration: float, interval: float):
     links = {(a, b): system.links(a, b) for a, b in (("plant", "controller"), ("controller", "plant"))}
     outputs = ([f"plant.{n}" for n in dict.fromkeys(a for a, _ in links["plant", "controller"])]
                + [f"controller.{n}" for n in dict.fromkeys(a for a, _ in links["controller", "plant"])])
-    with Session(dist / "QuadrotorPlant.fmu", dist / "QuadrotorController.fmu") as s:
+    with Session({c.name: dist / f"{c.model}.fmu" for c in system.components}) as s:
         res = s.fly(scenario, outputs=outputs)
     if not res.ok:
         raise ExportError(f"the closed loop that records the inputs failed: {res.error}")

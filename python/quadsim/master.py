@@ -24,9 +24,8 @@ import numpy as np
 from . import scenario as sc
 from .fmu import FMUCallError, MeSlave, Slave, value_kind, vr_array
 from .metrics import VERDICT_COLUMNS, verdict
-from .system import SystemFileError, default as _default_system
+from .system import SystemFileError
 
-REFERENCE_INPUTS = [v for _, v in _default_system().reference_inputs]
 
 
 @dataclass
@@ -135,8 +134,7 @@ class Session:
         with Session(system="systems/quadrotor_wind.json", fmus={"wind": "my/Wind.fmu"}) as s:
             c = s.fly("scenarios/wind_moderate.json")
 
-    The FMU files: ``fmus`` (component name -> file; ``plant_fmu`` and ``controller_fmu`` are
-    short for the components named plant and controller), else the system's own ``fmu``, else
+    The FMU files: ``fmus`` (component name -> file), else the system's own ``fmu``, else
     ``dist/<model>.fmu`` (``fmi_version`` "3.0": ``dist/fmi3/<model>.fmu``). Each FMU is FMI
     2.0 or 3.0, as its modelDescription says (they mix); a scenario's ``fmi_version`` does not
     change the session's FMUs (it only picks the default files of :func:`run_scenario` and
@@ -147,16 +145,12 @@ class Session:
     folder the caller owns) instead of quadsim's per-process cache. A file that is not an FMU,
     or not the component's model, raises :class:`ScenarioError`."""
 
-    def __init__(self, plant_fmu=None, controller_fmu=None, workdir=None, *, system=None,
-                 fmus=None, fmi_version="2.0"):
+    def __init__(self, fmus=None, workdir=None, *, system=None, fmi_version="2.0"):
         try:
             self.system = sc.system_of({}, system)
         except SystemFileError as e:
             raise sc.ScenarioError(str(e)) from None
-        given = dict(fmus or {})
-        for name, f in (("plant", plant_fmu), ("controller", controller_fmu)):
-            if f is not None:
-                given[name] = f
+        given = sc.fmu_dict(fmus, "Session")
         self.files = sc.fmu_files({"fmi_version": fmi_version}, given, self.system)
         self.infos = sc.component_infos(self.system, self.files, workdir)
         self.slaves = {n: Slave(self.infos[n], n) for n in self.system.names}
@@ -242,7 +236,7 @@ class Session:
         if self.closed:
             raise RuntimeError("the session is closed")
         system = self.system
-        s = sc.load_scenario(scenario, plant_fmu=None, controller_fmu=None, system=system)
+        s = sc.load_scenario(scenario, check=False, system=system)
         if "system" in s and Path(s["system"]).resolve() != system.path.resolve():
             raise sc.ScenarioError(f"{s['name']}: the scenario flies the system {s['system']}, "
                                    f"this session holds {system.path}")
@@ -550,8 +544,7 @@ def flight_summary(res: Result, *, recorded_all: bool, error, steps_planned: int
     return out
 
 
-def initialization_errors(scenarios, plant_fmu=None, controller_fmu=None, fmus=None,
-                          system=None) -> list:
+def initialization_errors(scenarios, fmus=None, system=None) -> list:
     """For each scenario, why the FMUs refuse it before its first step, or None: a start value
     the FMU rejects (``"mass": 0``), an instantiation or initialization that fails. That is bad
     input, found before anything flies (the commands exit 2): each scenario's instantiation and
@@ -560,11 +553,11 @@ def initialization_errors(scenarios, plant_fmu=None, controller_fmu=None, fmus=N
     the FMU files as :class:`Session` takes them."""
     out = []
     if system is None and scenarios:
-        first = sc.load_scenario(scenarios[0], plant_fmu=None, controller_fmu=None)
+        first = sc.load_scenario(scenarios[0], check=False)
         system = sc.system_of(first)
-    with Session(plant_fmu, controller_fmu, system=system, fmus=fmus) as session:
+    with Session(fmus, system=system) as session:
         for scenario in scenarios:
-            s = sc.load_scenario(scenario, plant_fmu=None, controller_fmu=None, system=system)
+            s = sc.load_scenario(scenario, check=False, system=system)
             one = dict(s, duration=s["step"], output_interval=s["step"])
             first_output = next(f"{n}.{v.name}" for n in session.system.names
                                 for v in session.infos[n].outputs)
@@ -574,59 +567,18 @@ def initialization_errors(scenarios, plant_fmu=None, controller_fmu=None, fmus=N
     return out
 
 
-def is_default_loop(system) -> bool:
-    """Whether ``system`` is the loop of systems/quadrotor.json (the plant and the controller,
-    its connections and reference), whatever file holds it."""
-    default = _default_system()
-    return (system.is_pair() and system.connections == default.connections
-            and system.reference_inputs == default.reference_inputs
-            and system.selector == default.selector)
-
-
-# the repository's models (the native engine's log lines rely on how our FMUs log)
-OUR_MODELS = ("QuadrotorPlant", "QuadrotorController", "QuadrotorWind")
-_NATIVE_SYSTEMS: dict = {}   # (system, FMU files and their times) -> None or why not native
-
-
-def _native_refuses_system(system, files) -> str | None:
-    """None when the installed native engine flies ``system`` with these FMU files (tried once
-    per process: a build without system descriptions, or one that cannot load an FMU's FMI
-    version, refuses), else why not."""
-    from . import native
-    if not native.available():
-        return f"the native engine is not installed ({native.IMPORT_ERROR})"
-    paths = {n: Path(f).resolve() for n, f in files.items()}
-    if not all(p.is_file() for p in paths.values()):
-        return None   # (left to the session to report)
-    idents = {n: native._identifier(p) for n, p in paths.items()}
-    if not all(i in OUR_MODELS for i in idents.values()):
-        return f"the FMUs are not this repository's ({', '.join(OUR_MODELS)})"
-    key = (str(system.path), tuple(sorted((n, str(p), p.stat().st_mtime_ns)
-                                          for n, p in paths.items())))
-    if key not in _NATIVE_SYSTEMS:
-        try:
-            native.NativeSession(system=system.path, fmus=paths).close()
-            _NATIVE_SYSTEMS[key] = None
-        except (TypeError, sc.ScenarioError, native.NativeUnavailable) as e:
-            _NATIVE_SYSTEMS[key] = f"this build of the native engine cannot fly {system.path.name} ({e})"
-    return _NATIVE_SYSTEMS[key]
-
-
 def engine_for(engine, system, files, note=None) -> str:
     """"native" or "fmpy" for a flight of ``system`` with the FMU ``files`` (name -> file):
-    the loop of systems/quadrotor.json as :func:`quadsim.native.resolve_engine` decides; any
-    other system (``systems/quadrotor_wind.json``) on the native engine when it is installed,
-    flies system descriptions (quadsim.native.NativeSession(system=...)) and the FMUs are this
-    repository's, else on fmpy (with a one-line ``note``; engine="native" then raises
-    :class:`quadsim.native.NativeUnavailable`). Both engines fly the same bits."""
+    ``engine`` as asked ("native" raises :class:`quadsim.native.NativeUnavailable` when a file
+    is not one of this repository's models, :data:`quadsim.native.OUR_MODELS`); None: native
+    when every file is one of them, else fmpy (with a one-line ``note``). Both engines fly the
+    same bits."""
     from . import native
-    if is_default_loop(system):
-        return native.resolve_engine(engine, files["plant"], files["controller"], note)
     if engine not in (None, "native", "fmpy"):
         raise ValueError(f"engine must be \"native\" or \"fmpy\", got {engine!r}")
     if engine == "fmpy":
         return "fmpy"
-    why = _native_refuses_system(system, files)
+    why = native.refuses(files)
     if why is None:
         return "native"
     if engine == "native":
@@ -636,14 +588,13 @@ def engine_for(engine, system, files, note=None) -> str:
     return "fmpy"
 
 
-def run_scenario(scenario, out_dir=None, progress=True, plant_fmu=None, controller_fmu=None,
-                 figures=True, csv=True, engine=None, fmus=None) -> Result:
+def run_scenario(scenario, out_dir=None, progress=True, figures=True, csv=True, engine=None,
+                 fmus=None) -> Result:
     """Fly a scenario (path, dict or the result of :func:`load_scenario`) in a session of its own.
 
     ``out_dir``: None keeps the run in memory; otherwise the files go to
     ``<out_dir>/<scenario name>/`` (trajectory.csv, summary.json, PNG figures).
-    ``fmus``: FMU files by component name (``{"wind": "my/Wind.fmu"}``); ``plant_fmu``,
-    ``controller_fmu`` are short for the components plant and controller; a component not
+    ``fmus``: FMU files by component name (``{"wind": "my/Wind.fmu"}``); a component not
     given flies the system's ``fmu``, else the file the scenario's ``fmi_version`` picks
     (dist/<model>.fmu, or dist/fmi3/<model>.fmu for "3.0").
     ``engine``: "native" (the Rust loop, :class:`quadsim.native.NativeSession`), "fmpy" (this
@@ -657,25 +608,14 @@ def run_scenario(scenario, out_dir=None, progress=True, plant_fmu=None, controll
     raise: it ends the run, ``ok`` is False and ``error`` says which call failed, when, and what
     the FMU logged."""
     from . import native
-    s = sc.load_scenario(scenario, plant_fmu=None, controller_fmu=None)
+    s = sc.load_scenario(scenario, check=False)
     system = sc.system_of(s)
-    given = dict(fmus or {})
-    for name, f in (("plant", plant_fmu), ("controller", controller_fmu)):
-        if f is not None:
-            given[name] = f
-    files = sc.fmu_files(s, given, system)
+    files = sc.fmu_files(s, sc.fmu_dict(fmus, "run_scenario"), system)
     sc.resolve_system(s, files, system=system)   # a bad scenario raises before anything is loaded
     note = (lambda m: print(m, file=sys.stderr))
     if engine_for(engine, system, files, note) == "native":
-        if is_default_loop(system):
-            # (systems/quadrotor.json's loop: the native pair flies it without the key)
-            plan = {k: v for k, v in s.items() if k != "system"}
-            with native.session("native", files["plant"], files["controller"],
-                                note=note) as session:
-                res = session.fly(plan, progress=progress)
-        else:
-            with native.NativeSession(system=system.path, fmus=files) as session:
-                res = session.fly(s, progress=progress)
+        with native.NativeSession(files, system=system.path) as session:
+            res = session.fly(s, progress=progress)
         res.scenario = s
     else:
         with Session(system=system, fmus=files) as session:

@@ -4,17 +4,15 @@ from Python through the extension module ``quadsim_native`` (crate ``pyengine/``
 
 :class:`NativeSession` has the interface of :class:`quadsim.master.Session` and returns the same
 :class:`quadsim.master.Result`: the same columns and the same numbers, bit for bit (the same FMI
-calls with the same values in the same order), the summary computed by the same Python code
+calls with the same values in the same order), the summary computed by the same code
 (:func:`quadsim.master.flight_summary`), the error and the FMU log lines written the same way.
 
     from quadsim.native import NativeSession
     with NativeSession() as s:
         res = s.fly("scenarios/paper_mission.json")     # ~20x faster than the fmpy Session
 
-:func:`available` tells whether the extension imports; :func:`ours` whether an FMU pair is the
-repository's (the native engine's log lines rely on how our FMUs log, see pyengine/src/convert.rs);
-:func:`refuses` whether it flies a pair (FMI 3.0 FMUs go to the fmpy engine when its build does
-not import them).
+:func:`refuses` tells why the native engine does not fly a set of FMU files (it flies this
+repository's models: its log lines rely on how our FMUs log, see pyengine/src/convert.rs).
 """
 
 from __future__ import annotations
@@ -24,16 +22,12 @@ import zipfile
 from pathlib import Path
 
 from . import scenario as sc
+from ._native import native as _ext
 from .master import Result, error_text, flight_summary
 
-IDENTIFIERS = ("QuadrotorPlant", "QuadrotorController")
-
-try:
-    import quadsim_native as _ext
-    IMPORT_ERROR = None
-except ImportError as e:   # not installed: scripts/setup.sh installs it (pip install ./pyengine)
-    _ext = None
-    IMPORT_ERROR = e
+# the repository's models: the native engine flies any system of them
+OUR_MODELS = ("QuadrotorPlant", "QuadrotorController", "QuadrotorWind")
+IMPORT_ERROR = None   # (quadsim does not import without quadsim_native: see quadsim._native)
 
 
 class NativeUnavailable(RuntimeError):
@@ -41,16 +35,11 @@ class NativeUnavailable(RuntimeError):
 
 
 def available() -> bool:
-    """Whether the extension module quadsim_native imports."""
+    """Whether the extension module quadsim_native imports (always: quadsim needs it)."""
     return _ext is not None
 
 
 def require():
-    if _ext is None:
-        raise NativeUnavailable(
-            f"the native engine is not installed (import quadsim_native: {IMPORT_ERROR}); "
-            "install it with `bash scripts/setup.sh` (or `.venv/bin/pip install ./pyengine`), "
-            "or use engine=\"fmpy\"")
     return _ext
 
 
@@ -72,58 +61,28 @@ def _identifier(path) -> str | None:
     return _attribute(path, "CoSimulation", "modelIdentifier")
 
 
-_LOADS: dict = {}   # (FMU files and their times) -> None or why the native engine cannot load them
-
-
-def refuses(plant_fmu, controller_fmu) -> str | None:
-    """None when the native engine flies this pair, else why not: an FMI 2.0 pair it always
-    flies; a pair with an FMI 3.0 FMU only if its build imports FMI 3.0 (tried once per process
-    and pair: an older build's import refuses the modelDescription). Files that are not FMUs
-    are left to the session to report."""
-    versions = [_attribute(p, "fmiModelDescription", "fmiVersion")
-                for p in (plant_fmu, controller_fmu)]
-    if _ext is None or all(v in (None, "2.0") for v in versions):
-        return None
-    paths = [Path(p).resolve() for p in (plant_fmu, controller_fmu)]
-    key = tuple((str(p), p.stat().st_mtime_ns) for p in paths)
-    if key not in _LOADS:
-        try:
-            _ext.NativeSession(str(paths[0]), str(paths[1]), str(sc.PRESETS),
-                               **_system_kw(_ext)).close()
-            _LOADS[key] = None
-        except ValueError as e:   # (e names the file and what the import said)
-            _LOADS[key] = f"this build of the native engine cannot load FMI 3.0 FMUs ({e})"
-    return _LOADS[key]
-
-
-def _system_kw(ext, system=None) -> dict:
-    """The ``system`` argument of the extension's NativeSession: the system description's path
-    (default systems/quadrotor.json, found here rather than by the extension); none for a
-    build that predates it."""
-    if "system=" not in (ext.NativeSession.__doc__ or "") and system is None:
-        return {}
-    return {"system": str(sc.system_of({}, system).path)}
-
-
-def ours(plant_fmu, controller_fmu) -> bool:
-    """Whether the two files are this repository's plant and controller FMUs."""
-    return (_identifier(plant_fmu), _identifier(controller_fmu)) == IDENTIFIERS
+def refuses(files: dict) -> str | None:
+    """None when the native engine flies the FMU ``files`` (component name -> file), else why
+    not: a file whose model is not one of :data:`OUR_MODELS`. Missing or broken files are left
+    to the session to report."""
+    for name, f in files.items():
+        ident = _identifier(f) if Path(f).is_file() else None
+        if ident is not None and ident not in OUR_MODELS:
+            return (f"the native engine flies this repository's models ({', '.join(OUR_MODELS)}); "
+                    f"the {name} FMU {f} is {ident}")
+    return None
 
 
 class NativeSession:
     """:class:`quadsim.master.Session` on the native loop: the FMUs of a system (default
-    systems/quadrotor.json: the plant and the controller) loaded once, the instances made by
+    systems/quadrotor.json) loaded once, the instances made by
     the first flight and reset (fmi2Reset) for each later one, or freed and made anew after
     fmi2Error / fmi2Fatal or a failed reset. ``system``: another system description (a path;
-    docs/system-format.md), ``fmus``: FMU files by component name (``plant_fmu`` and
-    ``controller_fmu`` are short for the components plant and controller; a component not
-    given flies the system's ``fmu``, else ``dist/<model>.fmu``). Raises
-    :class:`NativeUnavailable` when the extension is not installed, :class:`ScenarioError` for
+    docs/system-format.md), ``fmus``: FMU files by component name (a component not given
+    flies the system's ``fmu``, else ``dist/<model>.fmu``). Raises :class:`ScenarioError` for
     a bad system or a file that is not its component's FMU."""
 
-    def __init__(self, plant_fmu=None, controller_fmu=None, workdir=None,
-                 *, system=None, fmus=None):
-        ext = require()
+    def __init__(self, fmus=None, workdir=None, *, system=None):
         # (workdir: the fmpy Session's extraction folder; the native import unzips the FMUs
         # into a temporary folder of its own, removed by close())
         try:
@@ -132,17 +91,14 @@ class NativeSession:
             self.system = sc.system_of({}, system)
         except ValueError as e:   # (ScenarioError, SystemFileError)
             raise sc.ScenarioError(str(e)) from None
-        kw = _system_kw(ext, self.system.path)
-        if fmus:
-            kw["fmus"] = {str(k): str(v) for k, v in fmus.items() if v is not None}
+        given = {str(k): str(v) for k, v in sc.fmu_dict(fmus, "NativeSession").items()
+                 if v is not None}
         try:
-            self._s = ext.NativeSession(None if plant_fmu is None else str(plant_fmu),
-                                        None if controller_fmu is None else str(controller_fmu),
-                                        str(sc.PRESETS), **kw)
+            self._s = _ext.NativeSession(system=str(self.system.path), fmus=given,
+                                         presets_dir=str(sc.PRESETS))
         except ValueError as e:
             raise sc.ScenarioError(str(e)) from None
-        self._kw = kw
-        self.names = list(getattr(self._s, "names", ("plant", "controller")))
+        self.names = list(self._s.names)
         self.flights = 0
         self.closed = False
 
@@ -159,8 +115,8 @@ class NativeSession:
             self._s.close()
 
     def columns(self, outputs=None) -> list:
-        """The columns of a flight: ``time``, then the recorded outputs (default: every output,
-        plant then controller, in modelDescription order)."""
+        """The columns of a flight: ``time``, then the recorded outputs (default: every output
+        of each component in the system's order, each in modelDescription order)."""
         if self.closed:
             raise RuntimeError("the session is closed")
         try:
@@ -174,15 +130,11 @@ class NativeSession:
         takes a fraction of a second)."""
         if self.closed:
             raise RuntimeError("the session is closed")
-        s = sc.load_scenario(scenario, plant_fmu=None, controller_fmu=None, system=self.system)
+        s = sc.load_scenario(scenario, check=False, system=self.system)
         self.flights += 1
         # (fmi_version picks the FMU files; this session's are chosen: the loop needs no key)
         plan = {k: v for k, v in s.items() if k != "fmi_version"}
-        if "system" in self._kw:
-            # the sections of this session's components only, and its system by name
-            plan = {k: v for k, v in plan.items()
-                    if k in self.names or k not in ("plant", "controller")}
-            plan.setdefault("system", self._kw["system"])
+        plan.setdefault("system", str(self.system.path))
         try:
             r = self._s.fly(plan, None if outputs is None else list(outputs))
         except ValueError as e:
@@ -204,45 +156,14 @@ class NativeSession:
         return res
 
 
-def session(engine, plant_fmu=None, controller_fmu=None, workdir=None, note=None):
-    """A session of ``engine``: "native", "fmpy", or None (native when the extension imports
-    and flies the FMUs (ours, see :func:`refuses`), else fmpy, with a one-line ``note``).
-    engine="native" when it cannot be used raises :class:`NativeUnavailable`."""
-    from .master import Session
-    name = resolve_engine(engine, plant_fmu, controller_fmu, note)
-    if name == "native":
-        return NativeSession(plant_fmu, controller_fmu, workdir)
-    return Session(plant_fmu, controller_fmu, workdir)
-
-
-def resolve_engine(engine, plant_fmu=None, controller_fmu=None, note=None):
-    """"native" or "fmpy" for the engine asked for (None: the default, see :func:`session`)."""
-    default = sc.fmu_files({})
-    plant_fmu = default["plant"] if plant_fmu is None else plant_fmu
-    controller_fmu = default["controller"] if controller_fmu is None else controller_fmu
-    if engine not in (None, "native", "fmpy"):
-        raise ValueError(f"engine must be \"native\" or \"fmpy\", got {engine!r}")
-    if engine == "fmpy":
-        return "fmpy"
-    if engine == "native":
-        require()
-        if Path(plant_fmu).is_file() and Path(controller_fmu).is_file() \
-                and not ours(plant_fmu, controller_fmu):
-            raise NativeUnavailable(
-                f"the native engine flies this repository's FMUs ({', '.join(IDENTIFIERS)}); "
-                f"{plant_fmu} / {controller_fmu} are not: use engine=\"fmpy\"")
-        why = refuses(plant_fmu, controller_fmu)
-        if why is not None:
-            raise NativeUnavailable(f"{why}; use engine=\"fmpy\"")
-        return "native"
-    if _ext is None:
-        why = f"the native engine is not installed ({IMPORT_ERROR})"
-    elif not ours(plant_fmu, controller_fmu):
-        why = "the FMUs are not this repository's plant and controller"
-    else:
-        why = refuses(plant_fmu, controller_fmu)
-        if why is None:
-            return "native"
-    if note is not None:
-        note(f"quadsim: {why}: flying with the fmpy engine")
-    return "fmpy"
+def session(engine, fmus=None, workdir=None, note=None, *, system=None):
+    """A session of ``engine`` on ``system`` (default systems/quadrotor.json) with the FMU files
+    ``fmus`` (component name -> file): "native", "fmpy", or None (native when the FMUs are this
+    repository's, else fmpy, with a one-line ``note``); engine="native" when it cannot be used
+    raises :class:`NativeUnavailable`."""
+    from .master import Session, engine_for
+    sys_ = sc.system_of({}, system)
+    files = sc.fmu_files({}, sc.fmu_dict(fmus, "session"), sys_)
+    if engine_for(engine, sys_, files, note) == "native":
+        return NativeSession(files, workdir, system=sys_.path)
+    return Session(files, workdir, system=sys_.path)

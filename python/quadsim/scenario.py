@@ -33,10 +33,6 @@ class ScenarioError(ValueError):
     """A scenario that cannot be flown as written (the message says why)."""
 
 
-# load_scenario's default FMUs: the scenario's own (fmu_files)
-FROM_SCENARIO = "the scenario's FMUs"
-
-
 def _system_path(system):
     """The file of ``system`` (a path or a :class:`quadsim.system.System`), or None."""
     if system is None:
@@ -44,15 +40,13 @@ def _system_path(system):
     return str(system.path if isinstance(system, _system.System) else Path(system))
 
 
-def load_scenario(path_or_dict, plant_fmu=FROM_SCENARIO, controller_fmu=FROM_SCENARIO,
-                  system=None, fmus=None) -> dict:
+def load_scenario(path_or_dict, *, system=None, fmus=None, check=True) -> dict:
     """Read and check a scenario (a path to a JSON file or a dict); return it normalized, every
     default filled in (but ``fmi_version`` and ``system``, kept only when given; ``system``
     then as an absolute path). Its start values are checked against the FMUs'
-    modelDescription.xml: by default the files the scenario picks (:func:`fmu_files`), else
-    the files given (``fmus``: component name -> file; ``plant_fmu`` and ``controller_fmu``
-    are short for ``fmus["plant"]`` and ``fmus["controller"]``; pass ``plant_fmu=None,
-    controller_fmu=None`` to skip that check). ``system``: the system (a path or a
+    modelDescription.xml (``check=False``: not): of the files the scenario picks
+    (:func:`fmu_files`), each one given in ``fmus`` (component name -> file) instead.
+    ``system``: the system (a path or a
     :class:`quadsim.system.System`) of a scenario without the key ``system`` (default:
     systems/quadrotor.json). A relative path is looked up in the working folder, then in the
     repository (``scenarios/paper_mission.json`` works from any folder); the scenario's
@@ -63,14 +57,10 @@ def load_scenario(path_or_dict, plant_fmu=FROM_SCENARIO, controller_fmu=FROM_SCE
                                   else str(path_or_dict), system=_system_path(system))
     except ValueError as e:
         raise ScenarioError(str(e)) from None
-    if plant_fmu is not None or controller_fmu is not None:
-        files = dict(fmus or {})
-        for name, f in (("plant", plant_fmu), ("controller", controller_fmu)):
-            if f is not None and f is not FROM_SCENARIO:
-                files[name] = f
+    if check:
         sys_ = system_of(s, system)
         try:
-            _checker(sys_, fmu_files(s, files, sys_)).start_values(s)
+            _checker(sys_, fmu_files(s, fmus, sys_)).start_values(s)
         except ValueError as e:
             raise ScenarioError(f"{src}: {e}") from None
     return s
@@ -125,6 +115,17 @@ def output_every(s) -> int:
 def n_steps(s) -> int:
     """Steps of the flight: ``duration / step`` rounded (half away from zero)."""
     return int(np.floor(s["duration"] / s["step"] + 0.5))
+
+
+def fmu_dict(fmus, where) -> dict:
+    """``fmus`` (component name -> FMU file, or None) as a dict; anything else is a TypeError
+    that says what ``where`` takes (a path alone cannot say which component it is)."""
+    if fmus is None:
+        return {}
+    if not isinstance(fmus, dict):
+        raise TypeError(f"{where}: fmus is a dict of FMU files by component name "
+                        f"({{\"<component>\": \"<file>.fmu\"}}), got {fmus!r}")
+    return dict(fmus)
 
 
 def fmu_files(s, fmus=None, system=None) -> dict:

@@ -299,23 +299,20 @@ def _load(raw, src, here, stem, flights, duration, plant_fmu, controller_fmu, fm
         scen = found
     elif not isinstance(scen, dict):
         raise CampaignError("scenario must be a file name or a scenario object")
-    from quadsim.scenario import FROM_SCENARIO
-    pf = FROM_SCENARIO if plant_fmu is None else plant_fmu
-    cf = FROM_SCENARIO if controller_fmu is None else controller_fmu
+    given = dict(fmus or {})
+    given.update({n: f for n, f in (("plant", plant_fmu), ("controller", controller_fmu))
+                  if f is not None})
     try:
-        base = qs.load_scenario(scen, pf, cf, fmus=fmus)
+        base = qs.load_scenario(scen, fmus=given)
         dur = duration if duration is not None else raw.get("duration")
         if dur is not None:
-            base = qs.load_scenario({**base, "duration": dur}, pf, cf, fmus=fmus)
+            base = qs.load_scenario({**base, "duration": dur}, fmus=given)
     except qs.ScenarioError as e:
         raise CampaignError(f"scenario: {e}") from None
     # the files the flights fly: the ones given, else the scenario's (its system's models,
     # its fmi_version)
     from quadsim.scenario import fmu_files, system_of
     system = system_of(base)
-    given = dict(fmus or {})
-    given.update({n: f for n, f in (("plant", plant_fmu), ("controller", controller_fmu))
-                  if f is not None})
     try:
         files = fmu_files(base, given, system)
     except qs.ScenarioError as e:

@@ -80,8 +80,7 @@ class Pair:
                 with open(paths[role], "wb") as f:
                     f.write(data)
             if setup.system is None:
-                self.session = native.session(engine, paths["plant"], paths["controller"],
-                                              workdir=self.workdir)
+                self.session = native.session(engine, paths, workdir=self.workdir)
             else:   # another system: the N-component loop of the engine asked for (None: fmpy)
                 from ..master import Session
                 sys_file = os.path.join(self.workdir, "system.json")
