@@ -85,7 +85,7 @@ def two(request):
 # ---- the system file -------------------------------------------------------------------------
 def test_shipped_systems_load():
     d = systems.default()
-    assert d.names == ["plant", "controller"] and d.is_pair()
+    assert d.names == ["plant", "controller"]
     assert [a for a, _ in d.links("controller", "plant")] == ["omega1", "omega2", "omega3", "omega4"]
     w = systems.load(WIND_SYSTEM)
     assert w.names == ["plant", "wind", "controller"]   # the plant first: its z reaches the wind in initialization

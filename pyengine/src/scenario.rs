@@ -211,8 +211,47 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(load_scenario, m)?)?;
     m.add_function(wrap_pyfunction!(reference_values, m)?)?;
     m.add_function(wrap_pyfunction!(communication_points, m)?)?;
+    m.add_function(wrap_pyfunction!(parse_system, m)?)?;
     m.add_class::<ScenarioChecker>()?;
     m.add("SCENARIO_KEYS", master::scenario::SCENARIO_KEYS.to_vec())?;
     m.add("SECTION_KEYS", master::scenario::SECTION_KEYS.to_vec())?;
     Ok(())
+}
+
+/// parse_system(text, source, dir=None) -> dict: a system description (docs/system-format.md)
+/// read and checked by the Rust master's `cosim::System` (its form: keys, names, the
+/// connections' components, each input driven once, the reference): `description`,
+/// `components` ([{name, model, fmu}], `fmu` joined to `dir` or None), `connections`
+/// ([[[component, output], [component, input]], ...] in the file's order), `reference_inputs`
+/// ([[component, input] x 4] or []), `selector` ([component, input] or None). `source` names
+/// the file in messages. ValueError says what is wrong.
+#[pyfunction]
+#[pyo3(signature = (text, source, dir=None))]
+pub fn parse_system<'py>(
+    py: Python<'py>,
+    text: &str,
+    source: &str,
+    dir: Option<PathBuf>,
+) -> PyResult<Bound<'py, PyAny>> {
+    guarded("parse_system", || {
+        let s =
+            System::from_json_str(text, source, dir.as_deref()).map_err(PyValueError::new_err)?;
+        let name = |i: usize| s.components[i].name.clone();
+        let v = serde_json::json!({
+            "description": s.description,
+            "components": s.components.iter().map(|c| serde_json::json!({
+                "name": c.name, "model": c.model,
+                "fmu": c.fmu.as_ref().map(|f| f.display().to_string()),
+            })).collect::<Vec<_>>(),
+            "connections": s.connections.iter().map(|c| serde_json::json!([
+                [name(c.from.component), c.from.name], [name(c.to.component), c.to.name]
+            ])).collect::<Vec<_>>(),
+            "reference_inputs": s.reference.as_ref().map(|r| r.inputs.iter()
+                .map(|i| serde_json::json!([name(r.component), i])).collect::<Vec<_>>())
+                .unwrap_or_default(),
+            "selector": s.reference.as_ref().and_then(|r| r.selector.as_ref())
+                .map(|v| serde_json::json!([name(v.component), v.name])),
+        });
+        to_py(py, &v)
+    })
 }
