@@ -9,10 +9,70 @@ pub fn push_g17(out: &mut String, v: f64, scratch: &mut String) {
     push_g(out, v, 17, scratch);
 }
 
-/// `%.<prec>g` of `v` (prec 1 ..= 17; Python's `f"{v:.4g}"` for a finite `v`) as a new string.
+/// `%.<prec>g` of `v` (prec 1 ..= 17) as a new string, as Python's `f"{v:.4g}"` writes it
+/// (`nan`, `inf`, `-inf` for the non-finite).
 pub fn fmt_g(v: f64, prec: usize) -> String {
+    if v.is_nan() {
+        return "nan".into();
+    }
     let mut out = String::new();
     push_g(&mut out, v, prec.clamp(1, 17), &mut String::new());
+    out
+}
+
+/// Python's `repr` of a float: the shortest digits that read back as `v`, in fixed notation
+/// for exponents -4 ..= 15 (`0.001`, `3.0`, `1234.5`), else in exponent notation (`1e-05`,
+/// `1.5e+16`); `nan`, `inf`, `-inf`.
+pub fn py_repr(v: f64) -> String {
+    if v.is_nan() {
+        return "nan".into();
+    }
+    if v.is_infinite() {
+        return if v > 0.0 { "inf" } else { "-inf" }.into();
+    }
+    // Rust's `{:e}` is the shortest round-trip digits: "d.ddde<exp>"
+    let s = format!("{v:e}");
+    let (mant, exp) = s.split_once('e').unwrap_or((s.as_str(), "0"));
+    let exp: i32 = exp.parse().unwrap_or(0);
+    let (neg, mant) = match mant.strip_prefix('-') {
+        Some(m) => (true, m),
+        None => (false, mant),
+    };
+    let digits: String = mant.chars().filter(|c| c.is_ascii_digit()).collect();
+    let mut out = String::with_capacity(24);
+    if neg {
+        out.push('-');
+    }
+    if (-4..16).contains(&exp) {
+        if exp >= 0 {
+            let int_len = exp as usize + 1;
+            if digits.len() <= int_len {
+                out.push_str(&digits);
+                out.extend(std::iter::repeat_n('0', int_len - digits.len()));
+                out.push_str(".0");
+            } else {
+                out.push_str(&digits[..int_len]);
+                out.push('.');
+                out.push_str(&digits[int_len..]);
+            }
+        } else {
+            out.push_str("0.");
+            out.extend(std::iter::repeat_n('0', (-exp - 1) as usize));
+            out.push_str(&digits);
+        }
+    } else {
+        out.push_str(&digits[..1]);
+        if digits.len() > 1 {
+            out.push('.');
+            out.push_str(&digits[1..]);
+        }
+        let _ = write!(
+            out,
+            "e{}{:02}",
+            if exp < 0 { '-' } else { '+' },
+            exp.unsigned_abs()
+        );
+    }
     out
 }
 
@@ -96,7 +156,40 @@ pub fn g17(v: f64) -> String {
 
 #[cfg(test)]
 mod tests {
-    use super::{fmt_g, g17};
+    use super::{fmt_g, g17, py_repr};
+
+    #[test]
+    fn repr_matches_python() {
+        // expected strings are Python's repr(x)
+        let cases: &[(f64, &str)] = &[
+            (0.0, "0.0"),
+            (-0.0, "-0.0"),
+            (1.0, "1.0"),
+            (1.25, "1.25"),
+            (0.001, "0.001"),
+            (0.0001, "0.0001"),
+            (1e-5, "1e-05"),
+            (1.5e-7, "1.5e-07"),
+            (0.1 + 0.2, "0.30000000000000004"),
+            (123456.789, "123456.789"),
+            (1e15, "1000000000000000.0"),
+            (1234567890123456.0, "1234567890123456.0"),
+            (1e16, "1e+16"),
+            (1.5e16, "1.5e+16"),
+            (1e100, "1e+100"),
+            (-2.5e-300, "-2.5e-300"),
+            (5e-324, "5e-324"),
+            (1.7976931348623157e308, "1.7976931348623157e+308"),
+            (f64::NAN, "nan"),
+            (f64::NEG_INFINITY, "-inf"),
+            (0.9999999999999999, "0.9999999999999999"),
+        ];
+        for &(v, want) in cases {
+            assert_eq!(py_repr(v), want, "py_repr({v:e})");
+        }
+        assert_eq!(fmt_g(f64::NAN, 4), "nan");
+        assert_eq!(fmt_g(-f64::NAN, 4), "nan");
+    }
 
     #[test]
     fn short_precisions_match_python() {

@@ -11,8 +11,9 @@
 //!
 //! By concern: [`scenario`] (the file, its system), `plan` (scenario -> start values,
 //! presets, the reference selector), `fmu` (loading, variables by name), `stepping` ([`run`]:
-//! instances and the shared loop), `output` (rows, CSV, summary.json), `tracking` (the verdict),
-//! [`metrics`] (summary.json's figures of merit, as metrics.py).
+//! instances and the shared loop), `output` (rows, CSV, summary.json), [`metrics`] (the
+//! figures of merit: summary.json's, the campaign's row), [`verdict`] (the verdict), [`columns`]
+//! (every column they read). Python's `quadsim.metrics` is this code (`quadsim_native.metrics`).
 //!
 //! ```no_run
 //! let scenario = master::Scenario::from_path("scenarios/paper_mission.json")?;
@@ -21,6 +22,7 @@
 //! # Ok::<(), master::Error>(())
 //! ```
 
+pub mod columns;
 mod error;
 mod fmu;
 pub mod fmulog;
@@ -30,16 +32,18 @@ mod output;
 mod plan;
 pub mod scenario;
 mod stepping;
-mod tracking;
+pub mod verdict;
 
+pub use columns::TRACKING_COLUMNS;
 pub use cosim::Typed;
 pub use error::Error;
 pub use fmu::{Fmu, Import, Kind, MeInfo, Var};
 pub use fmulog::Message;
+pub use metrics::{tracking_from, Tracking};
 pub use output::{
     summary_json, verdict_json, verdict_line, write_csv, write_outputs, write_table_csv,
 };
 pub use plan::{repo_root, Options};
 pub use scenario::{Algorithm, Clock, Interface, Limits, Reference, Scenario, Section, System};
 pub use stepping::{initialization_failure, run, Failure, Run, Session};
-pub use tracking::{tracking_from, Check, Tracking, Verdict, TRACKING_COLUMNS, TRACKING_FROM};
+pub use verdict::{Check, EarlyReason, Verdict};

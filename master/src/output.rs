@@ -432,70 +432,12 @@ fn num(x: f64) -> Value {
 
 /// `"verdict"` of summary.json (docs/scenario-format.md "limits and the verdict").
 pub fn verdict_json(run: &Run) -> Value {
-    let v = run.verdict();
-    let mut reasons = vec![];
-    if let (Some(kind), Some(f)) = (v.early, &run.failure) {
-        reasons.push(json!({
-            "kind": kind,
-            "fmu": f.fmu,
-            "call": f.call,
-            "status": f.status,
-            "time": num(f.time),
-            "message": format!("{} {} returned {} at t = {} s", f.fmu, f.call, f.status, f.time),
-        }));
-    }
-    if let Some(m) = v.missing_message() {
-        reasons.push(json!({
-            "kind": "missing_columns",
-            "columns": v.missing,
-            "message": m,
-        }));
-    }
-    for c in v.failing() {
-        reasons.push(json!({
-            "kind": c.kind,
-            "value": num(c.value),
-            "limit": c.limit,
-            "message": c.message(),
-        }));
-    }
-    let checks: serde_json::Map<String, Value> = v
-        .checks
-        .iter()
-        .map(|c| {
-            (
-                c.kind.to_string(),
-                json!({"value": num(c.value), "limit": c.limit, "ok": c.ok}),
-            )
-        })
-        .collect();
-    json!({
-        "status": v.status(),
-        "window_start": v.window_start,
-        "window_rows": v.window_rows,
-        "checks": checks,
-        "reasons": reasons,
-    })
+    run.verdict().to_json()
 }
 
 /// One line: `tracked` or `FAILED: kind: message; ...` (as the fmpy master prints it).
 pub fn verdict_line(run: &Run) -> String {
-    let v = run.verdict();
-    if v.tracked() {
-        return "tracked".into();
-    }
-    let mut parts = vec![];
-    if let (Some(kind), Some(f)) = (v.early, &run.failure) {
-        parts.push(format!(
-            "{kind}: {} {} returned {} at t = {} s",
-            f.fmu, f.call, f.status, f.time
-        ));
-    }
-    if let Some(m) = v.missing_message() {
-        parts.push(format!("missing_columns: {m}"));
-    }
-    parts.extend(v.failing().map(|c| format!("{}: {}", c.kind, c.message())));
-    format!("FAILED: {}", parts.join("; "))
+    run.verdict().line()
 }
 
 /// `"scenario"` of summary.json: the scenario as flown, with its defaults filled in (the
@@ -619,9 +561,12 @@ pub fn error_json(run: &Run) -> Value {
 /// component's name).
 pub fn summary_json(run: &Run, write_time: Duration) -> Value {
     let sc = &run.scenario;
-    // metrics.py _saturated_rows: the controller's omega bounds (0 and 1500 rad/s by default)
-    let ctrl = run.names.iter().position(|n| n == "controller");
-    let bound = |name: &str, default: f64| {
+    // the controller's rotor speed bounds (read without controller.rotor_saturated)
+    let ctrl = run
+        .names
+        .iter()
+        .position(|n| n == crate::columns::CONTROLLER);
+    let [omega_min, omega_max] = crate::columns::OMEGA_BOUNDS.map(|(name, default)| {
         ctrl.and_then(|i| run.start_values.get(i))
             .and_then(|vals| vals.iter().find(|(n, _)| n == name))
             .map_or(default, |(_, v)| match *v {
@@ -629,14 +574,18 @@ pub fn summary_json(run: &Run, write_time: Duration) -> Value {
                 crate::Typed::Integer(x) => x as f64,
                 crate::Typed::Boolean(x) => x as i32 as f64,
             })
-    };
-    let mut m = crate::metrics::summarize(
+    });
+    let figures = crate::metrics::summarize(
         sc,
-        &run.header,
-        &run.data,
-        bound("omega_min", 0.0),
-        bound("omega_max", 1500.0),
+        &run.table(),
+        omega_min,
+        omega_max,
+        crate::metrics::SETTLE,
     );
+    let mut m: serde_json::Map<String, Value> = figures
+        .iter()
+        .map(|(k, v)| (k.clone(), v.to_json()))
+        .collect();
     let fmus: serde_json::Map<String, Value> = run
         .names
         .iter()

@@ -319,7 +319,7 @@ fn a_non_ok_status_ends_the_run_and_is_reported() {
     assert_eq!(summary["verdict"]["status"], "failed");
     assert_eq!(summary["verdict"]["reasons"][0]["kind"], "fmu_error");
     assert_eq!(summary["verdict"]["checks"], serde_json::json!({}));
-    assert_eq!(run.verdict().early, Some("fmu_error"));
+    assert_eq!(run.verdict().early.map(|e| e.kind), Some("fmu_error"));
     let _ = std::fs::remove_dir_all(&out);
 }
 
@@ -441,7 +441,7 @@ fn an_fmi3_failure_is_told_in_fmi3_names() {
         "the plant's own message is filed under the plant: {:?}",
         f.log
     );
-    assert_eq!(run.verdict().early, Some("divergence"));
+    assert_eq!(run.verdict().early.map(|e| e.kind), Some("divergence"));
     let bad = Scenario::from_json_str(r#"{"fmi_version": "3"}"#, "t").unwrap_err();
     assert!(bad.to_string().contains("\"2.0\" or \"3.0\""), "{bad}");
 }
