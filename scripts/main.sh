@@ -2,13 +2,13 @@
 # From a fresh clone: the paper mission's figures first, then everything the README runs.
 #
 #   phase 1, the figures (a few minutes on a fresh 2-core machine):
-#     setup.sh host            libclang-dev, gcc, .venv with the pinned requirements, quadsim
+#     setup.sh host            libclang-dev, gcc, .venv with the pinned requirements, the
+#                              native engine quadsim_native (quadsim's metrics), quadsim
 #     build_fmus.sh            the FMUs with the host's binary only (linux64; FMU_SKIP_CROSS=1)
 #     fly.py --engine fmpy     out/paper_mission/: trajectory.csv, summary.json, the figures
 #     demo_plant.py            out/plant_demo/: plant_demo.csv, plant_demo.png
 #   phase 2, the rest (skipped with QUADSIM_FIGURES_ONLY=1):
-#     setup.sh                 valgrind, the cross toolchains (win64, aarch64-linux), the
-#                              native engine quadsim_native
+#     setup.sh                 valgrind, the cross toolchains (win64, aarch64-linux)
 #     cargo build -p master    target/release/quadsim, the Rust master
 #     build_fmus.sh            the same dist/ files again, now with linux64, win64 and
 #                              aarch64-linux binaries (plant, controller, wind), and both SSPs
@@ -43,13 +43,13 @@ echo "[main] figures and summary after ${FIGURES} s: out/paper_mission/ (summary
      "plant demo: out/plant_demo/"
 
 if [ "${QUADSIM_FIGURES_ONLY:-0}" = 1 ]; then
-    echo "[main] QUADSIM_FIGURES_ONLY=1: the FMUs carry linux64 only; the Rust master, the" \
-         "native engine and the cross platforms are not built (run scripts/main.sh again for them)"
+    echo "[main] QUADSIM_FIGURES_ONLY=1: the FMUs carry linux64 only; the Rust master and" \
+         "the cross platforms are not built (run scripts/main.sh again for them)"
     times
     exit 0
 fi
 
-echo "[main] now the rest that the README runs: the native engine, the Rust master" \
+echo "[main] now the rest that the README runs: the Rust master" \
      "(target/release/quadsim), and win64 + aarch64-linux added to every FMU (Debian's" \
      "cross toolchains, std built from source): about 6 minutes more on a fresh 2-core" \
      "machine, seconds when built before. The figures and the linux64 FMUs are usable meanwhile."

@@ -3,7 +3,8 @@
 #
 #   bash scripts/setup.sh         everything: what main.sh, test.sh and CI need
 #   bash scripts/setup.sh host    only what building the host's FMUs (linux64) and flying them
-#                                 with the fmpy master need: scripts/main.sh's first phase
+#                                 need (quadsim_native too: quadsim's metrics are its code):
+#                                 scripts/main.sh's first phase
 #
 #  - libclang-dev (fmi-sys runs bindgen at build time) and gcc, via apt when missing;
 #    valgrind for the memory checks;
@@ -17,7 +18,9 @@
 #  - .venv at the repository root with the pinned requirements.txt (Python 3.11), and the
 #    project's Python package `quadsim` (pyproject.toml, python/quadsim) installed into it in
 #    editable mode, with its console commands (quadsim-fly, quadsim-compare, ...).
-#  - the native engine quadsim_native (pip install ./pyengine: PyO3 + maturin) into .venv.
+#  - the native engine quadsim_native (pip install ./pyengine: PyO3 + maturin) into .venv,
+#    before the package: quadsim needs it (its figures of merit and verdict are the Rust
+#    master's code, quadsim_native.metrics), in both modes.
 #
 # The venv is reinstalled only when requirements.txt changed: its sha256 is kept in
 # .venv/.requirements.sha256 after a successful install.
@@ -31,7 +34,7 @@ log() { printf '[setup] %s\n' "$*"; }
 MODE="${1:-all}"
 case "$MODE" in
     all) ;;
-    host) FMU_SKIP_WIN64=1; FMU_SKIP_AARCH64=1; QUADSIM_SKIP_NATIVE=1 ;;
+    host) FMU_SKIP_WIN64=1; FMU_SKIP_AARCH64=1 ;;
     *) echo "usage: bash scripts/setup.sh [host]" >&2; exit 2 ;;
 esac
 if [ "${FMU_SKIP_CROSS:-0}" = 1 ]; then FMU_SKIP_WIN64=1; FMU_SKIP_AARCH64=1; fi
@@ -161,24 +164,11 @@ else
     echo "$want" > "$STAMP"
 fi
 
-# the package, editable: python/ stays the source; reinstalled when pyproject.toml changed
-PKG_STAMP="$VENV/.pyproject.sha256"
-pkg_want="$(cat pyproject.toml requirements.txt | sha256sum | cut -d' ' -f1)"
-if [ -f "$PKG_STAMP" ] && [ "$(cat "$PKG_STAMP")" = "$pkg_want" ] \
-        && (cd / && "$VENV/bin/python" -c 'import quadsim' 2>/dev/null); then
-    log "python package quadsim: up to date (editable, python/quadsim)"
-else
-    log "python package quadsim: installing (pip install -e ., editable)"
-    "$VENV/bin/python" -m pip install -q --disable-pip-version-check --no-deps \
-        --no-build-isolation -e "$ROOT"
-    (cd / && "$VENV/bin/python" -c 'import quadsim, quadsim.campaign')
-    echo "$pkg_want" > "$PKG_STAMP"
-fi
-
 # --- the native engine (quadsim_native, crate pyengine/) -----------------------------------
 # Built by maturin (pinned in pyengine/pyproject.toml) from the Rust master's loop; rebuilt
 # only when its sources changed: the sha256 of every file it is built from is kept in
-# .venv/.pyengine.sha256 after a successful install. QUADSIM_SKIP_NATIVE=1 skips it.
+# .venv/.pyengine.sha256 after a successful install. QUADSIM_SKIP_NATIVE=1 skips it (then
+# `import quadsim` fails: its metrics are quadsim_native.metrics).
 NSTAMP="$VENV/.pyengine.sha256"
 if [ "${QUADSIM_SKIP_NATIVE:-0}" = 1 ]; then
     log "native engine: skipped (QUADSIM_SKIP_NATIVE=1)"
@@ -196,6 +186,20 @@ else
         "$VENV/bin/python" -c 'import quadsim_native; quadsim_native.NativeSession'
         echo "$nwant" > "$NSTAMP"
     fi
+fi
+
+# the package, editable: python/ stays the source; reinstalled when pyproject.toml changed
+PKG_STAMP="$VENV/.pyproject.sha256"
+pkg_want="$(cat pyproject.toml requirements.txt | sha256sum | cut -d' ' -f1)"
+if [ -f "$PKG_STAMP" ] && [ "$(cat "$PKG_STAMP")" = "$pkg_want" ] \
+        && (cd / && "$VENV/bin/python" -c 'import quadsim' 2>/dev/null); then
+    log "python package quadsim: up to date (editable, python/quadsim)"
+else
+    log "python package quadsim: installing (pip install -e ., editable)"
+    "$VENV/bin/python" -m pip install -q --disable-pip-version-check --no-deps \
+        --no-build-isolation -e "$ROOT"
+    (cd / && "$VENV/bin/python" -c 'import quadsim, quadsim.campaign')
+    echo "$pkg_want" > "$PKG_STAMP"
 fi
 
 log "done"

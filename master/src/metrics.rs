@@ -92,6 +92,25 @@ pub fn tracking_from(sc: &Scenario) -> f64 {
     sc.start_time + settle_time(sc.duration, SETTLE)
 }
 
+/// Whether the metrics read the scenario key `key`: the scenario's own keys but `system`
+/// (neither the system nor the components' sections change a figure).
+pub fn reads_key(key: &str) -> bool {
+    key != "system" && cosim::SCENARIO_KEYS.contains(&key)
+}
+
+/// The scenario of a flight as the metrics read it, from a normalized scenario (quadsim's
+/// `load_scenario`, or its JSON): [`Scenario::from_json`] of the keys of [`reads_key`].
+pub fn scenario_of_json(v: &serde_json::Value) -> Result<Scenario, crate::Error> {
+    let own: serde_json::Map<String, serde_json::Value> = v
+        .as_object()
+        .ok_or_else(|| crate::Error::Scenario("the scenario is not a JSON object".into()))?
+        .iter()
+        .filter(|(k, _)| reads_key(k))
+        .map(|(k, v)| (k.clone(), v.clone()))
+        .collect();
+    Scenario::from_json(&serde_json::Value::Object(own), "scenario")
+}
+
 /// A run's recorded rows by column name: `header` (`time` first), `data` row-major,
 /// `header.len()` values a row.
 #[derive(Clone, Copy, Debug)]

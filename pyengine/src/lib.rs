@@ -19,6 +19,7 @@
 
 mod convert;
 mod engine;
+mod metrics;
 
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
@@ -253,6 +254,7 @@ fn quadsim_native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<NativeSession>()?;
     m.add_function(wrap_pyfunction!(check_binary, m)?)?;
     m.add_function(wrap_pyfunction!(write_csv, m)?)?;
+    metrics::register(m)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }
