@@ -26,14 +26,36 @@ use pyo3::types::{PyDict, PyFloat, PyList, PyString, PyTuple};
 
 use crate::guarded;
 
-/// Run `f` over the table of `columns` and `data` (rows x columns; read in place when
-/// C-contiguous, else copied) with the GIL released.
+/// The rows argument: a 2-D float64 numpy array (rows x columns), else a TypeError saying
+/// what it is.
+fn rows_arg<'py>(data: &Bound<'py, PyAny>) -> PyResult<PyReadonlyArray2<'py, f64>> {
+    data.extract::<PyReadonlyArray2<'py, f64>>().map_err(|_| {
+        let what = match (data.getattr("shape"), data.getattr("dtype")) {
+            (Ok(shape), Ok(dtype)) => format!("an array of shape {shape} and dtype {dtype}"),
+            _ => format!(
+                "a {}",
+                data.get_type()
+                    .name()
+                    .map(|n| n.to_string())
+                    .unwrap_or_default()
+            ),
+        };
+        PyTypeError::new_err(format!(
+            "data must be a 2-D float64 numpy array (rows x columns), got {what}"
+        ))
+    })
+}
+
+/// The table of `columns` and `data` checked (a column per name, `time` first), and `f` run
+/// over it with the GIL released (the rows read in place when C-contiguous, else copied).
 fn with_table<T: Send>(
     py: Python<'_>,
     columns: &[String],
-    data: &PyReadonlyArray2<'_, f64>,
+    data: &Bound<'_, PyAny>,
+    needs: Option<(&[&str], &str)>,
     f: impl FnOnce(&Table) -> T + Send,
 ) -> PyResult<T> {
+    let data = rows_arg(data)?;
     let shape = data.shape();
     if columns.is_empty() {
         return Err(PyValueError::new_err(
@@ -47,17 +69,28 @@ fn with_table<T: Send>(
             shape[1]
         )));
     }
+    if let Some((names, what)) = needs {
+        let missing: Vec<&str> = names
+            .iter()
+            .filter(|n| !columns.iter().any(|c| c == *n))
+            .copied()
+            .collect();
+        if !missing.is_empty() {
+            return Err(PyValueError::new_err(format!(
+                "{what} needs the columns {} (not recorded: {})",
+                names.join(", "),
+                missing.join(", ")
+            )));
+        }
+    }
     let owned: Vec<f64>;
     let flat: &[f64] = if shape[0] == 0 {
         &[]
+    } else if data.is_c_contiguous() {
+        data.as_slice()?
     } else {
-        match data.as_slice() {
-            Ok(s) => s,
-            Err(_) => {
-                owned = data.as_array().iter().copied().collect();
-                &owned
-            }
-        }
+        owned = data.as_array().iter().copied().collect();
+        &owned
     };
     let table = Table::new(columns, flat).map_err(PyValueError::new_err)?;
     Ok(py.allow_threads(|| f(&table)))
@@ -150,23 +183,6 @@ fn finite_opt(x: Option<f64>, what: &str) -> PyResult<Option<f64>> {
     x.map(|x| finite(x, what)).transpose()
 }
 
-fn require(t_columns: &[String], names: &[&str], what: &str) -> PyResult<()> {
-    let missing: Vec<&str> = names
-        .iter()
-        .filter(|n| !t_columns.iter().any(|c| c == *n))
-        .copied()
-        .collect();
-    if missing.is_empty() {
-        Ok(())
-    } else {
-        Err(PyValueError::new_err(format!(
-            "{what} needs the columns {} (not recorded: {})",
-            names.join(", "),
-            missing.join(", ")
-        )))
-    }
-}
-
 fn figure<'py>(py: Python<'py>, f: &Figure) -> PyResult<Bound<'py, PyAny>> {
     Ok(match f {
         Figure::None => py.None().into_bound(py),
@@ -194,7 +210,7 @@ fn group<'py>(py: Python<'py>, g: &[(String, Figure)]) -> PyResult<Bound<'py, Py
 fn summarize<'py>(
     py: Python<'py>,
     columns: Vec<String>,
-    data: PyReadonlyArray2<'py, f64>,
+    data: &Bound<'py, PyAny>,
     scenario: &Bound<'py, PyAny>,
     omega_min: Option<f64>,
     omega_max: Option<f64>,
@@ -206,7 +222,7 @@ fn summarize<'py>(
         let lo = finite(omega_min.unwrap_or(lo.1), "omega_min")?;
         let hi = finite(omega_max.unwrap_or(hi.1), "omega_max")?;
         let settle = finite(settle, "settle")?;
-        let figures = with_table(py, &columns, &data, |t| {
+        let figures = with_table(py, &columns, data, None, |t| {
             m::summarize(&sc, t, lo, hi, settle)
         })?;
         group(py, &figures)
@@ -229,16 +245,16 @@ fn opt_float(py: Python<'_>, rows: usize, x: f64) -> PyObject {
 fn tracking<'py>(
     py: Python<'py>,
     columns: Vec<String>,
-    data: PyReadonlyArray2<'py, f64>,
+    data: &Bound<'py, PyAny>,
     scenario: &Bound<'py, PyAny>,
     settle: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
     guarded("metrics.tracking", || {
         let sc = scenario_of(scenario)?;
         let settle = finite(settle, "settle")?;
-        require(&columns, &col::TRACKING_COLUMNS, "tracking")?;
         let from = sc.start_time + m::settle_time(sc.duration, settle);
-        let tr = with_table(py, &columns, &data, |t| m::tracking(t, from))?;
+        let needs = Some((&col::TRACKING_COLUMNS[..], "tracking"));
+        let tr = with_table(py, &columns, data, needs, |t| m::tracking(t, from))?;
         let out = PyDict::new(py);
         let (rmse, max) = (PyDict::new(py), PyDict::new(py));
         for (i, a) in col::AXES.iter().enumerate() {
@@ -264,7 +280,7 @@ fn tracking<'py>(
 fn flight_row<'py>(
     py: Python<'py>,
     columns: Vec<String>,
-    data: PyReadonlyArray2<'py, f64>,
+    data: &Bound<'py, PyAny>,
     scenario: &Bound<'py, PyAny>,
     ok: bool,
     error: Option<&Bound<'py, PyAny>>,
@@ -282,8 +298,8 @@ fn flight_row<'py>(
             max_tilt: finite_opt(max_tilt, "max_tilt")?,
             max_rmse: finite_opt(max_rmse, "max_rmse")?,
         };
-        require(&columns, &col::FLIGHT_COLUMNS, "flight_row")?;
-        let row = with_table(py, &columns, &data, |t| {
+        let needs = Some((&col::FLIGHT_COLUMNS[..], "flight_row"));
+        let row = with_table(py, &columns, data, needs, |t| {
             m::flight_row(&sc, t, ok, error.as_ref(), settle, &limits)
         })?
         .map_err(PyValueError::new_err)?;
@@ -371,7 +387,7 @@ fn verdict_dict<'py>(py: Python<'py>, v: &Verdict) -> PyResult<Bound<'py, PyDict
 fn verdict<'py>(
     py: Python<'py>,
     columns: Vec<String>,
-    data: PyReadonlyArray2<'py, f64>,
+    data: &Bound<'py, PyAny>,
     scenario: &Bound<'py, PyAny>,
     ok: bool,
     error: Option<&Bound<'py, PyAny>>,
@@ -385,7 +401,7 @@ fn verdict<'py>(
                 &run_error(error)?.unwrap_or_default(),
             ))
         };
-        let v = with_table(py, &columns, &data, |t| v::verdict(&sc, t, early))?;
+        let v = with_table(py, &columns, data, None, |t| v::verdict(&sc, t, early))?;
         verdict_dict(py, &v)
     })
 }
