@@ -438,7 +438,7 @@ fn settle_time(duration: f64, settle: f64) -> f64 {
 /// `master::metrics` and `master::verdict`) to the module `parent`.
 pub fn register(parent: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = parent.py();
-    let s = PyModule::new(py, "metrics")?;
+    let s = PyModule::new(py, "quadsim_native.metrics")?;
     s.add(
         "__doc__",
         "The figures of merit and the verdict of a flight (crate master), for quadsim.metrics.",
@@ -472,5 +472,9 @@ pub fn register(parent: &Bound<'_, PyModule>) -> PyResult<()> {
         lim.set_item(k, (what, unit))?;
     }
     s.add("LIMIT_MESSAGES", lim)?;
-    parent.add_submodule(&s)
+    parent.add("metrics", &s)?;
+    // (`import quadsim_native.metrics` finds it too)
+    py.import("sys")?
+        .getattr("modules")?
+        .set_item("quadsim_native.metrics", &s)
 }

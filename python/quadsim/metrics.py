@@ -28,6 +28,7 @@ ESTIMATES = _m.ESTIMATES              # controller estimate -> plant true state
 DISTURBANCES = _m.DISTURBANCES
 FLIGHT_COLUMNS = _m.FLIGHT_COLUMNS    # the columns the campaign's row needs
 VERDICT_COLUMNS = _m.VERDICT_COLUMNS  # the columns the verdict reads
+TRACKING_COLUMNS = _m.TRACKING_COLUMNS  # the true position, the reference (the limits' columns)
 LIMIT_MESSAGES = _m.LIMIT_MESSAGES
 
 

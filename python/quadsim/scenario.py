@@ -459,8 +459,15 @@ def fmu_files(s, fmus=None, system=None) -> dict:
             for n in system.names}
 
 
-# what the metrics and the figures read of the components named plant and controller
-REQUIRED = {"plant": ["x", "y", "z"], "controller": ["ref_x", "ref_y", "ref_z"]}
+def _required() -> dict:
+    """What the metrics and the figures read of the components named plant and controller:
+    the tracking columns of master/src/columns.rs (quadsim_native.metrics), by component."""
+    from .metrics import TRACKING_COLUMNS
+    out = {}
+    for c in TRACKING_COLUMNS:
+        comp, _, name = c.partition(".")
+        out.setdefault(comp, []).append(name)
+    return out
 
 
 def component_infos(system, files: dict, workdir=None) -> dict:
@@ -488,7 +495,7 @@ def component_infos(system, files: dict, workdir=None) -> dict:
     except SystemFileError as e:
         raise ScenarioError(str(e)) from None
     for name, info in infos.items():
-        missing = [n for n in REQUIRED.get(name, []) if n not in info.variables]
+        missing = [n for n in _required().get(name, []) if n not in info.variables]
         if missing:
             raise ScenarioError(f"the {name} FMU {info.path.name} ({info.identifier}) has no "
                                 f"variable(s) {', '.join(missing)}: is it the {name}?")
