@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..metrics import settle_time
 from . import grid as gridmod
 from . import spec as sp
 
@@ -93,7 +94,7 @@ def summarize(c: sp.Campaign, rows: list, key: str) -> dict:
         "campaign": c.name, "key": key, "source": c.source, "seed": c.seed,
         "flights_planned": c.flights, "flights_done": n,
         "duration_s": c.base["duration"], "step_s": c.base["step"],
-        "metric_window": f"t >= {c.base['start_time'] + (c.settle_time if c.base['duration'] > c.settle_time else 0):g} s",
+        "metric_window": summarize_window(c),
         "failure_limits": c.failure,
         "failures": len(failed), "failure_rate": len(failed) / n if n else math.nan,
         "failure_rate_ci95": wilson(len(failed), n), "failure_kinds": kinds,
@@ -362,8 +363,8 @@ def grid_figures(c: sp.Campaign, rows: list, d: Path, plt) -> list:
 
 
 def summarize_window(c):
-    s = c.settle_time if c.base["duration"] > c.settle_time else 0.0
-    return f"t >= {c.base['start_time'] + s:g} s"
+    """The campaign's metric window, as flight_row takes it (quadsim.metrics.settle_time)."""
+    return f"t >= {c.base['start_time'] + settle_time(c.base, c.settle_time):g} s"
 
 
 def assemble(c: sp.Campaign, d: Path, rows_by_chunk: dict, key: str, wall=None, ran=0,
