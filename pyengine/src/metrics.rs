@@ -430,8 +430,10 @@ fn verdict_line(verdict: &Bound<'_, PyAny>) -> PyResult<String> {
 /// for a flight not longer than it.
 #[pyfunction]
 #[pyo3(signature = (duration, settle=m::SETTLE))]
-fn settle_time(duration: f64, settle: f64) -> f64 {
-    m::settle_time(duration, settle)
+fn settle_time(duration: f64, settle: f64) -> PyResult<f64> {
+    guarded("metrics.settle_time", || {
+        Ok(m::settle_time(duration, settle))
+    })
 }
 
 /// Add the submodule `metrics` (its functions and the constants of `master::columns`,
