@@ -43,13 +43,13 @@ echo "[main] figures and summary after ${FIGURES} s: out/paper_mission/ (summary
      "plant demo: out/plant_demo/"
 
 if [ "${QUADSIM_FIGURES_ONLY:-0}" = 1 ]; then
-    echo "[main] QUADSIM_FIGURES_ONLY=1: the FMUs carry linux64 only; the Rust master, the" \
-         "native engine and the cross platforms are not built (run scripts/main.sh again for them)"
+    echo "[main] QUADSIM_FIGURES_ONLY=1: the FMUs carry linux64 only; the Rust master and" \
+         "the cross platforms are not built (run scripts/main.sh again for them)"
     times
     exit 0
 fi
 
-echo "[main] now the rest that the README runs: the native engine, the Rust master" \
+echo "[main] now the rest that the README runs: the Rust master" \
      "(target/release/quadsim), and win64 + aarch64-linux added to every FMU (Debian's" \
      "cross toolchains, std built from source): about 6 minutes more on a fresh 2-core" \
      "machine, seconds when built before. The figures and the linux64 FMUs are usable meanwhile."

@@ -19,6 +19,7 @@
 
 mod convert;
 mod engine;
+mod metrics;
 mod scenario;
 
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
@@ -245,6 +246,7 @@ fn quadsim_native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(check_binary, m)?)?;
     m.add_function(wrap_pyfunction!(write_csv, m)?)?;
     scenario::register(m)?;
+    metrics::register(m)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }
