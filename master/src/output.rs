@@ -441,71 +441,9 @@ pub fn verdict_line(run: &Run) -> String {
 }
 
 /// `"scenario"` of summary.json: the scenario as flown, with its defaults filled in (the
-/// fmpy master's normalized scenario: docs/scenario-format.md).
+/// fmpy master's normalized scenario: [`crate::Scenario::to_json`]).
 pub fn scenario_json(sc: &crate::Scenario) -> Value {
-    let mut m = serde_json::Map::new();
-    m.insert("name".into(), json!(sc.name));
-    if let Some(d) = &sc.description {
-        m.insert("description".into(), json!(d));
-    }
-    m.insert("duration".into(), json!(sc.duration));
-    m.insert("start_time".into(), json!(sc.start_time));
-    m.insert("step".into(), json!(sc.step));
-    m.insert("algorithm".into(), json!(sc.algorithm.as_str()));
-    m.insert("clock".into(), json!(sc.clock.as_str()));
-    // (a file that says "fmi_version": "2.0", the default, has no such key here)
-    if sc.fmi_version == 3 {
-        m.insert("fmi_version".into(), json!("3.0"));
-    }
-    m.insert(
-        "output_interval".into(),
-        json!(sc.output_interval.unwrap_or(sc.step)),
-    );
-    if sc.system_given {
-        // the file's full path, as the fmpy master's (resolved) path
-        let path = std::fs::canonicalize(&sc.system.source)
-            .map_or_else(|_| sc.system.source.clone(), |p| p.display().to_string());
-        m.insert("system".into(), json!(path));
-    }
-    for (name, section) in &sc.sections {
-        let params: serde_json::Map<String, Value> = section.parameters.iter().cloned().collect();
-        let mut sec = serde_json::Map::new();
-        sec.insert("parameters".into(), Value::Object(params));
-        if let Some(p) = &section.preset {
-            sec.insert("preset".into(), json!(p));
-        }
-        if let crate::Interface::ModelExchange { tolerance } = section.interface {
-            sec.insert("interface".into(), json!("model-exchange"));
-            sec.insert("tolerance".into(), json!(tolerance));
-        }
-        m.insert(name.clone(), Value::Object(sec));
-    }
-    let reference = match &sc.reference {
-        Reference::PaperHelix => json!({"kind": "paper_helix"}),
-        Reference::Hover => json!({"kind": "hover"}),
-        Reference::FigureEight {
-            center,
-            a,
-            b,
-            period,
-            climb,
-            psi,
-        } => json!({"kind": "figure_eight", "center": center, "a": a, "b": b,
-                    "period": period, "climb": climb, "psi": psi}),
-        Reference::Table { points } => json!({"kind": "table", "points": points}),
-    };
-    m.insert("reference".into(), reference);
-    m.insert("limits".into(), limits_json(&sc.limits));
-    Value::Object(m)
-}
-
-fn limits_json(l: &crate::Limits) -> Value {
-    json!({
-        "after": l.after,
-        "max_position_error": l.max_position_error,
-        "max_rmse": l.max_rmse,
-        "max_saturation_fraction": l.max_saturation_fraction,
-    })
+    sc.to_json()
 }
 
 /// `"error"` of summary.json (the fmpy master's structured error): null for a run that
@@ -614,7 +552,7 @@ pub fn summary_json(run: &Run, write_time: Duration) -> Value {
         ("wall_time_s", json!(run.wall_time.as_secs_f64())),
         ("warnings", Value::Object(warnings)),
         ("first_warnings", json!(first_warnings)),
-        ("limits", limits_json(&sc.limits)),
+        ("limits", sc.limits.to_json()),
         ("verdict", verdict_json(run)),
         ("results_write_s", json!(write_time.as_secs_f64())),
         // this master's own keys

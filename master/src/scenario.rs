@@ -768,8 +768,11 @@ impl Scenario {
             json!(self.output_interval.unwrap_or(self.step)),
         );
         if self.system_given {
+            // the file's full path (resolved, as the fmpy master's)
             let p = Path::new(&self.system.source);
-            let abs = std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf());
+            let abs = std::fs::canonicalize(p)
+                .or_else(|_| std::path::absolute(p))
+                .unwrap_or_else(|_| p.to_path_buf());
             m.insert("system".into(), json!(abs.display().to_string()));
         }
         for (name, sec) in &self.sections {
