@@ -215,6 +215,8 @@ pub struct Limits {
     pub max_rmse: Option<f64>,
     /// Fraction of the window's rows with `controller.rotor_saturated`, 0 .. 1.
     pub max_saturation_fraction: Option<f64>,
+    /// Max over the window of the tilt, max(|roll|, |pitch|), rad (not checked by default).
+    pub max_tilt: Option<f64>,
 }
 
 impl Default for Limits {
@@ -224,6 +226,7 @@ impl Default for Limits {
             max_position_error: Some(1.0),
             max_rmse: Some(0.5),
             max_saturation_fraction: Some(0.2),
+            max_tilt: None,
         }
     }
 }
@@ -238,6 +241,7 @@ fn parse_limits(v: &Value) -> Result<Limits, Error> {
             "max_position_error",
             "max_rmse",
             "max_saturation_fraction",
+            "max_tilt",
         ],
     )?;
     let mut l = Limits::default();
@@ -251,6 +255,7 @@ fn parse_limits(v: &Value) -> Result<Limits, Error> {
         ("max_position_error", &mut l.max_position_error),
         ("max_rmse", &mut l.max_rmse),
         ("max_saturation_fraction", &mut l.max_saturation_fraction),
+        ("max_tilt", &mut l.max_tilt),
     ] {
         match obj.get(key) {
             None => {}
@@ -733,11 +738,16 @@ impl Reference {
 }
 
 impl Limits {
-    /// The limits as a normalized scenario writes them (`null`: not checked).
+    /// The limits as a normalized scenario writes them (`null`: not checked; `max_tilt`,
+    /// off by default, only when given).
     pub fn to_json(&self) -> Value {
-        json!({"after": self.after, "max_position_error": self.max_position_error,
+        let mut v = json!({"after": self.after, "max_position_error": self.max_position_error,
                "max_rmse": self.max_rmse,
-               "max_saturation_fraction": self.max_saturation_fraction})
+               "max_saturation_fraction": self.max_saturation_fraction});
+        if let Some(x) = self.max_tilt {
+            v["max_tilt"] = json!(x);
+        }
+        v
     }
 }
 

@@ -11,7 +11,7 @@ use crate::{g17, Failure, Run, Scenario};
 
 /// The limits, in the order they are checked and reported: (the key in the scenario's
 /// `limits`, what the message calls it, its unit).
-pub const LIMIT_MESSAGES: [(&str, &str, &str); 3] = [
+pub const LIMIT_MESSAGES: [(&str, &str, &str); 4] = [
     ("max_position_error", "position error", "m"),
     ("max_rmse", "position RMSE", "m"),
     (
@@ -19,6 +19,7 @@ pub const LIMIT_MESSAGES: [(&str, &str, &str); 3] = [
         "saturated fraction of the rows",
         "",
     ),
+    ("max_tilt", "tilt", "rad"),
 ];
 
 /// One checked limit of the verdict.
@@ -147,7 +148,8 @@ impl Reason<'_> {
 /// The verdict of a flight of `sc` over its rows `t`: `early` (the reason of a run that ended
 /// early) fails it; else the limits over `t >= start_time + after` (every row when the flight
 /// is not longer than `after`): the max and the RMS of the 3-D position error's norm, the
-/// fraction of the rows with [`col::ROTOR_SATURATED`] > 0.5 (when recorded).
+/// fraction of the rows with [`col::ROTOR_SATURATED`] > 0.5 (when recorded), the max of the
+/// tilt max(|roll|, |pitch|) (when [`col::ROLL`] and [`col::PITCH`] are recorded).
 pub fn verdict(sc: &Scenario, t: &Table, early: Option<EarlyReason>) -> Verdict {
     let lim = sc.limits;
     let after = if sc.duration > lim.after {
@@ -183,10 +185,22 @@ pub fn verdict(sc: &Scenario, t: &Table, early: Option<EarlyReason>) -> Verdict 
             .count() as f64
             / n
     });
+    // the tilt, max(|roll|, |pitch|), over the window
+    let tilt = match (t.col(col::ROLL), t.col(col::PITCH)) {
+        (Some(p), Some(q)) => Some(
+            (0..t.nrows())
+                .map(|i| t.row(i))
+                .filter(|r| r[0] >= start - crate::metrics::TIME_TOLERANCE)
+                .map(|r| r[p].abs().max(r[q].abs()))
+                .fold(0.0, f64::max),
+        ),
+        _ => None,
+    };
     let values = [
         (lim.max_position_error, Some(tr.max_error_pos)),
         (lim.max_rmse, Some(tr.rmse_pos)),
         (lim.max_saturation_fraction, saturated),
+        (lim.max_tilt, tilt),
     ];
     for ((kind, _, _), (limit, value)) in LIMIT_MESSAGES.iter().zip(values) {
         if let (Some(limit), Some(value)) = (limit, value) {
@@ -448,6 +462,51 @@ mod tests {
         assert!(v
             .line()
             .starts_with("FAILED: missing_columns: the tracking columns plant.x,"));
+    }
+
+    #[test]
+    fn the_tilt_limit_is_checked_when_given_and_recorded() {
+        // rows t = 0 .. 4 s on the reference, roll 0.1 -0.3 0.2 0 0.05, pitch 0.2 0 -0.4 0 0
+        let mut h: Vec<String> = col::VERDICT_COLUMNS.iter().map(|c| c.to_string()).collect();
+        h.extend([col::ROLL, col::PITCH].map(String::from));
+        let (roll, pitch) = ([0.1, -0.3, 0.2, 0.0, 0.05], [0.2, 0.0, -0.4, 0.0, 0.0]);
+        let mut d = vec![];
+        for k in 0..5 {
+            d.extend([
+                k as f64, 1.0, 2.0, 3.0, 1.0, 2.0, 3.0, 0.0, roll[k], pitch[k],
+            ]);
+        }
+        let t = Table::new(&h, &d).unwrap();
+        // not checked by default
+        let sc = scenario(r#"{"duration": 4.0, "step": 1.0, "limits": {"after": 1.0}}"#);
+        assert!(verdict(&sc, &t, None)
+            .checks
+            .iter()
+            .all(|c| c.kind != "max_tilt"));
+        assert!(sc.limits.to_json().get("max_tilt").is_none());
+        // window t >= 1 s: max(|roll|, |pitch|) = 0.4 (the pitch at 2 s)
+        let sc = scenario(
+            r#"{"duration": 4.0, "step": 1.0, "limits": {"after": 1.0, "max_tilt": 0.35}}"#,
+        );
+        let v = verdict(&sc, &t, None);
+        let c = v.checks.iter().find(|c| c.kind == "max_tilt").unwrap();
+        assert_eq!((c.value, c.limit, c.ok), (0.4, 0.35, false));
+        assert!(
+            v.line().ends_with("max_tilt: tilt 0.4 rad > 0.35 rad"),
+            "{}",
+            v.line()
+        );
+        assert_eq!(sc.limits.to_json()["max_tilt"], json!(0.35));
+        // without the attitude columns: not checked
+        let (h2, d2) = table(&[0.0; 5], &[0.0; 5]);
+        assert!(verdict(&sc, &Table::new(&h2, &d2).unwrap(), None).tracked());
+        // refused when not > 0
+        let e = Scenario::from_json_str(r#"{"limits": {"max_tilt": 0}}"#, "v").unwrap_err();
+        assert!(
+            e.message().contains("limits.max_tilt must be > 0"),
+            "{}",
+            e.message()
+        );
     }
 
     #[test]
