@@ -469,6 +469,12 @@ pub fn register(parent: &Bound<'_, PyModule>) -> PyResult<()> {
     s.add("FLIGHT_COLUMNS", PyList::new(py, col::FLIGHT_COLUMNS)?)?;
     s.add("VERDICT_COLUMNS", PyTuple::new(py, col::VERDICT_COLUMNS)?)?;
     s.add("TRACKING_COLUMNS", PyTuple::new(py, col::TRACKING_COLUMNS)?)?;
+    // the component whose start values bound the rotor speeds, and those parameters
+    s.add("BOUNDS_COMPONENT", col::CONTROLLER)?;
+    s.add(
+        "OMEGA_BOUNDS",
+        PyTuple::new(py, col::OMEGA_BOUNDS.map(|(n, _)| n))?,
+    )?;
     let lim = PyDict::new(py);
     for (k, what, unit) in v::LIMIT_MESSAGES {
         lim.set_item(k, (what, unit))?;

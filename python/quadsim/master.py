@@ -503,7 +503,7 @@ class Session:
             steps_done=N if error is None else max(k, 0), rows=rows, wall_time_s=wall,
             warnings={n: self.slaves[n].logger.counts["warning"] for n in names},
             first_warnings=[w for n in names for w in self.slaves[n].logger.first_warnings[:5]],
-            ctrl_values=values.get("controller", ()), with_verdict=with_verdict)
+            start_values=values, with_verdict=with_verdict)
         return res
 
 
@@ -519,7 +519,7 @@ def error_text(message: str, logs: dict) -> str:
 
 def flight_summary(res: Result, *, recorded_all: bool, error, steps_planned: int, steps_done: int,
                    rows: int, wall_time_s: float, warnings: dict, first_warnings: list,
-                   ctrl_values=(), with_verdict=True) -> dict:
+                   start_values=None, with_verdict=True) -> dict:
     """``Result.summary`` of a flight, whichever engine flew it (the fmpy :class:`Session` or
     :class:`quadsim.native.NativeSession`): the figures of merit of quadsim.metrics when every
     output was recorded, the run's facts, and (unless ``with_verdict`` is False) the limits and the
@@ -527,7 +527,7 @@ def flight_summary(res: Result, *, recorded_all: bool, error, steps_planned: int
     out = {}
     if recorded_all:
         from .metrics import summarize
-        out = summarize(res, ctrl_values=ctrl_values)
+        out = summarize(res, start_values)
     out.update({
         "ok": res.ok,
         "error": error,

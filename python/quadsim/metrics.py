@@ -43,11 +43,13 @@ def tracking(res, settle=SETTLE) -> dict:
     return _m.tracking(res.columns, res.data, res.scenario, settle)
 
 
-def summarize(res, ctrl_values=(), settle=SETTLE) -> dict:
-    """The figures of merit of a run that recorded every output (quadsim's summary.json)."""
-    params = {v.name: x for v, x in ctrl_values}
-    return _m.summarize(res.columns, res.data, res.scenario, params.get("omega_min"),
-                        params.get("omega_max"), settle)
+def summarize(res, start_values=None, settle=SETTLE) -> dict:
+    """The figures of merit of a run that recorded every output (quadsim's summary.json);
+    ``start_values``: the flight's ({component: [(variable, value)]}), whose rotor speed
+    bounds the saturation is read from in a run without the saturation column."""
+    params = {v.name: x for v, x in (start_values or {}).get(_m.BOUNDS_COMPONENT, ())}
+    lo, hi = (params.get(n) for n in _m.OMEGA_BOUNDS)
+    return _m.summarize(res.columns, res.data, res.scenario, lo, hi, settle)
 
 
 def flight_row(res, settle=SETTLE, max_position_error=None, max_tilt=None, max_rmse=None) -> dict:
