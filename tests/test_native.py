@@ -262,3 +262,22 @@ def test_campaign_table_identical_between_engines(tmp_path):
     assert (out["native"] / "flights.csv").read_bytes() == (out["fmpy"] / "flights.csv").read_bytes()
     man = [json.loads((out[e] / "manifest.json").read_text()) for e in out]
     assert man[0]["key"] == man[1]["key"]     # the engine is no part of the campaign's key
+
+
+def test_write_csv_writes_rows_in_order_whatever_the_memory_layout(tmp_path):
+    """quadsim_native.write_csv: a C-ordered, a Fortran-ordered and a strided view of one
+    table give the same file, row by row (%.17g)."""
+    import quadsim_native
+    data = np.arange(12, dtype=float).reshape(4, 3) / 7.0
+    cols = ["time", "a.x", "a.y"]
+    wide = np.empty((4, 6))
+    wide[:, ::2] = data               # every other column of a wider table: a strided view
+    out = {}
+    for name, arr in (("c", data), ("f", np.asfortranarray(data)), ("strided", wide[:, ::2])):
+        p = tmp_path / f"{name}.csv"
+        quadsim_native.write_csv(str(p), cols, arr)
+        out[name] = p.read_text()
+    assert out["c"] == out["f"] == out["strided"]
+    lines = out["c"].splitlines()
+    assert lines[0] == "time,a.x,a.y"
+    assert [float(x) for x in lines[2].split(",")] == list(data[1])

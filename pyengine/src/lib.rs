@@ -227,10 +227,12 @@ fn write_csv(
             shape[1]
         )));
     }
+    // the rows in order: in place when C-contiguous (a Fortran-ordered array is contiguous
+    // too, column by column: copied in row order like any strided one)
     let owned;
     let flat: &[f64] = match data.as_slice() {
-        Ok(s) => s,
-        Err(_) => {
+        Ok(s) if data.is_c_contiguous() => s,
+        _ => {
             owned = data.as_array().iter().copied().collect::<Vec<f64>>();
             &owned
         }
