@@ -48,20 +48,48 @@ pub fn couple(
     g: f64,
     lim: &CouplingLimits,
 ) -> AttitudeCommand {
+    couple_tan(
+        u_x,
+        u_y,
+        u_z,
+        psi_des,
+        mass,
+        g,
+        lim,
+        libm::tan(lim.tilt_max),
+    )
+}
+
+/// [`couple`] with `tan_tilt_max = libm::tan(lim.tilt_max)` given (the same every step of a
+/// flight: the controller keeps it).
+#[allow(clippy::too_many_arguments)]
+#[inline]
+pub fn couple_tan(
+    u_x: f64,
+    u_y: f64,
+    u_z: f64,
+    psi_des: f64,
+    mass: f64,
+    g: f64,
+    lim: &CouplingLimits,
+    tan_tilt_max: f64,
+) -> AttitudeCommand {
     // U_z + g, limited
     let az = (u_z + g).clamp(lim.accel_z_min, lim.accel_z_max);
     // horizontal pair, scaled so that atan(|U_h| / (U_z + g)) <= tilt_max
-    let h_max = az * libm::tan(lim.tilt_max);
+    let h_max = az * tan_tilt_max;
     let h = libm::hypot(u_x, u_y);
     let scale = if h > h_max { h_max / h } else { 1.0 };
     let (ux, uy) = (u_x * scale, u_y * scale);
     let (sp, cp) = libm::sincos(psi_des);
     // theta_des = atan((U_x cos psi + U_y sin psi) / (U_z + g))      (paper eq:Pos_U1)
     let theta_des = libm::atan((ux * cp + uy * sp) / az);
+    // cos theta_des, taken once for both equations below
+    let c_theta = libm::cos(theta_des);
     // phi_des = atan((U_x sin psi - U_y cos psi) cos theta_des / (U_z + g))   (paper eq:Pos_U1)
-    let phi_des = libm::atan((ux * sp - uy * cp) * libm::cos(theta_des) / az);
+    let phi_des = libm::atan((ux * sp - uy * cp) * c_theta / az);
     // U_p = m (U_z + g) / (cos phi_des cos theta_des)               (paper eq:Pos_U1)
-    let u_p = mass * az / (libm::cos(phi_des) * libm::cos(theta_des));
+    let u_p = mass * az / (libm::cos(phi_des) * c_theta);
     AttitudeCommand {
         u_x: ux,
         u_y: uy,

@@ -112,6 +112,10 @@ pub struct Controller {
     /// The DSC and DO decays of the internal step in use (a cache: not part of the FMU state).
     #[serde(skip)]
     decays: Decays,
+    /// The helix and `tan(tilt_max)` of their last arguments (a cache: not part of the FMU
+    /// state).
+    #[serde(skip)]
+    repeats: Repeats,
 }
 
 impl Clone for Controller {
@@ -145,6 +149,7 @@ impl Clone for Controller {
             pending_start,
             phi_cache,
             decays,
+            repeats,
         } = source;
         let same = match (&self.par, par) {
             (Some(a), Some(b)) => Arc::ptr_eq(a, b),
@@ -155,6 +160,7 @@ impl Clone for Controller {
             self.par.clone_from(par);
             self.phi_cache = *phi_cache;
             self.decays = *decays;
+            self.repeats = *repeats;
         }
         self.ch = *ch;
         self.y_prev = *y_prev;
@@ -207,6 +213,53 @@ impl Decays {
     }
 }
 
+/// What a step computes twice of the same arguments, kept from the last time: the paper's
+/// helix at `t` (the last internal step's `t1` is the output's `t + h`) and `tan(tilt_max)`
+/// of the coupling (a parameter). Keyed by the bits of the arguments (NaN keys at the start
+/// match nothing), so a value taken from here is the one the function gives.
+#[derive(Clone, Copy, Debug)]
+struct Repeats {
+    helix_key: (u64, u64),
+    helix: [f64; 4],
+    tan_key: u64,
+    tan: f64,
+}
+
+impl Default for Repeats {
+    fn default() -> Self {
+        let nan = f64::NAN.to_bits();
+        Repeats {
+            helix_key: (nan, nan),
+            helix: [f64::NAN; 4],
+            tan_key: nan,
+            tan: f64::NAN,
+        }
+    }
+}
+
+impl Repeats {
+    /// `reference::paper_helix(t, psi)`.
+    #[inline]
+    fn helix(&mut self, t: f64, psi: f64) -> [f64; 4] {
+        let key = (t.to_bits(), psi.to_bits());
+        if self.helix_key != key {
+            self.helix = reference::paper_helix(t, psi);
+            self.helix_key = key;
+        }
+        self.helix
+    }
+
+    /// `libm::tan(tilt_max)`.
+    #[inline]
+    fn tan(&mut self, tilt_max: f64) -> f64 {
+        if self.tan_key != tilt_max.to_bits() {
+            self.tan = libm::tan(tilt_max);
+            self.tan_key = tilt_max.to_bits();
+        }
+        self.tan
+    }
+}
+
 impl Controller {
     /// The controller before initialization (no parameters yet).
     pub(crate) fn uninitialized() -> Self {
@@ -227,6 +280,7 @@ impl Controller {
             pending_start: false,
             phi_cache: PhiCache::default(),
             decays: Decays::default(),
+            repeats: Repeats::default(),
         }
     }
 
@@ -398,7 +452,7 @@ impl Controller {
             // command filters (docs/model.md step 1): positions and yaw on the raw reference at
             // t1, roll and pitch on the coupling's last phi_des, theta_des (held)
             let ext: [f64; 4] = std::array::from_fn(|i| lerp(self.ext_prev[i], ext_cur[i], s1));
-            let rf = Self::reference_at(&p, t1, &ext);
+            let rf = Self::reference_at(&p, t1, &ext, &mut self.repeats);
             let refs = [self.att_ref[0], self.att_ref[1], rf[3], rf[0], rf[1], rf[2]];
             for (i, c) in self.ch.iter_mut().enumerate() {
                 c.cf.step(refs[i], hs, p.m1[i], p.m2[i]);
@@ -444,9 +498,9 @@ impl Controller {
     }
 
     /// Raw reference `[x, y, z, psi]` at time `t`, with `ext` the external inputs there.
-    fn reference_at(par: &Params, t: f64, ext: &[f64; 4]) -> [f64; 4] {
+    fn reference_at(par: &Params, t: f64, ext: &[f64; 4], repeats: &mut Repeats) -> [f64; 4] {
         match par.reference {
-            ReferenceKind::PaperHelix => reference::paper_helix(t, par.psi_helix),
+            ReferenceKind::PaperHelix => repeats.helix(t, par.psi_helix),
             ReferenceKind::External => *ext,
             ReferenceKind::Hover => [par.hover[0], par.hover[1], par.hover[2], par.psi_helix],
         }
@@ -572,14 +626,24 @@ impl Controller {
         log: &mut Log,
     ) -> Result<(), ModelError> {
         let ext: [f64; 4] = std::array::from_fn(|i| v.real(EXT[i]));
-        let rf = Self::reference_at(p, t, &ext);
+        let rf = Self::reference_at(p, t, &ext, &mut self.repeats);
         let f = self.drift();
         // position channels: virtual accelerations U_x, U_y, U_z (g = 1)
         let u_x = self.channel_law(X, rf[0], f[X], 1.0, h, first);
         let u_y = self.channel_law(Y, rf[1], f[Y], 1.0, h, first);
         let u_z = self.channel_law(Z, rf[2], f[Z], 1.0, h, first);
         // coupling (paper eq:Pos_U1) with the yaw reference as psi_des
-        let cmd = coupling::couple(u_x, u_y, u_z, rf[3], p.mass, p.g, &p.coupling_limits());
+        let tan_tilt_max = self.repeats.tan(p.tilt_max);
+        let cmd = coupling::couple_tan(
+            u_x,
+            u_y,
+            u_z,
+            rf[3],
+            p.mass,
+            p.g,
+            &p.coupling_limits(),
+            tan_tilt_max,
+        );
         self.att_ref = [cmd.phi_des, cmd.theta_des, rf[3]];
         let ga = p.g_att();
         let u_phi = self.channel_law(PHI, self.att_ref[0], f[PHI], ga[0], h, first);

@@ -22,6 +22,26 @@ pub const VELOCITY_BOUND: f64 = 1e4;
 /// Divergence bound on the Euler-angle rates [rad/s].
 pub const RATE_BOUND: f64 = 1e4;
 
+/// [`Plant::check_state`]'s bound on `|x_i|` in the paper's state order (the angles: any
+/// finite value).
+const STATE_BOUNDS: [f64; 12] = {
+    use dynamics as d;
+    let mut b = [f64::MAX; 12];
+    let (mut k, pos, vel, rate) = (
+        0,
+        [d::X, d::Y, d::Z],
+        [d::VX, d::VY, d::VZ],
+        [d::PHI_DOT, d::THETA_DOT, d::PSI_DOT],
+    );
+    while k < 3 {
+        b[pos[k]] = POSITION_BOUND;
+        b[vel[k]] = VELOCITY_BOUND;
+        b[rate[k]] = RATE_BOUND;
+        k += 1;
+    }
+    b
+};
+
 fn name_of(r: u32) -> &'static str {
     VARIABLES[r as usize].name
 }
@@ -416,6 +436,17 @@ impl Plant {
     /// rolls back to the last communication point, so the instance stays consistent).
     pub(crate) fn check_state(&self, t: f64) -> Result<(), ModelError> {
         use dynamics as d;
+        // the path of every good step: one comparison per state, `|x_i| <= bound_i` (false for
+        // NaN, and for an infinity: the bounds are finite, f64::MAX for the angles), and the
+        // pitch; the loop below names what failed
+        let within = self
+            .x
+            .iter()
+            .zip(&STATE_BOUNDS)
+            .fold(true, |ok, (&xi, &b)| ok & (xi.abs() <= b));
+        if within && self.x[d::THETA].abs() < self.max_pitch {
+            return Ok(());
+        }
         for (i, &xi) in self.x.iter().enumerate() {
             let (bound, unit) = match i {
                 d::X | d::Y | d::Z => (POSITION_BOUND, "m"),

@@ -110,6 +110,9 @@ pub(crate) struct OutSet {
     /// Per column in order: (0 real | 1 integer | 2 boolean | 3 enumeration, index in its
     /// buffer).
     cols: Vec<(u8, usize)>,
+    /// How many of the first columns are the reals in the order of their buffer (`cols[k] ==
+    /// (0, k)`): copied as one slice.
+    real_lead: usize,
 }
 
 impl OutSet {
@@ -131,6 +134,7 @@ impl OutSet {
             bbuf2: vec![],
             bbuf3: vec![],
             cols: vec![],
+            real_lead: 0,
         };
         for v in vars {
             let col = match v.kind {
@@ -161,6 +165,12 @@ impl OutSet {
         s.ebuf3 = vec![0; s.enum_vrs.len()];
         s.bbuf2 = vec![0; s.bool_vrs.len()];
         s.bbuf3 = vec![false; s.bool_vrs.len()];
+        s.real_lead = s
+            .cols
+            .iter()
+            .enumerate()
+            .take_while(|&(k, &c)| c == (0, k))
+            .count();
         s
     }
 
@@ -209,25 +219,25 @@ impl OutSet {
                 "(all outputs)",
             )?;
         }
-        // (one loop per version: no test of the version per column)
+        // the leading reals as one slice, then the rest column by column (one loop per
+        // version: no test of the version per column)
+        let lead = self.real_lead;
+        data.extend_from_slice(&self.rbuf[..lead]);
+        let rest = &self.cols[lead..];
         if fmi3 {
-            for &(ty, i) in &self.cols {
-                data.push(match ty {
-                    0 => self.rbuf[i],
-                    1 => self.ibuf[i] as f64,
-                    3 => self.ebuf3[i] as f64,
-                    _ => self.bbuf3[i] as i32 as f64,
-                });
-            }
+            data.extend(rest.iter().map(|&(ty, i)| match ty {
+                0 => self.rbuf[i],
+                1 => self.ibuf[i] as f64,
+                3 => self.ebuf3[i] as f64,
+                _ => self.bbuf3[i] as i32 as f64,
+            }));
         } else {
-            for &(ty, i) in &self.cols {
-                data.push(match ty {
-                    0 => self.rbuf[i],
-                    1 => self.ibuf[i] as f64,
-                    3 => self.ebuf2[i] as f64,
-                    _ => (self.bbuf2[i] != 0) as i32 as f64,
-                });
-            }
+            data.extend(rest.iter().map(|&(ty, i)| match ty {
+                0 => self.rbuf[i],
+                1 => self.ibuf[i] as f64,
+                3 => self.ebuf2[i] as f64,
+                _ => (self.bbuf2[i] != 0) as i32 as f64,
+            }));
         }
         Ok(())
     }
@@ -271,7 +281,7 @@ impl Recorder<'_> {
             }
         }
         let row = &data[row_start..];
-        if !row.iter().all(|x| x.is_finite()) {
+        if !all_finite(row) {
             let header = self.header;
             let first = row.iter().position(|x| !x.is_finite()).unwrap_or(0);
             let bad: Vec<&str> = header
@@ -295,6 +305,19 @@ impl Recorder<'_> {
         }
         Ok(())
     }
+}
+
+/// Every value finite: no exponent of all ones (infinity, NaN), branch-free over the bits
+/// (`(bits & EXP) + 2^52` reaches bit 63 only for the exponent 0x7ff; cosim's check of the
+/// exchanged values).
+#[inline]
+fn all_finite(v: &[f64]) -> bool {
+    const EXP: u64 = 0x7ff0_0000_0000_0000;
+    const ONE: u64 = 0x0010_0000_0000_0000;
+    v.iter()
+        .fold(0u64, |bad, x| bad | ((x.to_bits() & EXP) + ONE))
+        >> 63
+        == 0
 }
 
 impl<S: ReadOutputs + Slave> Observer<S> for Recorder<'_> {
