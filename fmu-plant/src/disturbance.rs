@@ -205,6 +205,8 @@ struct LastSegment {
     z_ramp: bool,
     /// `sin(0.1 a)` of `d_x` (with the profiles on).
     sin_a: f64,
+    /// [`Profiles::next_jump`] of `a` (the step that starts at `a` asks for it first).
+    next_jump: f64,
 }
 
 /// A cache compares equal whatever it holds: it is not part of the state.
@@ -292,13 +294,26 @@ impl Profiles {
     /// The first instant after `a` (beyond the tolerance) where a built-in profile jumps;
     /// infinity when the profiles are off.
     pub fn next_jump(&self, a: f64) -> f64 {
+        if self.last.a == Some(a.to_bits()) {
+            return self.last.next_jump;
+        }
+        let k = self.sample_indices(a);
+        self.next_jump_of(a, &k)
+    }
+
+    /// The sample index `k` of each random channel at `a` ([`sample_index`]).
+    fn sample_indices(&self, a: f64) -> [u64; 3] {
+        std::array::from_fn(|i| sample_index(a, self.t0, self.samplers[i].ts))
+    }
+
+    /// [`Profiles::next_jump`] of `a`, with `k` the channels' sample indices there.
+    fn next_jump_of(&self, a: f64, k: &[u64; 3]) -> f64 {
         if !self.enabled {
             return f64::INFINITY;
         }
         let tol = time_tol(a);
         let mut next = f64::INFINITY;
-        for s in &self.samplers {
-            let k = sample_index(a, self.t0, s.ts);
+        for (s, &k) in self.samplers.iter().zip(k) {
             next = next.min(self.t0 + (k + 1) as f64 * s.ts);
         }
         for tj in [D_Y_STEP_TIME, D_Z_END_TIME] {
@@ -333,13 +348,19 @@ impl Profiles {
     fn find_segment(&mut self, a: f64) -> LastSegment {
         let tol = time_tol(a);
         let mut held = [0.0; 3];
+        let k = if self.enabled {
+            self.sample_indices(a)
+        } else {
+            [0; 3]
+        };
         if self.enabled {
-            for (h, s) in held.iter_mut().zip(self.samplers.iter_mut()) {
-                s.advance_to(sample_index(a, self.t0, s.ts));
+            for ((h, s), &k) in held.iter_mut().zip(self.samplers.iter_mut()).zip(&k) {
+                s.advance_to(k);
                 *h = s.value;
             }
         }
         LastSegment {
+            next_jump: self.next_jump_of(a, &k),
             a: Some(a.to_bits()),
             held,
             y_step: if a + tol >= D_Y_STEP_TIME { 1.0 } else { 0.0 },

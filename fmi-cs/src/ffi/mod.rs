@@ -113,10 +113,20 @@ fn count_name(face: Face, what: &str) -> &'static str {
     }
 }
 
+/// [`slice`]'s and [`slice_mut`]'s error: array `what` of `function` is NULL but `n > 0` (out
+/// of line: the entry points' every call stays small).
+#[cold]
+#[inline(never)]
+fn null_array<M: Model>(inst: &mut Instance<M>, function: &str, what: &str, n: usize) {
+    let count = count_name(inst.face, what);
+    inst.fail(format_args!("{function}: {what} is NULL but {count} = {n}"));
+}
+
 /// A slice from a C array; `None` (after logging) when the pointer is NULL and `n > 0`.
 ///
 /// # Safety
 /// `p` is NULL or points to `n` valid elements.
+#[inline]
 pub(crate) unsafe fn slice<'a, T, M: Model>(
     inst: &mut Instance<M>,
     function: &str,
@@ -128,8 +138,7 @@ pub(crate) unsafe fn slice<'a, T, M: Model>(
         return Some(&[]);
     }
     if p.is_null() {
-        let count = count_name(inst.face, what);
-        inst.fail(format_args!("{function}: {what} is NULL but {count} = {n}"));
+        null_array(inst, function, what, n);
         return None;
     }
     // SAFETY: the caller guarantees n valid elements.
@@ -138,6 +147,7 @@ pub(crate) unsafe fn slice<'a, T, M: Model>(
 
 /// # Safety
 /// `p` is NULL or points to `n` valid writable elements.
+#[inline]
 pub(crate) unsafe fn slice_mut<'a, T, M: Model>(
     inst: &mut Instance<M>,
     function: &str,
@@ -149,8 +159,7 @@ pub(crate) unsafe fn slice_mut<'a, T, M: Model>(
         return Some(&mut []);
     }
     if p.is_null() {
-        let count = count_name(inst.face, what);
-        inst.fail(format_args!("{function}: {what} is NULL but {count} = {n}"));
+        null_array(inst, function, what, n);
         return None;
     }
     // SAFETY: the caller guarantees n valid elements.

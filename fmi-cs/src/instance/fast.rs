@@ -118,8 +118,9 @@ pub(super) fn scan_groups(
     (groups.into_boxed_slice(), singles.into_boxed_slice())
 }
 
-/// The finiteness scan's width: eight slots, four SSE2 registers.
-pub(super) const LANES: usize = 8;
+/// The finiteness scan's width: sixteen slots, eight SSE2 registers (fewer loop turns and
+/// index loads per slot than eight).
+pub(super) const LANES: usize = 16;
 
 /// [`computed_runs`]: the longest gap of slots a model does not write that one run bridges
 /// (copying a few more slots costs less than a copy more).

@@ -519,6 +519,8 @@ impl<M: Model> Instance<M> {
     /// unless restarted from a saved FMU state, or reset; FMI 3.0 (2.3.1): after fmi3Error the
     /// FMU enters Terminated, and (2.2.4) illegal arguments and a call the state machine does
     /// not allow "must return fmi3Error".
+    #[cold]
+    #[inline(never)]
     pub(crate) fn fail(&mut self, args: fmt::Arguments<'_>) -> Status {
         if self.error_cause.is_none() {
             self.error_cause = Some(args.to_string());
