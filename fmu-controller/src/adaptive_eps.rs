@@ -175,11 +175,23 @@ impl PhiCache {
     /// `exp(A hs)` of channel `i` for `beta1, beta2, eps`.
     #[inline]
     pub fn get(&mut self, i: usize, beta1: f64, beta2: f64, eps: f64, hs: f64) -> Matrix2<f64> {
+        self.update(i, beta1, beta2, eps, hs);
+        self.phi[i]
+    }
+
+    /// Bring channel `i`'s `exp(A hs)` to `beta1, beta2, eps` ([`PhiCache::phi`] reads it).
+    #[inline]
+    pub fn update(&mut self, i: usize, beta1: f64, beta2: f64, eps: f64, hs: f64) {
         if self.key[i] != (hs, eps) {
             self.phi[i] = hgo::transition(beta1, beta2, eps, hs);
             self.key[i] = (hs, eps);
         }
-        self.phi[i]
+    }
+
+    /// Every channel's `exp(A hs)` as last updated.
+    #[inline]
+    pub fn phi(&self) -> &[Matrix2<f64>; 6] {
+        &self.phi
     }
 }
 

@@ -390,10 +390,11 @@ impl Controller {
             self.omega_r = omega_r;
         }
         // exp(A hs) of every channel's HGO at the eps in use (adaptive_eps.rs)
-        let phi_m: [nalgebra::Matrix2<f64>; 6] = std::array::from_fn(|i| {
+        for i in 0..6 {
             let eps = self.ch[i].noise.eps;
-            self.phi_cache.get(i, p.beta1[i], p.beta2[i], eps, hs)
-        });
+            self.phi_cache.update(i, p.beta1[i], p.beta2[i], eps, hs);
+        }
+        let phi_m = self.phi_cache.phi();
         // exp(-hs/tau) of the DSC filters, exp(-lambda hs) of the DOs
         let (e_dsc, e_dob) = self.decays.get(hs, p.tau, &p.lambda);
         for j in 0..n {

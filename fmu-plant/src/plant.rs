@@ -46,8 +46,20 @@ fn name_of(r: u32) -> &'static str {
     VARIABLES[r as usize].name
 }
 
+/// The values of `refs`, and whether all of them are finite (one test for all: the readers'
+/// path of every step; their loops name the first that is not).
+#[inline]
+fn reals<const N: usize>(v: &Values, refs: &[u32; N]) -> ([f64; N], bool) {
+    let x: [f64; N] = std::array::from_fn(|i| v.real(refs[i]));
+    let finite = x.iter().fold(true, |ok, xi| ok & xi.is_finite());
+    (x, finite)
+}
+
 /// The held inputs of a step: commanded rotor speeds and external disturbances.
 pub(crate) fn read_inputs(v: &Values) -> Result<([f64; 4], [f64; 6]), ModelError> {
+    if let ((w, true), (ext, true)) = (reals(v, &vr::OMEGAS), reals(v, &vr::D_EXTS)) {
+        return Ok((w, ext));
+    }
     let mut w = [0.0; 4];
     for (wi, &r) in w.iter_mut().zip(&vr::OMEGAS) {
         *wi = finite_input(v, r)?;
@@ -69,6 +81,9 @@ struct Held {
 
 /// The wind velocity held over a step (docs/model.md "Wind").
 pub(crate) fn read_wind(v: &Values) -> Result<[f64; 3], ModelError> {
+    if let (wind, true) = reals(v, &vr::WINDS) {
+        return Ok(wind);
+    }
     let mut wind = [0.0; 3];
     for (w, &r) in wind.iter_mut().zip(&vr::WINDS) {
         *w = finite_input(v, r)?;
@@ -92,6 +107,9 @@ fn finite_input(v: &Values, r: u32) -> Result<f64, ModelError> {
 /// check of initialization (`fmi_cs::declare::check_parameter`) is finiteness only: done
 /// here inline, at every step (a test keeps the gains unbounded).
 pub(crate) fn read_gains(v: &Values) -> Result<[f64; 6], ModelError> {
+    if let (g, true) = reals(v, &vr::DIST_GAINS) {
+        return Ok(g);
+    }
     let mut g = [0.0; 6];
     for (gi, &r) in g.iter_mut().zip(&vr::DIST_GAINS) {
         let x = v.real(r);
