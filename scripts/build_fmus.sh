@@ -6,8 +6,9 @@
 #   1. fmu-tool (the model registry, fmu-tool/src/lib.rs) is built first; `fmu-tool check`:
 #      the checked-in modelDescription/<id>.xml must equal the generated one; `fmu-tool docs`
 #      writes target/fmu-docs/<id>/index.html; `fmu-tool list` names the crates to build;
-#   2. linux64: the cdylibs with the `export` feature on the rustup toolchain (target/release),
-#      copied aside at once (building fmu-tool rebuilds the model crates without `export`);
+#   2. linux64: the cdylibs with the `export` feature on the rustup toolchain, in the `ship`
+#      profile (Cargo.toml: release with fat LTO and one codegen unit; target/ship), copied
+#      aside at once;
 #   3. win64 and aarch64-linux: the same crates cross-built in one cargo run for
 #      x86_64-pc-windows-gnu (mingw-w64 as linker) and aarch64-unknown-linux-gnu (Debian's
 #      gcc-aarch64-linux-gnu as linker) with Debian's rustc 1.96 (set up by scripts/setup.sh in
@@ -51,9 +52,9 @@ log "FMUs: $("$TOOL" list | tr '\n' ' ')"
 STAGE="$ROOT/target/fmu-stage"
 rm -rf "$STAGE"; mkdir -p "$STAGE/linux64"
 
-log "linux64: cargo build --release ${pkgs[*]} --features $features"
-cargo build --release "${pkgs[@]}" --features "$features"
-for l in "${libs[@]}"; do cp "target/release/lib$l.so" "$STAGE/linux64/"; done
+log "linux64: cargo build --profile ship ${pkgs[*]} --features $features"
+cargo build --profile ship "${pkgs[@]}" --features "$features"
+for l in "${libs[@]}"; do cp "target/ship/lib$l.so" "$STAGE/linux64/"; done
 platforms=(linux64="$STAGE/linux64")
 
 # --- the cross platforms: win64 and aarch64-linux, one cargo run (Debian's rustc, std from source)
@@ -81,7 +82,7 @@ if [ ${#cross[@]} -gt 0 ]; then
         # cargo's linker variable of the target: CARGO_TARGET_<TRIPLE in capitals>_LINKER
         linkers+=("CARGO_TARGET_$(echo "$triple" | tr 'a-z-' 'A-Z_')_LINKER=$linker")
     done
-    log "${names[*]}: $TC/bin/cargo build --release ${targets[*]} -Z build-std (target/cross)"
+    log "${names[*]}: $TC/bin/cargo build --profile ship ${targets[*]} -Z build-std (target/cross)"
     t0=$SECONDS
     (
         export LD_LIBRARY_PATH="$TC/lib/x86_64-linux-gnu${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
@@ -99,8 +100,8 @@ if [ ${#cross[@]} -gt 0 ]; then
         # the binaries without DWARF (the code is the same; the DLL 11 MB -> a third), and none
         # generated: debug info does not change the code, and not writing it for std and
         # every dependency shortens the cold build
-        export CARGO_PROFILE_RELEASE_DEBUG=0 CARGO_PROFILE_RELEASE_STRIP=debuginfo
-        "$TC/bin/cargo" build --release -Z build-std=std,panic_unwind "${targets[@]}" \
+        export CARGO_PROFILE_SHIP_DEBUG=0 CARGO_PROFILE_SHIP_STRIP=debuginfo
+        "$TC/bin/cargo" build --profile ship -Z build-std=std,panic_unwind "${targets[@]}" \
             --target-dir target/cross "${pkgs[@]}" --features "$features"
     )
     for c in "${cross[@]}"; do
@@ -108,7 +109,7 @@ if [ ${#cross[@]} -gt 0 ]; then
         mkdir -p "$STAGE/$plat"
         for l in "${libs[@]}"; do
             if [ "$plat" = win64 ]; then f="$l.dll"; else f="lib$l.so"; fi
-            cp "target/cross/$triple/release/$f" "$STAGE/$plat/"
+            cp "target/cross/$triple/ship/$f" "$STAGE/$plat/"
         done
         platforms+=("$plat=$STAGE/$plat")
     done

@@ -190,7 +190,7 @@ else
             && "$VENV/bin/python" -c 'import quadsim_native' 2>/dev/null; then
         log "native engine: up to date (quadsim_native in .venv)"
     else
-        log "native engine: building and installing ./pyengine into .venv (maturin, cargo --release)"
+        log "native engine: building and installing ./pyengine into .venv (maturin, cargo --profile ship)"
         "$VENV/bin/python" -m pip install -q --disable-pip-version-check --force-reinstall \
             --no-deps ./pyengine
         "$VENV/bin/python" -c 'import quadsim_native; quadsim_native.NativeSession'

@@ -254,7 +254,9 @@ fn set_reference<S: Slave + ?Sized, R: Fn(f64) -> [f64; NREF]>(
 /// the nominal `t_k+1`; Jacobi: at `t_k`), and at `start_time` in initialization. A non-OK
 /// status, a non-finite value read, or an observer's error ends the run and is the outcome's
 /// failure. The buffers are allocated here, before initialization; no allocation and no
-/// formatting per step unless a failure ends the run.
+/// formatting per step unless a failure ends the run. Never inlined: `scripts/campaign_cost.sh`
+/// counts the instructions inside it (by its name), whatever the build's inlining.
+#[inline(never)]
 pub fn run<S, R, O>(
     setup: &Setup<'_>,
     slaves: &mut [&mut S],

@@ -98,7 +98,7 @@ fn pack_all(args: &[String]) -> Result<(), String> {
             let lib = dir.join(p.cargo_lib_name(f.crate_name));
             let bytes = std::fs::read(&lib).map_err(|e| {
                 format!(
-                    "{}: {e} (build it: cargo build --release -p {c} --features {c}/export)",
+                    "{}: {e} (build it: cargo build --profile ship -p {c} --features {c}/export)",
                     lib.display(),
                     c = f.crate_name
                 )
