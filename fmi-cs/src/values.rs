@@ -77,6 +77,16 @@ impl Values {
         self.vals[vr as usize] != 0.0
     }
 
+    /// The slots of the value references `first..=last` as a [`Window`] (a model's writes of
+    /// many outputs: one bounds check for the window instead of one per write).
+    #[inline]
+    pub fn window(&mut self, first: u32, last: u32) -> Window<'_> {
+        Window {
+            first,
+            slots: &mut self.vals[first as usize..=last as usize],
+        }
+    }
+
     /// Set a Real (models write their outputs with this).
     #[inline]
     pub fn set_real(&mut self, vr: u32, x: f64) {
@@ -162,4 +172,26 @@ fn check_value_rest(
         }
     }
     Ok(())
+}
+
+/// The slots of a range of value references ([`Values::window`]), written by value reference
+/// as [`Values`] is: the window's length is known, so a write at a constant value reference
+/// inside it needs no bounds check of its own.
+pub struct Window<'a> {
+    first: u32,
+    slots: &'a mut [f64],
+}
+
+impl Window<'_> {
+    /// Set a Real.
+    #[inline]
+    pub fn set_real(&mut self, vr: u32, x: f64) {
+        self.slots[(vr - self.first) as usize] = x;
+    }
+
+    /// Set a Boolean.
+    #[inline]
+    pub fn set_bool(&mut self, vr: u32, x: bool) {
+        self.slots[(vr - self.first) as usize] = if x { 1.0 } else { 0.0 };
+    }
 }

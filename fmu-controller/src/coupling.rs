@@ -48,11 +48,12 @@ pub fn couple(
     g: f64,
     lim: &CouplingLimits,
 ) -> AttitudeCommand {
+    let sincos_psi = libm::sincos(psi_des);
     couple_tan(
         u_x,
         u_y,
         u_z,
-        psi_des,
+        sincos_psi,
         mass,
         g,
         lim,
@@ -60,15 +61,16 @@ pub fn couple(
     )
 }
 
-/// [`couple`] with `tan_tilt_max = libm::tan(lim.tilt_max)` given (the same every step of a
-/// flight: the controller keeps it).
+/// [`couple`] with `sincos_psi = libm::sincos(psi_des)` and `tan_tilt_max =
+/// libm::tan(lim.tilt_max)` given (the same every step of a flight at a constant yaw
+/// reference: the controller keeps them).
 #[allow(clippy::too_many_arguments)]
 #[inline]
 pub fn couple_tan(
     u_x: f64,
     u_y: f64,
     u_z: f64,
-    psi_des: f64,
+    sincos_psi: (f64, f64),
     mass: f64,
     g: f64,
     lim: &CouplingLimits,
@@ -81,7 +83,7 @@ pub fn couple_tan(
     let h = libm::hypot(u_x, u_y);
     let scale = if h > h_max { h_max / h } else { 1.0 };
     let (ux, uy) = (u_x * scale, u_y * scale);
-    let (sp, cp) = libm::sincos(psi_des);
+    let (sp, cp) = sincos_psi;
     // theta_des = atan((U_x cos psi + U_y sin psi) / (U_z + g))      (paper eq:Pos_U1)
     let theta_des = libm::atan((ux * cp + uy * sp) / az);
     // cos theta_des, taken once for both equations below

@@ -214,8 +214,8 @@ impl Decays {
 }
 
 /// What a step computes twice of the same arguments, kept from the last time: the paper's
-/// helix at `t` (the last internal step's `t1` is the output's `t + h`) and `tan(tilt_max)`
-/// of the coupling (a parameter). Keyed by the bits of the arguments (NaN keys at the start
+/// helix at `t` (the last internal step's `t1` is the output's `t + h`), and of the coupling
+/// `tan(tilt_max)` (a parameter) and `sincos(psi_des)` (constant on the helix and in hover). Keyed by the bits of the arguments (NaN keys at the start
 /// match nothing), so a value taken from here is the one the function gives.
 #[derive(Clone, Copy, Debug)]
 struct Repeats {
@@ -223,6 +223,8 @@ struct Repeats {
     helix: [f64; 4],
     tan_key: u64,
     tan: f64,
+    sincos_key: u64,
+    sincos: (f64, f64),
 }
 
 impl Default for Repeats {
@@ -233,6 +235,8 @@ impl Default for Repeats {
             helix: [f64::NAN; 4],
             tan_key: nan,
             tan: f64::NAN,
+            sincos_key: nan,
+            sincos: (f64::NAN, f64::NAN),
         }
     }
 }
@@ -247,6 +251,16 @@ impl Repeats {
             self.helix_key = key;
         }
         self.helix
+    }
+
+    /// `libm::sincos(psi)`.
+    #[inline]
+    fn sincos(&mut self, psi: f64) -> (f64, f64) {
+        if self.sincos_key != psi.to_bits() {
+            self.sincos = libm::sincos(psi);
+            self.sincos_key = psi.to_bits();
+        }
+        self.sincos
     }
 
     /// `libm::tan(tilt_max)`.
@@ -635,11 +649,12 @@ impl Controller {
         let u_z = self.channel_law(Z, rf[2], f[Z], 1.0, h, first);
         // coupling (paper eq:Pos_U1) with the yaw reference as psi_des
         let tan_tilt_max = self.repeats.tan(p.tilt_max);
+        let sincos_psi = self.repeats.sincos(rf[3]);
         let cmd = coupling::couple_tan(
             u_x,
             u_y,
             u_z,
-            rf[3],
+            sincos_psi,
             p.mass,
             p.g,
             &p.coupling_limits(),
@@ -680,6 +695,8 @@ impl Controller {
 
     fn write_outputs(&self, v: &mut Values) {
         let p = self.par();
+        // every output lies in omega1..=sigma_hat_z: one bounds check for them all
+        let mut v = v.window(vr::omega1, vr::sigma_hat_z);
         for (i, w) in self.omega.iter().enumerate() {
             v.set_real(vr::omega1 + i as u32, *w);
         }

@@ -274,9 +274,6 @@ impl Plant {
     /// The state outputs at a new communication point: also takes the measurement of this
     /// point into the delay line (call once per communication point).
     fn write_state_outputs(&mut self, v: &mut Values) {
-        for (&r, &xi) in vr::STATE.iter().zip(&self.x) {
-            v.set_real(r, xi);
-        }
         let x = &self.x;
         use dynamics as d;
         let meas =
@@ -284,10 +281,15 @@ impl Plant {
                 .measure(&[x[d::X], x[d::Y], x[d::Z], x[d::PHI], x[d::THETA], x[d::PSI]]);
         // docs/model.md, Sensor delay: the measurement of N communication points earlier
         let meas = self.delay.push(meas);
-        for (&r, m) in vr::MEAS.iter().zip(meas) {
-            v.set_real(r, m);
+        // the state, the measurement and on_ground lie in X..=ON_GROUND: one bounds check
+        let mut w = v.window(vr::X, vr::ON_GROUND);
+        for (&r, &xi) in vr::STATE.iter().zip(&self.x) {
+            w.set_real(r, xi);
         }
-        v.set_bool(vr::ON_GROUND, self.on_ground);
+        for (&r, m) in vr::MEAS.iter().zip(meas) {
+            w.set_real(r, m);
+        }
+        w.set_bool(vr::ON_GROUND, self.on_ground);
         self.write_rotor_locals(v);
     }
 
@@ -322,6 +324,9 @@ impl Plant {
         let w = self.applied_now(w_cmd);
         // docs/model.md, Plant: rotor mixing of the applied speeds
         let u = mix(self.p.b, self.p.d, &w);
+        let d = self.profiles.segment(a, gains, ext).at(t);
+        // these outputs lie in D_X..=OMEGA4_APPLIED: one bounds check for them all
+        let mut v = v.window(vr::D_X, vr::OMEGA4_APPLIED);
         for (&r, wi) in vr::OMEGAS_APPLIED.iter().zip(w) {
             v.set_real(r, wi);
         }
@@ -334,7 +339,6 @@ impl Plant {
             v.set_real(vr::FS[i], u.f[i]);
             v.set_real(vr::TAUS[i], u.tau[i]);
         }
-        let d = self.profiles.segment(a, gains, ext).at(t);
         for (&r, di) in vr::DS.iter().zip(d) {
             v.set_real(r, di);
         }

@@ -7,44 +7,84 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2DoStep`: advance from `t` to `t + h`.
     pub fn do_step(&mut self, t: f64, h: f64) -> Status {
+        if self.log.calls_enabled() {
+            self.trace_do_step(t, h);
+        }
+        // the path of every good step: the conditions of the checks below, in one test (the
+        // checks, out of line, give the refusal of the first that fails)
+        let stop_ok = |t_end: f64| match self.stop_time {
+            Some(stop) => t_end <= stop + TIME_RTOL * stop.abs().max(1.0),
+            None => true,
+        };
+        let good = self.interface != Interface::ModelExchange
+            && allowed::DO_STEP.contains(&self.phase)
+            && t.is_finite()
+            && h.is_finite()
+            && h > 0.0
+            && (t - self.time).abs() <= TIME_RTOL * self.time.abs().max(1.0)
+            && t + h > t
+            && stop_ok(t + h);
+        if !good {
+            if let Err(s) = self.do_step_checks(t, h) {
+                return s;
+            }
+        }
+        self.do_step_checked(t, h)
+    }
+
+    /// Log `fmi2DoStep`'s call (under `logFmiCalls`).
+    #[cold]
+    #[inline(never)]
+    fn trace_do_step(&mut self, t: f64, h: f64) {
+        let f = self.face.names().do_step;
+        self.trace(format_args!(
+            "{f}(currentCommunicationPoint={t}, communicationStepSize={h})"
+        ));
+    }
+
+    /// [`Instance::do_step`]'s checks, in the order they are reported: the first that fails is
+    /// the error.
+    #[cold]
+    #[inline(never)]
+    fn do_step_checks(&mut self, t: f64, h: f64) -> Result<(), Status> {
         let f = self.face.names().do_step;
         let g = self.face.names().setup_experiment;
-        if self.log.calls_enabled() {
-            self.trace(format_args!(
-                "{f}(currentCommunicationPoint={t}, communicationStepSize={h})"
-            ));
-        }
-        if let Err(s) = self.allowed_cs(f, allowed::DO_STEP) {
-            return s;
-        }
+        self.allowed_cs(f, allowed::DO_STEP)?;
         if !t.is_finite() || !h.is_finite() {
-            return self.fail(format_args!(
+            return Err(self.fail(format_args!(
                 "{f}: currentCommunicationPoint = {t} and communicationStepSize = {h} must be finite"
-            ));
+            )));
         }
         if h <= 0.0 {
-            return self.fail(format_args!("{f}: communicationStepSize = {h} must be > 0"));
+            return Err(self.fail(format_args!("{f}: communicationStepSize = {h} must be > 0")));
         }
         let tol = TIME_RTOL * self.time.abs().max(1.0);
         if (t - self.time).abs() > tol {
             let now = self.time;
-            return self.fail(format_args!(
+            return Err(self.fail(format_args!(
                 "{f}: currentCommunicationPoint = {t} does not match the end of the last step (t = {now})"
-            ));
+            )));
         }
         let t_end = t + h;
         if t_end <= t {
-            return self.fail(format_args!(
+            return Err(self.fail(format_args!(
                 "{f}: communicationStepSize = {h} is too small to advance from t = {t}"
-            ));
+            )));
         }
         if let Some(stop) = self.stop_time {
             if t_end > stop + TIME_RTOL * stop.abs().max(1.0) {
-                return self.fail(format_args!(
+                return Err(self.fail(format_args!(
                     "{f}: the step to t = {t_end} goes beyond the stop time {stop} set in {g}"
-                ));
+                )));
             }
         }
+        Ok(())
+    }
+
+    /// [`Instance::do_step`] past its checks.
+    #[inline]
+    fn do_step_checked(&mut self, t: f64, h: f64) -> Status {
+        let t_end = t + h;
         // Inputs set since the last point need no refresh of the direct-feedthrough outputs
         // first: the step leaves every output at t + h ([`Model::do_step`]), computed from the
         // inputs as set now.
@@ -68,6 +108,7 @@ impl<M: Model> Instance<M> {
             Err(e) => {
                 // nothing half-computed (run_model restored model and values): the outputs
                 // keep the values of the last good communication point
+                let f = self.face.names().do_step;
                 self.last_successful_time = self.time;
                 if e.discard {
                     self.phase = Phase::StepFailed;
