@@ -44,7 +44,7 @@ pub use model::{
     event_indicators_of, find_var, states_of, Capabilities, Causality, EnumType, EventUpdate,
     Initial, LogCategory, Model, ModelError, ModelInfo, Role, StepEnd, Var, VarType, Variability,
 };
-pub use values::{Values, Window};
+pub use values::{Span, Values, Window};
 
 /// The FMI 2.0 C types (from `fmi-sys`), for [`export_fmi2!`].
 pub use fmi_sys::fmi2 as sys;

@@ -87,6 +87,16 @@ impl Values {
         }
     }
 
+    /// The slots of the value references `first..=last` as a [`Span`] (a model's reads of many
+    /// inputs: one bounds check for the span instead of one per read).
+    #[inline]
+    pub fn span(&self, first: u32, last: u32) -> Span<'_> {
+        Span {
+            first,
+            slots: &self.vals[first as usize..=last as usize],
+        }
+    }
+
     /// Set a Real (models write their outputs with this).
     #[inline]
     pub fn set_real(&mut self, vr: u32, x: f64) {
@@ -172,6 +182,22 @@ fn check_value_rest(
         }
     }
     Ok(())
+}
+
+/// The slots of a range of value references ([`Values::span`]), read by value reference as
+/// [`Values`] is: a read at a constant value reference inside it needs no bounds check of its
+/// own.
+pub struct Span<'a> {
+    first: u32,
+    slots: &'a [f64],
+}
+
+impl Span<'_> {
+    /// A Real value.
+    #[inline]
+    pub fn real(&self, vr: u32) -> f64 {
+        self.slots[(vr - self.first) as usize]
+    }
 }
 
 /// The slots of a range of value references ([`Values::window`]), written by value reference

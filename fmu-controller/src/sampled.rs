@@ -387,9 +387,11 @@ impl Controller {
         }
         let hs = h / n;
         let n = n as usize;
-        let y_cur: [f64; 6] = std::array::from_fn(|i| v.real(MEAS[i]));
-        let rate_cur: [f64; 6] = std::array::from_fn(|i| v.real(RATE[i]));
-        let ext_cur: [f64; 4] = std::array::from_fn(|i| v.real(EXT[i]));
+        // every input lies in meas_x..=psi_ref: one bounds check for them all
+        let inputs = v.span(vr::meas_x, vr::psi_ref);
+        let y_cur: [f64; 6] = std::array::from_fn(|i| inputs.real(MEAS[i]));
+        let rate_cur: [f64; 6] = std::array::from_fn(|i| inputs.real(RATE[i]));
+        let ext_cur: [f64; 4] = std::array::from_fn(|i| inputs.real(EXT[i]));
         let mut missed = None;
         if self.pending_start {
             // the first sample (startup.rs): start as initialization does, with what the
@@ -640,7 +642,8 @@ impl Controller {
         first: bool,
         log: &mut Log,
     ) -> Result<(), ModelError> {
-        let ext: [f64; 4] = std::array::from_fn(|i| v.real(EXT[i]));
+        let inputs = v.span(vr::x_ref, vr::psi_ref);
+        let ext: [f64; 4] = std::array::from_fn(|i| inputs.real(EXT[i]));
         let rf = Self::reference_at(p, t, &ext, &mut self.repeats);
         let f = self.drift();
         // position channels: virtual accelerations U_x, U_y, U_z (g = 1)

@@ -46,9 +46,11 @@ pub fn time_tol(t: f64) -> f64 {
 /// Index `k` of the held sample acting at `t` (right-continuous, robust to rounding).
 #[inline]
 pub fn sample_index(t: f64, t0: f64, ts: f64) -> u64 {
-    let k = ((t - t0 + time_tol(t)) / ts).floor();
-    if k > 0.0 {
-        k as u64
+    // k = floor((t - t0 + tol) / ts), 0 below 1: for q >= 1 the conversion's truncation is
+    // the floor (and saturates where the floor's does), NaN and q < 1 give 0 (no call of floor)
+    let q = (t - t0 + time_tol(t)) / ts;
+    if q >= 1.0 {
+        q as u64
     } else {
         0
     }
@@ -71,7 +73,7 @@ pub enum Kind {
 /// this and rebuilds the generator to draw. Its fields are the ones `ChaCha8Rng` serializes,
 /// in the same order: the FMU state keeps its format.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-struct StreamPos {
+pub(crate) struct StreamPos {
     seed: [u8; 32],
     stream: u64,
     word_pos: u128,
@@ -79,7 +81,7 @@ struct StreamPos {
 
 impl StreamPos {
     /// The position of `rng`.
-    fn of(rng: &ChaCha8Rng) -> Self {
+    pub(crate) fn of(rng: &ChaCha8Rng) -> Self {
         StreamPos {
             seed: rng.get_seed(),
             stream: rng.get_stream(),
@@ -88,7 +90,7 @@ impl StreamPos {
     }
 
     /// The generator at this position (the same output as the one it was taken from).
-    fn rng(&self) -> ChaCha8Rng {
+    pub(crate) fn rng(&self) -> ChaCha8Rng {
         let mut rng = ChaCha8Rng::from_seed(self.seed);
         rng.set_stream(self.stream);
         rng.set_word_pos(self.word_pos);

@@ -50,7 +50,9 @@ fn name_of(r: u32) -> &'static str {
 /// path of every step; their loops name the first that is not).
 #[inline]
 fn reals<const N: usize>(v: &Values, refs: &[u32; N]) -> ([f64; N], bool) {
-    let x: [f64; N] = std::array::from_fn(|i| v.real(refs[i]));
+    // one bounds check for the span of the references (each table is consecutive)
+    let span = v.span(refs[0], refs[N - 1]);
+    let x: [f64; N] = std::array::from_fn(|i| span.real(refs[i]));
     let finite = x.iter().fold(true, |ok, xi| ok & xi.is_finite());
     (x, finite)
 }

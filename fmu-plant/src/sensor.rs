@@ -11,18 +11,66 @@ use rand_chacha::rand_core::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
+use crate::disturbance::StreamPos;
+
 /// ChaCha8 stream of the sensor noise (distinct from the disturbance streams 0..2, so equal
 /// seeds still give independent sequences).
 pub const STREAM_NOISE: u64 = 3;
 
 /// Measurement noise of one instance.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+///
+/// The generator's state is its position ([`StreamPos`], the fields `ChaCha8Rng` serializes,
+/// in its order: the FMU state keeps its format); the generator itself, with its 256-byte
+/// block buffer, is a cache beside it that the layer's backup before every step does not
+/// copy. A draw uses the cache when it is at the position (every step of a flight), else
+/// rebuilds it there (after a restore).
+#[derive(Debug, Serialize, Deserialize)]
 pub struct Sensor {
-    rng: ChaCha8Rng,
+    rng: StreamPos,
     std_pos: f64,
     std_att: f64,
     /// Standard normal samples for the current communication point.
     n: [f64; 6],
+    /// The generator, at `rng` when it is used (a cache: not part of the FMU state).
+    #[serde(skip)]
+    live: Option<ChaCha8Rng>,
+}
+
+impl Clone for Sensor {
+    fn clone(&self) -> Self {
+        Sensor {
+            rng: self.rng,
+            std_pos: self.std_pos,
+            std_att: self.std_att,
+            n: self.n,
+            live: None,
+        }
+    }
+
+    /// The state without the cache (which stays as it is: [`Sensor::draw`] checks its position).
+    fn clone_from(&mut self, source: &Self) {
+        let Sensor {
+            rng,
+            std_pos,
+            std_att,
+            n,
+            live: _,
+        } = source;
+        self.rng = *rng;
+        self.std_pos = *std_pos;
+        self.std_att = *std_att;
+        self.n = *n;
+    }
+}
+
+/// The state compared, not the cache.
+impl PartialEq for Sensor {
+    fn eq(&self, other: &Self) -> bool {
+        self.rng == other.rng
+            && self.std_pos == other.std_pos
+            && self.std_att == other.std_att
+            && self.n == other.n
+    }
 }
 
 impl Sensor {
@@ -31,10 +79,11 @@ impl Sensor {
         let mut rng = ChaCha8Rng::seed_from_u64(i64::from(seed) as u64);
         rng.set_stream(STREAM_NOISE);
         let mut s = Sensor {
-            rng,
+            rng: StreamPos::of(&rng),
             std_pos,
             std_att,
             n: [0.0; 6],
+            live: Some(rng),
         };
         s.draw();
         s
@@ -47,9 +96,14 @@ impl Sensor {
         if self.std_pos == 0.0 && self.std_att == 0.0 {
             return;
         }
+        let rng = match &mut self.live {
+            Some(r) if StreamPos::of(r) == self.rng => r,
+            live => live.insert(self.rng.rng()),
+        };
         for ni in self.n.iter_mut() {
-            *ni = portable_normal::standard_normal(&mut self.rng);
+            *ni = portable_normal::standard_normal(rng);
         }
+        self.rng = StreamPos::of(rng);
     }
 
     /// Whether the sensor adds no noise (both standard deviations 0): its measurement is the

@@ -260,9 +260,21 @@ impl<M: Model> Instance<M> {
         vrs: &[u32],
         vals: &[f64],
     ) -> Status {
+        if access == Access::Real {
+            if let Some(s) = self.set_real_fast(vrs, vals) {
+                return s;
+            }
+        }
+        self.set_typed(function, access, vrs, vals, |x| x)
+    }
+
+    /// The fast path of `fmi2SetReal`: `Some` when it stored the values (inputs set in step
+    /// mode, finite, in bounds), `None` when the full checks must decide.
+    #[inline]
+    fn set_real_fast(&mut self, vrs: &[u32], vals: &[f64]) -> Option<Status> {
         // the path of the master's every step: inputs set in step mode, finite, in bounds
         // (finite bounds: `lo <= x <= hi` is false for an infinite or NaN `x`)
-        if access == Access::Real && self.phase == Phase::StepComplete && vrs.len() == vals.len() {
+        if self.phase == Phase::StepComplete && vrs.len() == vals.len() {
             // the table and the slots cut to one length: a value reference found in the one
             // indexes the other without a second bounds check
             let n = self.fast.step_set.len().min(self.values.len());
@@ -279,10 +291,10 @@ impl<M: Model> Instance<M> {
                 if !vrs.is_empty() {
                     self.dirty = true;
                 }
-                return Status::Ok;
+                return Some(Status::Ok);
             }
         }
-        self.set_typed(function, access, vrs, vals, |x| x)
+        None
     }
 
     /// Validate every value first, then store them all, converting each (no allocation).
@@ -335,11 +347,28 @@ impl<M: Model> Instance<M> {
 
     /// `fmi2SetReal`.
     pub fn set_real(&mut self, vrs: &[u32], vals: &[f64]) -> Status {
-        let f = self.face.names().set_real;
         if self.log.calls_enabled() {
-            self.trace(format_args!("{f}(vr={vrs:?}, value={vals:?})"));
+            self.trace_set_real(vrs, vals);
         }
-        self.set_raw(f, Access::Real, vrs, vals)
+        if let Some(s) = self.set_real_fast(vrs, vals) {
+            return s;
+        }
+        self.set_real_checked(vrs, vals)
+    }
+
+    /// Log `fmi2SetReal`'s call (under `logFmiCalls`).
+    #[cold]
+    #[inline(never)]
+    fn trace_set_real(&mut self, vrs: &[u32], vals: &[f64]) {
+        let f = self.face.names().set_real;
+        self.trace(format_args!("{f}(vr={vrs:?}, value={vals:?})"));
+    }
+
+    /// `fmi2SetReal` past its fast path: every check ([`Instance::set_typed`]).
+    #[inline(never)]
+    fn set_real_checked(&mut self, vrs: &[u32], vals: &[f64]) -> Status {
+        let f = self.face.names().set_real;
+        self.set_typed(f, Access::Real, vrs, vals, |x| x)
     }
 
     /// `fmi2GetInteger` (Integer and Enumeration variables).
