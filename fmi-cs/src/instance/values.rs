@@ -4,6 +4,9 @@
 use super::fast::*;
 use super::*;
 
+/// [`Instance::set_real_fast`]: up to this many values are checked and stored in one pass.
+const SET_FUSED: usize = 16;
+
 impl<M: Model> Instance<M> {
     // ---------------------------------------------------------------- get / set
 
@@ -274,27 +277,47 @@ impl<M: Model> Instance<M> {
     fn set_real_fast(&mut self, vrs: &[u32], vals: &[f64]) -> Option<Status> {
         // the path of the master's every step: inputs set in step mode, finite, in bounds
         // (finite bounds: `lo <= x <= hi` is false for an infinite or NaN `x`)
-        if self.phase == Phase::StepComplete && vrs.len() == vals.len() {
-            // the table and the slots cut to one length: a value reference found in the one
-            // indexes the other without a second bounds check
-            let n = self.fast.step_set.len().min(self.values.len());
-            let bounds = &self.fast.step_set[..n];
-            if vrs.iter().zip(vals).all(|(&vr, &x)| {
-                bounds
-                    .get(vr as usize)
-                    .is_some_and(|&(lo, hi)| x >= lo && x <= hi)
-            }) {
-                let slots = &mut self.values.as_mut_slice()[..n];
-                for (&vr, &x) in vrs.iter().zip(vals) {
-                    slots[vr as usize] = x;
+        if self.phase != Phase::StepComplete || vrs.len() != vals.len() {
+            return None;
+        }
+        // the table and the slots cut to one length: a value reference found in the one
+        // indexes the other without a second bounds check
+        let n = self.fast.step_set.len().min(self.values.len());
+        let bounds = &self.fast.step_set[..n];
+        let slots = &mut self.values.as_mut_slice()[..n];
+        let ok = |vr: u32, x: f64| {
+            bounds
+                .get(vr as usize)
+                .is_some_and(|&(lo, hi)| x >= lo && x <= hi)
+        };
+        if vrs.len() <= SET_FUSED {
+            // check and store in one pass, each slot's value before kept: a value that
+            // fails puts back what the pass stored (in reverse, so a value reference given
+            // twice gets its first value back), and the call changes nothing
+            let mut before = [0.0; SET_FUSED];
+            for (k, (&vr, &x)) in vrs.iter().zip(vals).enumerate() {
+                if !ok(vr, x) {
+                    for j in (0..k).rev() {
+                        slots[vrs[j] as usize] = before[j];
+                    }
+                    return None;
                 }
-                if !vrs.is_empty() {
-                    self.dirty = true;
-                }
-                return Some(Status::Ok);
+                let slot = &mut slots[vr as usize];
+                before[k] = *slot;
+                *slot = x;
+            }
+        } else {
+            if !vrs.iter().zip(vals).all(|(&vr, &x)| ok(vr, x)) {
+                return None;
+            }
+            for (&vr, &x) in vrs.iter().zip(vals) {
+                slots[vr as usize] = x;
             }
         }
-        None
+        if !vrs.is_empty() {
+            self.dirty = true;
+        }
+        Some(Status::Ok)
     }
 
     /// Validate every value first, then store them all, converting each (no allocation).
