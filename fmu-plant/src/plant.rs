@@ -326,10 +326,26 @@ impl Plant {
         let w = self.applied_now(w_cmd);
         // docs/model.md, Plant: rotor mixing of the applied speeds
         let u = mix(self.p.b, self.p.d, &w);
+        self.write_input_outputs_mixed(v, a, t, &w, &u, ext, gains);
+    }
+
+    /// [`Self::write_input_outputs_of`] with the applied speeds `w = applied_now(w_cmd)` and
+    /// their mixing `u` given (the step has them: the same function of the same inputs).
+    #[allow(clippy::too_many_arguments)]
+    fn write_input_outputs_mixed(
+        &mut self,
+        v: &mut Values,
+        a: f64,
+        t: f64,
+        w: &[f64; 4],
+        u: &Mixing,
+        ext: &[f64; 6],
+        gains: &[f64; 6],
+    ) {
         let d = self.profiles.segment(a, gains, ext).at(t);
         // these outputs lie in D_X..=OMEGA4_APPLIED: one bounds check for them all
         let mut v = v.window(vr::D_X, vr::OMEGA4_APPLIED);
-        for (&r, wi) in vr::OMEGAS_APPLIED.iter().zip(w) {
+        for (&r, &wi) in vr::OMEGAS_APPLIED.iter().zip(w) {
             v.set_real(r, wi);
         }
         v.set_real(vr::U_P, u.u_p);
@@ -698,8 +714,15 @@ impl Plant {
         // A new communication point: new sensor noise, outputs at t + h.
         self.sensor.draw();
         self.write_state_outputs(v);
-        // the inputs are those read at the start: the step writes outputs only
-        self.write_input_outputs_of(v, t_end, t_end, &w_cmd, &ext, &gains);
+        // the inputs are those read at the start: the step writes outputs only, of the speeds
+        // applied now (applied_now: the rotor state with a lag, else the clamped command the
+        // step held, whose mixing it has)
+        let (w_now, u_now) = if self.motor_tau > 0.0 {
+            (self.w, mix(self.p.b, self.p.d, &self.w))
+        } else {
+            (w_applied, u)
+        };
+        self.write_input_outputs_mixed(v, t_end, t_end, &w_now, &u_now, &ext, &gains);
         // the next step's segment starts here (the derivatives read at this point)
         self.me_segment_start = t_end;
         Ok(())
