@@ -38,13 +38,22 @@ const MAX: usize = 64;
 pub fn substeps(len: f64, max_step: f64) -> u64 {
     let r = len / max_step;
     // ceil with a relative slack of 1e-9: len = 7e-3, max_step = 1e-3 gives r = 7.000000000000001
-    let n = (r - 1e-9 * r.max(1.0)).ceil();
+    let y = r - 1e-9 * r.max(1.0);
+    if y > 0.0 && y < TWO_53 {
+        // the ceiling by the integer below (exact there; no call of ceil)
+        let k = y as u64;
+        return if (k as f64) < y { k + 1 } else { k.max(1) };
+    }
+    let n = y.ceil();
     if n >= 1.0 {
         n as u64
     } else {
         1
     }
 }
+
+/// `2^53`: below it a conversion to an integer and back is exact.
+const TWO_53: f64 = 9_007_199_254_740_992.0;
 
 /// Whether the sign of an event indicator changed between two points (FMI: `z > 0` against
 /// `z <= 0`).

@@ -377,7 +377,7 @@ impl Controller {
                 "communication step {h} must be positive"
             )));
         }
-        let n = ((h / p.max_internal_step) * (1.0 - 1e-12)).ceil().max(1.0);
+        let n = ceil_at_least_one((h / p.max_internal_step) * (1.0 - 1e-12));
         if n > MAX_INTERNAL_STEPS {
             return Err(ModelError::error(format!(
                 "communication step {h} s needs {n:.0} internal steps of max_internal_step = {} s \
@@ -726,6 +726,18 @@ impl Controller {
             v.set_real(vr::sigma_hat_phi + i as u32, c.noise.sigma());
         }
         v.set_bool(vr::rotor_saturated, self.saturated);
+    }
+}
+
+/// `x.ceil().max(1.0)` (a step count), below `2^53` by the integer below (exact there; no
+/// call of ceil).
+#[inline]
+fn ceil_at_least_one(x: f64) -> f64 {
+    if x > 0.0 && x < 9_007_199_254_740_992.0 {
+        let k = x as u64 as f64;
+        (if k < x { k + 1.0 } else { k }).max(1.0)
+    } else {
+        x.ceil().max(1.0)
     }
 }
 

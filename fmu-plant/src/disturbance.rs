@@ -209,6 +209,9 @@ struct LastSegment {
     sin_a: f64,
     /// [`Profiles::next_jump`] of `a` (the step that starts at `a` asks for it first).
     next_jump: f64,
+    /// `(bits of t, sin(0.1 t))` of the last stage of the step that ends here (noted by
+    /// [`Profiles::note_sin`]): the next segment's `sin_a` when it starts at that `t`.
+    sin_note: Option<(u64, f64)>,
 }
 
 /// A cache compares equal whatever it holds: it is not part of the state.
@@ -241,6 +244,13 @@ impl Segment {
     /// segment: gain times built-in profile, plus the external input.
     #[inline]
     pub fn at(&self, t: f64) -> [f64; 6] {
+        self.at_noting(t, |_, _| {})
+    }
+
+    /// [`Segment::at`], handing `note` the `(bits of t, sin(0.1 t))` it computes, if it computes
+    /// one.
+    #[inline]
+    pub fn at_noting(&self, t: f64, note: impl Fn(u64, f64)) -> [f64; 6] {
         if !self.enabled {
             return self.ext;
         }
@@ -251,7 +261,9 @@ impl Segment {
             g[0] * if t.to_bits() == self.a {
                 self.sin_a
             } else {
-                libm::sin(0.1 * t)
+                let s = libm::sin(0.1 * t);
+                note(t.to_bits(), s);
+                s
             } + e[0],
             // docs/model.md: d_y = 1 for t >= 50 s, else 0
             g[1] * self.y_step + e[1],
@@ -345,6 +357,12 @@ impl Profiles {
         }
     }
 
+    /// Note `sin(0.1 t)` of the bits `t` ([`Segment::at_noting`]): the segment that starts at
+    /// `t` takes it as its `sin_a` (the same function of the same argument).
+    pub fn note_sin(&mut self, (t, sin): (u64, f64)) {
+        self.last.sin_note = Some((t, sin));
+    }
+
     /// The profile parts of the segment that starts at `a`, the random channels advanced to
     /// the sample covering `a`.
     fn find_segment(&mut self, a: f64) -> LastSegment {
@@ -367,12 +385,17 @@ impl Profiles {
             held,
             y_step: if a + tol >= D_Y_STEP_TIME { 1.0 } else { 0.0 },
             z_ramp: a + tol < D_Z_END_TIME,
-            // docs/model.md, built-in profiles: d_x = sin(0.1 t), at the start
-            sin_a: if self.enabled {
-                libm::sin(0.1 * a)
-            } else {
+            // docs/model.md, built-in profiles: d_x = sin(0.1 t), at the start (noted by the
+            // step that ended here, or computed)
+            sin_a: if !self.enabled {
                 0.0
+            } else {
+                match self.last.sin_note {
+                    Some((t, sin)) if t == a.to_bits() => sin,
+                    _ => libm::sin(0.1 * a),
+                }
             },
+            sin_note: None,
         }
     }
 }

@@ -589,6 +589,8 @@ impl Plant {
         } else {
             *u
         };
+        // the last sin(0.1 t) of d_x a stage computed: the next segment's start (the step's end)
+        let noted = std::cell::Cell::new(None);
         for i in 0..n {
             let ti = a + i as f64 * dt;
             // Continuous profiles at each RK4 stage time, held ones constant on the segment.
@@ -605,12 +607,14 @@ impl Plant {
                     ti,
                     dt,
                     wind,
-                    |s| seg.at(s),
+                    |s| seg.at_noting(s, |t, sin| noted.set(Some((t, sin)))),
                 );
                 self.w = w_end;
                 u_start = u_end;
             } else {
-                self.x = rk4_step(&self.p, u, &self.x, ti, dt, wind, |s| seg.at(s));
+                self.x = rk4_step(&self.p, u, &self.x, ti, dt, wind, |s| {
+                    seg.at_noting(s, |t, sin| noted.set(Some((t, sin))))
+                });
             }
             let t_after = if i + 1 == n {
                 b
@@ -619,6 +623,9 @@ impl Plant {
             };
             self.check_state(t_after)?;
             self.ground_contact(t_after, log);
+        }
+        if let Some(note) = noted.get() {
+            self.profiles.note_sin(note);
         }
         Ok(())
     }

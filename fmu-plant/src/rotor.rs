@@ -46,10 +46,17 @@ pub struct ClampWarner {
 
 impl ClampWarner {
     /// Record the step from `t` with the held command `w_cmd`; warn when due.
+    #[inline]
     pub fn record(&mut self, t: f64, w_cmd: &[f64; 4], omega_max: f64, log: &mut Log) {
-        if !clamped(w_cmd, omega_max) {
-            return;
+        if clamped(w_cmd, omega_max) {
+            self.record_clamped(t, w_cmd, omega_max, log);
         }
+    }
+
+    /// [`Self::record`] of a clamped command (out of line: most steps clamp nothing).
+    #[cold]
+    #[inline(never)]
+    fn record_clamped(&mut self, t: f64, w_cmd: &[f64; 4], omega_max: f64, log: &mut Log) {
         self.pending += 1;
         self.total += 1;
         let due = match self.last {

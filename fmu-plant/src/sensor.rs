@@ -92,10 +92,16 @@ impl Sensor {
     /// Draw the noise of the next communication point. Without noise (both standard
     /// deviations 0, fixed for the instance's life) nothing is drawn: [`Self::measure`]
     /// would use none of it.
+    #[inline]
     pub fn draw(&mut self) {
-        if self.std_pos == 0.0 && self.std_att == 0.0 {
-            return;
+        if !self.is_noiseless() {
+            self.draw_noise();
         }
+    }
+
+    /// [`Self::draw`] with noise.
+    #[inline(never)]
+    fn draw_noise(&mut self) {
         let rng = match &mut self.live {
             Some(r) if StreamPos::of(r) == self.rng => r,
             live => live.insert(self.rng.rng()),
@@ -108,6 +114,7 @@ impl Sensor {
 
     /// Whether the sensor adds no noise (both standard deviations 0): its measurement is the
     /// true value exactly.
+    #[inline]
     pub fn is_noiseless(&self) -> bool {
         self.std_pos == 0.0 && self.std_att == 0.0
     }
