@@ -986,13 +986,12 @@ fn debug_logging_categories() {
     }
     // bad category arguments: fmi2Error naming them (each ends in state Error)
     let bad = cstr("logNothing");
+    // the arrays live as long as the pointers into them are used
+    let (bad_cats, null_cats): ([fmi2String; 1], [fmi2String; 1]) = ([bad.as_ptr()], [null()]);
     let bad_args: [(*const fmi2String, &str); 3] = [
-        (
-            [bad.as_ptr()].as_ptr(),
-            "unknown log category \"logNothing\"",
-        ),
+        (bad_cats.as_ptr(), "unknown log category \"logNothing\""),
         (null(), "categories is NULL but nCategories = 1"),
-        ([null()].as_ptr(), "categories[0] is NULL"),
+        (null_cats.as_ptr(), "categories[0] is NULL"),
     ];
     for (cats, needle) in bad_args {
         let msgs = Messages::new();
