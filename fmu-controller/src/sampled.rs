@@ -112,8 +112,8 @@ pub struct Controller {
     /// The DSC and DO decays of the internal step in use (a cache: not part of the FMU state).
     #[serde(skip)]
     decays: Decays,
-    /// The helix and `tan(tilt_max)` of their last arguments (a cache: not part of the FMU
-    /// state).
+    /// The helix, `tan(tilt_max)` and `sincos(psi_des)` of their last arguments (a cache: not
+    /// part of the FMU state).
     #[serde(skip)]
     repeats: Repeats,
 }
@@ -215,8 +215,9 @@ impl Decays {
 
 /// What a step computes twice of the same arguments, kept from the last time: the paper's
 /// helix at `t` (the last internal step's `t1` is the output's `t + h`), and of the coupling
-/// `tan(tilt_max)` (a parameter) and `sincos(psi_des)` (constant on the helix and in hover). Keyed by the bits of the arguments (NaN keys at the start
-/// match nothing), so a value taken from here is the one the function gives.
+/// `tan(tilt_max)` (a parameter) and `sincos(psi_des)` (constant on the helix and in hover).
+/// Keyed by the bits of the arguments (NaN keys at the start match nothing), so a value taken
+/// from here is the one the function gives.
 #[derive(Clone, Copy, Debug)]
 struct Repeats {
     helix_key: (u64, u64),
