@@ -112,6 +112,10 @@ pub struct Controller {
     /// The DSC and DO decays of the internal step in use (a cache: not part of the FMU state).
     #[serde(skip)]
     decays: Decays,
+    /// The helix, `tan(tilt_max)` and `sincos(psi_des)` of their last arguments (a cache: not
+    /// part of the FMU state).
+    #[serde(skip)]
+    repeats: Repeats,
 }
 
 impl Clone for Controller {
@@ -145,6 +149,7 @@ impl Clone for Controller {
             pending_start,
             phi_cache,
             decays,
+            repeats,
         } = source;
         let same = match (&self.par, par) {
             (Some(a), Some(b)) => Arc::ptr_eq(a, b),
@@ -155,6 +160,7 @@ impl Clone for Controller {
             self.par.clone_from(par);
             self.phi_cache = *phi_cache;
             self.decays = *decays;
+            self.repeats = *repeats;
         }
         self.ch = *ch;
         self.y_prev = *y_prev;
@@ -207,6 +213,68 @@ impl Decays {
     }
 }
 
+/// What a step computes twice of the same arguments, kept from the last time: the paper's
+/// helix at `t` (the last internal step's `t1` is the output's `t + h`), and of the coupling
+/// `tan(tilt_max)` (a parameter) and `sincos(psi_des)` (constant on the helix and in hover).
+/// Keyed by the bits of the arguments (NaN keys at the start match nothing), so a value taken
+/// from here is the one the function gives.
+#[derive(Clone, Copy, Debug)]
+struct Repeats {
+    helix_key: (u64, u64),
+    helix: [f64; 4],
+    tan_key: u64,
+    tan: f64,
+    sincos_key: u64,
+    sincos: (f64, f64),
+}
+
+impl Default for Repeats {
+    fn default() -> Self {
+        let nan = f64::NAN.to_bits();
+        Repeats {
+            helix_key: (nan, nan),
+            helix: [f64::NAN; 4],
+            tan_key: nan,
+            tan: f64::NAN,
+            sincos_key: nan,
+            sincos: (f64::NAN, f64::NAN),
+        }
+    }
+}
+
+impl Repeats {
+    /// `reference::paper_helix(t, psi)`.
+    #[inline]
+    fn helix(&mut self, t: f64, psi: f64) -> [f64; 4] {
+        let key = (t.to_bits(), psi.to_bits());
+        if self.helix_key != key {
+            self.helix = reference::paper_helix(t, psi);
+            self.helix_key = key;
+        }
+        self.helix
+    }
+
+    /// `libm::sincos(psi)`.
+    #[inline]
+    fn sincos(&mut self, psi: f64) -> (f64, f64) {
+        if self.sincos_key != psi.to_bits() {
+            self.sincos = libm::sincos(psi);
+            self.sincos_key = psi.to_bits();
+        }
+        self.sincos
+    }
+
+    /// `libm::tan(tilt_max)`.
+    #[inline]
+    fn tan(&mut self, tilt_max: f64) -> f64 {
+        if self.tan_key != tilt_max.to_bits() {
+            self.tan = libm::tan(tilt_max);
+            self.tan_key = tilt_max.to_bits();
+        }
+        self.tan
+    }
+}
+
 impl Controller {
     /// The controller before initialization (no parameters yet).
     pub(crate) fn uninitialized() -> Self {
@@ -227,6 +295,7 @@ impl Controller {
             pending_start: false,
             phi_cache: PhiCache::default(),
             decays: Decays::default(),
+            repeats: Repeats::default(),
         }
     }
 
@@ -309,7 +378,7 @@ impl Controller {
                 "communication step {h} must be positive"
             )));
         }
-        let n = ((h / p.max_internal_step) * (1.0 - 1e-12)).ceil().max(1.0);
+        let n = ceil_at_least_one((h / p.max_internal_step) * (1.0 - 1e-12));
         if n > MAX_INTERNAL_STEPS {
             return Err(ModelError::error(format!(
                 "communication step {h} s needs {n:.0} internal steps of max_internal_step = {} s \
@@ -319,9 +388,11 @@ impl Controller {
         }
         let hs = h / n;
         let n = n as usize;
-        let y_cur: [f64; 6] = std::array::from_fn(|i| v.real(MEAS[i]));
-        let rate_cur: [f64; 6] = std::array::from_fn(|i| v.real(RATE[i]));
-        let ext_cur: [f64; 4] = std::array::from_fn(|i| v.real(EXT[i]));
+        // every input lies in meas_x..=psi_ref: one bounds check for them all
+        let inputs = v.span(vr::meas_x, vr::psi_ref);
+        let y_cur: [f64; 6] = std::array::from_fn(|i| inputs.real(MEAS[i]));
+        let rate_cur: [f64; 6] = std::array::from_fn(|i| inputs.real(RATE[i]));
+        let ext_cur: [f64; 4] = std::array::from_fn(|i| inputs.real(EXT[i]));
         let mut missed = None;
         if self.pending_start {
             // the first sample (startup.rs): start as initialization does, with what the
@@ -336,10 +407,11 @@ impl Controller {
             self.omega_r = omega_r;
         }
         // exp(A hs) of every channel's HGO at the eps in use (adaptive_eps.rs)
-        let phi_m: [nalgebra::Matrix2<f64>; 6] = std::array::from_fn(|i| {
+        for i in 0..6 {
             let eps = self.ch[i].noise.eps;
-            self.phi_cache.get(i, p.beta1[i], p.beta2[i], eps, hs)
-        });
+            self.phi_cache.update(i, p.beta1[i], p.beta2[i], eps, hs);
+        }
+        let phi_m = self.phi_cache.phi();
         // exp(-hs/tau) of the DSC filters, exp(-lambda hs) of the DOs
         let (e_dsc, e_dob) = self.decays.get(hs, p.tau, &p.lambda);
         for j in 0..n {
@@ -398,7 +470,7 @@ impl Controller {
             // command filters (docs/model.md step 1): positions and yaw on the raw reference at
             // t1, roll and pitch on the coupling's last phi_des, theta_des (held)
             let ext: [f64; 4] = std::array::from_fn(|i| lerp(self.ext_prev[i], ext_cur[i], s1));
-            let rf = Self::reference_at(&p, t1, &ext);
+            let rf = Self::reference_at(&p, t1, &ext, &mut self.repeats);
             let refs = [self.att_ref[0], self.att_ref[1], rf[3], rf[0], rf[1], rf[2]];
             for (i, c) in self.ch.iter_mut().enumerate() {
                 c.cf.step(refs[i], hs, p.m1[i], p.m2[i]);
@@ -444,9 +516,9 @@ impl Controller {
     }
 
     /// Raw reference `[x, y, z, psi]` at time `t`, with `ext` the external inputs there.
-    fn reference_at(par: &Params, t: f64, ext: &[f64; 4]) -> [f64; 4] {
+    fn reference_at(par: &Params, t: f64, ext: &[f64; 4], repeats: &mut Repeats) -> [f64; 4] {
         match par.reference {
-            ReferenceKind::PaperHelix => reference::paper_helix(t, par.psi_helix),
+            ReferenceKind::PaperHelix => repeats.helix(t, par.psi_helix),
             ReferenceKind::External => *ext,
             ReferenceKind::Hover => [par.hover[0], par.hover[1], par.hover[2], par.psi_helix],
         }
@@ -571,15 +643,27 @@ impl Controller {
         first: bool,
         log: &mut Log,
     ) -> Result<(), ModelError> {
-        let ext: [f64; 4] = std::array::from_fn(|i| v.real(EXT[i]));
-        let rf = Self::reference_at(p, t, &ext);
+        let inputs = v.span(vr::x_ref, vr::psi_ref);
+        let ext: [f64; 4] = std::array::from_fn(|i| inputs.real(EXT[i]));
+        let rf = Self::reference_at(p, t, &ext, &mut self.repeats);
         let f = self.drift();
         // position channels: virtual accelerations U_x, U_y, U_z (g = 1)
         let u_x = self.channel_law(X, rf[0], f[X], 1.0, h, first);
         let u_y = self.channel_law(Y, rf[1], f[Y], 1.0, h, first);
         let u_z = self.channel_law(Z, rf[2], f[Z], 1.0, h, first);
         // coupling (paper eq:Pos_U1) with the yaw reference as psi_des
-        let cmd = coupling::couple(u_x, u_y, u_z, rf[3], p.mass, p.g, &p.coupling_limits());
+        let tan_tilt_max = self.repeats.tan(p.tilt_max);
+        let sincos_psi = self.repeats.sincos(rf[3]);
+        let cmd = coupling::couple_tan(
+            u_x,
+            u_y,
+            u_z,
+            sincos_psi,
+            p.mass,
+            p.g,
+            &p.coupling_limits(),
+            tan_tilt_max,
+        );
         self.att_ref = [cmd.phi_des, cmd.theta_des, rf[3]];
         let ga = p.g_att();
         let u_phi = self.channel_law(PHI, self.att_ref[0], f[PHI], ga[0], h, first);
@@ -615,6 +699,8 @@ impl Controller {
 
     fn write_outputs(&self, v: &mut Values) {
         let p = self.par();
+        // every output lies in omega1..=sigma_hat_z: one bounds check for them all
+        let mut v = v.window(vr::omega1, vr::sigma_hat_z);
         for (i, w) in self.omega.iter().enumerate() {
             v.set_real(vr::omega1 + i as u32, *w);
         }
@@ -641,6 +727,18 @@ impl Controller {
             v.set_real(vr::sigma_hat_phi + i as u32, c.noise.sigma());
         }
         v.set_bool(vr::rotor_saturated, self.saturated);
+    }
+}
+
+/// `x.ceil().max(1.0)` (a step count), below `2^53` by the integer below (exact there; no
+/// call of ceil).
+#[inline]
+fn ceil_at_least_one(x: f64) -> f64 {
+    if x > 0.0 && x < 9_007_199_254_740_992.0 {
+        let k = x as u64 as f64;
+        (if k < x { k + 1.0 } else { k }).max(1.0)
+    } else {
+        x.ceil().max(1.0)
     }
 }
 

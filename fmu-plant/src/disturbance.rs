@@ -46,9 +46,11 @@ pub fn time_tol(t: f64) -> f64 {
 /// Index `k` of the held sample acting at `t` (right-continuous, robust to rounding).
 #[inline]
 pub fn sample_index(t: f64, t0: f64, ts: f64) -> u64 {
-    let k = ((t - t0 + time_tol(t)) / ts).floor();
-    if k > 0.0 {
-        k as u64
+    // k = floor((t - t0 + tol) / ts), 0 below 1: for q >= 1 the conversion's truncation is
+    // the floor (and saturates where the floor's does), NaN and q < 1 give 0 (no call of floor)
+    let q = (t - t0 + time_tol(t)) / ts;
+    if q >= 1.0 {
+        q as u64
     } else {
         0
     }
@@ -71,7 +73,7 @@ pub enum Kind {
 /// this and rebuilds the generator to draw. Its fields are the ones `ChaCha8Rng` serializes,
 /// in the same order: the FMU state keeps its format.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-struct StreamPos {
+pub(crate) struct StreamPos {
     seed: [u8; 32],
     stream: u64,
     word_pos: u128,
@@ -79,7 +81,7 @@ struct StreamPos {
 
 impl StreamPos {
     /// The position of `rng`.
-    fn of(rng: &ChaCha8Rng) -> Self {
+    pub(crate) fn of(rng: &ChaCha8Rng) -> Self {
         StreamPos {
             seed: rng.get_seed(),
             stream: rng.get_stream(),
@@ -88,7 +90,7 @@ impl StreamPos {
     }
 
     /// The generator at this position (the same output as the one it was taken from).
-    fn rng(&self) -> ChaCha8Rng {
+    pub(crate) fn rng(&self) -> ChaCha8Rng {
         let mut rng = ChaCha8Rng::from_seed(self.seed);
         rng.set_stream(self.stream);
         rng.set_word_pos(self.word_pos);
@@ -205,6 +207,11 @@ struct LastSegment {
     z_ramp: bool,
     /// `sin(0.1 a)` of `d_x` (with the profiles on).
     sin_a: f64,
+    /// [`Profiles::next_jump`] of `a` (the step that starts at `a` asks for it first).
+    next_jump: f64,
+    /// `(bits of t, sin(0.1 t))` of the last stage of the step that ends here (noted by
+    /// [`Profiles::note_sin`]): the next segment's `sin_a` when it starts at that `t`.
+    sin_note: Option<(u64, f64)>,
 }
 
 /// A cache compares equal whatever it holds: it is not part of the state.
@@ -237,6 +244,13 @@ impl Segment {
     /// segment: gain times built-in profile, plus the external input.
     #[inline]
     pub fn at(&self, t: f64) -> [f64; 6] {
+        self.at_noting(t, |_, _| {})
+    }
+
+    /// [`Segment::at`], handing `note` the `(bits of t, sin(0.1 t))` it computes, if it computes
+    /// one.
+    #[inline]
+    pub fn at_noting(&self, t: f64, note: impl Fn(u64, f64)) -> [f64; 6] {
         if !self.enabled {
             return self.ext;
         }
@@ -247,7 +261,9 @@ impl Segment {
             g[0] * if t.to_bits() == self.a {
                 self.sin_a
             } else {
-                libm::sin(0.1 * t)
+                let s = libm::sin(0.1 * t);
+                note(t.to_bits(), s);
+                s
             } + e[0],
             // docs/model.md: d_y = 1 for t >= 50 s, else 0
             g[1] * self.y_step + e[1],
@@ -292,13 +308,26 @@ impl Profiles {
     /// The first instant after `a` (beyond the tolerance) where a built-in profile jumps;
     /// infinity when the profiles are off.
     pub fn next_jump(&self, a: f64) -> f64 {
+        if self.last.a == Some(a.to_bits()) {
+            return self.last.next_jump;
+        }
+        let k = self.sample_indices(a);
+        self.next_jump_of(a, &k)
+    }
+
+    /// The sample index `k` of each random channel at `a` ([`sample_index`]).
+    fn sample_indices(&self, a: f64) -> [u64; 3] {
+        std::array::from_fn(|i| sample_index(a, self.t0, self.samplers[i].ts))
+    }
+
+    /// [`Profiles::next_jump`] of `a`, with `k` the channels' sample indices there.
+    fn next_jump_of(&self, a: f64, k: &[u64; 3]) -> f64 {
         if !self.enabled {
             return f64::INFINITY;
         }
         let tol = time_tol(a);
         let mut next = f64::INFINITY;
-        for s in &self.samplers {
-            let k = sample_index(a, self.t0, s.ts);
+        for (s, &k) in self.samplers.iter().zip(k) {
             next = next.min(self.t0 + (k + 1) as f64 * s.ts);
         }
         for tj in [D_Y_STEP_TIME, D_Z_END_TIME] {
@@ -328,28 +357,45 @@ impl Profiles {
         }
     }
 
+    /// Note `sin(0.1 t)` of the bits `t` ([`Segment::at_noting`]): the segment that starts at
+    /// `t` takes it as its `sin_a` (the same function of the same argument).
+    pub fn note_sin(&mut self, (t, sin): (u64, f64)) {
+        self.last.sin_note = Some((t, sin));
+    }
+
     /// The profile parts of the segment that starts at `a`, the random channels advanced to
     /// the sample covering `a`.
     fn find_segment(&mut self, a: f64) -> LastSegment {
         let tol = time_tol(a);
         let mut held = [0.0; 3];
+        let k = if self.enabled {
+            self.sample_indices(a)
+        } else {
+            [0; 3]
+        };
         if self.enabled {
-            for (h, s) in held.iter_mut().zip(self.samplers.iter_mut()) {
-                s.advance_to(sample_index(a, self.t0, s.ts));
+            for ((h, s), &k) in held.iter_mut().zip(self.samplers.iter_mut()).zip(&k) {
+                s.advance_to(k);
                 *h = s.value;
             }
         }
         LastSegment {
+            next_jump: self.next_jump_of(a, &k),
             a: Some(a.to_bits()),
             held,
             y_step: if a + tol >= D_Y_STEP_TIME { 1.0 } else { 0.0 },
             z_ramp: a + tol < D_Z_END_TIME,
-            // docs/model.md, built-in profiles: d_x = sin(0.1 t), at the start
-            sin_a: if self.enabled {
-                libm::sin(0.1 * a)
-            } else {
+            // docs/model.md, built-in profiles: d_x = sin(0.1 t), at the start (noted by the
+            // step that ended here, or computed)
+            sin_a: if !self.enabled {
                 0.0
+            } else {
+                match self.last.sin_note {
+                    Some((t, sin)) if t == a.to_bits() => sin,
+                    _ => libm::sin(0.1 * a),
+                }
             },
+            sin_note: None,
         }
     }
 }

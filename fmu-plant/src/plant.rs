@@ -22,12 +22,46 @@ pub const VELOCITY_BOUND: f64 = 1e4;
 /// Divergence bound on the Euler-angle rates [rad/s].
 pub const RATE_BOUND: f64 = 1e4;
 
+/// [`Plant::check_state`]'s bound on `|x_i|` in the paper's state order (the angles: any
+/// finite value).
+const STATE_BOUNDS: [f64; 12] = {
+    use dynamics as d;
+    let mut b = [f64::MAX; 12];
+    let (mut k, pos, vel, rate) = (
+        0,
+        [d::X, d::Y, d::Z],
+        [d::VX, d::VY, d::VZ],
+        [d::PHI_DOT, d::THETA_DOT, d::PSI_DOT],
+    );
+    while k < 3 {
+        b[pos[k]] = POSITION_BOUND;
+        b[vel[k]] = VELOCITY_BOUND;
+        b[rate[k]] = RATE_BOUND;
+        k += 1;
+    }
+    b
+};
+
 fn name_of(r: u32) -> &'static str {
     VARIABLES[r as usize].name
 }
 
+/// The values of `refs`, and whether all of them are finite (one test for all: the readers'
+/// path of every step; their loops name the first that is not).
+#[inline]
+fn reals<const N: usize>(v: &Values, refs: &[u32; N]) -> ([f64; N], bool) {
+    // one bounds check for the span of the references (each table is consecutive)
+    let span = v.span(refs[0], refs[N - 1]);
+    let x: [f64; N] = std::array::from_fn(|i| span.real(refs[i]));
+    let finite = x.iter().fold(true, |ok, xi| ok & xi.is_finite());
+    (x, finite)
+}
+
 /// The held inputs of a step: commanded rotor speeds and external disturbances.
 pub(crate) fn read_inputs(v: &Values) -> Result<([f64; 4], [f64; 6]), ModelError> {
+    if let ((w, true), (ext, true)) = (reals(v, &vr::OMEGAS), reals(v, &vr::D_EXTS)) {
+        return Ok((w, ext));
+    }
     let mut w = [0.0; 4];
     for (wi, &r) in w.iter_mut().zip(&vr::OMEGAS) {
         *wi = finite_input(v, r)?;
@@ -49,6 +83,9 @@ struct Held {
 
 /// The wind velocity held over a step (docs/model.md "Wind").
 pub(crate) fn read_wind(v: &Values) -> Result<[f64; 3], ModelError> {
+    if let (wind, true) = reals(v, &vr::WINDS) {
+        return Ok(wind);
+    }
     let mut wind = [0.0; 3];
     for (w, &r) in wind.iter_mut().zip(&vr::WINDS) {
         *w = finite_input(v, r)?;
@@ -72,6 +109,9 @@ fn finite_input(v: &Values, r: u32) -> Result<f64, ModelError> {
 /// check of initialization (`fmi_cs::declare::check_parameter`) is finiteness only: done
 /// here inline, at every step (a test keeps the gains unbounded).
 pub(crate) fn read_gains(v: &Values) -> Result<[f64; 6], ModelError> {
+    if let (g, true) = reals(v, &vr::DIST_GAINS) {
+        return Ok(g);
+    }
     let mut g = [0.0; 6];
     for (gi, &r) in g.iter_mut().zip(&vr::DIST_GAINS) {
         let x = v.real(r);
@@ -236,9 +276,6 @@ impl Plant {
     /// The state outputs at a new communication point: also takes the measurement of this
     /// point into the delay line (call once per communication point).
     fn write_state_outputs(&mut self, v: &mut Values) {
-        for (&r, &xi) in vr::STATE.iter().zip(&self.x) {
-            v.set_real(r, xi);
-        }
         let x = &self.x;
         use dynamics as d;
         let meas =
@@ -246,10 +283,15 @@ impl Plant {
                 .measure(&[x[d::X], x[d::Y], x[d::Z], x[d::PHI], x[d::THETA], x[d::PSI]]);
         // docs/model.md, Sensor delay: the measurement of N communication points earlier
         let meas = self.delay.push(meas);
-        for (&r, m) in vr::MEAS.iter().zip(meas) {
-            v.set_real(r, m);
+        // the state, the measurement and on_ground lie in X..=ON_GROUND: one bounds check
+        let mut w = v.window(vr::X, vr::ON_GROUND);
+        for (&r, &xi) in vr::STATE.iter().zip(&self.x) {
+            w.set_real(r, xi);
         }
-        v.set_bool(vr::ON_GROUND, self.on_ground);
+        for (&r, m) in vr::MEAS.iter().zip(meas) {
+            w.set_real(r, m);
+        }
+        w.set_bool(vr::ON_GROUND, self.on_ground);
         self.write_rotor_locals(v);
     }
 
@@ -284,7 +326,26 @@ impl Plant {
         let w = self.applied_now(w_cmd);
         // docs/model.md, Plant: rotor mixing of the applied speeds
         let u = mix(self.p.b, self.p.d, &w);
-        for (&r, wi) in vr::OMEGAS_APPLIED.iter().zip(w) {
+        self.write_input_outputs_mixed(v, a, t, &w, &u, ext, gains);
+    }
+
+    /// [`Self::write_input_outputs_of`] with the applied speeds `w = applied_now(w_cmd)` and
+    /// their mixing `u` given (the step has them: the same function of the same inputs).
+    #[allow(clippy::too_many_arguments)]
+    fn write_input_outputs_mixed(
+        &mut self,
+        v: &mut Values,
+        a: f64,
+        t: f64,
+        w: &[f64; 4],
+        u: &Mixing,
+        ext: &[f64; 6],
+        gains: &[f64; 6],
+    ) {
+        let d = self.profiles.segment(a, gains, ext).at(t);
+        // these outputs lie in D_X..=OMEGA4_APPLIED: one bounds check for them all
+        let mut v = v.window(vr::D_X, vr::OMEGA4_APPLIED);
+        for (&r, &wi) in vr::OMEGAS_APPLIED.iter().zip(w) {
             v.set_real(r, wi);
         }
         v.set_real(vr::U_P, u.u_p);
@@ -296,7 +357,6 @@ impl Plant {
             v.set_real(vr::FS[i], u.f[i]);
             v.set_real(vr::TAUS[i], u.tau[i]);
         }
-        let d = self.profiles.segment(a, gains, ext).at(t);
         for (&r, di) in vr::DS.iter().zip(d) {
             v.set_real(r, di);
         }
@@ -416,6 +476,17 @@ impl Plant {
     /// rolls back to the last communication point, so the instance stays consistent).
     pub(crate) fn check_state(&self, t: f64) -> Result<(), ModelError> {
         use dynamics as d;
+        // the path of every good step: one comparison per state, `|x_i| <= bound_i` (false for
+        // NaN, and for an infinity: the bounds are finite, f64::MAX for the angles), and the
+        // pitch; the loop below names what failed
+        let within = self
+            .x
+            .iter()
+            .zip(&STATE_BOUNDS)
+            .fold(true, |ok, (&xi, &b)| ok & (xi.abs() <= b));
+        if within && self.x[d::THETA].abs() < self.max_pitch {
+            return Ok(());
+        }
         for (i, &xi) in self.x.iter().enumerate() {
             let (bound, unit) = match i {
                 d::X | d::Y | d::Z => (POSITION_BOUND, "m"),
@@ -518,6 +589,8 @@ impl Plant {
         } else {
             *u
         };
+        // the last sin(0.1 t) of d_x a stage computed: the next segment's start (the step's end)
+        let noted = std::cell::Cell::new(None);
         for i in 0..n {
             let ti = a + i as f64 * dt;
             // Continuous profiles at each RK4 stage time, held ones constant on the segment.
@@ -534,12 +607,14 @@ impl Plant {
                     ti,
                     dt,
                     wind,
-                    |s| seg.at(s),
+                    |s| seg.at_noting(s, |t, sin| noted.set(Some((t, sin)))),
                 );
                 self.w = w_end;
                 u_start = u_end;
             } else {
-                self.x = rk4_step(&self.p, u, &self.x, ti, dt, wind, |s| seg.at(s));
+                self.x = rk4_step(&self.p, u, &self.x, ti, dt, wind, |s| {
+                    seg.at_noting(s, |t, sin| noted.set(Some((t, sin))))
+                });
             }
             let t_after = if i + 1 == n {
                 b
@@ -548,6 +623,9 @@ impl Plant {
             };
             self.check_state(t_after)?;
             self.ground_contact(t_after, log);
+        }
+        if let Some(note) = noted.get() {
+            self.profiles.note_sin(note);
         }
         Ok(())
     }
@@ -643,8 +721,15 @@ impl Plant {
         // A new communication point: new sensor noise, outputs at t + h.
         self.sensor.draw();
         self.write_state_outputs(v);
-        // the inputs are those read at the start: the step writes outputs only
-        self.write_input_outputs_of(v, t_end, t_end, &w_cmd, &ext, &gains);
+        // the inputs are those read at the start: the step writes outputs only, of the speeds
+        // applied now (applied_now: the rotor state with a lag, else the clamped command the
+        // step held, whose mixing it has)
+        let (w_now, u_now) = if self.motor_tau > 0.0 {
+            (self.w, mix(self.p.b, self.p.d, &self.w))
+        } else {
+            (w_applied, u)
+        };
+        self.write_input_outputs_mixed(v, t_end, t_end, &w_now, &u_now, &ext, &gains);
         // the next step's segment starts here (the derivatives read at this point)
         self.me_segment_start = t_end;
         Ok(())
