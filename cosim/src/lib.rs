@@ -41,7 +41,7 @@ mod me;
 pub use clock::{Algorithm, Clock};
 pub use links::{Causality, Links, Port, VarType, Write};
 pub use slave::{AnySlave, Call, Slave, Status, Typed};
-pub use stepping::{run, Failure, Flow, Observer, Outcome, Setup};
+pub use stepping::{all_finite, run, Failure, Flow, Observer, Outcome, Setup};
 pub use system::{Component, Connection, ReferenceInputs, System, VarRef, NREF, SCENARIO_KEYS};
 
 #[cfg(feature = "fmi")]

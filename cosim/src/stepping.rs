@@ -146,9 +146,9 @@ const IN_INIT: &str = ", in initialization mode";
 
 /// Every value finite: no exponent of all ones (infinity, NaN). Branch-free over the bits (an
 /// integer OR that the compiler vectorizes): `(bits & EXP) + 2^52` reaches bit 63 only for
-/// the exponent 0x7ff.
+/// the exponent 0x7ff. (Also the Rust master's check of each recorded row.)
 #[inline(always)]
-fn all_finite(v: &[f64]) -> bool {
+pub fn all_finite(v: &[f64]) -> bool {
     const EXP: u64 = 0x7ff0_0000_0000_0000;
     const ONE: u64 = 0x0010_0000_0000_0000;
     v.iter()

@@ -281,7 +281,7 @@ impl Recorder<'_> {
             }
         }
         let row = &data[row_start..];
-        if !all_finite(row) {
+        if !cosim::all_finite(row) {
             let header = self.header;
             let first = row.iter().position(|x| !x.is_finite()).unwrap_or(0);
             let bad: Vec<&str> = header
@@ -305,19 +305,6 @@ impl Recorder<'_> {
         }
         Ok(())
     }
-}
-
-/// Every value finite: no exponent of all ones (infinity, NaN), branch-free over the bits
-/// (`(bits & EXP) + 2^52` reaches bit 63 only for the exponent 0x7ff; cosim's check of the
-/// exchanged values).
-#[inline]
-fn all_finite(v: &[f64]) -> bool {
-    const EXP: u64 = 0x7ff0_0000_0000_0000;
-    const ONE: u64 = 0x0010_0000_0000_0000;
-    v.iter()
-        .fold(0u64, |bad, x| bad | ((x.to_bits() & EXP) + ONE))
-        >> 63
-        == 0
 }
 
 impl<S: ReadOutputs + Slave> Observer<S> for Recorder<'_> {
