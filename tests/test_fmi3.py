@@ -258,8 +258,6 @@ def test_run_scenario_flies_a_3_0_scenario_with_the_default_engine(sessions, cap
     assert "fmpy engine" not in capsys.readouterr().err
 
 
-@pytest.mark.skipif(not native.available(), reason="quadsim_native is not installed "
-                    "(tests/test_native.py fails under CI without it)")
 def test_native_engine_flies_a_scenario_that_names_fmi_2_0(sessions):
     s2, _ = sessions
     s = _scenario(duration=2.0, fmi_version="2.0")

@@ -42,14 +42,6 @@ FMUS = {v: (ROOT / "dist" / ("fmi3" if v == "3.0" else "") / "QuadrotorPlant.fmu
         for v in ("2.0", "3.0")}
 
 
-def need_native():
-    if not native.available():
-        msg = f"quadsim_native is not installed ({native.IMPORT_ERROR}): run scripts/setup.sh"
-        if os.environ.get("CI") == "true":
-            pytest.fail(msg, pytrace=False)
-        pytest.skip(msg)
-
-
 def scenario(file, duration=None):
     s = json.loads((ROOT / "scenarios" / file).read_text())
     if duration is not None:
@@ -69,7 +61,6 @@ def diff(a, b, names=POSITION):
 
 def flights(version, duration):
     """(fmpy CS, fmpy ME, native CS, native ME) of the paper mission in FMI ``version``."""
-    need_native()
     plant, ctrl = FMUS[version]
     cs, me = scenario("paper_mission.json", duration), scenario("paper_mission_me.json", duration)
     with Session({"plant": plant, "controller": ctrl}) as f:
@@ -126,19 +117,16 @@ def test_model_exchange_for_the_controller_is_refused(tmp_path):
     msg = str(e.value)
     assert "QuadrotorController.fmu" in msg and '"controller"' in msg \
         and "no ModelExchange" in msg, msg
-    if native.available():
-        with native.NativeSession({"plant": plant, "controller": ctrl}) as n, \
-                pytest.raises(sc.ScenarioError) as e:
-            n.fly(s)
-        msg = str(e.value)
-        assert "QuadrotorController.fmu" in msg and '"controller"' in msg \
-            and "no ModelExchange" in msg, msg
+    with native.NativeSession({"plant": plant, "controller": ctrl}) as n, \
+            pytest.raises(sc.ScenarioError) as e:
+        n.fly(s)
+    msg = str(e.value)
+    assert "QuadrotorController.fmu" in msg and '"controller"' in msg \
+        and "no ModelExchange" in msg, msg
 
 
 @pytest.mark.parametrize("engine", ["fmpy", "native"])
 def test_the_command_line_refuses_it_with_exit_2(tmp_path, engine):
-    if engine == "native":
-        need_native()
     p = refused_scenario(tmp_path)
     r = subprocess.run([sys.executable, "-m", "quadsim", str(p), "--engine", engine, "--out",
                         str(tmp_path / "out"), "--no-figures"],

@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import copy
 import json
-import os
 from pathlib import Path
 
 import numpy as np
@@ -21,13 +20,6 @@ ROOT = Path(__file__).resolve().parent.parent
 from quadsim import native  # noqa: E402
 from quadsim import scenario as sc  # noqa: E402
 from quadsim.master import Session  # noqa: E402
-
-if not native.available():
-    msg = (f"quadsim_native is not installed ({native.IMPORT_ERROR}): run scripts/setup.sh "
-           "(pip install ./pyengine)")
-    if os.environ.get("CI") == "true":
-        pytest.fail(msg, pytrace=False)
-    pytest.skip(msg, allow_module_level=True)
 
 PAIR = sc.fmu_files({})                  # systems/quadrotor.json's files: plant, controller
 PLANT, CONTROLLER = PAIR["plant"], PAIR["controller"]

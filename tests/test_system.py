@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import copy
 import json
-import os
 import subprocess
 import sys
 from pathlib import Path
@@ -352,9 +351,8 @@ def test_the_default_system_named_explicitly_flies_as_without_the_key():
     assert a.columns == b.columns == c.columns
     assert np.array_equal(a.data, b.data) and np.array_equal(a.data, c.data)
     assert b.scenario["system"] == str(ROOT / "systems" / "quadrotor.json")
-    if native.available():
-        from quadsim.master import engine_for
-        assert engine_for(None, systems.default(), sc.fmu_files(s)) == "native"
+    from quadsim.master import engine_for
+    assert engine_for(None, systems.default(), sc.fmu_files(s)) == "native"
 
 
 def _native_flies_systems():

@@ -41,7 +41,8 @@ pub struct Options {
 /// otherwise the workspace this crate was built in.
 pub fn repo_root() -> PathBuf {
     if Path::new("fmu-controller/presets").is_dir() {
-        PathBuf::from(".")
+        // (absolute: the messages and summaries name whole paths)
+        std::env::current_dir().unwrap_or_else(|_| PathBuf::from("."))
     } else {
         Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
     }

@@ -67,6 +67,25 @@ pub fn load_scenario<'py>(
     })
 }
 
+/// find_scenario(path) -> str: a scenario file as the masters look it up: the path when it is
+/// a file, else (relative) the repository's; ValueError when neither is.
+#[pyfunction]
+pub fn find_scenario(path: PathBuf) -> PyResult<String> {
+    master::scenario::find_scenario(&path)
+        .map(|p| p.display().to_string())
+        .map_err(|e| PyValueError::new_err(e.message()))
+}
+
+/// find_system(path, here=None) -> str: a system file as the masters look it up: relative to
+/// `here` (default: the working folder), then to the repository; ValueError when neither is.
+#[pyfunction]
+#[pyo3(signature = (path, here=None))]
+pub fn find_system(path: &str, here: Option<PathBuf>) -> PyResult<String> {
+    master::scenario::find_system(path, here.as_deref())
+        .map(|p| p.display().to_string())
+        .map_err(|e| PyValueError::new_err(e.message()))
+}
+
 /// The FMUs of a system loaded to check scenarios against (their modelDescription.xml), as
 /// the Rust master does before it flies: `ScenarioChecker(system, fmus, presets_dir)`,
 /// `fmus` a dict component name -> FMU file (each component needs one). A missing or
@@ -212,6 +231,8 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(reference_values, m)?)?;
     m.add_function(wrap_pyfunction!(communication_points, m)?)?;
     m.add_function(wrap_pyfunction!(parse_system, m)?)?;
+    m.add_function(wrap_pyfunction!(find_scenario, m)?)?;
+    m.add_function(wrap_pyfunction!(find_system, m)?)?;
     m.add_class::<ScenarioChecker>()?;
     m.add("SCENARIO_KEYS", master::scenario::SCENARIO_KEYS.to_vec())?;
     m.add("SECTION_KEYS", master::scenario::SECTION_KEYS.to_vec())?;

@@ -136,13 +136,13 @@ def main(argv=None, prog="quadsim-fly") -> int:
             try:
                 files = sc.fmu_files(s, given, system)
             except ScenarioError as e:
-                raise ScenarioError(f"{sc.find_file(p, 'scenario file')}: {e}") from None
+                raise ScenarioError(f"{sc.find_file(p)}: {e}") from None
             for f in files.values():
                 preflight(f)   # a broken FMU is bad input: one message, nothing flown
             try:
                 sc.resolve_system(s, files, system=system)   # names, types, ranges
             except ScenarioError as e:   # (named as load_scenario names a file)
-                raise ScenarioError(f"{sc.find_file(p, 'scenario file')}: {e}") from None
+                raise ScenarioError(f"{sc.find_file(p)}: {e}") from None
             engine = engine_for(args.engine, system, files, note=note)
             flights.append((s, files, engine))
         # what the FMUs refuse at initialization (a start value out of range) is bad input too
@@ -154,7 +154,7 @@ def main(argv=None, prog="quadsim-fly") -> int:
             why = initialization_errors([s for _, s in group], fmus=files, system=system)
             for (p, _), w in zip(group, why):
                 if w is not None:
-                    raise ScenarioError(f"{sc.find_file(p, 'scenario file')}: the FMUs refuse it "
+                    raise ScenarioError(f"{sc.find_file(p)}: the FMUs refuse it "
                                         "at initialization: " + w.replace("\n", "\n  "))
     except (ScenarioError, NativeUnavailable, FMULoadError) as e:
         print(f"error: {e}", file=sys.stderr)

@@ -27,20 +27,10 @@ from .master import Result, error_text, flight_summary
 
 # the repository's models: the native engine flies any system of them
 OUR_MODELS = ("QuadrotorPlant", "QuadrotorController", "QuadrotorWind")
-IMPORT_ERROR = None   # (quadsim does not import without quadsim_native: see quadsim._native)
 
 
 class NativeUnavailable(RuntimeError):
     """engine="native" was asked for and cannot be used (the message says why)."""
-
-
-def available() -> bool:
-    """Whether the extension module quadsim_native imports (always: quadsim needs it)."""
-    return _ext is not None
-
-
-def require():
-    return _ext
 
 
 def _model_description(path) -> str | None:

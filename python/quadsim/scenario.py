@@ -17,7 +17,6 @@ import numpy as np
 
 from . import system as _system
 from ._native import native as _native
-from .system import SystemFileError
 
 ROOT = Path(__file__).resolve().parents[2]
 DIST = ROOT / "dist"
@@ -66,15 +65,13 @@ def load_scenario(path_or_dict, *, system=None, fmus=None, check=True) -> dict:
     return s
 
 
-def find_file(path, what) -> Path:
-    """``path`` as given, or (relative and not in the working folder) in the repository."""
-    p = Path(path)
-    if p.is_file():
-        return p
-    if not p.is_absolute() and (ROOT / p).is_file():
-        return ROOT / p
-    where = f" (nor {ROOT / p})" if not p.is_absolute() else ""
-    raise ScenarioError(f"{what} {p} does not exist{where}")
+def find_file(path) -> Path:
+    """A scenario file as the masters look it up: ``path`` as given, or (relative and not in the
+    working folder) the repository's."""
+    try:
+        return Path(_native.find_scenario(str(path)))
+    except ValueError as e:
+        raise ScenarioError(str(e)) from None
 
 
 def find_system(path, here=None) -> Path:
@@ -82,13 +79,10 @@ def find_system(path, here=None) -> Path:
     then to the repository's root."""
     if not isinstance(path, str) or not path:
         raise ScenarioError(f"system must be the path of a system description, got {path!r}")
-    p = Path(path)
-    cands = [p] if p.is_absolute() else [(here if here is not None else Path.cwd()) / p, ROOT / p]
-    for c in cands:
-        if c.is_file():
-            return c.absolute()
-    raise ScenarioError(f"system: {path} does not exist (looked at "
-                        f"{', '.join(str(c) for c in cands)})")
+    try:
+        return Path(_native.find_system(path, None if here is None else str(here))).absolute()
+    except ValueError as e:
+        raise ScenarioError(str(e)) from None
 
 
 def system_of(s, default=None):
@@ -152,18 +146,15 @@ def _checker(system, files: dict):
     """The native checker of ``system`` on the FMU files ``files`` (name -> file), made once per
     thread and set of files (a file's modification time included)."""
     paths = {n: Path(files[n]).resolve() for n in system.names}
-    for n, p in paths.items():
-        if not p.is_file():
-            raise ScenarioError(f"the {n} FMU {files[n]} does not exist"
-                                + (" (run scripts/build_fmus.sh first)"
-                                   if p.parent in (DIST.resolve(), (DIST / 'fmi3').resolve())
-                                   else ""))
-    key = (str(Path(system.path).resolve()), system.path.stat().st_mtime_ns,
-           tuple((n, str(p), p.stat().st_mtime_ns) for n, p in paths.items()))
+    try:
+        key = (str(Path(system.path).resolve()), system.path.stat().st_mtime_ns,
+               tuple((n, str(p), p.stat().st_mtime_ns) for n, p in paths.items()))
+    except OSError:   # a missing file: the Rust master's message below says which and why
+        key = None
     cache = getattr(_CHECKERS, "cache", None)
     if cache is None:
         cache = _CHECKERS.cache = {}
-    c = cache.get(key)
+    c = cache.get(key) if key is not None else None
     if c is None:
         try:
             c = _native.ScenarioChecker(str(system.path), {n: str(p) for n, p in paths.items()},
@@ -172,7 +163,8 @@ def _checker(system, files: dict):
             raise ScenarioError(str(e)) from None
         if len(cache) >= 16:
             cache.clear()
-        cache[key] = c
+        if key is not None:
+            cache[key] = c
     return c
 
 
