@@ -75,14 +75,19 @@ pub struct Write {
     pub names: String,
 }
 
-/// The outputs of one component read in one `get_real`.
+/// The outputs of one component read in one `get_real`: first those that drive a
+/// connection, then any an observer asked for ([`Links::with_extra_reads`]).
 #[derive(Clone, Debug, Default)]
 pub(crate) struct Read {
     pub vrs: Vec<u32>,
     pub names: Vec<String>,
     /// Space-separated (a failure's message).
     pub joined: String,
+    /// The driving outputs' names, space-separated.
+    pub conn_joined: String,
     pub at: usize,
+    /// How many of `vrs` drive a connection (the rest are extra reads).
+    pub conn: usize,
 }
 
 /// The reference inputs of one component.
@@ -168,8 +173,10 @@ impl Links {
         let mut len = 0;
         for r in &mut reads {
             r.at = len;
+            r.conn = r.vrs.len();
             len += r.vrs.len();
             r.joined = r.names.join(" ");
+            r.conn_joined = r.joined.clone();
         }
         let index = |i: usize, name: &str| {
             let r = &reads[i];
@@ -263,19 +270,86 @@ impl Links {
     /// Where component `i`'s driving outputs are in the exchange buffer.
     pub fn outputs(&self, i: usize) -> Range<usize> {
         let r = &self.reads[i];
-        r.at..r.at + r.vrs.len()
+        r.at..r.at + r.conn
+    }
+
+    /// These tables with extra reads: each component's read after its step also gets the
+    /// variables `extra[i]` (value reference, name) in the same `get_real`, after its driving
+    /// outputs (a missing `extra[i]`: none). The buffer then holds each component's driving
+    /// outputs and its extras together ([`Links::outputs`], [`Links::extras`]); the loop checks
+    /// only the driving outputs finite, reads the extras only in step mode (not in
+    /// initialization), and in Gauss-Seidel reads a component with extras after its step even
+    /// when it drives nothing. What an extra is worth at an observation: [`Links::set_after_read`].
+    pub fn with_extra_reads(&self, extra: &[Vec<(u32, String)>]) -> Links {
+        let mut l = self.clone();
+        let mut shift = vec![0usize; l.reads.len()];
+        let mut len = 0;
+        for (i, r) in l.reads.iter_mut().enumerate() {
+            shift[i] = len - r.at; // (the buffer only grows: every `at` moves right)
+            r.at = len;
+            for (vr, name) in extra.get(i).map_or(&[][..], Vec::as_slice) {
+                r.vrs.push(*vr);
+                r.names.push(name.clone());
+            }
+            len += r.vrs.len();
+            r.joined = r.names.join(" ");
+        }
+        // a value at old index k of component c's outputs moves by that component's shift
+        let old: Vec<Range<usize>> = self.reads.iter().map(|r| r.at..r.at + r.conn).collect();
+        let moved = |k: usize| {
+            let c = old
+                .iter()
+                .position(|o| o.contains(&k))
+                .expect("an output's index");
+            k + shift[c]
+        };
+        for w in l.after.iter_mut().flatten().chain(l.jacobi.iter_mut()) {
+            for k in &mut w.src {
+                *k = moved(*k);
+            }
+            w.run = w.run.map(moved);
+        }
+        l.len = len;
+        l
+    }
+
+    /// Where component `i`'s extra reads are in the exchange buffer ([`Links::with_extra_reads`]).
+    pub fn extras(&self, i: usize) -> Range<usize> {
+        let r = &self.reads[i];
+        r.at + r.conn..r.at + r.vrs.len()
+    }
+
+    /// The driving outputs of `x` (a buffer of these tables), in the layout of the tables
+    /// without extra reads.
+    pub fn connection_values(&self, x: &[f64]) -> Vec<f64> {
+        (0..self.components())
+            .flat_map(|i| x[self.outputs(i)].iter().copied())
+            .collect()
+    }
+
+    /// Gauss-Seidel: whether an input of component `i` can be set between its read after its
+    /// step and the end of the step (a connection from `i` itself or from a later component
+    /// into `i`). When not, what that read got of `i` (its extras included) is what `i` gives
+    /// at the end of the step; when so, only variables that depend on no input are (the
+    /// reference inputs are set before their component's step, never after its read).
+    pub fn set_after_read(&self, i: usize) -> bool {
+        self.after[i..].iter().flatten().any(|w| w.target == i)
     }
 
     /// The names of component `i`'s driving outputs (in the order of [`Links::outputs`]).
     pub fn output_names(&self, i: usize) -> &[String] {
-        &self.reads[i].names
+        let r = &self.reads[i];
+        &r.names[..r.conn]
     }
 
     /// The index in the exchange buffer of output `name` of component `i`, if it drives a
     /// connection.
     pub fn index_of(&self, i: usize, name: &str) -> Option<usize> {
         let r = self.reads.get(i)?;
-        r.names.iter().position(|n| n == name).map(|k| r.at + k)
+        r.names[..r.conn]
+            .iter()
+            .position(|n| n == name)
+            .map(|k| r.at + k)
     }
 
     /// Whether the system has reference inputs (an external reference can be set).
@@ -331,6 +405,59 @@ mod tests {
         assert_eq!(l.jacobi[0].run, Some(0));
         assert_eq!(l.index_of(0, "y"), Some(0));
         assert_eq!(l.index_of(1, "y"), None);
+    }
+
+    /// Three components (as systems/quadrotor_wind.json: w drives p, p drives w and c, c
+    /// drives p) with extra reads of p and c: the buffer holds each component's driving
+    /// outputs, then its extras; every write still takes the same values.
+    #[test]
+    fn extra_reads_follow_each_components_driving_outputs() {
+        let text = r#"{"components": [{"name": "w", "model": "W"}, {"name": "p", "model": "P"},
+                                      {"name": "c", "model": "C"}],
+                       "connections": [["w.y", "p.u"], ["p.y", "w.u"], ["p.y", "c.u"],
+                                       ["c.y", "p.v"]]}"#;
+        let s = System::from_json_str(text, "sys.json", None).unwrap();
+        let l = Links::resolve(&s, lookup).unwrap();
+        assert_eq!(
+            (l.outputs(0), l.outputs(1), l.outputs(2)),
+            (0..1, 1..2, 2..3)
+        );
+        let e = l.with_extra_reads(&[
+            vec![],
+            vec![(7, "a".into()), (8, "b".into())],
+            vec![(9, "d".into())],
+        ]);
+        assert_eq!(
+            (e.len(), e.outputs(0), e.outputs(1), e.outputs(2)),
+            (6, 0..1, 1..2, 4..5)
+        );
+        assert_eq!((e.extras(0), e.extras(1), e.extras(2)), (1..1, 2..4, 5..6));
+        assert_eq!(e.reads[1].vrs, [1, 7, 8]);
+        assert_eq!((e.reads[1].conn, e.reads[1].joined.as_str()), (1, "y a b"));
+        assert_eq!(e.output_names(1), ["y"]);
+        assert_eq!((e.index_of(2, "y"), e.index_of(1, "a")), (Some(4), None));
+        // a buffer of the new layout, each value its old index: every write reads the same
+        let mut x = vec![f64::NAN; e.len()];
+        for i in 0..3 {
+            for (k, o) in e.outputs(i).zip(l.outputs(i)) {
+                x[k] = o as f64;
+            }
+        }
+        for (old, new) in l.after.iter().flatten().zip(e.after.iter().flatten()) {
+            let vals: Vec<f64> = new.src.iter().map(|&k| x[k]).collect();
+            assert_eq!(vals, old.src.iter().map(|&k| k as f64).collect::<Vec<_>>());
+            assert_eq!(new.run.map(|k| x[k]), old.run.map(|k| k as f64));
+        }
+        for (old, new) in l.jacobi.iter().zip(&e.jacobi) {
+            let vals: Vec<f64> = new.src.iter().map(|&k| x[k]).collect();
+            assert_eq!(vals, old.src.iter().map(|&k| k as f64).collect::<Vec<_>>());
+        }
+        assert_eq!(e.connection_values(&x), [0.0, 1.0, 2.0]);
+        // Gauss-Seidel: p is set by c after p's read; w by p (a later component); c by none
+        assert_eq!(
+            (0..3).map(|i| e.set_after_read(i)).collect::<Vec<_>>(),
+            [true, true, false]
+        );
     }
 
     #[test]

@@ -157,7 +157,8 @@ pub fn all_finite(v: &[f64]) -> bool {
         == 0
 }
 
-/// Read component `i`'s driving outputs into the buffer (one get_real), checked finite.
+/// Read component `i`'s driving outputs into the buffer (one get_real), checked finite; in
+/// step mode with its extra reads ([`Links::with_extra_reads`]; not checked here).
 #[inline(always)]
 fn read<S: Slave + ?Sized>(
     slaves: &mut [&mut S],
@@ -168,22 +169,32 @@ fn read<S: Slave + ?Sized>(
     init: bool,
 ) -> Result<(), Failure> {
     let r = &links.reads[i];
-    if r.vrs.is_empty() {
+    let n = if init { r.conn } else { r.vrs.len() };
+    if n == 0 {
         return Ok(());
     }
-    let out = &mut x[r.at..r.at + r.vrs.len()];
+    let out = &mut x[r.at..r.at + n];
     call!(
         slaves,
         i,
         t,
-        slaves[i].get_real(&r.vrs, out),
+        slaves[i].get_real(&r.vrs[..n], out),
         Call::GetReal,
         "({}{})",
-        r.joined,
+        if init { &r.conn_joined } else { &r.joined },
         if init { IN_INIT } else { "" }
     );
-    if !all_finite(out) {
-        return Err(non_finite(i, slaves[i].fmi3(), t, out, &r.names, &r.joined));
+    let conn = &out[..r.conn];
+    if !all_finite(conn) {
+        let names = &r.names[..r.conn];
+        return Err(non_finite(
+            i,
+            slaves[i].fmi3(),
+            t,
+            conn,
+            names,
+            &r.conn_joined,
+        ));
     }
     Ok(())
 }
@@ -422,7 +433,7 @@ where
                     }
                     call!(slaves, i, t, slaves[i].do_step(t, h), Call::DoStep,
                         "(currentCommunicationPoint = {t}, communicationStepSize = {h}, noSetFMUStatePriorToCurrentPoint = true)");
-                    if !links.after[i].is_empty() {
+                    if !links.reads[i].vrs.is_empty() {
                         read(slaves, links, i, x, t1, false)?;
                         for w in &links.after[i] {
                             write(slaves, w, x, scratch, t1, false)?;
@@ -709,6 +720,74 @@ mod tests {
                 ],
                 "w.terminate p.terminate c.terminate",
             )
+        );
+    }
+
+    /// Extra reads come with the driving outputs in the same get_real after each step (not in
+    /// initialization), and are not checked finite by the loop (the observer sees them).
+    #[test]
+    fn extra_reads_come_with_the_read_after_each_step() {
+        let trace = Trace::default();
+        let (mut p, mut c) = (
+            mock("p", &trace, f64::INFINITY),
+            mock("c", &trace, f64::INFINITY),
+        );
+        let links = pair().with_extra_reads(&[
+            vec![(50, "e0".into())],
+            vec![(40, "e1".into()), (41, "e2".into())],
+        ]);
+        let setup = Setup {
+            algorithm: Algorithm::GaussSeidel,
+            clock: Clock::Exact,
+            start: 0.0,
+            stop: 1.0,
+            h: 0.5,
+            steps: 1,
+            starts: &[],
+            links: &links,
+        };
+        struct Seen(Vec<Vec<f64>>);
+        impl<S: ?Sized> Observer<S> for Seen {
+            fn observe(
+                &mut self,
+                _: u64,
+                _: f64,
+                _: &mut [&mut S],
+                x: &[f64],
+            ) -> Result<Flow, Failure> {
+                self.0.push(x.to_vec());
+                Ok(Flow::Continue)
+            }
+        }
+        let mut seen = Seen(vec![]);
+        // every output is its component's time
+        let mut slaves: [&mut dyn Slave; 2] = [&mut p, &mut c];
+        let o = run(
+            &setup,
+            &mut slaves,
+            None::<fn(f64) -> [f64; NREF]>,
+            &mut seen,
+        );
+        assert_eq!(o.failure, None);
+        let trace = squash(trace.borrow().clone());
+        // initialization mode: p's driving outputs only; after it (step mode) with the extras
+        let want = "p.setup(0,1) c.setup(0,1) p.enter c.enter p.get12 c.set12(0) p.exit c.exit \
+            c.get6 p.set4(0) p.step(0,0.5) p.get13 c.set12(0.5) c.step(0,0.5) c.get6 p.set4(0.5) \
+            p.terminate c.terminate";
+        assert_eq!(trace, want.split_whitespace().collect::<Vec<_>>());
+        assert_eq!((links.extras(0), links.extras(1)), (12..13, 17..19));
+        assert_eq!(seen.0[1][17..19], [0.5, 0.5]);
+        assert_eq!(o.exchange.len(), 19);
+        // the loop checks and names only the driving outputs (the extras are the observer's)
+        let trace = Trace::default();
+        let (mut p, mut c) = (mock("p", &trace, f64::INFINITY), mock("c", &trace, 0.5));
+        let mut slaves: [&mut dyn Slave; 2] = [&mut p, &mut c];
+        let o = run(&setup, &mut slaves, None::<fn(f64) -> [f64; NREF]>, &mut ());
+        let f = o.failure.expect("c's outputs are NaN from t = 0.5");
+        assert!(
+            f.call.starts_with("fmi2GetReal(w0 w1 w2 w3) gave"),
+            "{}",
+            f.call
         );
     }
 

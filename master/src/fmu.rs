@@ -4,7 +4,7 @@
 //! same facts: name, value reference, type, causality, variability, range, enumeration items),
 //! so the rest of the master sees one [`Var`] whatever the version.
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
 
 use fmi::fmi2::import::Fmi2Import;
@@ -116,6 +116,70 @@ fn me_info(xml: &str) -> Result<Option<MeInfo>, String> {
     }))
 }
 
+/// The value references of the outputs whose `<ModelStructure>` entry declares dependencies
+/// on no input (FMI 2.0 `<Outputs><Unknown index dependencies>`, the indices 1-based into the
+/// ScalarVariables `vars`; FMI 3.0 `<Output valueReference dependencies>`, value references):
+/// setting an input cannot change them. An entry without `dependencies` depends on every
+/// known (FMI 2.0 section 2.2.8, FMI 3.0 section 2.4.8), as does one that names a variable
+/// the list does not hold.
+fn input_free_outputs(xml: &str, vars: &[Var], fmi3: bool) -> Result<HashSet<u32>, String> {
+    use quick_xml::events::Event;
+    let mut reader = quick_xml::Reader::from_str(xml);
+    let mut out = HashSet::new();
+    let (mut in_structure, mut in_outputs) = (false, false);
+    let attr = |e: &quick_xml::events::BytesStart, key: &str| -> Result<Option<String>, String> {
+        match e.try_get_attribute(key).map_err(|e| e.to_string())? {
+            Some(a) => Ok(Some(
+                a.unescape_value().map_err(|e| e.to_string())?.into_owned(),
+            )),
+            None => Ok(None),
+        }
+    };
+    // the variable a known or an unknown names: a 1-based index (FMI 2.0), a value reference
+    // (FMI 3.0)
+    let named = |k: &str| -> Option<&Var> {
+        let k: u32 = k.trim().parse().ok()?;
+        if fmi3 {
+            vars.iter().find(|v| v.vr == k)
+        } else {
+            vars.get((k as usize).checked_sub(1)?)
+        }
+    };
+    loop {
+        match reader.read_event().map_err(|e| e.to_string())? {
+            Event::Start(ref e) | Event::Empty(ref e) => match e.local_name().as_ref() {
+                b"ModelStructure" => in_structure = true,
+                b"Outputs" if in_structure => in_outputs = true,
+                tag @ (b"Unknown" | b"Output")
+                    if in_structure && (tag == b"Output" || in_outputs) =>
+                {
+                    let key = if fmi3 { "valueReference" } else { "index" };
+                    let (Some(unknown), Some(deps)) = (attr(e, key)?, attr(e, "dependencies")?)
+                    else {
+                        continue;
+                    };
+                    let Some(v) = named(&unknown) else { continue };
+                    let free = deps
+                        .split_whitespace()
+                        .all(|d| named(d).is_some_and(|k| k.causality != Causality::Input));
+                    if free && v.causality == Causality::Output {
+                        out.insert(v.vr);
+                    }
+                }
+                _ => {}
+            },
+            Event::End(ref e) => match e.local_name().as_ref() {
+                b"ModelStructure" => in_structure = false,
+                b"Outputs" => in_outputs = false,
+                _ => {}
+            },
+            Event::Eof => break,
+            _ => {}
+        }
+    }
+    Ok(out)
+}
+
 /// The fmi crate's import of an FMU of either version.
 pub enum Import {
     V2(Fmi2Import),
@@ -137,6 +201,8 @@ pub struct Fmu {
     pub status_categories: Vec<String>,
     /// Its Model Exchange interface, when it has one.
     pub me: Option<MeInfo>,
+    /// The outputs that depend on no input ([`input_free_outputs`]).
+    input_free: HashSet<u32>,
 }
 
 /// The FMI 3.0 log categories that carry a non-OK status.
@@ -437,6 +503,8 @@ impl Fmu {
             .enumerate()
             .map(|(i, v)| (v.name.clone(), i))
             .collect();
+        let input_free = input_free_outputs(&xml, &vars, matches!(import, Import::V3(_)))
+            .map_err(|e| fail(format!("modelDescription.xml: {e}")))?;
         Ok(Fmu {
             role: role.to_string(),
             path: path.to_path_buf(),
@@ -446,7 +514,14 @@ impl Fmu {
             model_identifier,
             status_categories,
             me,
+            input_free,
         })
+    }
+
+    /// Whether output `v` is declared to depend on no input (its `<ModelStructure>` entry):
+    /// setting inputs leaves it as it is.
+    pub fn depends_on_no_input(&self, v: &Var) -> bool {
+        self.input_free.contains(&v.vr)
     }
 
     /// The FMI version of the FMU: 2 or 3.
@@ -642,4 +717,61 @@ fn is_ours(path: &Path) -> bool {
     let abs = std::path::absolute(path).unwrap_or_else(|_| path.to_path_buf());
     abs.parent()
         .is_some_and(|d| d == dist || d == dist.join("fmi3"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use fmi::fmi2::schema::Causality as C;
+
+    fn var(name: &str, vr: u32, causality: C) -> Var {
+        Var {
+            name: name.into(),
+            vr,
+            kind: Kind::Real,
+            causality,
+            variability: None,
+            range: (None, None),
+        }
+    }
+
+    /// Inputs u (1), v (2); state-like local s (3); outputs a..e (4..8), one entry each.
+    fn vars() -> Vec<Var> {
+        vec![
+            var("u", 10, C::Input),
+            var("v", 11, C::Input),
+            var("s", 12, C::Local),
+            var("a", 13, C::Output),
+            var("b", 14, C::Output),
+            var("c", 15, C::Output),
+            var("d", 16, C::Output),
+            var("e", 17, C::Output),
+        ]
+    }
+
+    #[test]
+    fn outputs_free_of_inputs_by_their_declared_dependencies() {
+        // FMI 2.0: indices; a none, b the local, c an input, d no attribute (all knowns), e
+        // a known the list does not hold; the derivatives' and initial unknowns' are not
+        // outputs
+        let xml2 = r#"<fmiModelDescription><ModelStructure><Outputs>
+            <Unknown index="4" dependencies=""/><Unknown index="5" dependencies="3"/>
+            <Unknown index="6" dependencies="3 1"/><Unknown index="7"/>
+            <Unknown index="8" dependencies="99"/></Outputs>
+            <Derivatives><Unknown index="3" dependencies=""/></Derivatives>
+            <InitialUnknowns><Unknown index="7" dependencies=""/></InitialUnknowns>
+            </ModelStructure></fmiModelDescription>"#;
+        let free = input_free_outputs(xml2, &vars(), false).unwrap();
+        assert_eq!(free, HashSet::from([13, 14]));
+        // FMI 3.0: value references
+        let xml3 = r#"<fmiModelDescription><ModelStructure>
+            <Output valueReference="13" dependencies=""/>
+            <Output valueReference="14" dependencies="12"/>
+            <Output valueReference="15" dependencies="12 11"/><Output valueReference="16"/>
+            <ContinuousStateDerivative valueReference="12" dependencies=""/>
+            <InitialUnknown valueReference="17" dependencies=""/>
+            </ModelStructure></fmiModelDescription>"#;
+        let free = input_free_outputs(xml3, &vars(), true).unwrap();
+        assert_eq!(free, HashSet::from([13, 14]));
+    }
 }

@@ -1,6 +1,8 @@
-//! Output: the rows recorded during the loop (every output of both FMUs, one Get call per
-//! type, checked finite), `trajectory.csv` (`%.17g` numbers, [`crate::g17`]) and
-//! `summary.json`.
+//! Output: the rows recorded during the loop (the recorded outputs of every component, each
+//! row checked finite: in Gauss-Seidel the Real columns that cannot change after their
+//! component's read come with that read, the rest with one Get call per component and type at
+//! the row; docs/scenario-format.md "The loop"), `trajectory.csv` (`%.17g` numbers,
+//! [`crate::g17`]) and `summary.json`.
 
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -68,192 +70,267 @@ macro_rules! read_outputs_fmi3 {
 read_outputs_fmi2!(InstanceCS, InstanceME);
 read_outputs_fmi3!(Fmi3Slave, Fmi3Me);
 
-impl Inst {
-    /// The instance whatever its version and interface, to read outputs from.
-    fn reader(&mut self) -> &mut dyn ReadOutputs {
-        match self {
-            Inst::V2(i) => i,
-            Inst::V3(i) => i,
-            Inst::Me2(m) => &mut m.inst,
-            Inst::Me3(m) => &mut m.inst,
+/// `$call` on the instance of an [`Inst`], whatever its version and interface (a match, no
+/// dynamic call).
+macro_rules! reader {
+    ($self:expr, $i:ident => $call:expr) => {
+        match $self {
+            Inst::V2($i) => $call,
+            Inst::V3($i) => $call,
+            Inst::Me2(m) => {
+                let $i = &mut m.inst;
+                $call
+            }
+            Inst::Me3(m) => {
+                let $i = &mut m.inst;
+                $call
+            }
         }
-    }
+    };
 }
 
 impl ReadOutputs for Inst {
     fn read_reals(&mut self, vrs: &[u32], out: &mut [f64]) -> cosim::Status {
-        self.reader().read_reals(vrs, out)
+        reader!(self, i => i.read_reals(vrs, out))
     }
     fn read_ints(&mut self, vrs: &[u32], out: &mut [i32]) -> cosim::Status {
-        self.reader().read_ints(vrs, out)
+        reader!(self, i => i.read_ints(vrs, out))
     }
     fn read_enums(&mut self, vrs: &[u32], v2: &mut [i32], v3: &mut [i64]) -> cosim::Status {
-        self.reader().read_enums(vrs, v2, v3)
+        reader!(self, i => i.read_enums(vrs, v2, v3))
     }
     fn read_bools(&mut self, vrs: &[u32], v2: &mut [i32], v3: &mut [bool]) -> cosim::Status {
-        self.reader().read_bools(vrs, v2, v3)
+        reader!(self, i => i.read_bools(vrs, v2, v3))
     }
 }
 
-/// The outputs of one FMU as CSV columns, read with one Get call per type.
-pub(crate) struct OutSet {
-    real_vrs: Vec<u32>,
-    int_vrs: Vec<u32>,
-    enum_vrs: Vec<u32>,
-    bool_vrs: Vec<u32>,
-    rbuf: Vec<f64>,
-    ibuf: Vec<i32>,
-    ebuf2: Vec<i32>,
-    ebuf3: Vec<i64>,
-    bbuf2: Vec<i32>,
-    bbuf3: Vec<bool>,
-    /// Per column in order: (0 real | 1 integer | 2 boolean | 3 enumeration, index in its
-    /// buffer).
-    cols: Vec<(u8, usize)>,
-    /// How many of the first columns are the reals in the order of their buffer (`cols[k] ==
-    /// (0, k)`): copied as one slice.
-    real_lead: usize,
+/// Values of one type read with one Get call into a buffer of their own, each then put at
+/// its place in the recorder's value buffer.
+#[derive(Default)]
+struct Reads<T> {
+    vrs: Vec<u32>,
+    buf: Vec<T>,
+    /// The place of each value in the recorder's value buffer.
+    to: Vec<usize>,
 }
 
-impl OutSet {
-    /// Columns `<role>.<name>` of `vars` (outputs of the FMU `role`), appended to `header`.
-    pub fn new<'v>(
-        role: &str,
-        vars: impl IntoIterator<Item = &'v Var>,
-        header: &mut Vec<String>,
-    ) -> OutSet {
-        let mut s = OutSet {
-            real_vrs: vec![],
-            int_vrs: vec![],
-            enum_vrs: vec![],
-            bool_vrs: vec![],
-            rbuf: vec![],
-            ibuf: vec![],
-            ebuf2: vec![],
-            ebuf3: vec![],
-            bbuf2: vec![],
-            bbuf3: vec![],
-            cols: vec![],
-            real_lead: 0,
-        };
-        for v in vars {
-            let col = match v.kind {
-                Kind::Real => {
-                    s.real_vrs.push(v.vr);
-                    (0, s.real_vrs.len() - 1)
-                }
-                Kind::Integer => {
-                    s.int_vrs.push(v.vr);
-                    (1, s.int_vrs.len() - 1)
-                }
-                Kind::Enumeration(_) => {
-                    s.enum_vrs.push(v.vr);
-                    (3, s.enum_vrs.len() - 1)
-                }
-                Kind::Boolean => {
-                    s.bool_vrs.push(v.vr);
-                    (2, s.bool_vrs.len() - 1)
-                }
-                Kind::String => continue, // not a number: no column
-            };
-            s.cols.push(col);
-            header.push(format!("{role}.{}", v.name));
+impl<T: Copy + Default> Reads<T> {
+    fn push(&mut self, vr: u32, to: usize) {
+        self.vrs.push(vr);
+        self.buf.push(T::default());
+        self.to.push(to);
+    }
+
+    /// Put the values read into `vals`, each converted.
+    #[inline]
+    fn place(&self, vals: &mut [f64], conv: impl Fn(T) -> f64) {
+        for (&k, &v) in self.to.iter().zip(&self.buf) {
+            vals[k] = conv(v);
         }
-        s.rbuf = vec![0.0; s.real_vrs.len()];
-        s.ibuf = vec![0; s.int_vrs.len()];
-        s.ebuf2 = vec![0; s.enum_vrs.len()];
-        s.ebuf3 = vec![0; s.enum_vrs.len()];
-        s.bbuf2 = vec![0; s.bool_vrs.len()];
-        s.bbuf3 = vec![false; s.bool_vrs.len()];
-        s.real_lead = s
-            .cols
-            .iter()
-            .enumerate()
-            .take_while(|&(k, &c)| c == (0, k))
-            .count();
-        s
     }
+}
 
-    /// Read every output and append them to `data`; a failed call: its status, the call
-    /// and its arguments.
-    fn read_into<S: ReadOutputs + Slave>(
+/// The Get calls of one component at an observation, one per type: its Reals straight into
+/// a range of the recorder's value buffer, the other types converted into it.
+struct OwnReads {
+    component: usize,
+    real_vrs: Vec<u32>,
+    /// Where the Reals go in the value buffer.
+    real_at: usize,
+    ints: Reads<i32>,
+    enums2: Reads<i32>,
+    enums3: Reads<i64>,
+    bools2: Reads<i32>,
+    bools3: Reads<bool>,
+}
+
+impl OwnReads {
+    /// Read into `vals`; a failed call: its status, the call and its arguments.
+    #[inline]
+    fn read<S: ReadOutputs + Slave>(
         &mut self,
         inst: &mut S,
-        data: &mut Vec<f64>,
+        vals: &mut [f64],
     ) -> Result<(), (Status, Call, &'static str)> {
-        let fmi3 = inst.fmi3();
         let failed = |st: Status, call: Call, args: &'static str| match st {
             Status::Ok => Ok(()),
             st => Err((st, call, args)),
         };
         if !self.real_vrs.is_empty() {
+            let at = self.real_at;
+            let out = &mut vals[at..at + self.real_vrs.len()];
             failed(
-                inst.read_reals(&self.real_vrs, &mut self.rbuf),
+                inst.read_reals(&self.real_vrs, out),
                 Call::GetReal,
                 "(all outputs)",
             )?;
         }
-        if !self.int_vrs.is_empty() {
-            failed(
-                inst.read_ints(&self.int_vrs, &mut self.ibuf),
-                Call::GetInteger,
-                "(all outputs)",
-            )?;
+        if !self.ints.vrs.is_empty() {
+            let st = inst.read_ints(&self.ints.vrs, &mut self.ints.buf);
+            failed(st, Call::GetInteger, "(all outputs)")?;
+            self.ints.place(vals, f64::from);
         }
-        if !self.enum_vrs.is_empty() {
+        let fmi3 = inst.fmi3();
+        if !self.enums2.vrs.is_empty() {
+            let st = inst.read_enums(&self.enums2.vrs, &mut self.enums2.buf, &mut self.enums3.buf);
             let args = if fmi3 {
                 "(all outputs)"
             } else {
                 "(all enumeration outputs)"
             };
-            failed(
-                inst.read_enums(&self.enum_vrs, &mut self.ebuf2, &mut self.ebuf3),
-                Call::GetEnumeration,
-                args,
-            )?;
+            failed(st, Call::GetEnumeration, args)?;
+            if fmi3 {
+                self.enums3.place(vals, |v| v as f64);
+            } else {
+                self.enums2.place(vals, f64::from);
+            }
         }
-        if !self.bool_vrs.is_empty() {
-            failed(
-                inst.read_bools(&self.bool_vrs, &mut self.bbuf2, &mut self.bbuf3),
-                Call::GetBoolean,
-                "(all outputs)",
-            )?;
-        }
-        // the leading reals as one slice, then the rest column by column (one loop per
-        // version: no test of the version per column)
-        let lead = self.real_lead;
-        data.extend_from_slice(&self.rbuf[..lead]);
-        let rest = &self.cols[lead..];
-        if fmi3 {
-            data.extend(rest.iter().map(|&(ty, i)| match ty {
-                0 => self.rbuf[i],
-                1 => self.ibuf[i] as f64,
-                3 => self.ebuf3[i] as f64,
-                _ => self.bbuf3[i] as i32 as f64,
-            }));
-        } else {
-            data.extend(rest.iter().map(|&(ty, i)| match ty {
-                0 => self.rbuf[i],
-                1 => self.ibuf[i] as f64,
-                3 => self.ebuf2[i] as f64,
-                _ => (self.bbuf2[i] != 0) as i32 as f64,
-            }));
+        if !self.bools2.vrs.is_empty() {
+            let st = inst.read_bools(&self.bools2.vrs, &mut self.bools2.buf, &mut self.bools3.buf);
+            failed(st, Call::GetBoolean, "(all outputs)")?;
+            if fmi3 {
+                self.bools3.place(vals, |v| v as i32 as f64);
+            } else {
+                self.bools2.place(vals, |v| (v != 0) as i32 as f64);
+            }
         }
         Ok(())
     }
 }
 
+/// Where a recorded column's value comes from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Source {
+    /// Its component's own Get call at the observation.
+    Read,
+    /// The exchange buffer at this index (the loop's read after the step).
+    Served(usize),
+}
+
+/// How a row is read: the Get calls of the components that have columns to read, and the
+/// place each column's value is taken from (column 0 is the time).
+pub(crate) struct RowPlan {
+    reads: Vec<OwnReads>,
+    /// (column, index in the exchange buffer) of the served columns.
+    from_x: Vec<(usize, usize)>,
+    /// (column, index in the value buffer) of the columns read at the observation.
+    from_own: Vec<(usize, usize)>,
+}
+
+impl RowPlan {
+    /// The columns `<role>.<name>` of `vars` (outputs of the FMU `role`), appended to
+    /// `header` (strings: no column); the variables of the columns.
+    pub fn columns<'v>(
+        role: &str,
+        vars: impl IntoIterator<Item = &'v Var>,
+        header: &mut Vec<String>,
+    ) -> Vec<&'v Var> {
+        let vars: Vec<&Var> = vars
+            .into_iter()
+            .filter(|v| !matches!(v.kind, Kind::String))
+            .collect();
+        header.extend(vars.iter().map(|v| format!("{role}.{}", v.name)));
+        vars
+    }
+
+    /// The plan of a row `time`, then the columns `cols[i]` of each component `i`
+    /// ([`RowPlan::columns`]), each Real from `source(i, var)` (the other types are read);
+    /// the length of the value buffer it needs.
+    pub fn new(
+        cols: &[Vec<&Var>],
+        mut source: impl FnMut(usize, &Var) -> Source,
+    ) -> (RowPlan, usize) {
+        let mut plan = RowPlan {
+            reads: vec![],
+            from_x: vec![],
+            from_own: vec![],
+        };
+        let mut len = 0;
+        let mut col = 0;
+        for (i, vars) in cols.iter().enumerate() {
+            let mut own = OwnReads {
+                component: i,
+                real_vrs: vec![],
+                real_at: len,
+                ints: Reads::default(),
+                enums2: Reads::default(),
+                enums3: Reads::default(),
+                bools2: Reads::default(),
+                bools3: Reads::default(),
+            };
+            let srcs: Vec<Source> = vars.iter().map(|v| source(i, v)).collect();
+            // the Reals read first, next to each other in the value buffer
+            for (v, src) in vars.iter().zip(&srcs) {
+                if matches!(v.kind, Kind::Real) && *src == Source::Read {
+                    own.real_vrs.push(v.vr);
+                }
+            }
+            let mut next_real = len;
+            len += own.real_vrs.len();
+            for (v, src) in vars.iter().zip(&srcs) {
+                col += 1;
+                let at = match (&v.kind, *src) {
+                    (Kind::Real, Source::Served(k)) => {
+                        plan.from_x.push((col, k));
+                        continue;
+                    }
+                    (Kind::Real, Source::Read) => {
+                        next_real += 1;
+                        plan.from_own.push((col, next_real - 1));
+                        continue;
+                    }
+                    (Kind::Integer, _) => {
+                        own.ints.push(v.vr, len);
+                        len
+                    }
+                    (Kind::Enumeration(_), _) => {
+                        own.enums2.push(v.vr, len);
+                        own.enums3.push(v.vr, len);
+                        len
+                    }
+                    (Kind::Boolean, _) => {
+                        own.bools2.push(v.vr, len);
+                        own.bools3.push(v.vr, len);
+                        len
+                    }
+                    (Kind::String, _) => unreachable!("no column (RowPlan::columns)"),
+                };
+                plan.from_own.push((col, at));
+                len += 1;
+            }
+            let reads_any = !own.real_vrs.is_empty()
+                || !own.ints.vrs.is_empty()
+                || !own.enums2.vrs.is_empty()
+                || !own.bools2.vrs.is_empty();
+            if reads_any {
+                plan.reads.push(own);
+            }
+        }
+        (plan, len)
+    }
+}
+
 /// The loop's observer of the native master: a row at `start_time` and after every
-/// `output_every`-th step, into a preallocated buffer.
+/// `output_every`-th step, into a preallocated buffer. The row after initialization reads
+/// every column itself (`first`); later rows take what they can from the loop's reads
+/// (`after`, [`Source::Served`]).
 pub(crate) struct Recorder<'a> {
-    /// The recorded outputs of each component, in the system's order.
-    pub sets: Vec<OutSet>,
+    /// The row at `start_time`: every column by its component's own Get.
+    pub first: RowPlan,
+    /// The rows after a step.
+    pub after: RowPlan,
+    /// The values of an observation's own Get calls (as long as either plan needs).
+    pub vals: Vec<f64>,
+    /// The row being read.
+    pub row: Vec<f64>,
     /// The component of each column (`time`: none).
     pub owner: Vec<usize>,
     /// Rows, row-major.
     pub data: Vec<f64>,
     pub header: &'a [String],
     pub every: u64,
+    /// The observation (`steps`) of the next row.
+    pub next: u64,
     /// The observation (`steps`) whose row could not be recorded, if one could not.
     pub failed_at: Option<u64>,
 }
@@ -262,14 +339,21 @@ impl Recorder<'_> {
     /// Append the row at `t`; a failed Get or a non-finite value ends the run.
     fn record<S: ReadOutputs + Slave>(
         &mut self,
+        steps: u64,
         t: f64,
         slaves: &mut [&mut S],
+        x: &[f64],
     ) -> Result<(), Failure> {
-        let data = &mut self.data;
-        let row_start = data.len();
-        data.push(t);
-        for (i, (set, s)) in self.sets.iter_mut().zip(slaves.iter_mut()).enumerate() {
-            if let Err((st, call, args)) = set.read_into(*s, data) {
+        let plan = if steps == 0 {
+            &mut self.first
+        } else {
+            &mut self.after
+        };
+        let vals = &mut self.vals[..];
+        for r in &mut plan.reads {
+            let (i, s) = (r.component, &mut *slaves[r.component]);
+            if let Err((st, call, args)) = r.read(s, vals) {
+                // (a row not read whole is not recorded)
                 return Err(Failure::of(
                     i,
                     s.fmi3(),
@@ -280,13 +364,22 @@ impl Recorder<'_> {
                 ));
             }
         }
-        let row = &data[row_start..];
+        let row = &mut self.row[..];
+        row[0] = t;
+        for &(c, k) in &plan.from_x {
+            row[c] = x[k];
+        }
+        for &(c, k) in &plan.from_own {
+            row[c] = self.vals[k];
+        }
+        self.data.extend_from_slice(row);
         if !cosim::all_finite(row) {
+            // (recorded, as the values the FMUs gave: the run's last row)
             let header = self.header;
             let first = row.iter().position(|x| !x.is_finite()).unwrap_or(0);
             let bad: Vec<&str> = header
                 .iter()
-                .zip(row)
+                .zip(row.iter())
                 .filter(|(_, x)| !x.is_finite())
                 .map(|(n, _)| n.as_str())
                 .take(8)
@@ -314,12 +407,11 @@ impl<S: ReadOutputs + Slave> Observer<S> for Recorder<'_> {
         steps: u64,
         t: f64,
         slaves: &mut [&mut S],
-        _: &[f64],
+        x: &[f64],
     ) -> Result<Flow, Failure> {
-        #[allow(clippy::manual_is_multiple_of)]
-        // u64::is_multiple_of is newer than rust-version 1.85
-        if steps % self.every == 0 {
-            if let Err(f) = self.record(t, slaves) {
+        if steps == self.next {
+            self.next += self.every;
+            if let Err(f) = self.record(steps, t, slaves, x) {
                 self.failed_at = Some(steps);
                 return Err(f);
             }

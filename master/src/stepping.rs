@@ -16,7 +16,7 @@ use fmi::fmi3::Fmi3Model;
 use crate::fmu::Import;
 
 use crate::fmulog::{self, Message};
-use crate::output::{OutSet, Recorder};
+use crate::output::{Recorder, RowPlan, Source};
 use crate::plan::Plan;
 use crate::{Error, Fmu, Options, Scenario, Typed, Var};
 
@@ -511,7 +511,7 @@ impl Session {
         let sets = self.recorded(outputs)?;
         let mut header = vec!["time".to_string()];
         for (slot, vars) in self.slots.iter().zip(sets) {
-            OutSet::new(&slot.fmu.role, vars, &mut header);
+            RowPlan::columns(&slot.fmu.role, vars, &mut header);
         }
         Ok(header)
     }
@@ -573,26 +573,60 @@ impl Session {
     /// flight and is reported in [`Run::failure`], with the rows recorded until then.
     pub fn fly(&mut self, scenario: &Scenario, outputs: Option<&[String]>) -> Result<Run, Error> {
         let (plan, interfaces) = self.plan(scenario)?;
-        let links = &self.links;
-        let setup = plan.setup(links);
 
         let sets = self.recorded(outputs)?;
         let mut header = vec!["time".to_string()];
         let mut owner = vec![usize::MAX];
-        let mut out = Vec::with_capacity(sets.len());
+        let mut cols = Vec::with_capacity(sets.len());
         for (i, (slot, vars)) in self.slots.iter().zip(sets).enumerate() {
-            out.push(OutSet::new(&slot.fmu.role, vars, &mut header));
+            cols.push(RowPlan::columns(&slot.fmu.role, vars, &mut header));
             owner.resize(header.len(), i);
         }
+        // After a Gauss-Seidel step, a Real column is what the loop's read after its
+        // component's step got, unless an input it depends on was set since
+        // (Links::set_after_read): such columns are served from that read (the loop reads them
+        // with the driving outputs, in one Get call), the rest are read at the observation.
+        let gs = plan.sc.algorithm == cosim::Algorithm::GaussSeidel;
+        let serves = |i: usize, v: &Var| {
+            gs && matches!(v.kind, crate::Kind::Real)
+                && (!self.links.set_after_read(i) || self.slots[i].fmu.depends_on_no_input(v))
+        };
+        let extra: Vec<Vec<(u32, String)>> = cols
+            .iter()
+            .enumerate()
+            .map(|(i, vars)| {
+                vars.iter()
+                    .filter(|v| serves(i, v) && self.links.index_of(i, &v.name).is_none())
+                    .map(|v| (v.vr, v.name.clone()))
+                    .collect()
+            })
+            .collect();
+        let links = self.links.with_extra_reads(&extra);
+        let setup = plan.setup(&links);
+        let (first, n_first) = RowPlan::new(&cols, |_, _| Source::Read);
+        let mut extras: Vec<_> = (0..cols.len()).map(|i| links.extras(i)).collect();
+        let (after, n_after) = RowPlan::new(&cols, |i, v| {
+            if !serves(i, v) {
+                Source::Read
+            } else if let Some(k) = links.index_of(i, &v.name) {
+                Source::Served(k)
+            } else {
+                Source::Served(extras[i].next().expect("an extra read per served column"))
+            }
+        });
         let ncols = header.len();
         let every = plan.sc.output_every();
         let rows = 1 + setup.steps / every;
         let mut rec = Recorder {
-            sets: out,
+            first,
+            after,
+            vals: vec![0.0; n_first.max(n_after)],
+            row: vec![0.0; header.len()],
             owner,
             data: Vec::with_capacity(rows as usize * ncols),
             header: &header,
             every,
+            next: 0,
             failed_at: None,
         };
 
@@ -637,8 +671,7 @@ impl Session {
         });
         let initialized = !rec.data.is_empty();
         let record_failed_at = rec.failed_at;
-        let mut data = rec.data;
-        data.truncate(data.len() - data.len() % ncols.max(1)); // a row cut short by a failed Get
+        let data = rec.data;
         let start_values = plan
             .names
             .iter()
@@ -682,7 +715,7 @@ impl Session {
             first_warnings,
             initialized,
             record_failed_at,
-            exchange: outcome.exchange,
+            exchange: links.connection_values(&outcome.exchange),
             links: self.links.clone(),
             start_values,
             identifiers: self

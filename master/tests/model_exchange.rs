@@ -386,3 +386,25 @@ impl<I: cosim::MeInstance + 'static> StatsSlave for MeSlave<I> {
         MeSlave::stats(self)
     }
 }
+
+/// The plant's true state depends on no input (FMI 2.0 and 3.0, both interfaces declare it);
+/// its thrust depends on the rotor speeds; the controller's outputs are all computed in its
+/// step from its inputs.
+#[test]
+fn outputs_free_of_inputs_are_read_from_the_model_structure() {
+    let root = master::repo_root();
+    for dir in ["dist", "dist/fmi3"] {
+        let plant = master::Fmu::load("plant", &root.join(dir).join("QuadrotorPlant.fmu")).unwrap();
+        for name in ["x", "y", "z", "phi", "theta", "psi"] {
+            assert!(
+                plant.depends_on_no_input(plant.var(name).unwrap()),
+                "{dir} {name}"
+            );
+        }
+        for name in ["U_p", "omega1"] {
+            if let Some(v) = plant.var(name) {
+                assert!(!plant.depends_on_no_input(v), "{dir} {name}");
+            }
+        }
+    }
+}
