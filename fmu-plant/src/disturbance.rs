@@ -36,6 +36,12 @@ pub const STREAM_PHI: u64 = 0;
 pub const STREAM_THETA: u64 = 1;
 pub const STREAM_PSI: u64 = 2;
 
+/// How far before the channels' next sample instant a segment start must lie for
+/// [`Profiles::segment`] to take the last segment's samples without computing the sample
+/// indices [s]: far beyond the rounding of `sample_index` (about `1e-16` of the time), so the
+/// index there is certainly the last one's.
+const SAME_SAMPLES: f64 = 1e-6;
+
 /// Time tolerance [s] for comparing `t` to a jump instant: a time within this of an instant
 /// counts as that instant (accumulated communication steps, `14.999999999999` is `15`).
 #[inline]
@@ -207,8 +213,11 @@ struct LastSegment {
     z_ramp: bool,
     /// `sin(0.1 a)` of `d_x` (with the profiles on).
     sin_a: f64,
-    /// [`Profiles::next_jump`] of `a` (the step that starts at `a` asks for it first).
+    /// [`Profiles::next_jump`] of `a`.
     next_jump: f64,
+    /// The first sample instant of any random channel after its sample at `a` (the channels'
+    /// part of `next_jump`).
+    channel_next: f64,
     /// `(bits of t, sin(0.1 t))` of the last stage of the step that ends here (noted by
     /// [`Profiles::note_sin`]): the next segment's `sin_a` when it starts at that `t`.
     sin_note: Option<(u64, f64)>,
@@ -322,14 +331,29 @@ impl Profiles {
 
     /// [`Profiles::next_jump`] of `a`, with `k` the channels' sample indices there.
     fn next_jump_of(&self, a: f64, k: &[u64; 3]) -> f64 {
+        self.next_jump_after(a, self.channel_next_of(k))
+    }
+
+    /// The first sample instant after the samples `k` of the channels (infinity when the
+    /// profiles are off).
+    fn channel_next_of(&self, k: &[u64; 3]) -> f64 {
         if !self.enabled {
             return f64::INFINITY;
         }
-        let tol = time_tol(a);
         let mut next = f64::INFINITY;
         for (s, &k) in self.samplers.iter().zip(k) {
             next = next.min(self.t0 + (k + 1) as f64 * s.ts);
         }
+        next
+    }
+
+    /// [`Profiles::next_jump`] of `a`, the channels' next sample at `channel_next`.
+    fn next_jump_after(&self, a: f64, channel_next: f64) -> f64 {
+        if !self.enabled {
+            return f64::INFINITY;
+        }
+        let tol = time_tol(a);
+        let mut next = channel_next;
         for tj in [D_Y_STEP_TIME, D_Z_END_TIME] {
             if a + tol < tj {
                 next = next.min(tj);
@@ -342,7 +366,18 @@ impl Profiles {
     /// random channels are advanced to the sample covering `a`.
     pub fn segment(&mut self, a: f64, gains: &[f64; 6], ext: &[f64; 6]) -> Segment {
         if self.last.a != Some(a.to_bits()) {
-            self.last = self.find_segment(a);
+            self.last = match self.last.a {
+                // a little later than the last segment's start, far from the channels' next
+                // sample: the same samples ([`SAME_SAMPLES`])
+                Some(b)
+                    if self.enabled
+                        && a > f64::from_bits(b)
+                        && a + time_tol(a) + SAME_SAMPLES < self.last.channel_next =>
+                {
+                    self.later_segment(a)
+                }
+                _ => self.find_segment(a),
+            };
         }
         let l = &self.last;
         Segment {
@@ -366,7 +401,6 @@ impl Profiles {
     /// The profile parts of the segment that starts at `a`, the random channels advanced to
     /// the sample covering `a`.
     fn find_segment(&mut self, a: f64) -> LastSegment {
-        let tol = time_tol(a);
         let mut held = [0.0; 3];
         let k = if self.enabled {
             self.sample_indices(a)
@@ -379,8 +413,26 @@ impl Profiles {
                 *h = s.value;
             }
         }
+        let channel_next = self.channel_next_of(&k);
+        self.segment_of(a, held, channel_next)
+    }
+
+    /// [`Profiles::find_segment`] for `a` later than the last segment's start and more than
+    /// [`SAME_SAMPLES`] before the channels' next sample: every channel's sample index is that
+    /// of the last segment (the index is monotone in `a`), so the samples held are its samples
+    /// and only what depends on `a` itself is computed.
+    fn later_segment(&mut self, a: f64) -> LastSegment {
+        let (held, channel_next) = (self.last.held, self.last.channel_next);
+        self.segment_of(a, held, channel_next)
+    }
+
+    /// The segment that starts at `a` with the samples `held`, the channels' next sample at
+    /// `channel_next`.
+    fn segment_of(&self, a: f64, held: [f64; 3], channel_next: f64) -> LastSegment {
+        let tol = time_tol(a);
         LastSegment {
-            next_jump: self.next_jump_of(a, &k),
+            next_jump: self.next_jump_after(a, channel_next),
+            channel_next,
             a: Some(a.to_bits()),
             held,
             y_step: if a + tol >= D_Y_STEP_TIME { 1.0 } else { 0.0 },
@@ -408,6 +460,38 @@ mod tests {
 
     const ONES: [f64; 6] = [1.0; 6];
     const ZEROS: [f64; 6] = [0.0; 6];
+
+    /// A segment taken from the last one's samples (a start a little later, far from the next
+    /// sample) is the segment a fresh instance finds, over starts on two clocks of one grid
+    /// (their bits differ now and then) across sample instants and the profile jumps.
+    #[test]
+    fn later_segments_are_the_segments_found_afresh() {
+        let gains = [1.0, 2.0, 0.5, 1.5, 0.25, 3.0];
+        let ext = [0.1, -0.2, 0.3, 0.0, 0.05, -0.01];
+        for t0 in [0.0, 7.3] {
+            let mut p = Profiles::new(true, 5, t0);
+            let (mut acc, mut later) = (t0, 0);
+            for k in 0..120_000u64 {
+                let exact = t0 + k as f64 * 1e-3;
+                for a in [exact, acc] {
+                    let last = p.last;
+                    let seg = p.segment(a, &gains, &ext);
+                    if last.a.is_some_and(|b| a > f64::from_bits(b))
+                        && a + time_tol(a) + SAME_SAMPLES < last.channel_next
+                    {
+                        later += 1;
+                    }
+                    if k % 97 == 0 || a + 1e-3 > last.channel_next {
+                        let mut fresh = Profiles::new(true, 5, t0);
+                        assert_eq!(seg, fresh.segment(a, &gains, &ext), "t0 {t0} a {a}");
+                        assert_eq!(p.next_jump(a), fresh.next_jump(a), "t0 {t0} a {a}");
+                    }
+                }
+                acc += 1e-3;
+            }
+            assert!(later > 100_000, "{later}"); // the path this test is about
+        }
+    }
 
     #[test]
     fn index_is_robust_to_rounding() {

@@ -704,13 +704,14 @@ impl Plant {
         let mut a = t;
         // Split the step at every profile jump inside it.
         while a < t_end {
+            // (the segment first: next_jump of its start is then the one it found)
+            let seg = self.profiles.segment(a, &gains, &ext);
             let nj = self.profiles.next_jump(a);
             let b = if nj >= t_end - time_tol(t_end) || nj <= a {
                 t_end
             } else {
                 nj
             };
-            let seg = self.profiles.segment(a, &gains, &ext);
             let held = Held { u, w_applied, wind };
             self.integrate_segment(a, b, &held, &seg, log)?;
             a = b;
