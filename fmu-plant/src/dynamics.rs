@@ -174,6 +174,7 @@ pub fn derivatives(p: &Params, x: &State, u: &Mixing, dist: &[f64; 6]) -> State 
 /// [`derivatives`] in a wind of velocity `wind = [w_x, w_y, w_z]`: the linear drag acts on the
 /// velocity relative to the air, `v - wind` (docs/model.md "Wind"); no wind gives
 /// [`derivatives`]' bits (`v - 0.0 = v`).
+#[inline(always)]
 pub fn derivatives_in_wind(
     p: &Params,
     x: &State,

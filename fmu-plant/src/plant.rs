@@ -53,7 +53,8 @@ fn reals<const N: usize>(v: &Values, refs: &[u32; N]) -> ([f64; N], bool) {
     // one bounds check for the span of the references (each table is consecutive)
     let span = v.span(refs[0], refs[N - 1]);
     let x: [f64; N] = std::array::from_fn(|i| span.real(refs[i]));
-    let finite = x.iter().fold(true, |ok, xi| ok & xi.is_finite());
+    // `0 x` is 0 for a finite x and NaN otherwise: the sum is 0 exactly when all are finite
+    let finite = x.iter().fold(0.0, |s, &xi| s + 0.0 * xi) == 0.0;
     (x, finite)
 }
 

@@ -207,14 +207,30 @@ pub(crate) enum Source {
     Served(usize),
 }
 
-/// How a row is read: the Get calls of the components that have columns to read, and the
-/// place each column's value is taken from (column 0 is the time).
+/// Columns next to each other in a row that come from one buffer, by their indices in it.
+enum ColRun {
+    /// The exchange buffer (columns served by the loop's reads).
+    X(Vec<usize>),
+    /// The recorder's value buffer (the observation's own Get calls).
+    Own(Vec<usize>),
+}
+
+/// How a row is read: the Get calls of the components that have columns to read, and where
+/// the columns after `time` come from, in runs in column order.
 pub(crate) struct RowPlan {
     reads: Vec<OwnReads>,
-    /// (column, index in the exchange buffer) of the served columns.
-    from_x: Vec<(usize, usize)>,
-    /// (column, index in the value buffer) of the columns read at the observation.
-    from_own: Vec<(usize, usize)>,
+    runs: Vec<ColRun>,
+}
+
+impl RowPlan {
+    /// The next column comes from `x` (the exchange buffer) or the value buffer, at `k`.
+    fn push(&mut self, x: bool, k: usize) {
+        match (self.runs.last_mut(), x) {
+            (Some(ColRun::X(ks)), true) | (Some(ColRun::Own(ks)), false) => ks.push(k),
+            (_, true) => self.runs.push(ColRun::X(vec![k])),
+            (_, false) => self.runs.push(ColRun::Own(vec![k])),
+        }
+    }
 }
 
 impl RowPlan {
@@ -242,11 +258,9 @@ impl RowPlan {
     ) -> (RowPlan, usize) {
         let mut plan = RowPlan {
             reads: vec![],
-            from_x: vec![],
-            from_own: vec![],
+            runs: vec![],
         };
         let mut len = 0;
-        let mut col = 0;
         for (i, vars) in cols.iter().enumerate() {
             let mut own = OwnReads {
                 component: i,
@@ -268,15 +282,14 @@ impl RowPlan {
             let mut next_real = len;
             len += own.real_vrs.len();
             for (v, src) in vars.iter().zip(&srcs) {
-                col += 1;
                 let at = match (&v.kind, *src) {
                     (Kind::Real, Source::Served(k)) => {
-                        plan.from_x.push((col, k));
+                        plan.push(true, k);
                         continue;
                     }
                     (Kind::Real, Source::Read) => {
                         next_real += 1;
-                        plan.from_own.push((col, next_real - 1));
+                        plan.push(false, next_real - 1);
                         continue;
                     }
                     (Kind::Integer, _) => {
@@ -295,7 +308,7 @@ impl RowPlan {
                     }
                     (Kind::String, _) => unreachable!("no column (RowPlan::columns)"),
                 };
-                plan.from_own.push((col, at));
+                plan.push(false, at);
                 len += 1;
             }
             let reads_any = !own.real_vrs.is_empty()
@@ -321,8 +334,6 @@ pub(crate) struct Recorder<'a> {
     pub after: RowPlan,
     /// The values of an observation's own Get calls (as long as either plan needs).
     pub vals: Vec<f64>,
-    /// The row being read.
-    pub row: Vec<f64>,
     /// The component of each column (`time`: none).
     pub owner: Vec<usize>,
     /// Rows, row-major.
@@ -364,15 +375,16 @@ impl Recorder<'_> {
                 ));
             }
         }
-        let row = &mut self.row[..];
-        row[0] = t;
-        for &(c, k) in &plan.from_x {
-            row[c] = x[k];
+        let start = self.data.len();
+        self.data.push(t);
+        let vals = &self.vals[..];
+        for run in &plan.runs {
+            match run {
+                ColRun::X(ks) => self.data.extend(ks.iter().map(|&k| x[k])),
+                ColRun::Own(ks) => self.data.extend(ks.iter().map(|&k| vals[k])),
+            }
         }
-        for &(c, k) in &plan.from_own {
-            row[c] = self.vals[k];
-        }
-        self.data.extend_from_slice(row);
+        let row = &self.data[start..];
         if !cosim::all_finite(row) {
             // (recorded, as the values the FMUs gave: the run's last row)
             let header = self.header;

@@ -621,7 +621,6 @@ impl Session {
             first,
             after,
             vals: vec![0.0; n_first.max(n_after)],
-            row: vec![0.0; header.len()],
             owner,
             data: Vec::with_capacity(rows as usize * ncols),
             header: &header,
