@@ -575,6 +575,7 @@ impl Controller {
 
     /// The control of channel `i` (input gain `g`), for the law in use; `h` the communication
     /// step (PID integral), `first` at initialization (filters start on the reference).
+    #[inline(always)]
     fn channel_law(
         &mut self,
         i: usize,
