@@ -584,9 +584,12 @@ impl Session {
         }
         // After a Gauss-Seidel step, a Real column is what the loop's read after its
         // component's step got, unless an input it depends on was set since
-        // (Links::set_after_read): such columns are served from that read (the loop reads them
-        // with the driving outputs, in one Get call), the rest are read at the observation.
-        let gs = plan.sc.algorithm == cosim::Algorithm::GaussSeidel;
+        // (Links::set_after_read): when a row is recorded after every step, such columns are
+        // served from that read (the loop reads them with the driving outputs, in one Get
+        // call), the rest are read at the observation. (With rows further apart the loop would
+        // read them at every step for the rows' few: each row reads its own.)
+        let every = plan.sc.output_every();
+        let gs = plan.sc.algorithm == cosim::Algorithm::GaussSeidel && every == 1;
         let serves = |i: usize, v: &Var| {
             gs && matches!(v.kind, crate::Kind::Real)
                 && (!self.links.set_after_read(i) || self.slots[i].fmu.depends_on_no_input(v))
@@ -615,7 +618,6 @@ impl Session {
             }
         });
         let ncols = header.len();
-        let every = plan.sc.output_every();
         let rows = 1 + setup.steps / every;
         let mut rec = Recorder {
             first,
