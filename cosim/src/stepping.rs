@@ -576,6 +576,20 @@ mod tests {
         ))
     }
 
+    /// Gauss-Seidel over `links`, `steps` steps of `h` from `start`, no start values.
+    fn plain_setup(links: &Links, clock: Clock, start: f64, h: f64, steps: u64) -> Setup<'_> {
+        Setup {
+            algorithm: Algorithm::GaussSeidel,
+            clock,
+            start,
+            stop: start + h * steps as f64,
+            h,
+            steps,
+            starts: &[],
+            links,
+        }
+    }
+
     fn mock(name: &'static str, trace: &Trace, nan_from: f64) -> Mock {
         Mock {
             name,
@@ -736,16 +750,7 @@ mod tests {
             vec![(50, "e0".into())],
             vec![(40, "e1".into()), (41, "e2".into())],
         ]);
-        let setup = Setup {
-            algorithm: Algorithm::GaussSeidel,
-            clock: Clock::Exact,
-            start: 0.0,
-            stop: 1.0,
-            h: 0.5,
-            steps: 1,
-            starts: &[],
-            links: &links,
-        };
+        let setup = plain_setup(&links, Clock::Exact, 0.0, 0.5, 1);
         struct Seen(Vec<Vec<f64>>);
         impl<S: ?Sized> Observer<S> for Seen {
             fn observe(
@@ -771,7 +776,7 @@ mod tests {
         assert_eq!(o.failure, None);
         let trace = squash(trace.borrow().clone());
         // initialization mode: p's driving outputs only; after it (step mode) with the extras
-        let want = "p.setup(0,1) c.setup(0,1) p.enter c.enter p.get12 c.set12(0) p.exit c.exit \
+        let want = "p.setup(0,0.5) c.setup(0,0.5) p.enter c.enter p.get12 c.set12(0) p.exit c.exit \
             c.get6 p.set4(0) p.step(0,0.5) p.get13 c.set12(0.5) c.step(0,0.5) c.get6 p.set4(0.5) \
             p.terminate c.terminate";
         assert_eq!(trace, want.split_whitespace().collect::<Vec<_>>());
@@ -904,16 +909,7 @@ mod tests {
             mock("c", &trace, f64::INFINITY),
         );
         let links = pair();
-        let setup = Setup {
-            algorithm: Algorithm::GaussSeidel,
-            clock: Clock::Nanoseconds,
-            start: 0.25,
-            stop: 1.0,
-            h: 0.25,
-            steps: 3,
-            starts: &[],
-            links: &links,
-        };
+        let setup = plain_setup(&links, Clock::Nanoseconds, 0.25, 0.25, 3);
         let mut obs = Stop(vec![]);
         let mut slaves: [&mut dyn Slave; 2] = [&mut p, &mut c];
         let o = run(
