@@ -776,7 +776,8 @@ mod tests {
         assert_eq!(o.failure, None);
         let trace = squash(trace.borrow().clone());
         // initialization mode: p's driving outputs only; after it (step mode) with the extras
-        let want = "p.setup(0,0.5) c.setup(0,0.5) p.enter c.enter p.get12 c.set12(0) p.exit c.exit \
+        let want =
+            "p.setup(0,0.5) c.setup(0,0.5) p.enter c.enter p.get12 c.set12(0) p.exit c.exit \
             c.get6 p.set4(0) p.step(0,0.5) p.get13 c.set12(0.5) c.step(0,0.5) c.get6 p.set4(0.5) \
             p.terminate c.terminate";
         assert_eq!(trace, want.split_whitespace().collect::<Vec<_>>());
