@@ -83,8 +83,6 @@ pub(crate) struct Read {
     pub names: Vec<String>,
     /// Space-separated (a failure's message).
     pub joined: String,
-    /// The driving outputs' names, space-separated.
-    pub conn_joined: String,
     pub at: usize,
     /// How many of `vrs` drive a connection (the rest are extra reads).
     pub conn: usize,
@@ -176,7 +174,6 @@ impl Links {
             r.conn = r.vrs.len();
             len += r.vrs.len();
             r.joined = r.names.join(" ");
-            r.conn_joined = r.joined.clone();
         }
         let index = |i: usize, name: &str| {
             let r = &reads[i];

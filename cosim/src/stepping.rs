@@ -116,14 +116,8 @@ macro_rules! call {
 
 #[cold]
 #[inline(never)]
-fn non_finite(
-    i: usize,
-    fmi3: bool,
-    time: f64,
-    buf: &[f64],
-    names: &[String],
-    joined: &str,
-) -> Failure {
+fn non_finite(i: usize, fmi3: bool, time: f64, buf: &[f64], names: &[String]) -> Failure {
+    let joined = names.join(" ");
     let bad: Vec<String> = names
         .iter()
         .zip(buf)
@@ -181,20 +175,17 @@ fn read<S: Slave + ?Sized>(
         slaves[i].get_real(&r.vrs[..n], out),
         Call::GetReal,
         "({}{})",
-        if init { &r.conn_joined } else { &r.joined },
+        if init {
+            r.names[..n].join(" ")
+        } else {
+            r.joined.clone()
+        },
         if init { IN_INIT } else { "" }
     );
     let conn = &out[..r.conn];
     if !all_finite(conn) {
         let names = &r.names[..r.conn];
-        return Err(non_finite(
-            i,
-            slaves[i].fmi3(),
-            t,
-            conn,
-            names,
-            &r.conn_joined,
-        ));
+        return Err(non_finite(i, slaves[i].fmi3(), t, conn, names));
     }
     Ok(())
 }
